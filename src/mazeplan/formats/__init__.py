@@ -1,0 +1,9 @@
+"""Maze file formats: mazeplan text, Moving AI .map/.scen, JSON."""
+
+from mazeplan.formats.loading import load_maze, save_maze
+from mazeplan.formats.movingai import Scenario as MovingAIScenario
+from mazeplan.formats.movingai import parse_map, parse_scen, read_scen
+from mazeplan.formats.text import format_text, parse_text
+
+__all__ = ["MovingAIScenario", "format_text", "load_maze", "parse_map", "parse_scen", "parse_text", "read_scen",
+           "save_maze"]

@@ -1,0 +1,108 @@
+"""Moving AI Lab benchmark maps (.map) and scenarios (.scen), after Sturtevant (2012).
+
+Passable: ``.`` and ``G`` (ground), ``S`` (swamp). Impassable: ``@`` and ``O`` (out of
+bounds), ``T`` (trees) and ``W`` (water, which ground cannot step into). Moves are
+8-connected with diagonal length sqrt 2 and no corner cutting.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from mazeplan.errors import FormatError
+from mazeplan.maze import Cell, Maze
+from mazeplan.terrain import WALL, Legend, Terrain
+
+SWAMP = Terrain("swamp", "~")
+TREE = Terrain("tree", "T", passable=False)
+WATER = Terrain("water", "w", passable=False)
+#: The legend of a Moving AI map: the built-ins plus swamp, tree and water.
+MOVINGAI_LEGEND = Legend.default().extended([SWAMP, TREE, WATER])
+_CODES = {".": "free", "G": "free", "S": "swamp", "@": "wall", "O": "wall", "T": "tree", "W": "water"}
+
+
+def parse_map(text: str, source: str = "<string>") -> np.ndarray:
+    """Parse a .map file into a terrain grid (codes of :data:`MOVINGAI_LEGEND`).  # [H, W]"""
+    lines = text.splitlines()
+    header: dict[str, str] = {}
+    i = 0
+    while i < len(lines) and lines[i].strip() != "map":
+        key, _, value = lines[i].strip().partition(" ")
+        if key not in ("type", "height", "width"):
+            raise FormatError(f"expected 'type', 'height', 'width' or 'map', got {lines[i][:40]!r}", source, i + 1)
+        header[key] = value.strip()
+        i += 1
+    if i == len(lines):
+        raise FormatError("no 'map' line before the grid", source)
+    try:
+        height, width = int(header["height"]), int(header["width"])
+    except (KeyError, ValueError):
+        raise FormatError("header needs integer 'height' and 'width'", source) from None
+    if height <= 0 or width <= 0:
+        raise FormatError(f"height and width must be positive, got {height} x {width}", source)
+    rows = lines[i + 1:i + 1 + height]
+    if len(rows) < height:
+        raise FormatError(f"expected {height} grid rows, found {len(rows)}", source, i + 1 + len(rows))
+    code = {ch: MOVINGAI_LEGEND.code(name) for ch, name in _CODES.items()}
+    grid = np.empty((height, width), dtype=np.int8)
+    for r, row in enumerate(rows):
+        lineno = i + 2 + r
+        if len(row) != width:
+            raise FormatError(f"row has {len(row)} cells, expected {width}", source, lineno)
+        for c, ch in enumerate(row):
+            if ch not in code:
+                raise FormatError(f"unknown map character {ch!r} at column {c}; expected one of . G S @ O T W",
+                                  source, lineno)
+            grid[r, c] = code[ch]
+    return grid
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One problem line of a .scen file. Cells are (row, col), i.e. (y, x) of the file."""
+
+    bucket: int
+    map_name: str
+    width: int
+    height: int
+    start: Cell
+    goal: Cell
+    optimal_length: float
+
+
+def parse_scen(text: str, source: str = "<string>") -> list[Scenario]:
+    """Parse a .scen file (version 1 or 1.0, tab- or space-separated)."""
+    lines = text.splitlines()
+    if not lines or not lines[0].startswith("version"):
+        raise FormatError("expected a first line 'version 1'", source, 1)
+    out = []
+    for n, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        f = line.split("\t") if "\t" in line else line.split()
+        if len(f) != 9:
+            raise FormatError(f"expected 9 fields (bucket map w h sx sy gx gy length), got {len(f)}", source, n)
+        try:
+            bucket, w, h, sx, sy, gx, gy = (int(f[k]) for k in (0, 2, 3, 4, 5, 6, 7))
+            length = float(f[8])
+        except ValueError:
+            raise FormatError("bucket, sizes and coordinates must be integers, the length a number", source, n) from None
+        out.append(Scenario(bucket, f[1], w, h, (sy, sx), (gy, gx), length))
+    return out
+
+
+def read_scen(path: str | Path) -> list[Scenario]:
+    """Read a .scen file."""
+    p = Path(path)
+    return parse_scen(p.read_text(), str(p))
+
+
+def maze_from_map(grid: np.ndarray, start: Cell, goal: Cell, name: str) -> Maze:
+    """A Maze over a Moving AI terrain grid."""
+    return Maze(grid, start, goal, MOVINGAI_LEGEND, name=name)
+
+
+__all__ = ["MOVINGAI_LEGEND", "Scenario", "maze_from_map", "parse_map", "parse_scen", "read_scen", "WALL"]

@@ -1,0 +1,115 @@
+"""mazeplan's own text format.
+
+One character per cell: ``#`` wall, ``.`` free, ``b`` speed bump, ``o`` oil, ``S`` start and
+``G`` goal (both on free terrain). Optional header lines before the grid declare custom terrain::
+
+    %terrain mud m passable=true penalty=-3 slip=0.1
+
+Every grid row has the same width. Reading then writing gives the same text.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mazeplan.errors import FormatError, MazeplanError
+from mazeplan.maze import Maze
+from mazeplan.terrain import Legend, Terrain
+
+_TRUE = {"true": True, "yes": True, "1": True, "false": False, "no": False, "0": False}
+
+
+def _parse_terrain(line: str, source: str, lineno: int) -> Terrain:
+    parts = line.split()
+    if len(parts) < 3:
+        raise FormatError("expected '%terrain NAME SYMBOL [passable=true] [penalty=R] [slip=P]'", source, lineno)
+    options: dict[str, object] = {}
+    for item in parts[3:]:
+        key, sep, value = item.partition("=")
+        if not sep or key not in ("passable", "penalty", "slip"):
+            raise FormatError(f"unknown terrain option {item!r}; expected passable=, penalty= or slip=", source, lineno)
+        try:
+            options[key] = _TRUE[value.lower()] if key == "passable" else float(value)
+        except (KeyError, ValueError):
+            raise FormatError(f"bad value for {key}: {value!r}", source, lineno) from None
+    try:
+        return Terrain(parts[1], parts[2], **options)  # type: ignore[arg-type]
+    except MazeplanError as err:
+        raise FormatError(str(err), source, lineno) from None
+
+
+def parse_text(text: str, source: str = "<string>", name: str | None = None) -> Maze:
+    """Parse a maze in mazeplan's text format.
+
+    Example:
+        >>> parse_text("S.#\\n..G").shape
+        (2, 3)
+    """
+    lines = text.splitlines()
+    custom: list[Terrain] = []
+    first = 0
+    while first < len(lines) and lines[first].startswith("%"):
+        if not lines[first].startswith("%terrain "):
+            raise FormatError("header lines must start with '%terrain '", source, first + 1)
+        custom.append(_parse_terrain(lines[first], source, first + 1))
+        first += 1
+    try:
+        legend = Legend.default().extended(custom)
+    except MazeplanError as err:
+        raise FormatError(str(err), source) from None
+    rows = lines[first:]
+    while rows and not rows[-1].strip():
+        rows.pop()
+    if not rows:
+        raise FormatError("no grid rows", source)
+    width = len(rows[0])
+    free = legend.code("free")
+    grid = np.empty((len(rows), width), dtype=np.int16)
+    start = goal = None
+    for r, row in enumerate(rows):
+        lineno = first + r + 1
+        if len(row) != width:
+            raise FormatError(f"row has {len(row)} cells, expected {width} like the first row", source, lineno)
+        for c, ch in enumerate(row):
+            if ch in "SG":
+                if (start if ch == "S" else goal) is not None:
+                    raise FormatError(f"a second {'start' if ch == 'S' else 'goal'} {ch!r} at column {c}", source,
+                                      lineno)
+                if ch == "S":
+                    start = (r, c)
+                else:
+                    goal = (r, c)
+                grid[r, c] = free
+                continue
+            code = legend.code_of_symbol(ch)
+            if code is None:
+                known = ", ".join(f"{t.symbol!r} {t.name}" for t in legend.terrains)
+                raise FormatError(f"unknown cell {ch!r} at column {c}; expected one of {known}, 'S' or 'G'",
+                                  source, lineno)
+            grid[r, c] = code
+    if start is None or goal is None:
+        raise FormatError(f"the maze has no {'start S' if start is None else 'goal G'}", source)
+    return Maze(grid, start, goal, legend, name=name or source)
+
+
+def _format_terrain(t: Terrain) -> str:
+    return (f"%terrain {t.name} {t.symbol} passable={'true' if t.passable else 'false'} "
+            f"penalty={t.penalty:g} slip={t.slip:g}")
+
+
+def format_text(maze: Maze, path: list[tuple[int, int]] | None = None) -> str:
+    """Write a maze in mazeplan's text format (``path`` cells drawn as ``*`` for display only).
+
+    Example:
+        >>> format_text(parse_text("S.#\\n..G"))
+        'S.#\\n..G\\n'
+    """
+    default = Legend.default()
+    header = [_format_terrain(t) for t in maze.legend.terrains if t not in default.terrains]
+    symbols = np.array([t.symbol for t in maze.legend.terrains])
+    chars = symbols[maze.terrain]
+    for cell in path or []:
+        chars[cell] = "*"
+    chars[maze.start] = "S"
+    chars[maze.goal] = "G"
+    return "".join(line + "\n" for line in header + ["".join(row) for row in chars])

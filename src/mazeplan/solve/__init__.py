@@ -1,0 +1,10 @@
+"""Solvers: frozen configs whose ``solve(mdp)`` returns a :class:`Solution`."""
+
+from mazeplan.solve.evaluation import evaluate_policy
+from mazeplan.solve.policy_iteration import PolicyIteration
+from mazeplan.solve.problem import ConvergenceWarning
+from mazeplan.solve.solution import Solution
+from mazeplan.solve.value_iteration import ModifiedPolicyIteration, ValueIteration
+
+__all__ = ["ConvergenceWarning", "ModifiedPolicyIteration", "PolicyIteration", "Solution", "ValueIteration",
+           "evaluate_policy"]

@@ -1,0 +1,109 @@
+"""Policy evaluation (the paper's Algorithm 1) for any policy, exact or iterative."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from mazeplan.errors import MazeplanError
+from mazeplan.mdp.compact import CompactMDP
+from mazeplan.solve import _kernels
+from mazeplan.solve.problem import as_compact, check_positive, prepare
+
+
+def induced_chain(mdp: CompactMDP, policy: np.ndarray) -> CompactMDP:
+    """The Markov chain a stochastic policy induces, as a one-action compact MDP.
+
+    Args:
+        mdp: The MDP.
+        policy: Action probabilities per state.  # [S, A], rows sum to 1
+    """
+    weights = policy[mdp.outcome_rows() // mdp.n_actions, mdp.outcome_rows() % mdp.n_actions]
+    keep = weights > 0
+    rows = mdp.outcome_rows()[keep] // mdp.n_actions
+    counts = np.bincount(rows, minlength=mdp.n_states)
+    reward = (policy * mdp.reward).sum(axis=1, keepdims=True)
+    return CompactMDP(np.r_[0, np.cumsum(counts)].astype(np.int64), mdp.succ[keep],
+                      (mdp.prob * weights)[keep], reward, mdp.terminal, mdp.discount)
+
+
+def _check_policy(mdp: CompactMDP, policy: Any) -> np.ndarray:
+    pi = np.asarray(policy)
+    s_count, a_count = mdp.n_states, mdp.n_actions
+    if pi.shape == (s_count,):
+        if not np.issubdtype(pi.dtype, np.integer):
+            raise MazeplanError("a deterministic policy must hold integer actions")
+        live = ~mdp.terminal
+        if np.any((pi[live] < 0) | (pi[live] >= a_count)):
+            raise MazeplanError(f"policy actions must be in 0..{a_count - 1} on non-terminal states")
+        one_hot = np.zeros((s_count, a_count))
+        one_hot[np.flatnonzero(live), pi[live]] = 1.0
+        one_hot[mdp.terminal, 0] = 1.0
+        return one_hot
+    if pi.shape == (s_count, a_count):
+        pi = pi.astype(np.float64)
+        if np.any(pi < 0) or not np.allclose(pi.sum(axis=1), 1.0, atol=1e-8):
+            raise MazeplanError("a stochastic policy must be [S, A] probabilities with rows summing to 1")
+        return pi
+    raise MazeplanError(f"policy must be [S] actions or [S, A] probabilities, got shape {pi.shape}")
+
+
+def solve_linear(chain: CompactMDP, active: np.ndarray) -> np.ndarray:
+    """Exact values of a one-action chain: (I - gamma P) v = r on the active states."""
+    values = np.zeros(chain.n_states)
+    if active.size == 0:
+        return values
+    p = chain.policy_matrix(np.zeros(chain.n_states, dtype=np.int64))
+    p_aa = p[active][:, active]
+    system = sp.identity(active.size, format="csc") - chain.discount * p_aa.tocsc()
+    values[active] = spla.spsolve(system, chain.reward[active, 0])
+    return values
+
+
+def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: float = 1e-10,
+                    max_sweeps: int = 1_000_000) -> np.ndarray:
+    """Values of a given policy (the paper's Algorithm 1 when ``method="iterative"``).
+
+    Args:
+        mdp: A GridMDP, TabularMDP or CompactMDP.
+        policy: [S] actions (deterministic) or [S, A] action probabilities.
+        method: ``"exact"`` (a sparse linear solve) or ``"iterative"`` (Gauss-Seidel sweeps
+            until the largest change is below ``theta``).
+        theta: Threshold of the iterative method.
+        max_sweeps: Sweep limit of the iterative method.
+
+    Returns:
+        [S] values; 0 at terminal states; -inf (gamma = 1) where the policy does not surely
+        reach a terminal state.
+
+    Example:
+        >>> import numpy as np
+        >>> from mazeplan import TabularMDP
+        >>> P = np.array([[[0.5, 0.5], [0.0, 1.0]]])
+        >>> mdp = TabularMDP(P, np.array([[-1.0], [0.0]]), 1.0, terminal=np.array([False, True]))
+        >>> evaluate_policy(mdp, np.array([0, 0])).round(6).tolist()
+        [-2.0, 0.0]
+    """
+    compact = as_compact(mdp)
+    chain = induced_chain(compact, _check_policy(compact, policy))
+    prepared = prepare(chain) if compact.discount == 1.0 else None
+    if prepared is not None:
+        active = prepared.active
+    else:
+        active = np.flatnonzero(~compact.terminal).astype(np.int64)
+    if method == "exact":
+        values = solve_linear(chain, active)
+    elif method == "iterative":
+        check_positive("theta", theta)
+        values = np.zeros(chain.n_states)
+        zeros = np.zeros(chain.n_states, dtype=np.int64)
+        _kernels.evaluate_in_place(chain.indptr, chain.succ, chain.prob, chain.reward, chain.discount, zeros,
+                                   values, active, float(theta), int(max_sweeps), True)
+    else:
+        raise MazeplanError(f"evaluation method must be 'exact' or 'iterative', got {method!r}")
+    if prepared is not None:
+        values[prepared.unreachable] = -np.inf
+    return values
