@@ -1,0 +1,7 @@
+"""``python -m mazeplan.cli``."""
+
+import sys
+
+from mazeplan.cli import main
+
+sys.exit(main())

@@ -1,0 +1,87 @@
+"""``mazeplan solve``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+from mazeplan.cli.options import add_model_options, cell, check_gamma, dynamics_from, rewards_from
+from mazeplan.formats import load_maze
+from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add ``solve``."""
+    p = sub.add_parser("solve", help="solve a maze and trace the path")
+    p.add_argument("maze", help="maze file: mazeplan text (.txt), .json, or Moving AI .map")
+    p.add_argument("--algorithm", choices=("pi", "vi", "mpi"), default="pi",
+                   help="policy iteration (default), value iteration, modified policy iteration")
+    p.add_argument("--evaluation", choices=("iterative", "exact"), default="iterative",
+                   help="policy evaluation of pi: the paper's iterative sweeps (default) or a linear solve")
+    p.add_argument("--theta", type=float, default=1e-6, help="evaluation threshold of pi / tolerance of vi, mpi")
+    p.add_argument("--start", type=cell, metavar="R,C", help="override the start cell")
+    p.add_argument("--goal", type=cell, metavar="R,C", help="override the goal cell")
+    p.add_argument("--scen", help="Moving AI .scen file (start and goal for a .map)")
+    p.add_argument("--scen-index", type=int, default=0, help="problem line of --scen (0 = first)")
+    p.add_argument("--plot", metavar="OUT", help="write the value heatmap with the path (.png or .svg)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_model_options(p)
+    p.set_defaults(handler=solve)
+
+
+def solver_from(args: argparse.Namespace) -> PolicyIteration | ValueIteration | ModifiedPolicyIteration:
+    """The solver the options describe."""
+    if args.algorithm == "vi":
+        return ValueIteration(tol=args.theta)
+    if args.algorithm == "mpi":
+        return ModifiedPolicyIteration(tol=args.theta)
+    return PolicyIteration(evaluation=args.evaluation, theta=args.theta)
+
+
+def solve(args: argparse.Namespace) -> int:
+    """Solve, print the summary or JSON, draw the plot."""
+    from mazeplan.planning import plan
+
+    check_gamma(args.gamma)
+    maze = load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=args.scen_index)
+    result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
+    sol, path = result.solution, result.path
+    report = {
+        "maze": args.maze,
+        "algorithm": args.algorithm,
+        "evaluation": args.evaluation if args.algorithm == "pi" else None,
+        "gamma": args.gamma,
+        "converged": bool(sol.converged),
+        "iterations": sol.iterations,
+        "sweeps": sol.sweeps,
+        "seconds": round(sol.seconds, 6),
+        "start": list(maze.start),
+        "goal": list(maze.goal),
+        "value_at_start": result.value_at_start,
+        "reached_goal": path.reached,
+        "path": [list(c) for c in path.cells],
+        "path_steps": path.steps,
+        "path_length": path.length,
+        "terrain_hits": path.terrain_hits,
+        "accumulated_reward": result.accumulated_reward(),
+        "discounted_reward": result.accumulated_reward(discounted=True),
+    }
+    if args.plot:
+        from mazeplan.plot import save_plan_figure
+
+        save_plan_figure(result, args.plot)
+    if args.json:
+        print(json.dumps(report))
+    else:
+        hits = ", ".join(f"{k} {v}" for k, v in path.terrain_hits.items()) or "none"
+        print(f"{maze.name}: {maze.shape[0]} x {maze.shape[1]}, start {maze.start}, goal {maze.goal}")
+        print(f"{solver_from(args)!r}")
+        print(f"converged {sol.converged} after {sol.iterations} iterations, {sol.sweeps} sweeps, {sol.seconds:.3f} s")
+        print(f"value at start {result.value_at_start:.6g}")
+        print(f"path: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}, "
+              f"{path.steps} steps, length {path.length:.6g}, terrain entered: {hits}")
+        print(f"accumulated reward {report['accumulated_reward']:.6g} (discounted {report['discounted_reward']:.6g})")
+        if args.plot:
+            print(f"wrote {args.plot}")
+    return 0 if path.reached and not math.isinf(result.value_at_start) else 1

@@ -1,0 +1,54 @@
+"""One call from a maze to a solved, traced plan."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from mazeplan.dynamics import Dynamics
+from mazeplan.errors import MazeplanError
+from mazeplan.maze import Maze
+from mazeplan.mdp.grid import GridMDP
+from mazeplan.rewards import RewardPolicy
+from mazeplan.rollout import Path, greedy_path, path_reward
+from mazeplan.solve import PolicyIteration, Solution
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """A solved maze: the MDP, the solver's result and the greedy path from the start."""
+
+    mdp: GridMDP
+    solution: Solution
+    path: Path
+    solver: Any = field(default=None)
+
+    @property
+    def value_at_start(self) -> float:
+        """Value of the start state."""
+        return float(self.solution.values[self.mdp.start_state])
+
+    def accumulated_reward(self, rewards: RewardPolicy | None = None, discounted: bool = False) -> float:
+        """Reward along the path under ``rewards`` (default: the planner's own)."""
+        plain, disc = path_reward(self.mdp, self.path, rewards)
+        return disc if discounted else plain
+
+
+def plan(maze: Maze, rewards: RewardPolicy | None = None, dynamics: Dynamics | None = None, gamma: float = 0.95,
+         solver: Any = None) -> Plan:
+    """Build the grid MDP, solve it, and trace the path; a clear error if the goal is unreachable.
+
+    Example:
+        >>> from mazeplan import parse_text
+        >>> p = plan(parse_text("S.b.\\n....\\n...G"), gamma=0.99)
+        >>> p.path.reached, p.path.steps
+        (True, 5)
+    """
+    mdp = GridMDP(maze, rewards or RewardPolicy(), dynamics or Dynamics(), gamma)
+    if mdp.start_state == mdp.goal_state:
+        raise MazeplanError(f"maze {maze.name!r}: start and goal are the same cell {maze.start}")
+    chosen = solver or PolicyIteration()
+    solution = chosen.solve(mdp)
+    if solution.unreachable[mdp.start_state]:
+        raise MazeplanError(f"maze {maze.name!r}: the goal {maze.goal} cannot be reached from the start {maze.start}")
+    return Plan(mdp, solution, greedy_path(mdp, solution.policy), chosen)

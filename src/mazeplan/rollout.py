@@ -1,0 +1,220 @@
+"""What a policy does on a maze: the greedy path, its exact outcome under a (true) world,
+and seeded Monte-Carlo rollouts."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from mazeplan.dynamics import Dynamics
+from mazeplan.errors import MazeplanError
+from mazeplan.maze import Cell
+from mazeplan.mdp.grid import GridMDP
+from mazeplan.rewards import RewardPolicy
+
+
+@dataclass(frozen=True)
+class Path:
+    """The path a policy traces when every move goes where intended.
+
+    Attributes:
+        cells: Cells visited, start first.
+        actions: Action taken at each step (one fewer than cells).
+        reached: Whether the path ends at the goal.
+        reason: ``"goal"``, ``"loop"`` (a cell visited twice), ``"dead_end"`` (no action, or a
+            move into a wall) or ``"max_steps"``.
+        length: Sum of move lengths (1 straight, sqrt 2 diagonal).
+        terrain_hits: Cells entered, by terrain name (free cells not counted).
+    """
+
+    cells: list[Cell]
+    actions: list[int]
+    reached: bool
+    reason: str
+    length: float
+    terrain_hits: dict[str, int]
+
+    @property
+    def steps(self) -> int:
+        """Number of moves."""
+        return len(self.actions)
+
+
+def greedy_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None, max_steps: int | None = None) -> Path:
+    """Follow ``policy`` from ``start`` (default: the maze's start) with intended moves only.
+
+    Example:
+        >>> from mazeplan import GridMDP, PolicyIteration, parse_text
+        >>> mdp = GridMDP(parse_text("S.b\\n..G"), gamma=0.9)
+        >>> greedy_path(mdp, PolicyIteration().solve(mdp).policy).cells
+        [(0, 0), (0, 1), (1, 1), (1, 2)]
+    """
+    s = mdp.state_of(start or mdp.maze.start)
+    goal = mdp.goal_state
+    limit = mdp.n_states if max_steps is None else max_steps
+    target, blocked = mdp.moves.target, mdp.moves.blocked
+    states, actions = [s], []
+    seen = {s}
+    reason = "goal" if s == goal else "max_steps"
+    while s != goal and len(actions) < limit:
+        a = int(policy[s])
+        if a < 0 or blocked[s, a]:
+            reason = "dead_end"
+            break
+        s = int(target[s, a])
+        actions.append(a)
+        states.append(s)
+        if s == goal:
+            reason = "goal"
+            break
+        if s in seen:
+            reason = "loop"
+            break
+        seen.add(s)
+    cells = [mdp.cell_of(x) for x in states]
+    lengths = mdp.dynamics.lengths
+    hits: dict[str, int] = {}
+    for cell in cells[1:]:
+        name = mdp.maze.terrain_name(cell)
+        if name != "free":
+            hits[name] = hits.get(name, 0) + 1
+    return Path(cells, actions, reason == "goal", reason, float(sum(lengths[a] for a in actions)), hits)
+
+
+def path_reward(mdp: GridMDP, path: Path, rewards: RewardPolicy | None = None,
+                gamma: float | None = None) -> tuple[float, float]:
+    """(undiscounted, discounted) reward accumulated along ``path`` under ``rewards``
+    (default: the MDP's own) and ``gamma`` (default: the MDP's)."""
+    g = mdp.gamma if gamma is None else gamma
+    step_rewards = mdp.move_rewards(rewards)
+    states = [mdp.state_of(c) for c in path.cells[:-1]]
+    r = np.array([step_rewards[s, a] for s, a in zip(states, path.actions)])
+    return float(r.sum()), float((r * g ** np.arange(r.size)).sum())
+
+
+@dataclass(frozen=True)
+class PolicyOutcome:
+    """Exact outcome of a policy from the start, under a given world, within a step horizon.
+
+    Attributes:
+        success_probability: Probability of reaching the goal within ``horizon`` steps.
+        expected_return: Expected reward accumulated within the horizon (discounted by ``gamma``).
+        expected_steps: Expected number of moves until the goal or the horizon.
+        expected_hits: Expected cells entered, by terrain name (free not counted).
+        horizon: The step horizon.
+    """
+
+    success_probability: float
+    expected_return: float
+    expected_steps: float
+    expected_hits: dict[str, float]
+    horizon: int
+
+
+def _policy_chain(world: GridMDP, policy: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
+    """P_pi [S, S], the expected step reward [S] and the direction weights [S, B] of a policy in ``world``."""
+    live = np.flatnonzero(policy >= 0)
+    weights = np.zeros((world.n_states, world.n_actions))
+    weights[live] = world.outcome_probs[live, policy[live]]
+    weights[world.goal_state] = 0.0
+    rows = np.repeat(np.arange(world.n_states), world.n_actions)
+    matrix = sp.csr_matrix((weights.ravel(), (rows, world.moves.target.ravel())),
+                           shape=(world.n_states, world.n_states))
+    return matrix, weights, rows
+
+
+def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: float = 1.0,
+                   start: Cell | None = None) -> PolicyOutcome:
+    """Exact success probability and expected return of ``policy`` in ``world`` within ``horizon``.
+
+    ``world`` is the true model: its dynamics and reward policy may differ from the planner's,
+    but its maze and connectivity must match the MDP the policy was planned on. Moves from a
+    state with no action (-1) never happen: that probability mass stays put.
+
+    Example:
+        >>> from mazeplan import GridMDP, PolicyIteration, parse_text
+        >>> mdp = GridMDP(parse_text("S..G"), gamma=0.9)
+        >>> policy_outcome(mdp, PolicyIteration().solve(mdp).policy, horizon=10).success_probability
+        1.0
+    """
+    if not (isinstance(horizon, (int, np.integer)) and horizon > 0):
+        raise MazeplanError(f"horizon must be a positive number of steps, got {horizon!r}")
+    if policy.shape != (world.n_states,):
+        raise MazeplanError(f"policy has {policy.shape[0]} states, the world has {world.n_states}")
+    matrix, weights, _ = _policy_chain(world, policy)
+    step_reward = (weights * world.move_rewards()).sum(axis=1)
+    entered = weights * ~world.moves.blocked
+    terrain_of_target = world.maze.terrain[tuple(world.cells[world.moves.target].transpose(2, 0, 1))]
+    names = world.maze.legend.names
+    hit_rate = {names[t]: (entered * (terrain_of_target == t)).sum(axis=1)
+                for t in np.unique(terrain_of_target) if names[t] != "free"}
+    dist = np.zeros(world.n_states)
+    dist[world.state_of(start or world.maze.start)] = 1.0
+    goal = world.goal_state
+    success = float(dist[goal])
+    dist[goal] = 0.0
+    ret = steps = 0.0
+    hits = dict.fromkeys(hit_rate, 0.0)
+    transposed = matrix.T.tocsr()
+    discount = 1.0
+    for _ in range(int(horizon)):
+        moving = dist.sum() - dist[policy < 0].sum()
+        if moving <= 1e-15:
+            break
+        ret += discount * float(dist @ step_reward)
+        steps += moving
+        for name, rate in hit_rate.items():
+            hits[name] += float(dist @ rate)
+        stay = np.where(policy < 0, dist, 0.0)
+        dist = transposed @ dist + stay
+        success += float(dist[goal])
+        dist[goal] = 0.0
+        discount *= gamma
+    return PolicyOutcome(min(success, 1.0), ret, steps, hits, int(horizon))
+
+
+@dataclass(frozen=True)
+class Rollout:
+    """One sampled trajectory: cells visited, reward accumulated, whether it reached the goal."""
+
+    cells: list[Cell]
+    total_reward: float
+    reached: bool
+
+
+def simulate(world: GridMDP, policy: np.ndarray, n: int, horizon: int, seed: int | np.random.Generator = 0,
+             start: Cell | None = None) -> list[Rollout]:
+    """``n`` seeded Monte-Carlo rollouts of ``policy`` in ``world`` (undiscounted reward).
+
+    Example:
+        >>> from mazeplan import GridMDP, PolicyIteration, parse_text
+        >>> mdp = GridMDP(parse_text("S..G"), gamma=0.9)
+        >>> [r.reached for r in simulate(mdp, PolicyIteration().solve(mdp).policy, n=2, horizon=10)]
+        [True, True]
+    """
+    rng = np.random.default_rng(seed)
+    rewards = world.move_rewards()
+    target, goal = world.moves.target, world.goal_state
+    s0 = world.state_of(start or world.maze.start)
+    out = []
+    for _ in range(n):
+        s, total, states = s0, 0.0, [s0]
+        for _ in range(horizon):
+            if s == goal or policy[s] < 0:
+                break
+            b = int(rng.choice(world.n_actions, p=world.outcome_probs[s, policy[s]]))
+            total += rewards[s, b]
+            s = int(target[s, b])
+            states.append(s)
+        out.append(Rollout([world.cell_of(x) for x in states], total, s == goal))
+    return out
+
+
+def world_like(mdp: GridMDP, dynamics: Dynamics | None = None, rewards: RewardPolicy | None = None) -> GridMDP:
+    """The same maze under other dynamics and/or rewards (the connectivity must stay)."""
+    dyn = dynamics or mdp.dynamics
+    if dyn.connectivity != mdp.dynamics.connectivity:
+        raise MazeplanError("the true world must have the planner's connectivity")
+    return GridMDP(mdp.maze, rewards or mdp.rewards, dyn, mdp.gamma)
