@@ -1,0 +1,81 @@
+"""Paths and outcomes: greedy path metrics, exact outcome against Monte Carlo and closed forms."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mazeplan import Dynamics, GridMDP, MazeplanError, PolicyIteration, RewardPolicy, parse_text
+from mazeplan.planning import plan
+from mazeplan.rollout import greedy_path, path_reward, policy_outcome, simulate, world_like
+
+LANES = "#######\n#S.b.G#\n#.###.#\n#.....#\n#######\n"
+
+
+def test_high_penalty_takes_the_detour_low_penalty_the_bump():
+    maze = parse_text(LANES)
+    low = plan(maze, RewardPolicy.low_penalty(), Dynamics.deterministic(), 1.0)
+    high = plan(maze, RewardPolicy.high_penalty(), Dynamics.deterministic(), 1.0)
+    assert low.path.steps == 4 and low.path.terrain_hits == {"speed_bump": 1}
+    assert high.path.steps == 8 and high.path.terrain_hits == {}
+    # reward along the low-penalty path: 4 steps of -1, a bump of -2, the goal +200
+    assert low.accumulated_reward() == pytest.approx(-4 - 2 + 200)
+    # the same path judged by the high-penalty policy
+    assert path_reward(low.mdp, low.path, RewardPolicy.high_penalty())[0] == pytest.approx(-4 - 10 + 200)
+    near = plan(maze, RewardPolicy.high_penalty(), Dynamics.deterministic(), 0.9)  # near-sighted: the bump again
+    assert near.path.terrain_hits == {"speed_bump": 1}
+    disc = sum(-(0.9**t) for t in range(4)) - 10 * 0.9 + 200 * 0.9**3
+    assert near.accumulated_reward(discounted=True) == pytest.approx(disc)
+
+
+def test_diagonal_path_length():
+    p = plan(parse_text("S..\n...\n..G"), RewardPolicy(goal=0.0), Dynamics.deterministic(8), 1.0)
+    assert p.path.steps == 2 and p.path.length == pytest.approx(2 * math.sqrt(2))
+
+
+def test_loop_and_dead_end_are_detected():
+    mdp = GridMDP(parse_text("S..G"), gamma=0.9)
+    assert greedy_path(mdp, np.array([1, 3, 1, -1])).reason == "loop"
+    assert greedy_path(mdp, np.array([0, 1, 1, -1])).reason == "dead_end"  # up from the start hits the border
+    assert greedy_path(mdp, np.array([1, 1, 1, -1])).reached
+
+
+def test_exact_outcome_of_slippery_corridor_matches_closed_form():
+    p, horizon = 0.3, 6
+    world = GridMDP(parse_text("S..G"), RewardPolicy(goal=0.0, wall_bump=0.0),
+                    Dynamics(slip={"free": p}), gamma=1.0)
+    policy = np.array([1, 1, 1, -1])
+    out = policy_outcome(world, policy, horizon)
+    # 3 forward moves needed; success = P(at least 3 successes in 6 Bernoulli(0.7) trials)
+    success = sum(math.comb(horizon, k) * (1 - p) ** k * p ** (horizon - k) for k in range(3, horizon + 1))
+    assert out.success_probability == pytest.approx(success, abs=1e-12)
+    assert out.expected_return == pytest.approx(-out.expected_steps)
+
+
+def test_exact_outcome_agrees_with_monte_carlo():
+    maze = parse_text("S.o.\n.oo.\n...G\n")
+    planned = plan(maze, RewardPolicy.high_penalty(), Dynamics.deterministic(), 0.95)
+    world = world_like(planned.mdp, Dynamics(slip={"oil": 0.4}), RewardPolicy(goal=0.0))
+    out = policy_outcome(world, planned.solution.policy, horizon=30)
+    runs = simulate(world, planned.solution.policy, n=4000, horizon=30, seed=7)
+    returns = np.array([r.total_reward for r in runs])
+    assert abs(returns.mean() - out.expected_return) < 4 * returns.std() / math.sqrt(len(runs)) + 1e-9
+    assert abs(np.mean([r.reached for r in runs]) - out.success_probability) < 0.02
+    assert simulate(world, planned.solution.policy, n=5, horizon=30, seed=7)[0].cells == runs[0].cells
+
+
+def test_outcome_errors():
+    mdp = GridMDP(parse_text("S.G"), gamma=0.9)
+    with pytest.raises(MazeplanError, match="horizon must be a positive"):
+        policy_outcome(mdp, np.zeros(3, dtype=int), horizon=0)
+    with pytest.raises(MazeplanError, match="connectivity"):
+        world_like(mdp, Dynamics(connectivity=8))
+
+
+def test_unreachable_goal_is_a_clear_error():
+    with pytest.raises(MazeplanError, match=r"goal \(0, 3\) cannot be reached from the start \(0, 0\)"):
+        plan(parse_text("S.#G"), gamma=1.0)
+    with pytest.raises(MazeplanError, match="cannot be reached"):
+        plan(parse_text("S.#G"), gamma=0.9, solver=PolicyIteration(evaluation="exact"))
