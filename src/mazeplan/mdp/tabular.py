@@ -14,13 +14,22 @@ from mazeplan.mdp.compact import CompactMDP, check_discount
 
 
 def _as_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
-    if sp.issparse(transitions):
+    try:
+        return _convert_action_matrices(transitions)
+    except (TypeError, ValueError) as err:
+        if isinstance(err, MazeplanError):
+            raise
+        raise MazeplanError(f"transitions must be [A, S, S] numbers: {err}") from None
+
+
+def _convert_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
+    if sp.issparse(transitions) or isinstance(transitions, (str, bytes)):
         raise MazeplanError("transitions must be [A, S, S]: a 3-D array or a sequence of A sparse S x S matrices")
     if isinstance(transitions, np.ndarray) and transitions.dtype != object:
         if transitions.ndim != 3 or transitions.shape[1] != transitions.shape[2]:
             raise MazeplanError(f"transitions must have shape [A, S, S], got {transitions.shape}")
         return [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
-    if isinstance(transitions, Sequence) or isinstance(transitions, np.ndarray):
+    if isinstance(transitions, (Sequence, np.ndarray)):
         mats = [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
         if not mats:
             raise MazeplanError("transitions must hold at least one action")
@@ -28,7 +37,8 @@ def _as_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
         if len(shapes) != 1 or mats[0].shape[0] != mats[0].shape[1]:
             raise MazeplanError(f"every action's transition matrix must be the same S x S, got {sorted(shapes)}")
         return mats
-    raise MazeplanError(f"transitions must be an [A, S, S] array or a list of matrices, got {type(transitions).__name__}")
+    raise MazeplanError("transitions must be an [A, S, S] array or a list of matrices, "
+                        f"got {type(transitions).__name__}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,7 +78,12 @@ class TabularMDP:
             if bad.size:
                 raise MazeplanError(f"transitions[{a}] row {bad[0]} sums to {sums[bad[0]]:.6g}, expected 1")
         object.__setattr__(self, "_mats", mats)
-        expected = self._expected_rewards(mats, n_states, n_actions)
+        try:
+            expected = self._expected_rewards(mats, n_states, n_actions)
+        except (TypeError, ValueError) as err:
+            if isinstance(err, MazeplanError):
+                raise
+            raise MazeplanError(f"rewards must be [S, A] or [A, S, S] numbers: {err}") from None
         object.__setattr__(self, "_expected", expected)
         terminal = np.zeros(n_states, dtype=bool) if self.terminal is None else np.asarray(self.terminal, dtype=bool)
         if terminal.shape != (n_states,):
@@ -127,8 +142,73 @@ class TabularMDP:
         reward = self._expected.copy()  # type: ignore[attr-defined]
         terminal = self._terminal  # type: ignore[attr-defined]
         reward[terminal] = 0.0
-        return CompactMDP(indptr, stacked.col[keep][order].astype(np.int64), stacked.data[keep][order].astype(np.float64),
-                          reward, terminal.copy(), self.discount)
+        return CompactMDP(indptr, stacked.col[keep][order].astype(np.int64),
+                          stacked.data[keep][order].astype(np.float64), reward, terminal.copy(), self.discount)
+
+    @classmethod
+    def from_pymdptoolbox(cls, P: Any, R: Any, discount: float) -> TabularMDP:  # noqa: N803
+        """Build from the arrays pymdptoolbox and mdptoolbox-hiive solvers take.
+
+        Accepts every layout ``mdptoolbox.util.check`` accepts: ``P`` as a dense [A, S, S]
+        array or a sequence (list, tuple, object array) of A dense or sparse S x S matrices;
+        ``R`` as [S], [S, A] (dense or sparse) or [A, S, S] (an array or A matrices). A
+        pymdptoolbox MDP has no terminal states. The switch is one line::
+
+            mdptoolbox.mdp.PolicyIteration(P, R, 0.9).run()                   # before
+            PolicyIteration().solve(TabularMDP.from_pymdptoolbox(P, R, 0.9))  # after
+
+        Example:
+            >>> import numpy as np
+            >>> P = np.array([[[0.5, 0.5], [0.0, 1.0]], [[1.0, 0.0], [0.5, 0.5]]])
+            >>> R = np.array([[5.0, 10.0], [-1.0, 2.0]])
+            >>> TabularMDP.from_pymdptoolbox(P, R, 0.9).n_states
+            2
+        """
+        if isinstance(P, np.ndarray) and P.dtype != object:
+            transitions: Any = P
+        elif isinstance(P, (Sequence, np.ndarray)) and not isinstance(P, (str, bytes)):
+            transitions = list(P)
+        else:
+            raise MazeplanError(f"P must be an [A, S, S] array or a sequence of A S x S matrices, "
+                                f"got {type(P).__name__}")
+        rewards = R.toarray() if sp.issparse(R) else R
+        if isinstance(rewards, np.ndarray) and rewards.dtype == object:
+            rewards = list(rewards)
+        if isinstance(rewards, (list, tuple)) and rewards and all(np.ndim(r) == 0 for r in rewards):
+            rewards = np.asarray(rewards, dtype=np.float64)  # a plain list of numbers: [S]
+        return cls(transitions, rewards, discount)
+
+    def to_arrays(self, sparse: bool = False) -> tuple[Any, np.ndarray, float]:
+        """``(P, R, discount)`` in pymdptoolbox's layout, for its solvers or another toolbox.
+
+        ``P`` is a dense [A, S, S] array, or with ``sparse=True`` a tuple of A scipy.sparse CSR
+        matrices (what pymdptoolbox takes for large MDPs); ``R`` is the [S, A] expected reward.
+        pymdptoolbox has no terminal states, so a terminal state becomes an absorbing state with
+        reward 0: its value is 0 there too.
+
+        Example:
+            >>> import numpy as np
+            >>> mdp = TabularMDP(np.array([[[0.0, 1.0], [0.0, 1.0]]]), np.array([[-1.0], [5.0]]), 0.9,
+            ...                  terminal=np.array([False, True]))
+            >>> P, R, gamma = mdp.to_arrays()
+            >>> P[0].tolist(), R.tolist(), gamma
+            ([[0.0, 1.0], [0.0, 1.0]], [[-1.0], [0.0]], 0.9)
+        """
+        mats: list[sp.csr_matrix] = self._mats  # type: ignore[attr-defined]
+        terminal: np.ndarray = self._terminal  # type: ignore[attr-defined]
+        reward = np.array(self._expected, dtype=np.float64)  # type: ignore[attr-defined]
+        reward[terminal] = 0.0
+        out = []
+        if terminal.any():
+            keep = sp.diags((~terminal).astype(np.float64))
+            loops = sp.diags(terminal.astype(np.float64))
+            for m in mats:
+                out.append(sp.csr_matrix(keep @ m + loops))
+        else:
+            out = [sp.csr_matrix(m, copy=True) for m in mats]
+        if sparse:
+            return tuple(out), reward, self.discount
+        return np.stack([m.toarray() for m in out]), reward, self.discount
 
     @classmethod
     def from_compact(cls, mdp: CompactMDP) -> TabularMDP:
