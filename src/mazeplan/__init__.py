@@ -3,8 +3,10 @@
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import FormatError, MazeplanError
 from mazeplan.formats import format_text, load_maze, parse_text, save_maze
+from mazeplan.generate import multi_lane, multi_modal, perfect, rooms
 from mazeplan.maze import Maze
 from mazeplan.mdp import GridMDP, TabularMDP
+from mazeplan.planning import Plan, plan
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import (
     ConvergenceWarning,
@@ -27,6 +29,7 @@ __all__ = [
     "Maze",
     "MazeplanError",
     "ModifiedPolicyIteration",
+    "Plan",
     "PolicyIteration",
     "RewardPolicy",
     "Solution",
@@ -36,6 +39,11 @@ __all__ = [
     "evaluate_policy",
     "format_text",
     "load_maze",
+    "multi_lane",
+    "multi_modal",
     "parse_text",
+    "perfect",
+    "plan",
+    "rooms",
     "save_maze",
 ]
