@@ -33,7 +33,7 @@ def demo(args: argparse.Namespace) -> int:
         save_maze(maze, out / f"{label}_maze.txt")
         plans = {}
         for preset in ("low_penalty", "high_penalty"):
-            result = plan(maze, RewardPolicy.preset(preset), Dynamics.deterministic(), gamma=0.95)
+            result = plan(maze, RewardPolicy.preset(preset), Dynamics.deterministic(), gamma=0.99)
             plans[preset] = result
             figure = out / f"{label}_{preset}_values.png"
             save_plan_figure(result, figure)
