@@ -1,0 +1,34 @@
+"""``mazeplan paper``: reproduce the paper's experiments and write the report."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add ``paper``."""
+    from mazeplan.experiments.paper import EXPERIMENTS
+
+    p = sub.add_parser("paper", help="reproduce every experiment and figure of the paper as a report")
+    p.add_argument("--out", default="out/paper", help="report folder (default out/paper)")
+    p.add_argument("--quick", action="store_true", help="smaller mazes and budgets (a few minutes)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--only", nargs="+", choices=sorted(EXPERIMENTS), help="run only these experiments")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(handler=paper)
+
+
+def paper(args: argparse.Namespace) -> int:
+    """Run, write the report, exit 1 if any experiment failed."""
+    from mazeplan.experiments.config import PaperConfig
+    from mazeplan.experiments.paper import run_paper
+
+    config = PaperConfig.quick(args.seed) if args.quick else PaperConfig(seed=args.seed)
+    sections, files = run_paper(config, Path(args.out), args.only, progress=not args.no_progress)
+    failed = [s.key for s in sections if s.error]
+    for s in sections:
+        print(f"{'FAILED' if s.error else 'ok':6s} {s.key:16s} {s.data.get('seconds', 0):7.1f} s"
+              + (f"  {s.error}" if s.error else ""))
+    print(f"report: {files['html']} and {files['markdown']}")
+    return 1 if failed else 0

@@ -1,0 +1,40 @@
+"""Sizes, seeds and budgets of the paper reproduction (full and quick)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class PaperConfig:
+    """What ``mazeplan paper`` runs.
+
+    Attributes:
+        seed: Seed of every maze and every tuner run.
+        simple_shape: (rows, cols) of the multi-lane maze (Figures 2, 4, 6, 7).
+        complex_shape: (rows, cols) of the multi-modal maze (Figures 3, 5, 8).
+        gammas: Discount factors of the convergence study.
+        low_gamma: The near-sighted discount of the gamma study (Figure 9).
+        high_gamma: The far-sighted discount.
+        study_mazes: Number of mazes of the gamma study (the paper uses 8 of one size).
+        study_shape: (rows, cols) of those mazes.
+        top_policies: Reward policies shown per maze (the paper's R0..R11).
+        tuner_seeds: Seeds per strategy in the speedup study.
+    """
+
+    seed: int = 0
+    simple_shape: tuple[int, int] = (21, 41)
+    complex_shape: tuple[int, int] = (40, 40)
+    gammas: tuple[float, ...] = (0.5, 0.7, 0.9, 0.95, 0.99, 0.995, 0.999)
+    low_gamma: float = 0.55
+    high_gamma: float = 0.95
+    study_mazes: int = 8
+    study_shape: tuple[int, int] = (31, 31)
+    top_policies: int = 12
+    tuner_seeds: int = 20
+
+    @classmethod
+    def quick(cls, seed: int = 0) -> PaperConfig:
+        """Small mazes and budgets: minutes on 2 cores."""
+        return cls(seed=seed, simple_shape=(11, 21), complex_shape=(20, 20), gammas=(0.5, 0.9, 0.95, 0.99, 0.999),
+                   study_shape=(21, 21), tuner_seeds=5)
