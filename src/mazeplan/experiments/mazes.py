@@ -12,9 +12,12 @@ from mazeplan.plot import heatmap_data, plot_path, plot_value_heatmap
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import PolicyIteration
 
-#: The paper's policy iteration: iterative evaluation, in-place sweeps, theta = 0.01, gamma = 0.95.
+#: The paper's policy iteration: iterative evaluation, in-place sweeps, theta = 0.01.
 PAPER_SOLVER = PolicyIteration(evaluation="iterative", theta=0.01)
-PAPER_GAMMA = 0.95
+#: The figures' discount. At the course default 0.95 the discounted goal reward outweighs the bumps
+#: and both presets take the same lane of the multi-lane maze; the table shows both.
+PAPER_GAMMA = 0.99
+TABLE_GAMMAS = (0.95, 0.99)
 PRESETS = ("low_penalty", "high_penalty")
 
 
@@ -25,10 +28,9 @@ def paper_mazes(config: PaperConfig) -> dict[str, Maze]:
             "complex": multi_modal(rows=cr, cols=cc, seed=config.seed)}
 
 
-def solve_presets(maze: Maze) -> dict[str, Plan]:
+def solve_presets(maze: Maze, gamma: float = PAPER_GAMMA) -> dict[str, Plan]:
     """The maze solved with the low- and high-penalty policies as the paper does."""
-    return {p: plan(maze, RewardPolicy.preset(p), Dynamics.deterministic(), PAPER_GAMMA, PAPER_SOLVER)
-            for p in PRESETS}
+    return {p: plan(maze, RewardPolicy.preset(p), Dynamics.deterministic(), gamma, PAPER_SOLVER) for p in PRESETS}
 
 
 def maze_kinds(config: PaperConfig) -> Section:
@@ -66,19 +68,22 @@ def policy_comparison(config: PaperConfig) -> Section:
     """Figures 6-8 and the table of what the paper measures per policy."""
     s = Section("policies", "Low- against high-penalty policy (Figures 6, 7 and 8)",
                 "Each maze solved with the paper's two reward policies (policy iteration, iterative evaluation, "
-                f"theta = {PAPER_SOLVER.theta}, gamma = {PAPER_GAMMA}). The final reward is accumulated along the path "
-                "under each plan's own reward policy; 'reference reward' judges both paths by the high-penalty "
-                "policy so that they are comparable.")
-    table = Table(["maze", "policy", "final reward", "reference reward", "steps", "time (s)", "obstacles hit",
-                   "PI iterations"], [], "What the paper measures for each policy")
+                f"theta = {PAPER_SOLVER.theta}; figures at gamma = {PAPER_GAMMA}). The final reward is accumulated "
+                "along the path under each plan's own reward policy; 'reference reward' judges both paths by the "
+                "high-penalty policy so that they are comparable. At the course's gamma = 0.95 the discounted goal "
+                "reward outweighs the speed bumps and both policies take the same lane of the multi-lane maze; at "
+                "0.99 the high-penalty policy takes the detour.")
+    table = Table(["maze", "gamma", "policy", "final reward", "reference reward", "steps", "time (s)",
+                   "obstacles hit", "PI iterations"], [], "What the paper measures for each policy")
     figure_no = {"simple": (6, 7), "complex": (8, 8)}
     for key, maze in paper_mazes(config).items():
+        for gamma in TABLE_GAMMAS:
+            for preset, p in solve_presets(maze, gamma).items():
+                row = [key, gamma, preset, p.accumulated_reward(), p.accumulated_reward(RewardPolicy.high_penalty()),
+                       p.path.steps, p.solution.seconds, p.path.terrain_hits, p.solution.iterations]
+                table.rows.append(row)
+                s.data[f"{key}/{gamma}/{preset}"] = dict(zip(table.columns, row))
         plans = solve_presets(maze)
-        for preset, p in plans.items():
-            row = [key, preset, p.accumulated_reward(), p.accumulated_reward(RewardPolicy.high_penalty()),
-                   p.path.steps, p.solution.seconds, p.path.terrain_hits, p.solution.iterations]
-            table.rows.append(row)
-            s.data[f"{key}/{preset}"] = dict(zip(table.columns, row))
         if key == "simple":
             for n, preset in zip(figure_no[key], PRESETS):
                 caption = f"Figure {n}: {preset.replace('_', '-')} policy on the simple maze"
