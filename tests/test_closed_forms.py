@@ -5,7 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mazeplan import Dynamics, GridMDP, ModifiedPolicyIteration, PolicyIteration, RewardPolicy, ValueIteration, parse_text
+from mazeplan import (
+    Dynamics,
+    GridMDP,
+    ModifiedPolicyIteration,
+    PolicyIteration,
+    RewardPolicy,
+    ValueIteration,
+    parse_text,
+)
 
 SOLVERS = [PolicyIteration(evaluation="exact"), PolicyIteration(theta=1e-12), ValueIteration(tol=1e-12),
            ModifiedPolicyIteration(tol=1e-12)]

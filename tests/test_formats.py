@@ -8,7 +8,8 @@ import pytest
 from mazeplan import FormatError, MazeplanError, format_text, load_maze, parse_text, save_maze
 from mazeplan.formats.movingai import parse_map, parse_scen
 
-CUSTOM = "%terrain mud m passable=true penalty=-3 slip=0.1\n%terrain lava L passable=false penalty=0 slip=0\nS.m#\nLob.\n...G\n"
+CUSTOM = ("%terrain mud m passable=true penalty=-3 slip=0.1\n"
+          "%terrain lava L passable=false penalty=0 slip=0\nS.m#\nLob.\n...G\n")
 
 
 def test_text_round_trip_is_byte_exact():

@@ -55,7 +55,7 @@ def greedy_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None, max
     goal = mdp.goal_state
     limit = mdp.n_states if max_steps is None else max_steps
     target, blocked = mdp.moves.target, mdp.moves.blocked
-    states, actions = [s], []
+    states, actions = [s], list[int]()
     seen = {s}
     reason = "goal" if s == goal else "max_steps"
     while s != goal and len(actions) < limit:

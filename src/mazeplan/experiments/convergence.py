@@ -14,7 +14,7 @@ from mazeplan.plot.convergence import plot_against_gamma, plot_residuals, residu
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
 
-SOLVERS = {
+SOLVERS: dict[str, PolicyIteration | ModifiedPolicyIteration | ValueIteration] = {
     "PI (paper: iterative evaluation)": PolicyIteration(evaluation="iterative", theta=1e-8),
     "PI (exact evaluation)": PolicyIteration(evaluation="exact"),
     "modified PI": ModifiedPolicyIteration(tol=1e-8),

@@ -89,7 +89,8 @@ def parse_scen(text: str, source: str = "<string>") -> list[Scenario]:
             bucket, w, h, sx, sy, gx, gy = (int(f[k]) for k in (0, 2, 3, 4, 5, 6, 7))
             length = float(f[8])
         except ValueError:
-            raise FormatError("bucket, sizes and coordinates must be integers, the length a number", source, n) from None
+            raise FormatError("bucket, sizes and coordinates must be integers, the length a number",
+                              source, n) from None
         out.append(Scenario(bucket, f[1], w, h, (sy, sx), (gy, gx), length))
     return out
 
