@@ -1,0 +1,149 @@
+"""Engines evaluate design points: inline, a local process pool, or Ray tasks.
+
+Every engine has ``map(fn, items) -> list`` returning results in the order of ``items``, so the
+study's proposals never depend on the engine or the number of workers. A worker that dies has
+its item retried (up to ``retries`` times), not lost.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any
+
+from mazeplan.errors import MazeplanError
+
+
+class InlineEngine:
+    """Evaluate in this process, one item after another."""
+
+    name = "inline"
+    workers = 1
+
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
+        """``[fn(x) for x in items]``."""
+        return [fn(x) for x in items]
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+class LocalEngine:
+    """A pool of worker processes (``spawn``ed, so safe beside threads); ``workers=1`` runs inline.
+
+    Example:
+        >>> with LocalEngine(workers=1) as engine:
+        ...     engine.map(abs, [-1, 2])
+        [1, 2]
+    """
+
+    name = "local"
+
+    def __init__(self, workers: int | None = None, retries: int = 3):
+        n = (os.cpu_count() or 1) if workers is None else workers
+        if not (isinstance(n, int) and n >= 1):
+            raise MazeplanError(f"workers must be a positive number, got {workers!r}")
+        self.workers = n
+        self.retries = retries
+        self.restarts = 0
+        self._pool: ProcessPoolExecutor | None = None
+
+    def __enter__(self) -> LocalEngine:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def _executor(self) -> ProcessPoolExecutor:
+        if self._pool is None:
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
+        return self._pool
+
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
+        """Results of ``fn`` on each item, in order; items whose worker died are retried."""
+        if self.workers == 1:
+            return [fn(x) for x in items]
+        results: dict[int, Any] = {}
+        tries = dict.fromkeys(range(len(items)), 0)
+        while len(results) < len(items):
+            pending = [i for i in range(len(items)) if i not in results]
+            pool = self._executor()
+            futures: dict[int, Future[Any]] = {i: pool.submit(fn, items[i]) for i in pending}
+            broken = False
+            for i, fut in futures.items():
+                try:
+                    results[i] = fut.result()
+                except BrokenProcessPool:
+                    broken = True
+                    tries[i] += 1
+                    if tries[i] > self.retries:
+                        raise MazeplanError(f"a worker died {tries[i]} times evaluating item {i}; giving up") from None
+            if broken and self._pool is not None:
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = None
+                self.restarts += 1
+        return [results[i] for i in range(len(items))]
+
+    def close(self) -> None:
+        """Shut the pool down."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+
+class RayEngine:
+    """Ray tasks (``pip install mazeplan[ray]``); starts a local Ray unless one is running or ``address`` is given.
+
+    A task whose worker dies is retried by Ray (``max_retries``).
+    """
+
+    name = "ray"
+
+    def __init__(self, address: str | None = None, retries: int = 3, num_cpus: int | None = None):
+        try:
+            import ray
+        except ImportError:
+            raise MazeplanError("--engine ray needs Ray: pip install 'mazeplan[ray]'") from None
+        self._ray = ray
+        self._started = False
+        if not ray.is_initialized():
+            ray.init(address=address, include_dashboard=False, num_cpus=num_cpus, log_to_driver=False,
+                     configure_logging=False)
+            self._started = True
+        self.retries = retries
+        self.workers = int(ray.cluster_resources().get("CPU", 1))
+        self._remote: dict[Any, Any] = {}
+
+    def __enter__(self) -> RayEngine:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
+        """Results of ``fn`` on each item, in order, one Ray task each."""
+        remote = self._remote.get(fn)
+        if remote is None:
+            remote = self._ray.remote(max_retries=self.retries)(fn)
+            self._remote[fn] = remote
+        return list(self._ray.get([remote.remote(x) for x in items]))
+
+    def close(self) -> None:
+        """Shut Ray down if this engine started it."""
+        if self._started:
+            self._ray.shutdown()
+            self._started = False
+
+
+def make_engine(name: str, workers: int | None = None, address: str | None = None) -> Any:
+    """``inline``, ``local`` or ``ray``."""
+    if name == "inline":
+        return InlineEngine()
+    if name == "local":
+        return LocalEngine(workers)
+    if name == "ray":
+        return RayEngine(address, num_cpus=workers)
+    raise MazeplanError(f"unknown engine {name!r}; expected local, ray or inline")

@@ -1,0 +1,163 @@
+"""TunerModel: a trained ranking model over (maze, design point), saved as JSON.
+
+``train_model`` fits :class:`~mazeplan.tune.ranking.RankSVM` on the joint feature map of
+training mazes' partial rankings, with C chosen by cross-validation across mazes on Kendall
+tau. The package ships one trained on the built-in training suite (:func:`default_model`).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mazeplan.errors import MazeplanError
+from mazeplan.maze import Maze
+from mazeplan.scenario import Outcome
+from mazeplan.tune.features import FEATURE_NAMES, joint_features, maze_features
+from mazeplan.tune.ranking import RankSVM, ranking_levels, select_c
+from mazeplan.tune.space import DesignSpace, Point
+
+FORMAT = "mazeplan-tuner-model/1"
+DEFAULT_MODEL_FILE = "tuner_model.json"
+
+
+@dataclass
+class TunerModel:
+    """Ranking weights over Phi(q, t), with the scaling of q and the space that defines t.
+
+    Attributes:
+        space: The design space whose knobs encode t (points outside its levels are fine).
+        q_mean: Mean of the training mazes' features.  # [Q]
+        q_scale: Their standard deviation (1 where constant).  # [Q]
+        coef: Weights w over Phi.  # [F]
+        C: The chosen C.
+        kind: ``joint`` or ``concat`` feature map.
+        info: Training record (mazes, evaluations, pairs, seconds, the C -> tau table).
+    """
+
+    space: DesignSpace
+    q_mean: np.ndarray
+    q_scale: np.ndarray
+    coef: np.ndarray
+    C: float = 1.0  # noqa: N815
+    kind: str = "joint"
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def maze_q(self, maze: Maze) -> np.ndarray:
+        """Standardised maze features.  # [Q]"""
+        return (maze_features(maze) - self.q_mean) / self.q_scale
+
+    def encode(self, points: Sequence[Mapping[str, float]]) -> np.ndarray:
+        """Design encodings t of ``points`` on this model's knob scales.  # [N, K]"""
+        missing = set(self.space.names) - set(points[0]) if points else set()
+        if missing:
+            raise MazeplanError(f"the model was trained on knobs {list(self.space.names)}; "
+                                f"the points lack {sorted(missing)}")
+        return np.array([self.space.encode(p) for p in points])
+
+    def phi(self, q: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """Phi(q, t).  # [N, F]"""
+        return joint_features(q, t, self.kind)
+
+    def scores(self, maze: Maze, points: Sequence[Mapping[str, float]]) -> np.ndarray:
+        """Predicted ranking scores of ``points`` on ``maze`` (higher is better).  # [N]"""
+        return self.phi(self.maze_q(maze), self.encode(points)) @ self.coef
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {"format": FORMAT, "space": self.space.to_dict(), "features": list(FEATURE_NAMES),
+                "q_mean": self.q_mean.tolist(), "q_scale": self.q_scale.tolist(), "coef": self.coef.tolist(),
+                "C": self.C, "kind": self.kind, "info": self.info}
+
+    def save(self, path: str | Path) -> None:
+        """Write the model as JSON."""
+        Path(path).write_text(json.dumps(self.to_dict(), indent=1))
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], source: str = "<model>") -> TunerModel:
+        """Inverse of :meth:`to_dict`, with clear errors."""
+        if not isinstance(data, Mapping) or data.get("format") != FORMAT:
+            raise MazeplanError(f"{source}: not a mazeplan tuner model (expected format {FORMAT!r})")
+        if list(data.get("features", [])) != list(FEATURE_NAMES):
+            raise MazeplanError(f"{source}: the model's maze features differ from this version's; retrain it")
+        try:
+            model = cls(DesignSpace.from_dict(data["space"]), np.asarray(data["q_mean"], float),
+                        np.asarray(data["q_scale"], float), np.asarray(data["coef"], float), float(data["C"]),
+                        str(data["kind"]), dict(data.get("info", {})))
+        except (KeyError, TypeError, ValueError) as err:
+            raise MazeplanError(f"{source}: broken tuner model ({err})") from None
+        k, q = len(model.space.knobs), len(FEATURE_NAMES)
+        expected = joint_features(np.zeros(q), np.zeros((1, k)), model.kind).shape[1]
+        if model.coef.shape != (expected,):
+            raise MazeplanError(f"{source}: the model has {model.coef.size} weights, expected {expected}")
+        return model
+
+    @classmethod
+    def load(cls, path: str | Path) -> TunerModel:
+        """Read a model file."""
+        try:
+            text = Path(path).read_text()
+        except OSError as err:
+            raise MazeplanError(f"{path}: cannot read the model ({err.strerror})") from None
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as err:
+            raise MazeplanError(f"{path}, line {err.lineno}: not JSON ({err.msg})") from None
+        return cls.from_dict(data, str(path))
+
+
+def default_model() -> TunerModel:
+    """The model shipped in the package (trained on the built-in training suite)."""
+    ref = resources.files("mazeplan") / "data" / DEFAULT_MODEL_FILE
+    if not ref.is_file():
+        raise MazeplanError("the shipped tuner model is missing; train one with `mazeplan tune-train`")
+    return TunerModel.from_dict(json.loads(ref.read_text()), f"mazeplan/data/{DEFAULT_MODEL_FILE}")
+
+
+@dataclass(frozen=True)
+class TrainingMaze:
+    """One training maze's evaluated points and outcomes."""
+
+    maze: Maze
+    points: list[Point]
+    outcomes: list[Outcome]
+
+
+def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np.ndarray, q_scale: np.ndarray,
+                    kind: str = "joint") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(X [N, F], levels y [N], groups [N]) of the training data."""
+    xs, ys, gs = [], [], []
+    for g, d in enumerate(data):
+        q = (maze_features(d.maze) - q_mean) / q_scale
+        t = np.array([space.encode(p) for p in d.points])
+        xs.append(joint_features(q, t, kind))
+        ys.append(ranking_levels(d.outcomes))
+        gs.append(np.full(len(d.points), g))
+    return np.vstack(xs), np.concatenate(ys), np.concatenate(gs)
+
+
+def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[float] = (1.0, 10.0, 100.0, 1e3, 1e4),
+                kind: str = "joint", max_pairs_per_group: int = 4000, seed: int = 0) -> TunerModel:
+    """Fit the ranking model on training mazes, C by cross-validation across mazes on Kendall tau."""
+    if len(data) < 2:
+        raise MazeplanError(f"training needs at least 2 mazes, got {len(data)}")
+    t0 = time.perf_counter()
+    qs = np.array([maze_features(d.maze) for d in data])
+    q_mean = qs.mean(axis=0)
+    spread = qs.std(axis=0)
+    q_scale = np.where(spread > 1e-12, spread, 1.0)
+    X, y, groups = training_matrix(data, space, q_mean, q_scale, kind)  # noqa: N806
+    params = {"max_pairs_per_group": max_pairs_per_group, "random_state": seed}
+    best_c, table = select_c(X, y, groups, cs, **params)  # type: ignore[arg-type]
+    svm = RankSVM(C=best_c, **params).fit(X, y, groups)  # type: ignore[arg-type]
+    info = {"mazes": [d.maze.name for d in data], "points": int(len(y)), "pairs": int(svm.n_pairs_),
+            "cv_kendall_tau": {str(c): round(t, 4) for c, t in table.items()},
+            "train_kendall_tau": round(svm.score(X, y, groups), 4), "fit_seconds": round(time.perf_counter() - t0, 3)}
+    return TunerModel(space, q_mean, q_scale, svm.coef_, best_c, kind, info)

@@ -1,0 +1,33 @@
+"""The strategy interface."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+from mazeplan.maze import Maze
+from mazeplan.scenario import Outcome
+from mazeplan.tune.space import DesignSpace, Point
+
+
+class Strategy(ABC):
+    """Proposes design points (``ask``) and learns from their outcomes (``tell``).
+
+    ``start`` is called once before the first ``ask``. A strategy may be asked several times
+    before it is told (a batch in flight); proposals depend only on the seed and on what it was
+    told, in order, so they are the same whatever engine evaluates them.
+    """
+
+    name = "strategy"
+
+    def start(self, space: DesignSpace, maze: Maze, seed: int) -> None:
+        """Prepare for a search of ``space`` on ``maze``."""
+        self.space = space
+        self.maze = maze
+        self.seed = seed
+
+    @abstractmethod
+    def ask(self) -> Point | None:
+        """The next design point, or None when the strategy has nothing left to propose."""
+
+    def tell(self, point: Point, outcome: Outcome) -> None:  # noqa: B027
+        """Learn the outcome of a proposed point (default: nothing to learn)."""

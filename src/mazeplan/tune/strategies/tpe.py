@@ -1,0 +1,51 @@
+"""Optuna's TPE through its ask-and-tell interface."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from mazeplan.maze import Maze
+from mazeplan.scenario import Outcome
+from mazeplan.tune.space import DesignSpace, Point
+from mazeplan.tune.strategies.base import Strategy
+
+
+class TPESearch(Strategy):
+    """Tree-structured Parzen estimator (``optuna.samplers.TPESampler(seed=seed)``), minimising
+    :meth:`Outcome.loss`. A discrete knob is offered to TPE as the integer index of its level
+    (its levels are ordered), a continuous one as a float range (log where the knob says so).
+    Optuna's log messages are turned down to warnings."""
+
+    name = "tpe"
+
+    def __init__(self, n_startup_trials: int = 10):
+        self.n_startup_trials = n_startup_trials
+
+    def start(self, space: DesignSpace, maze: Maze, seed: int) -> None:
+        import optuna
+
+        super().start(space, maze, seed)
+        optuna.logging.set_verbosity(optuna.logging.WARNING)
+        sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=self.n_startup_trials)
+        self._study = optuna.create_study(direction="minimize", sampler=sampler)
+        self._pending: dict[str, list[Any]] = {}
+
+    def ask(self) -> Point | None:
+        trial = self._study.ask()
+        point: Point = {}
+        for k in self.space.knobs:
+            if k.discrete:
+                point[k.name] = k.levels[trial.suggest_int(k.name, 0, len(k.levels) - 1)]
+            else:
+                lo, hi = sorted((float(k.low or 0.0), float(k.high or 0.0)))
+                if k.log and lo < 0:
+                    point[k.name] = -trial.suggest_float(k.name, -hi, -lo, log=True)
+                else:
+                    point[k.name] = trial.suggest_float(k.name, lo, hi, log=k.log)
+        self._pending.setdefault(self.space.key(point), []).append(trial)
+        return point
+
+    def tell(self, point: Point, outcome: Outcome) -> None:
+        waiting = self._pending.get(self.space.key(point))
+        if waiting:
+            self._study.tell(waiting.pop(0), outcome.loss())
