@@ -7,6 +7,7 @@ from typing import Any
 
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
+from mazeplan.limits import check_memory
 from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
@@ -44,6 +45,7 @@ def plan(maze: Maze, rewards: RewardPolicy | None = None, dynamics: Dynamics | N
         >>> p.path.reached, p.path.steps
         (True, 5)
     """
+    check_memory(maze, dynamics or Dynamics())  # refuse before allocating the model
     mdp = GridMDP(maze, rewards or RewardPolicy(), dynamics or Dynamics(), gamma)
     if mdp.start_state == mdp.goal_state:
         raise MazeplanError(f"maze {maze.name!r}: start and goal are the same cell {maze.start}")

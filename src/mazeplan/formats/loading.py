@@ -7,11 +7,13 @@ from pathlib import Path
 from mazeplan.errors import FormatError, MazeplanError
 from mazeplan.formats import json as json_format
 from mazeplan.formats import movingai, text
+from mazeplan.limits import check_file_size
 from mazeplan.maze import Cell, Maze
 
 
 def _read(path: Path) -> str:
     try:
+        check_file_size(path, path.stat().st_size)  # refuse before reading what cannot be parsed in memory
         return path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise MazeplanError(f"{path}: no such file") from None
