@@ -1,0 +1,106 @@
+"""How mazeplan's plots look: colours and hatches per terrain, and figure sizing.
+
+Everything here is plain data (no drawing), so the look can be tested and reused by every renderer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mazeplan.terrain import Legend
+
+#: Colormap of state values (perceptually uniform, readable in grey scale).
+VALUE_CMAP = "viridis"
+#: Solid fill of walls (and the default for other impassable terrain).
+WALL_COLOR = "#1c1c24"
+#: Fill of cells whose value is -inf (they cannot reach the goal).
+UNREACHABLE_COLOR = "#c9c9c9"
+#: Fill of free cells in path plots.
+FREE_COLOR = "#ffffff"
+#: Start and goal markers.
+START_COLOR = "#00c853"
+GOAL_COLOR = "#ff1744"
+#: Path line on the heatmap (with a dark outline so it reads on every value colour).
+PATH_COLOR = "#ffffff"
+PATH_OUTLINE = "#111111"
+#: Line colours for several paths on one maze (colour-blind safe, none close to the terrain colours).
+PATH_COLORS = ("#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#7f7f7f")
+#: Policy arrows.
+ARROW_COLOR = "#ffffff"
+ARROW_EDGE = "#000000"
+
+_BUILTIN = {
+    "free": ("free", FREE_COLOR, ""),
+    "wall": ("wall", WALL_COLOR, ""),
+    "speed_bump": ("speed bump", "#ff8c00", "////"),
+    "oil": ("oil", "#ff33cc", "xxx"),
+}
+_CUSTOM_COLORS = ("#00e5ff", "#ff3d00", "#76ff03", "#ffea00", "#a1887f", "#b388ff")
+_CUSTOM_HATCHES = ("\\\\\\\\", "++", "...", "--", "||", "oo")
+_IMPASSABLE_COLORS = ("#4a4a55", "#6b4f3a", "#37474f")
+
+
+@dataclass(frozen=True)
+class TerrainStyle:
+    """How one terrain code is drawn.
+
+    Attributes:
+        code: The terrain code in the maze's legend.
+        name: The terrain's name.
+        label: Text for the plot legend.
+        passable: Impassable terrain is drawn as a solid block; passable terrain other than
+            ``free`` as a hatch over the value colour.
+        color: Fill (impassable) or hatch and outline colour (passable).
+        hatch: Matplotlib hatch pattern, ``""`` for none.
+    """
+
+    code: int
+    name: str
+    label: str
+    passable: bool
+    color: str
+    hatch: str
+
+
+def terrain_styles(legend: Legend) -> tuple[TerrainStyle, ...]:
+    """The style of every terrain code of ``legend``, in code order.
+
+    Built-in terrain has fixed styles; custom terrain cycles through further colours and hatches.
+
+    Example:
+        >>> from mazeplan.terrain import Legend
+        >>> [(s.label, s.hatch) for s in terrain_styles(Legend.default())]
+        [('free', ''), ('wall', ''), ('speed bump', '////'), ('oil', 'xxx')]
+    """
+    styles = []
+    custom = impassable = 0
+    for code, t in enumerate(legend.terrains):
+        if t.name in _BUILTIN:
+            label, color, hatch = _BUILTIN[t.name]
+        elif t.passable:
+            label = t.name.replace("_", " ")
+            color = _CUSTOM_COLORS[custom % len(_CUSTOM_COLORS)]
+            hatch = _CUSTOM_HATCHES[custom % len(_CUSTOM_HATCHES)]
+            custom += 1
+        else:
+            label = t.name.replace("_", " ")
+            color = _IMPASSABLE_COLORS[impassable % len(_IMPASSABLE_COLORS)]
+            hatch = ""
+            impassable += 1
+        styles.append(TerrainStyle(code, t.name, label, t.passable, color, hatch))
+    return tuple(styles)
+
+
+def figure_size(shape: tuple[int, int], side: float = 7.0, extra_width: float = 0.0,
+                extra_height: float = 0.0) -> tuple[float, float]:
+    """Figure size in inches for a maze of ``shape`` (rows, cols): its longer side is ``side``.
+
+    Example:
+        >>> figure_size((10, 20))
+        (7.0, 3.5)
+    """
+    h, w = shape
+    longest = max(h, w)
+    width = max(side * w / longest, 2.0)
+    height = max(side * h / longest, 2.0)
+    return (round(width + extra_width, 3), round(height + extra_height, 3))
