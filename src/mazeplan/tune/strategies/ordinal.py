@@ -98,6 +98,8 @@ class OrdinalSearch(Strategy):
         n = len(self._seen)
         if not self.refit or n < 3 or n == self._fitted_at:
             return
+        if n > 64 and n < self._fitted_at * 1.1:  # past 64 results, refit every 10 % more
+            return
         self._fitted_at = n
         y = ranking_levels(self._outcomes)
         if np.unique(y).size < 2:

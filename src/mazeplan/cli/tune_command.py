@@ -1,0 +1,241 @@
+"""``mazeplan tune``, ``mazeplan tune-train``, ``mazeplan study show`` and ``mazeplan bench-tuner``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from mazeplan.errors import MazeplanError
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add the tuner's subcommands."""
+    p = sub.add_parser("tune", help="auto-tune the planner's reward design and discount on mazes")
+    p.add_argument("mazes", nargs="+", metavar="MAZE", help="maze files (text, .json or Moving AI .map)")
+    p.add_argument("--strategy", choices=("ordinal", "random", "grid", "tpe"), default="ordinal",
+                   help="search strategy (default ordinal: the shipped ranking model)")
+    p.add_argument("--budget", type=int, help="real evaluations per maze (default: grid the whole space; "
+                   "others 50)")
+    p.add_argument("--model", help="trained model (.json from tune-train; default: the shipped one)")
+    p.add_argument("--scenario", help="true-world JSON: true_dynamics, reference, horizon (default: see docs)")
+    p.add_argument("--store", help="SQLite study store; a rerun resumes from it")
+    p.add_argument("--engine", choices=("local", "ray"), default="local", help="process pool (default) or Ray")
+    p.add_argument("--address", help="Ray cluster address (with --engine ray)")
+    p.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    p.add_argument("--batch", type=int, default=4, help="points proposed per round (default 4)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the strategy (default 0)")
+    p.add_argument("--json", action="store_true", help="print one JSON object per maze")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(handler=tune)
+
+    t = sub.add_parser("tune-train", help="train the ordinal tuner's ranking model on mazes")
+    t.add_argument("mazes", nargs="+", metavar="MAZE", help="training maze files (at least 2)")
+    t.add_argument("-o", "--output", required=True, help="model file to write (.json)")
+    t.add_argument("--points", type=int, default=600, help="random design points evaluated per maze (default 600)")
+    t.add_argument("--scenario", help="true-world JSON (default: the documented default)")
+    t.add_argument("--seed", type=int, default=0, help="seed of the point sample and the pair sample")
+    t.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    t.set_defaults(handler=tune_train)
+
+    s = sub.add_parser("study", help="inspect a study store")
+    ss = s.add_subparsers(dest="study_command", required=True, metavar="ACTION")
+    show = ss.add_parser("show", help="print the top design points (R0..R11) of each study")
+    show.add_argument("store", help="SQLite study store")
+    show.add_argument("--top", type=int, default=12, help="how many design points (default 12)")
+    show.add_argument("--json", action="store_true", help="print JSON")
+    show.set_defaults(handler=study_show)
+
+    b = sub.add_parser("bench-tuner", help="the tuner benchmark: speedup of each strategy over random search")
+    b.add_argument("--seeds", type=int, default=20, help="seeds per strategy and maze (default 20)")
+    b.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    b.add_argument("--cache", default="benchmarks/tuner", help="ground-truth cache folder")
+    b.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON (PNG curves beside it)")
+    b.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
+    b.set_defaults(handler=bench_tuner)
+
+
+def _load_scenario_data(path: str | None) -> dict[str, Any] | None:
+    if not path:
+        return None
+    try:
+        text = Path(path).read_text()
+    except OSError as err:
+        raise MazeplanError(f"{path}: cannot read the scenario ({err.strerror})") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise MazeplanError(f"{path}, line {err.lineno}: not JSON ({err.msg})") from None
+    if not isinstance(data, dict):
+        raise MazeplanError(f"{path}: a scenario must be a JSON object")
+    return data
+
+
+def _scenario(maze: Any, data: dict[str, Any] | None, source: str | None) -> Any:
+    from mazeplan.scenario import Scenario, scenario_from_dict
+
+    return Scenario.default(maze) if data is None else scenario_from_dict(data, maze, source or "<scenario>")
+
+
+def _check_positive(name: str, value: int | None) -> None:
+    if value is not None and value < 1:
+        raise MazeplanError(f"{name} must be a positive number, got {value}")
+
+
+def tune(args: argparse.Namespace) -> int:
+    """Tune each maze; print a summary or JSON lines."""
+    from mazeplan.formats import load_maze
+    from mazeplan.tune.engines import make_engine
+    from mazeplan.tune.model import TunerModel
+    from mazeplan.tune.space import default_space
+    from mazeplan.tune.strategies import make_strategy
+    from mazeplan.tune.study import Study
+
+    _check_positive("--budget", args.budget)
+    _check_positive("--workers", args.workers)
+    _check_positive("--batch", args.batch)
+    if args.address and args.engine != "ray":
+        raise MazeplanError("--address needs --engine ray")
+    if args.store and not Path(args.store).resolve().parent.is_dir():
+        raise MazeplanError(f"--store {args.store}: the folder does not exist")
+    space = default_space()
+    model = TunerModel.load(args.model) if args.model else None
+    if model is not None and args.strategy != "ordinal":
+        raise MazeplanError("--model is only used by --strategy ordinal")
+    scenario_data = _load_scenario_data(args.scenario)
+    mazes = [load_maze(m) for m in args.mazes]
+    scenarios = [_scenario(m, scenario_data, args.scenario) for m in mazes]
+    budget = args.budget if args.budget is not None else (None if args.strategy == "grid" else 50)
+    engine = make_engine(args.engine, args.workers, args.address)
+    try:
+        for path, sc in zip(args.mazes, scenarios):
+            strategy = make_strategy(args.strategy, model=model) if args.strategy == "ordinal" \
+                else make_strategy(args.strategy)
+            study = Study(sc, space, strategy, seed=args.seed, store=args.store, engine=engine, batch=args.batch,
+                          strategy_id=args.model or "")
+            t0 = time.perf_counter()
+            try:
+                result = study.run(budget, progress=not (args.no_progress or args.json) and sys.stderr.isatty())
+            finally:
+                study.close()
+            seconds = time.perf_counter() - t0
+            best = result.best()
+            report = {"maze": path, "strategy": args.strategy, "seed": args.seed, "engine": args.engine,
+                      "evaluations": result.evaluations, "cache_hits": result.cache_hits,
+                      "resumed_trials": result.resumed, "seconds": round(seconds, 4), "store": args.store,
+                      "best": {"design": best.point, "outcome": _outcome_json(best.outcome)}}
+            if args.json:
+                print(json.dumps(report))
+            else:
+                o = best.outcome
+                print(f"{path}: {result.evaluations} evaluations, {result.cache_hits} cache hits, {seconds:.2f} s"
+                      + (f" (resumed {result.resumed} stored trials)" if result.resumed else ""))
+                print("  best design: " + ", ".join(f"{k}={v:g}" for k, v in best.point.items()))
+                print(f"  success {o.success_probability:.4f}, expected true cost {o.expected_true_cost:.4g}, "
+                      f"path {o.path_steps} steps, planning {o.iterations} iterations / {o.sweeps} sweeps")
+    finally:
+        engine.close()
+    return 0
+
+
+def _outcome_json(o: Any) -> dict[str, Any]:
+    return {"success_probability": o.success_probability, "expected_true_cost": o.expected_true_cost,
+            "expected_true_return": o.expected_true_return, "expected_steps": o.expected_steps,
+            "path_steps": o.path_steps, "reached": o.reached, "iterations": o.iterations, "sweeps": o.sweeps,
+            "seconds": o.seconds, "terrain_hits": dict(o.terrain_hits)}
+
+
+def tune_train(args: argparse.Namespace) -> int:
+    """Evaluate random points on each maze, fit the ranking model, save it."""
+    import numpy as np
+
+    from mazeplan.formats import load_maze
+    from mazeplan.tune.engines import LocalEngine
+    from mazeplan.tune.model import TrainingMaze, train_model
+    from mazeplan.tune.space import default_space
+    from mazeplan.tune.study import PointEvaluator, _call
+
+    _check_positive("--points", args.points)
+    _check_positive("--workers", args.workers)
+    if len(args.mazes) < 2:
+        raise MazeplanError("tune-train needs at least 2 training mazes (C is chosen by cross-validation across them)")
+    out = Path(args.output)
+    if not out.resolve().parent.is_dir():
+        raise MazeplanError(f"-o {args.output}: the folder does not exist")
+    space = default_space()
+    scenario_data = _load_scenario_data(args.scenario)
+    t0 = time.perf_counter()
+    data = []
+    with LocalEngine(args.workers) as engine:
+        for i, path in enumerate(args.mazes):
+            maze = load_maze(path)
+            sc = _scenario(maze, scenario_data, args.scenario)
+            space.check_legend(maze.legend)
+            rng = np.random.default_rng([args.seed, i])
+            idx = rng.permutation(space.size)[:min(args.points, space.size)]
+            points = [space.point_at(int(j)) for j in idx]
+            ev = PointEvaluator(sc, space)
+            outcomes = [o for o, _ in engine.map(_call, [(ev, p) for p in points])]
+            data.append(TrainingMaze(maze, points, outcomes))
+    eval_seconds = time.perf_counter() - t0
+    model = train_model(data, space, seed=args.seed)
+    model.info["training_evaluations"] = sum(len(d.points) for d in data)
+    model.info["training_evaluation_seconds"] = round(eval_seconds, 2)
+    model.save(out)
+    print(f"wrote {out}: {len(data)} mazes, {model.info['training_evaluations']} evaluations in {eval_seconds:.1f} s, "
+          f"fit {model.info['fit_seconds']} s, C = {model.C:g}, cross-validated Kendall tau "
+          f"{max(model.info['cv_kendall_tau'].values()):.3f}")
+    return 0
+
+
+def study_show(args: argparse.Namespace) -> int:
+    """Print each study's top design points as a table."""
+    from mazeplan.tune.store import Store
+    from mazeplan.tune.study import Trial, top_trials
+
+    _check_positive("--top", args.top)
+    with Store(args.store, create=False) as store:
+        studies = store.studies()
+        if not studies:
+            raise MazeplanError(f"{args.store}: the store holds no studies")
+        reports = []
+        for info in studies:
+            trials = [Trial(t.number, t.design, t.outcome, t.cache_hit, t.seconds) for t in store.trials(info.id)]
+            top = top_trials(trials, args.top)
+            reports.append((info, trials, top))
+    if args.json:
+        print(json.dumps([{"maze": i.maze, "strategy": i.strategy, "seed": i.seed, "trials": len(tr),
+                           "top": [{"rank": f"R{k}", "design": t.point, "outcome": _outcome_json(t.outcome)}
+                                   for k, t in enumerate(top)]} for i, tr, top in reports]))
+        return 0
+    for info, trials, top in reports:
+        real = sum(not t.cache_hit for t in trials)
+        print(f"{info.maze}  strategy {info.strategy}, seed {info.seed}: {len(trials)} trials "
+              f"({real} evaluations, {len(trials) - real} cache hits)")
+        if not top:
+            continue
+        knobs = list(top[0].point)
+        short = [k.replace("penalty.", "pen.") for k in knobs]
+        header = ["rank", *short, "success", "true cost", "sweeps"]
+        rows = [[f"R{k}", *(f"{t.point[n]:g}" for n in knobs), f"{t.outcome.success_probability:.4f}",
+                 f"{t.outcome.expected_true_cost:.4g}", str(t.outcome.sweeps)] for k, t in enumerate(top)]
+        widths = [max(len(r[c]) for r in [header, *rows]) for c in range(len(header))]
+        for r in [header, *rows]:
+            print("  " + "  ".join(x.rjust(w) for x, w in zip(r, widths)))
+    return 0
+
+
+def bench_tuner(args: argparse.Namespace) -> int:
+    """Run the tuner benchmark and print its table."""
+    from mazeplan.tune.benchmark import markdown_table, run_benchmark
+
+    _check_positive("--seeds", args.seeds)
+    _check_positive("--workers", args.workers)
+    result = run_benchmark(Path(args.cache), Path(args.out), seeds=args.seeds, workers=args.workers,
+                           model_out=Path(args.write_model) if args.write_model else None)
+    print(markdown_table(result))
+    print(f"wrote {args.out} in {result['seconds']} s")
+    return 0

@@ -1,0 +1,129 @@
+"""Tuner curves: anytime best-so-far regret per strategy, and the Pareto front of true cost
+against planning cost. Data first (pure functions, tested by equality), thin renderers."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+STRATEGY_COLORS = {"random": "#7f7f7f", "grid": "#bcbd22", "tpe": "#1f77b4", "ordinal": "#d62728"}
+
+
+@dataclass(frozen=True)
+class RegretCurve:
+    """Median and quartiles over seeds of best-so-far regret after each evaluation.
+
+    Attributes:
+        x: Evaluations 1..n (or median seconds at each evaluation).  # [n]
+        median: Median regret.  # [n]
+        low: 25th percentile.  # [n]
+        high: 75th percentile.  # [n]
+    """
+
+    x: np.ndarray
+    median: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+
+
+def regret_curve(runs: Sequence[Sequence[float]], times: Sequence[Sequence[float]] | None = None,
+                 length: int | None = None) -> RegretCurve:
+    """The curve of ``runs`` (one best-so-far regret list per seed; a run that stopped early keeps
+    its last value). With ``times``, x is the median elapsed time at each evaluation.
+
+    Example:
+        >>> c = regret_curve([[1.0, 0.5, 0.0], [1.0, 0.0]])
+        >>> c.x.tolist(), c.median.tolist()
+        ([1, 2, 3], [1.0, 0.25, 0.0])
+    """
+    n = length or max(len(r) for r in runs)
+
+    def pad(rows: Sequence[Sequence[float]]) -> np.ndarray:
+        return np.array([list(r[:n]) + [r[-1] if len(r) else np.nan] * (n - len(r[:n])) for r in rows], float)
+
+    grid = pad(runs)
+    x = np.median(pad(times), axis=0) if times is not None else np.arange(1, n + 1)
+    return RegretCurve(x, np.median(grid, axis=0), np.percentile(grid, 25, axis=0), np.percentile(grid, 75, axis=0))
+
+
+def plot_regret_curves(curves: Mapping[str, RegretCurve], ax: Axes | None = None, xlabel: str = "evaluations",
+                       title: str = "") -> Axes:
+    """Draw one median line and quartile band per strategy (log x)."""
+    if ax is None:
+        ax = Figure(figsize=(5, 3.5)).add_subplot()
+    for name, c in curves.items():
+        color = STRATEGY_COLORS.get(name)
+        ax.plot(c.x, c.median, label=name, color=color, lw=1.5)
+        ax.fill_between(c.x, c.low, c.high, color=color, alpha=0.2, lw=0)
+    ax.set_xscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("best-so-far regret")
+    ax.set_ylim(-0.02, 1.02)
+    if title:
+        ax.set_title(title, fontsize=8)
+    return ax
+
+
+def pareto_front(planning_cost: Sequence[float] | np.ndarray, true_cost: Sequence[float] | np.ndarray) -> np.ndarray:
+    """Indices of the points no other point beats on both costs, by planning cost.  # [k]
+
+    Example:
+        >>> pareto_front([1, 2, 3, 4], [5, 3, 4, 1]).tolist()
+        [0, 1, 3]
+    """
+    p, t = np.asarray(planning_cost, float), np.asarray(true_cost, float)
+    order = np.lexsort((t, p))
+    front, best = [], np.inf
+    for i in order:
+        if t[i] < best:
+            front.append(int(i))
+            best = t[i]
+    return np.array(front, dtype=np.int64)
+
+
+def plot_pareto(planning_cost: Sequence[float], true_cost: Sequence[float], ax: Axes | None = None,
+                xlabel: str = "planning sweeps") -> Axes:
+    """All points, with the Pareto front drawn as a step line."""
+    if ax is None:
+        ax = Figure(figsize=(5, 3.5)).add_subplot()
+    p, t = np.asarray(planning_cost, float), np.asarray(true_cost, float)
+    front = pareto_front(p, t)
+    ax.scatter(p, t, s=4, color="#999999", alpha=0.5, label="design points")
+    ax.step(p[front], t[front], where="post", color="#d62728", lw=1.5, label="Pareto front")
+    ax.set_xscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("expected true cost")
+    ax.legend(fontsize=7)
+    return ax
+
+
+def save_regret_figures(per_maze: Sequence[Mapping[str, Any]], folder: Path, test: Sequence[str],
+                        ood: Sequence[str]) -> list[Path]:
+    """Write ``tuner_regret_evals.png`` and ``tuner_regret_seconds.png`` (one panel per maze)."""
+    written = []
+    names = list(test) + list(ood)
+    by_name = {m["maze"]: m for m in per_maze}
+    for what, xlabel in (("evals", "evaluations"), ("seconds", "seconds (overhead + planning)")):
+        cols = 4
+        rows = -(-len(names) // cols)
+        fig = Figure(figsize=(4 * cols, 3 * rows), layout="constrained")
+        axes = fig.subplots(rows, cols, squeeze=False).ravel()
+        for ax, name in zip(axes, names):
+            runs = by_name[name]["runs"]
+            curves = {s: regret_curve([r["regret"] for r in rs],
+                                      [r["times"] for r in rs] if what == "seconds" else None)
+                      for s, rs in runs.items() if any(r["regret"] for r in rs)}
+            plot_regret_curves(curves, ax, xlabel, f"{name}{' (OOD)' if name in ood else ''}")
+        for ax in axes[len(names):]:
+            ax.set_visible(False)
+        axes[0].legend(fontsize=7)
+        path = Path(folder) / f"tuner_regret_{what}.png"
+        fig.savefig(path, dpi=90)
+        written.append(path)
+    return written

@@ -1,0 +1,62 @@
+"""Spider (radar) plot of the top design points: accumulated true reward of R0..R11 per maze,
+as in the paper's Figure (top-12 reward policies on 8 mazes at low and high gamma)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+
+@dataclass(frozen=True)
+class RadarData:
+    """Spokes and one closed polygon per series.
+
+    Attributes:
+        labels: Spoke labels (R0, R1, ...).  # [n]
+        angles: Spoke angles in radians, closed (first repeated).  # [n + 1]
+        series: Series name -> values, closed.  # [n + 1] each
+    """
+
+    labels: tuple[str, ...]
+    angles: np.ndarray
+    series: dict[str, np.ndarray]
+
+
+def radar_data(labels: Sequence[str], series: Mapping[str, Sequence[float]]) -> RadarData:
+    """Close each polygon and place the spokes evenly, starting at the top, clockwise.
+
+    Example:
+        >>> d = radar_data(["R0", "R1", "R2", "R3"], {"maze": [1, 2, 3, 4]})
+        >>> d.series["maze"].tolist(), d.angles.round(3).tolist()
+        ([1.0, 2.0, 3.0, 4.0, 1.0], [0.0, 1.571, 3.142, 4.712, 0.0])
+    """
+    n = len(labels)
+    for name, v in series.items():
+        if len(v) != n:
+            raise ValueError(f"series {name!r} has {len(v)} values for {n} spokes")
+    angles = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+    closed = {k: np.r_[np.asarray(v, float), float(v[0])] for k, v in series.items()}
+    return RadarData(tuple(labels), np.r_[angles, angles[:1]], closed)
+
+
+def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "") -> Axes:
+    """Draw the polygons on polar axes (created if ``ax`` is None)."""
+    if ax is None:
+        ax = Figure(figsize=(4.5, 4.5)).add_subplot(projection="polar")
+    ax.set_theta_offset(np.pi / 2)  # type: ignore[attr-defined]
+    ax.set_theta_direction(-1)  # type: ignore[attr-defined]
+    for name, values in data.series.items():
+        ax.plot(data.angles, values, lw=1.2, label=name)
+        ax.fill(data.angles, values, alpha=0.1)
+    ax.set_xticks(data.angles[:-1])
+    ax.set_xticklabels(data.labels, fontsize=7)
+    ax.tick_params(axis="y", labelsize=6)
+    if title:
+        ax.set_title(title, fontsize=9)
+    if data.series:
+        ax.legend(fontsize=6, loc="upper right", bbox_to_anchor=(1.3, 1.1))
+    return ax

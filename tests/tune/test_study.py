@@ -1,0 +1,124 @@
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from mazeplan import MazeplanError
+from mazeplan.scenario import Scenario
+from mazeplan.tune.engines import InlineEngine, LocalEngine, RayEngine
+from mazeplan.tune.strategies import make_strategy
+from mazeplan.tune.study import PointEvaluator, Study
+
+
+def designs(result):
+    return [t.point for t in result.trials]
+
+
+@pytest.mark.parametrize("name", ["random", "tpe", "grid"])
+def test_resume_after_kill_loses_nothing(tmp_path, maze, small_space, name):
+    store = str(tmp_path / "s.db")
+    full = Study(Scenario.default(maze), small_space, make_strategy(name), seed=3, batch=2).run(budget=14)
+    script = textwrap.dedent(f"""
+        import os, signal
+        from mazeplan import parse_text
+        from mazeplan.scenario import Scenario
+        from mazeplan.tune.space import DesignSpace
+        from mazeplan.tune.strategies import make_strategy
+        from mazeplan.tune.study import Study
+        import json
+        space = DesignSpace.from_dict(json.loads({json.dumps(small_space.to_dict())!r}))
+        def crash(trial):
+            if trial.number == 6:
+                os.kill(os.getpid(), signal.SIGKILL)
+        Study(Scenario.default(parse_text({maze_text()!r})), space, make_strategy({name!r}), seed=3,
+              store={store!r}, batch=2).run(budget=14, on_trial=crash)
+    """)
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert proc.returncode == -signal.SIGKILL, proc.stderr
+    with sqlite3.connect(store) as db:
+        kept = db.execute("SELECT COUNT(*) FROM trials").fetchone()[0]
+    assert kept == 7  # trials 0..6 each committed before the kill; the rest never ran
+    resumed = Study(Scenario.default(maze), small_space, make_strategy(name), seed=3, store=store, batch=2)
+    result = resumed.run(budget=14)
+    resumed.close()
+    assert result.resumed == 7
+    assert designs(result) == designs(full)
+    assert [t.outcome.expected_true_cost for t in result.trials] == [t.outcome.expected_true_cost
+                                                                     for t in full.trials]
+
+
+def maze_text():
+    from tests.tune.conftest import MAZE_TEXT
+
+    return MAZE_TEXT
+
+
+def test_same_seed_same_proposals_across_engines(maze, small_space, ray_local):
+    runs = {}
+    for label, engine in (("inline", InlineEngine()), ("local2", LocalEngine(workers=2)), ("ray", RayEngine())):
+        try:
+            runs[label] = Study(Scenario.default(maze), small_space, make_strategy("tpe"), seed=5, engine=engine,
+                                batch=3).run(budget=9)
+        finally:
+            if label != "ray":
+                engine.close()
+    assert designs(runs["inline"]) == designs(runs["local2"]) == designs(runs["ray"])
+    costs = {label: [t.outcome.expected_true_cost for t in r.trials] for label, r in runs.items()}
+    assert costs["inline"] == costs["local2"] == costs["ray"]
+
+
+def test_cache_never_changes_an_outcome(maze, small_space):
+    sc = Scenario.default(maze)
+    cached, fresh = PointEvaluator(sc, small_space), PointEvaluator(sc, small_space, cache_policies=False)
+    for p in list(small_space.points())[:12] * 2:
+        a, b = cached(p), fresh(p)
+        assert (a.success_probability, a.expected_true_return, a.path_steps, a.sweeps) == \
+               (b.success_probability, b.expected_true_return, b.path_steps, b.sweeps)
+    # TPE re-proposes points in a small space: served from the study's cache, counted apart
+    result = Study(sc, small_space, make_strategy("tpe"), seed=0, batch=1).run(budget=20)
+    assert result.cache_hits > 0 and result.evaluations == 20
+    first = {}
+    for t in result.trials:
+        k = small_space.key(t.point)
+        if k in first:
+            assert t.cache_hit and t.outcome == first[k]
+        first.setdefault(k, t.outcome)
+
+
+def _die_once(job):
+    flag, x = job
+    if not os.path.exists(flag):
+        open(flag, "w").close()
+        os._exit(1)
+    return x * 2
+
+
+def test_dead_worker_is_retried(tmp_path):
+    flag = str(tmp_path / "died")
+    with LocalEngine(workers=2) as engine:
+        assert engine.map(_die_once, [(flag, i) for i in range(4)]) == [0, 2, 4, 6]
+        assert engine.restarts >= 1
+
+
+def test_grid_without_budget_evaluates_everything(maze, small_space):
+    result = Study(Scenario.default(maze), small_space, make_strategy("grid")).run()
+    assert result.evaluations == small_space.size
+    assert result.best().outcome.success_probability > 0.99
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda sc, sp, tmp: Study(sc, sp, make_strategy("random")).run(budget=0), "budget"),
+    (lambda sc, sp, tmp: Study(sc, sp, make_strategy("random"), batch=0), "batch"),
+    (lambda sc, sp, tmp: Study(sc, sp, make_strategy("random"), store=str(tmp / "no" / "s.db")), "does not exist"),
+    (lambda sc, sp, tmp: Study(sc, sp, make_strategy("anneal")), "unknown strategy"),
+    (lambda sc, sp, tmp: (tmp / "x.db").write_text("hello" * 100) and Study(sc, sp, make_strategy("random"),
+                                                                          store=str(tmp / "x.db")), "not a mazeplan"),
+])
+def test_bad_study_inputs_error_clearly(tmp_path, maze, small_space, call, message):
+    with pytest.raises(MazeplanError, match=message):
+        call(Scenario.default(maze), small_space, tmp_path)
