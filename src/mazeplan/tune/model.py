@@ -143,8 +143,8 @@ def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np
     return np.vstack(xs), np.concatenate(ys), np.concatenate(gs)
 
 
-def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[float] = (1.0, 10.0, 100.0, 1e3, 1e4),
-                kind: str = "joint", max_pairs_per_group: int = 4000, seed: int = 0) -> TunerModel:
+def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[float] = (10.0, 1e3, 1e5),
+                kind: str = "joint", max_pairs_per_group: int = 1500, seed: int = 0) -> TunerModel:
     """Fit the ranking model on training mazes, C by cross-validation across mazes on Kendall tau."""
     if len(data) < 2:
         raise MazeplanError(f"training needs at least 2 mazes, got {len(data)}")

@@ -105,7 +105,7 @@ class RankSVM(BaseEstimator):  # type: ignore[misc]
         np.int64(2)
     """
 
-    def __init__(self, C: float = 1.0, max_pairs_per_group: int = 4000, max_iter: int = 20000,  # noqa: N803
+    def __init__(self, C: float = 1.0, max_pairs_per_group: int = 4000, max_iter: int = 3000,  # noqa: N803
                  random_state: int = 0):
         self.C = C
         self.max_pairs_per_group = max_pairs_per_group
