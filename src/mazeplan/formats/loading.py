@@ -2,25 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from mazeplan.errors import FormatError, MazeplanError
 from mazeplan.formats import json as json_format
 from mazeplan.formats import movingai, text
-from mazeplan.limits import check_file_size
+from mazeplan.formats._io import read_text
 from mazeplan.maze import Cell, Maze
-
-
-def _read(path: Path) -> str:
-    try:
-        check_file_size(path, path.stat().st_size)  # refuse before reading what cannot be parsed in memory
-        return path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise MazeplanError(f"{path}: no such file") from None
-    except UnicodeDecodeError:
-        raise FormatError("not a UTF-8 text file", str(path)) from None
-    except OSError as err:
-        raise MazeplanError(f"{path}: cannot read ({err.strerror})") from None
 
 
 def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None = None,
@@ -35,13 +24,11 @@ def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None 
         (0, 2)
     """
     p = Path(path)
-    body = _read(p)
+    body = read_text(p)
     if p.suffix == ".map":
         grid = movingai.parse_map(body, str(p))
         if scen is not None:
-            problems = movingai.read_scen(scen) if Path(scen).exists() else None
-            if problems is None:
-                raise MazeplanError(f"{scen}: no such file")
+            problems = movingai.read_scen(scen)
             if not 0 <= scen_index < len(problems):
                 raise MazeplanError(f"{scen}: scenario index {scen_index} out of range 0..{len(problems) - 1}")
             prob = problems[scen_index]
@@ -51,11 +38,21 @@ def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None 
             start, goal = start or prob.start, goal or prob.goal
         if start is None or goal is None:
             raise MazeplanError(f"{p}: a .map file has no start or goal; give --scen FILE or --start and --goal")
-        return movingai.maze_from_map(grid, start, goal, p.stem)
+        return _with_file(p, lambda: movingai.maze_from_map(grid, start, goal, p.stem))
     maze = json_format.parse_json(body, str(p)) if p.suffix == ".json" else text.parse_text(body, str(p), p.stem)
     if start is not None or goal is not None:
-        maze = maze.with_endpoints(start, goal)
+        maze = _with_file(p, lambda: maze.with_endpoints(start, goal))
     return maze
+
+
+def _with_file(path: Path, make: Callable[[], Maze]) -> Maze:
+    """``make()``, with the file named in any error (a start or goal given for it may not fit it)."""
+    try:
+        return make()
+    except FormatError:
+        raise
+    except MazeplanError as err:
+        raise MazeplanError(f"{path}: {err}") from None
 
 
 def save_maze(maze: Maze, path: str | Path) -> None:

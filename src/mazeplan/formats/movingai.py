@@ -7,12 +7,14 @@ bounds), ``T`` (trees) and ``W`` (water, which ground cannot step into). Moves a
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from mazeplan.errors import FormatError
+from mazeplan.formats._io import read_text, split_lines
 from mazeplan.maze import Cell, Maze
 from mazeplan.terrain import WALL, Legend, Terrain
 
@@ -26,7 +28,7 @@ _CODES = {".": "free", "G": "free", "S": "swamp", "@": "wall", "O": "wall", "T":
 
 def parse_map(text: str, source: str = "<string>") -> np.ndarray:
     """Parse a .map file into a terrain grid (codes of :data:`MOVINGAI_LEGEND`).  # [H, W]"""
-    lines = text.splitlines()
+    lines = split_lines(text)
     header: dict[str, str] = {}
     i = 0
     while i < len(lines) and lines[i].strip() != "map":
@@ -47,16 +49,23 @@ def parse_map(text: str, source: str = "<string>") -> np.ndarray:
     if len(rows) < height:
         raise FormatError(f"expected {height} grid rows, found {len(rows)}", source, i + 1 + len(rows))
     code = {ch: MOVINGAI_LEGEND.code(name) for ch, name in _CODES.items()}
-    grid = np.empty((height, width), dtype=np.int8)
-    for r, row in enumerate(rows):
+    for r, row in enumerate(rows):  # check every row before allocating the grid the header asks for
         lineno = i + 2 + r
         if len(row) != width:
             raise FormatError(f"row has {len(row)} cells, expected {width}", source, lineno)
-        for c, ch in enumerate(row):
-            if ch not in code:
-                raise FormatError(f"unknown map character {ch!r} at column {c}; expected one of . G S @ O T W",
-                                  source, lineno)
-            grid[r, c] = code[ch]
+        if not set(row) <= code.keys():
+            bad = next(c for c, ch in enumerate(row) if ch not in code)
+            raise FormatError(f"unknown map character {row[bad]!r} at column {bad}; expected one of . G S @ O T W",
+                              source, lineno)
+    extra = next((k for k in range(i + 1 + height, len(lines)) if lines[k].strip()), None)
+    if extra is not None:
+        raise FormatError(f"unexpected text after the {height} grid rows the header declares", source, extra + 1)
+    table = np.zeros(128, dtype=np.int8)  # every character is one of the codes' (ASCII) by now
+    for symbol, terrain_code in code.items():
+        table[ord(symbol)] = terrain_code
+    grid = np.empty((height, width), dtype=np.int8)
+    for r, row in enumerate(rows):
+        grid[r] = table[np.frombuffer(row.encode("ascii"), dtype=np.uint8)]
     return grid
 
 
@@ -75,7 +84,7 @@ class Scenario:
 
 def parse_scen(text: str, source: str = "<string>") -> list[Scenario]:
     """Parse a .scen file (version 1 or 1.0, tab- or space-separated)."""
-    lines = text.splitlines()
+    lines = split_lines(text)
     if not lines or not lines[0].startswith("version"):
         raise FormatError("expected a first line 'version 1'", source, 1)
     out = []
@@ -91,6 +100,13 @@ def parse_scen(text: str, source: str = "<string>") -> list[Scenario]:
         except ValueError:
             raise FormatError("bucket, sizes and coordinates must be integers, the length a number",
                               source, n) from None
+        if w <= 0 or h <= 0:
+            raise FormatError(f"map width and height must be positive, got {w} x {h}", source, n)
+        if not (0 <= sx < w and 0 <= sy < h and 0 <= gx < w and 0 <= gy < h):
+            raise FormatError(f"start ({sx}, {sy}) or goal ({gx}, {gy}) (x, y) is outside the {w} x {h} map",
+                              source, n)
+        if not (math.isfinite(length) and length >= 0):
+            raise FormatError(f"the optimal length must be a finite number >= 0, got {f[8]!r}", source, n)
         out.append(Scenario(bucket, f[1], w, h, (sy, sx), (gy, gx), length))
     return out
 
@@ -98,7 +114,7 @@ def parse_scen(text: str, source: str = "<string>") -> list[Scenario]:
 def read_scen(path: str | Path) -> list[Scenario]:
     """Read a .scen file."""
     p = Path(path)
-    return parse_scen(p.read_text(), str(p))
+    return parse_scen(read_text(p), str(p))
 
 
 def maze_from_map(grid: np.ndarray, start: Cell, goal: Cell, name: str) -> Maze:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from mazeplan.errors import FormatError, MazeplanError
+from mazeplan.formats._io import MAX_TERRAIN, split_lines
 from mazeplan.maze import Maze
 from mazeplan.terrain import Legend, Terrain
 
@@ -45,18 +46,27 @@ def parse_text(text: str, source: str = "<string>", name: str | None = None) -> 
         >>> parse_text("S.#\\n..G").shape
         (2, 3)
     """
-    lines = text.splitlines()
-    custom: list[Terrain] = []
+    lines = split_lines(text)
+    if lines and lines[0].startswith("\ufeff"):  # a byte-order mark
+        lines[0] = lines[0][1:]
+    legend = Legend.default()
+    declared: dict[str, int] = {}
     first = 0
     while first < len(lines) and lines[first].startswith("%"):
         if not lines[first].startswith("%terrain "):
             raise FormatError("header lines must start with '%terrain '", source, first + 1)
-        custom.append(_parse_terrain(lines[first], source, first + 1))
+        if first >= MAX_TERRAIN:
+            raise FormatError(f"more than {MAX_TERRAIN} terrain declarations", source, first + 1)
+        terrain = _parse_terrain(lines[first], source, first + 1)
+        if terrain.name in declared:
+            raise FormatError(f"terrain name {terrain.name!r} is declared twice "
+                              f"(first on line {declared[terrain.name]})", source, first + 1)
+        declared[terrain.name] = first + 1
+        try:
+            legend = legend.extended([terrain])
+        except MazeplanError as err:
+            raise FormatError(str(err), source, first + 1) from None
         first += 1
-    try:
-        legend = Legend.default().extended(custom)
-    except MazeplanError as err:
-        raise FormatError(str(err), source) from None
     rows = lines[first:]
     while rows and not rows[-1].strip():
         rows.pop()
@@ -89,12 +99,21 @@ def parse_text(text: str, source: str = "<string>", name: str | None = None) -> 
             grid[r, c] = code
     if start is None or goal is None:
         raise FormatError(f"the maze has no {'start S' if start is None else 'goal G'}", source)
-    return Maze(grid, start, goal, legend, name=name or source)
+    try:
+        return Maze(grid, start, goal, legend, name=name or source)
+    except MazeplanError as err:  # e.g. 'free' redeclared impassable under S or G
+        raise FormatError(str(err), source) from None
+
+
+def _number(x: float) -> str:
+    """Shortest text that reads back as exactly ``x`` (``-3``, ``0.1``, ``-3.1234567``)."""
+    short = f"{x:g}"
+    return short if float(short) == x else repr(float(x))
 
 
 def _format_terrain(t: Terrain) -> str:
     return (f"%terrain {t.name} {t.symbol} passable={'true' if t.passable else 'false'} "
-            f"penalty={t.penalty:g} slip={t.slip:g}")
+            f"penalty={_number(t.penalty)} slip={_number(t.slip)}")
 
 
 def format_text(maze: Maze, path: list[tuple[int, int]] | None = None) -> str:
