@@ -1,0 +1,32 @@
+"""Every script in examples/ runs to completion, quickly, and prints what it promises."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXPECTED = {
+    "quickstart.py": ["reached goal: True", "value at start:", "P(goal within 200 steps)"],
+    "custom_terrain.py": ["defaults: 7 steps, entered {'mud': 4}", "hates mud: 11 steps, entered {'ice': 6}",
+                          "hates mud and ice: 15 steps"],
+    "gym_rollouts.py": ["planned value at the start", "frame: (320, 320, 3)"],
+}
+
+
+def test_every_example_is_listed() -> None:
+    assert sorted(p.name for p in EXAMPLES.glob("*.py")) == sorted(EXPECTED)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_example_runs(name: str) -> None:
+    env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONWARNINGS": "error"}
+    done = subprocess.run([sys.executable, str(EXAMPLES / name)], capture_output=True, text=True, timeout=120,
+                          env=env, cwd=EXAMPLES.parent)
+    assert done.returncode == 0, done.stderr[-3000:]
+    for text in EXPECTED[name]:
+        assert text in done.stdout, done.stdout
