@@ -15,6 +15,7 @@ EXPECTED = {
     "custom_terrain.py": ["defaults: 7 steps, entered {'mud': 4}", "hates mud: 11 steps, entered {'ice': 6}",
                           "hates mud and ice: 15 steps"],
     "gym_rollouts.py": ["planned value at the start", "frame: (320, 320, 3)"],
+    "tune_new_map.py": ["54 design points; evaluated 12, then resumed 13 stored trials", "#1: {"],
 }
 
 
