@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.frozen import FrozenDict
 from mazeplan.terrain import Legend
 
 #: 4-connected moves (d_row, d_col) in action order: up, right, down, left.
@@ -51,7 +51,7 @@ class Dynamics:
         for name, p in self.slip.items():
             if not (isinstance(p, (int, float)) and math.isfinite(p) and 0.0 <= p <= 1.0):
                 raise MazeplanError(f"slip for {name!r} must be a probability in [0, 1], got {p}")
-        object.__setattr__(self, "slip", MappingProxyType(dict(self.slip)))
+        object.__setattr__(self, "slip", FrozenDict(self.slip))
 
     def __hash__(self) -> int:
         return hash((self.connectivity, tuple(sorted(self.slip.items())), self.slip_model, self.deterministic_all))

@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 from mazeplan.errors import MazeplanError
+from mazeplan.frozen import FrozenDict
 from mazeplan.terrain import Legend
 
 
@@ -41,7 +41,7 @@ class RewardPolicy:
         for terrain, value in self.penalty.items():
             if not math.isfinite(value):
                 raise MazeplanError(f"penalty for {terrain!r} must be a finite number, got {value}")
-        object.__setattr__(self, "penalty", MappingProxyType(dict(self.penalty)))
+        object.__setattr__(self, "penalty", FrozenDict(self.penalty))
 
     def __hash__(self) -> int:
         return hash((self.step, self.goal, self.wall_bump, tuple(sorted(self.penalty.items()))))
