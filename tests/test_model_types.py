@@ -34,7 +34,7 @@ def test_weights_are_read_only():
     (lambda: Terrain("mud", "S"), "symbol 'S' must be one printable character"),
 ])
 def test_bad_parameters_are_refused_clearly(make, message):
-    with pytest.raises(MazeplanError, match="") as err:
+    with pytest.raises(MazeplanError) as err:
         make()
     assert message in str(err.value)
 
