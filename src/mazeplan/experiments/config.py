@@ -20,6 +20,7 @@ class PaperConfig:
         study_shape: (rows, cols) of those mazes.
         top_policies: Reward policies shown per maze (the paper's R0..R11).
         tuner_seeds: Seeds per strategy in the speedup study.
+        tuner_budget: Evaluations the tuner spends per maze of the gamma study.
     """
 
     seed: int = 0
@@ -32,9 +33,10 @@ class PaperConfig:
     study_shape: tuple[int, int] = (31, 31)
     top_policies: int = 12
     tuner_seeds: int = 20
+    tuner_budget: int = 120
 
     @classmethod
     def quick(cls, seed: int = 0) -> PaperConfig:
         """Small mazes and budgets: minutes on 2 cores."""
         return cls(seed=seed, simple_shape=(11, 21), complex_shape=(20, 20), gammas=(0.5, 0.9, 0.95, 0.99, 0.999),
-                   study_shape=(21, 21), tuner_seeds=5)
+                   study_shape=(21, 21), tuner_seeds=5, tuner_budget=40)

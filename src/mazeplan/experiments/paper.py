@@ -13,6 +13,7 @@ from tqdm import tqdm
 
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.convergence import convergence
+from mazeplan.experiments.gamma_study import gamma_study
 from mazeplan.experiments.mazes import maze_kinds, policy_comparison, value_heatmaps
 from mazeplan.experiments.report import Section, write_report
 
@@ -23,6 +24,7 @@ EXPERIMENTS: dict[str, Experiment] = {
     "maze_kinds": maze_kinds,
     "value_heatmaps": value_heatmaps,
     "policies": policy_comparison,
+    "gamma_study": gamma_study,
     "convergence": convergence,
 }
 
