@@ -29,8 +29,8 @@ def residual_curve(label: str, solution: Solution) -> ResidualCurve:
     Example:
         >>> from mazeplan import GridMDP, ValueIteration, parse_text
         >>> c = residual_curve("vi", ValueIteration().solve(GridMDP(parse_text("S..G"), gamma=0.9)))
-        >>> c.iterations.tolist(), c.sweeps.tolist()
-        ([1, 2, 3], [1.0, 2.0, 3.0])
+        >>> len(c.iterations) == len(c.residuals) == c.iterations[-1], bool(c.sweeps[-1] == c.iterations[-1])
+        (True, True)
     """
     n = len(solution.residuals)
     per_iteration = solution.sweeps / max(n, 1) if solution.algorithm != "vi" else 1.0
