@@ -23,17 +23,16 @@ class ResidualCurve:
 
 
 def residual_curve(label: str, solution: Solution) -> ResidualCurve:
-    """The curve of one solution; value iteration spends one sweep per iteration, policy
-    iteration spreads its sweeps evenly over its iterations.
+    """The curve of one solution, its sweeps spread evenly over its iterations.
 
     Example:
         >>> from mazeplan import GridMDP, ValueIteration, parse_text
         >>> c = residual_curve("vi", ValueIteration().solve(GridMDP(parse_text("S..G"), gamma=0.9)))
-        >>> len(c.iterations) == len(c.residuals) == c.iterations[-1], bool(c.sweeps[-1] == c.iterations[-1])
-        (True, True)
+        >>> bool(len(c.iterations) == len(c.residuals) == c.iterations[-1])
+        True
     """
     n = len(solution.residuals)
-    per_iteration = solution.sweeps / max(n, 1) if solution.algorithm != "vi" else 1.0
+    per_iteration = solution.sweeps / max(n, 1)
     return ResidualCurve(label, np.arange(1, n + 1), per_iteration * np.arange(1, n + 1),
                          np.asarray(solution.residuals, dtype=float))
 
