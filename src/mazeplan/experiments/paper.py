@@ -11,6 +11,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from mazeplan.experiments.agreement import agreement
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.convergence import convergence
 from mazeplan.experiments.gamma_study import gamma_study
@@ -65,6 +66,7 @@ def run_paper(config: PaperConfig, out: Path, only: list[str] | None = None,
             section.data["traceback"] = traceback.format_exc()
         section.data["seconds"] = round(time.perf_counter() - started, 3)
         sections.append(section)
+    sections.append(agreement(sections))
     meta = {"command": "mazeplan paper" + (" --quick" if config.simple_shape == PaperConfig.quick().simple_shape
                                            else ""), "seed": config.seed, "config": config.__dict__,
             "seconds": round(time.perf_counter() - t0, 1), **versions()}
