@@ -6,8 +6,10 @@ each kill costs a fraction of a second. ``MAZEPLAN_KILL_REPEATS`` sets the numbe
 
 from __future__ import annotations
 
+import contextlib
 import json
 import multiprocessing
+import multiprocessing.process
 import os
 import signal
 import sqlite3
@@ -56,8 +58,19 @@ def _outcome(text: str) -> str:
     return json.dumps(data, sort_keys=True)
 
 
+def _join(child: multiprocessing.process.BaseProcess, seconds: float = 60.0) -> int | None:
+    """Wait for ``child``; one still running after ``seconds`` is killed (a test must never hang)."""
+    child.join(timeout=seconds)
+    if child.is_alive():
+        os.kill(child.pid, signal.SIGKILL)  # type: ignore[arg-type]
+        child.join()
+        return None
+    return child.exitcode
+
+
 def _rows(store: str) -> list[tuple[int, int, str, str]]:
-    with sqlite3.connect(store) as db:
+    # Closed at once: no connection of this process may be open when it forks the next child.
+    with contextlib.closing(sqlite3.connect(store)) as db:
         assert db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
         rows = db.execute("SELECT study, number, design, outcome FROM trials ORDER BY study, number").fetchall()
     return [(study, number, json.dumps(json.loads(d)), _outcome(o)) for study, number, d, o in rows]
@@ -84,7 +97,7 @@ def test_sigkill_at_random_points_then_resume_loses_and_duplicates_nothing(tmp_p
         child.start()
         time.sleep(float(rng.uniform(0.02, 0.5)) * full)
         os.kill(child.pid, signal.SIGKILL)  # type: ignore[arg-type]
-        child.join()
+        _join(child)
         kills += 1
         rows = _rows(store) if Path(store).exists() else []
         numbers = [n for _, n, _, _ in rows]
@@ -111,11 +124,9 @@ def test_processes_writing_one_store_at_once_do_not_corrupt_it(tmp_path: Path) -
     children = [FORK.Process(target=_child, args=(seed, store, "random", 0.002)) for seed in (1, 2, 1, 2)]
     for child in children:  # two studies, each written by two processes at the same time
         child.start()
-    for child in children:
-        child.join(timeout=120)
-    assert [child.exitcode for child in children] == [0, 0, 0, 0]
+    assert [_join(child, 120) for child in children] == [0, 0, 0, 0]
     rows = _rows(store)
-    with sqlite3.connect(store) as db:
+    with contextlib.closing(sqlite3.connect(store)) as db:
         ids = dict(db.execute("SELECT seed, id FROM studies").fetchall())
     assert sorted(ids) == [1, 2]
     for seed in (1, 2):
@@ -143,7 +154,5 @@ def test_processes_opening_a_new_study_at_the_same_moment(tmp_path: Path) -> Non
         children = [FORK.Process(target=_open_at_once, args=(store, barrier)) for _ in range(6)]
         for child in children:
             child.start()
-        for child in children:
-            child.join(timeout=60)
-        failures += sum(child.exitcode != 0 for child in children)
+        failures += sum(_join(child, 30) != 0 for child in children)
     assert failures == 0, f"{failures} of 30 processes failed to open the study"
