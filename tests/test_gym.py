@@ -34,13 +34,11 @@ def test_check_env_passes(observation: str, dynamics: dict) -> None:  # type: ig
     check_env(env.unwrapped, skip_render_check=False)  # also renders in every other mode, through the spec
 
 
-@pytest.mark.xfail(reason="RewardPolicy and Dynamics hold a mappingproxy, which copy.deepcopy and pickle refuse; "
-                   "remaking an environment from its spec (as check_env does) deep-copies the kwargs",
-                   raises=(TypeError, UserWarning), strict=False)
 def test_remaking_from_a_spec_holding_model_objects() -> None:
     env = gymnasium.make("mazeplan/Maze-v0", rewards=RewardPolicy.high_penalty(), dynamics=SLIPPERY)
     assert env.unwrapped.mdp.dynamics == SLIPPERY
-    assert gymnasium.make(env.spec).unwrapped.mdp.dynamics == SLIPPERY
+    assert gymnasium.make(env.spec).unwrapped.mdp.dynamics == SLIPPERY  # check_env remakes envs like this
+    check_env(env.unwrapped, skip_render_check=True)
 
 
 def test_models_as_mappings_equal_the_objects() -> None:
