@@ -70,6 +70,10 @@ def test_outcome_errors():
     mdp = GridMDP(parse_text("S.G"), gamma=0.9)
     with pytest.raises(MazeplanError, match="horizon must be a positive"):
         policy_outcome(mdp, np.zeros(3, dtype=int), horizon=0)
+    with pytest.raises(MazeplanError, match="number of rollouts must be a positive whole number, got -1"):
+        simulate(mdp, np.zeros(3, dtype=int), n=-1, horizon=5)
+    with pytest.raises(MazeplanError, match="horizon must be a positive whole number, got nan"):
+        simulate(mdp, np.zeros(3, dtype=int), n=1, horizon=float("nan"))
     with pytest.raises(MazeplanError, match="connectivity"):
         world_like(mdp, Dynamics(connectivity=8))
 

@@ -10,6 +10,7 @@ import scipy.sparse as sp
 
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
+from mazeplan.limits import check_count
 from mazeplan.maze import Cell
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
@@ -139,8 +140,7 @@ def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: floa
         >>> policy_outcome(mdp, PolicyIteration().solve(mdp).policy, horizon=10).success_probability
         1.0
     """
-    if not (isinstance(horizon, (int, np.integer)) and horizon > 0):
-        raise MazeplanError(f"horizon must be a positive number of steps, got {horizon!r}")
+    horizon = check_count("horizon", horizon)
     if policy.shape != (world.n_states,):
         raise MazeplanError(f"policy has {policy.shape[0]} states, the world has {world.n_states}")
     matrix, weights, _ = _policy_chain(world, policy)
@@ -194,6 +194,7 @@ def simulate(world: GridMDP, policy: np.ndarray, n: int, horizon: int, seed: int
         >>> [r.reached for r in simulate(mdp, PolicyIteration().solve(mdp).policy, n=2, horizon=10)]
         [True, True]
     """
+    n, horizon = check_count("number of rollouts", n), check_count("horizon", horizon)
     rng = np.random.default_rng(seed)
     rewards = world.move_rewards()
     target, goal = world.moves.target, world.goal_state
