@@ -64,10 +64,11 @@ class GridMDP:
 
     @cached_property
     def state_index(self) -> np.ndarray:
-        """State of each cell, -1 for impassable cells.  # [H, W] int64"""
+        """State of each cell, -1 for impassable cells.  # [H, W] int32 (int64 past 2**31 cells)"""
         passable = self.maze.passable
-        index = np.full(passable.shape, -1, dtype=np.int64)
-        index[passable] = np.arange(int(passable.sum()))
+        dtype = np.int32 if passable.size < 2**31 - 1 else np.int64
+        index = np.full(passable.shape, -1, dtype=dtype)
+        index[passable] = np.arange(int(np.count_nonzero(passable)), dtype=dtype)
         return index
 
     @cached_property
@@ -75,10 +76,10 @@ class GridMDP:
         """(row, col) of each state.  # [S, 2] int64"""
         return np.argwhere(self.maze.passable).astype(np.int64)
 
-    @property
+    @cached_property
     def n_states(self) -> int:
         """Number of states S (passable cells)."""
-        return int(self.cells.shape[0])
+        return int(np.count_nonzero(self.maze.passable))
 
     def state_of(self, cell: Cell) -> int:
         """State index of a passable cell."""
@@ -110,45 +111,58 @@ class GridMDP:
 
     @cached_property
     def moves(self) -> GridMoves:
-        """Landing state of every move from every state."""
+        """Landing state of every move from every state (built per direction on the grid, no [S, 2] temporaries)."""
+        index = self.state_index
         passable = self.maze.passable
         h, w = passable.shape
-        rows, cols = self.cells[:, 0], self.cells[:, 1]
-        own = np.arange(self.n_states)
+        padded = np.full((h + 2, w + 2), -1, dtype=index.dtype)
+        padded[1:-1, 1:-1] = index
 
-        def open_at(r: np.ndarray, c: np.ndarray) -> np.ndarray:
-            inside = (r >= 0) & (r < h) & (c >= 0) & (c < w)
-            ok = np.zeros(r.shape, dtype=bool)
-            ok[inside] = passable[r[inside], c[inside]]
-            return ok
+        def shifted(dr: int, dc: int) -> np.ndarray:
+            return padded[1 + dr:1 + dr + h, 1 + dc:1 + dc + w][passable]  # [S]
 
-        target = np.empty((self.n_states, self.n_actions), dtype=np.int64)
+        own = np.arange(self.n_states, dtype=index.dtype)
+        target = np.empty((self.n_states, self.n_actions), dtype=index.dtype)
         blocked = np.empty((self.n_states, self.n_actions), dtype=bool)
         for b, (dr, dc) in enumerate(self.dynamics.moves):
-            ok = open_at(rows + dr, cols + dc)
+            t = shifted(dr, dc)
+            ok = t >= 0
             if dr and dc:  # no corner cutting: both straight neighbours must be open
-                ok &= open_at(rows + dr, cols) & open_at(rows, cols + dc)
-            target[:, b] = own
-            target[ok, b] = self.state_index[rows[ok] + dr, cols[ok] + dc]
+                ok &= (shifted(dr, 0) >= 0) & (shifted(0, dc) >= 0)
+            target[:, b] = np.where(ok, t, own)
             blocked[:, b] = ~ok
         return GridMoves(target, blocked)
+
+    @cached_property
+    def state_slip(self) -> np.ndarray:
+        """Slip probability of each state.  # [S] float64"""
+        slip_code = self.dynamics.slip_by_code(self.maze.legend)
+        return slip_code[self.maze.terrain[self.maze.passable]]
 
     def move_rewards(self, rewards: RewardPolicy | None = None) -> np.ndarray:
         """Reward of actually moving in direction b from state s (not the expectation over slip).  # [S, A]"""
         policy = self.rewards if rewards is None else rewards
-        entry = np.asarray(policy.entry_rewards(self.maze.legend))
-        cell_terrain = self.maze.terrain[self.cells[:, 0], self.cells[:, 1]]
+        entry = np.asarray(policy.entry_rewards(self.maze.legend), dtype=np.float64)
+        state_terrain = self.maze.terrain[self.maze.passable]
         moves = self.moves
-        r = policy.step * self.dynamics.lengths[None, :] + entry[cell_terrain[moves.target]]
-        r = np.where(moves.blocked, policy.step * self.dynamics.lengths[None, :] + policy.wall_bump, r)
-        r = r + np.where((moves.target == self.goal_state) & ~moves.blocked, policy.goal, 0.0)
+        step = policy.step * self.dynamics.lengths  # [A]
+        r = np.empty(moves.target.shape)
+        for b in range(self.n_actions):  # per direction: no [S, A] integer temporaries
+            t = moves.target[:, b]
+            col = step[b] + entry[state_terrain[t]]
+            col[t == self.goal_state] += policy.goal
+            col[moves.blocked[:, b]] = step[b] + policy.wall_bump
+            r[:, b] = col
         return r
 
     @cached_property
     def outcome_probs(self) -> np.ndarray:
-        """Probability that action a moves in direction b from state s.  # [S, A, A]"""
-        slip_code = self.dynamics.slip_by_code(self.maze.legend)
-        slip = slip_code[self.maze.terrain[self.cells[:, 0], self.cells[:, 1]]]
+        """Probability that action a moves in direction b from state s.  # [S, A, A]
+
+        Dense and S * A * A floats: for small mazes and rollouts. The solvers use :meth:`compact`,
+        which never builds it.
+        """
+        slip = self.state_slip
         eye = np.eye(self.n_actions)
         table = self.dynamics.outcome_table()
         return (1.0 - slip)[:, None, None] * eye[None] + slip[:, None, None] * table[None]
@@ -156,30 +170,39 @@ class GridMDP:
     @cached_property
     def is_stochastic(self) -> bool:
         """Whether any move can go astray."""
-        return bool(np.any(self.dynamics.slip_by_code(self.maze.legend)[self.maze.terrain[self.maze.passable]] > 0))
+        return bool(np.any(self.state_slip > 0))
 
     def expected_rewards(self, rewards: RewardPolicy | None = None) -> np.ndarray:
         """Expected reward of action a in state s (0 in the terminal goal).  # [S, A]"""
-        r = np.einsum("sab,sb->sa", self.outcome_probs, self.move_rewards(rewards))
+        move = self.move_rewards(rewards)
+        if self.is_stochastic:
+            slip = self.state_slip
+            table = self.dynamics.outcome_table()
+            r = (1.0 - slip)[:, None] * move
+            for a in range(self.n_actions):
+                r[:, a] += slip * (move @ table[a])
+        else:
+            r = move
         r[self.goal_state] = 0.0
         return r
 
     def compact(self, rewards: RewardPolicy | None = None, gamma: float | None = None) -> CompactMDP:
-        """The compact form for the solvers (optionally under another reward policy or gamma)."""
+        """The compact form for the solvers (optionally under another reward policy or gamma).
+
+        Built per direction from the move targets: a deterministic cell has one outcome per
+        action, a slippery one the intended move plus its deflections. Successors are int32.
+        """
         s_count, a_count = self.n_states, self.n_actions
         terminal = np.zeros(s_count, dtype=bool)
         terminal[self.goal_state] = True
+        target = self.moves.target
+        succ_dtype = np.int32 if s_count < 2**31 - 1 else np.int64
         if self.is_stochastic:
-            probs = self.outcome_probs  # [S, A, B]
-            succ = np.broadcast_to(self.moves.target[:, None, :], probs.shape)
-            keep = probs > 0
-            counts = keep.sum(axis=2).ravel()
-            indptr = np.r_[0, np.cumsum(counts)].astype(np.int64)
-            succ_flat = succ[keep].astype(np.int64)
-            prob_flat = probs[keep].astype(np.float64)
+            indptr, succ_flat, prob_flat = _slip_outcomes(target, self.state_slip, self.dynamics.outcome_table(),
+                                                          succ_dtype)
         else:
             indptr = np.arange(s_count * a_count + 1, dtype=np.int64)
-            succ_flat = self.moves.target.ravel().copy()
+            succ_flat = target.astype(succ_dtype).ravel()
             prob_flat = np.ones(s_count * a_count)
         return CompactMDP(indptr, succ_flat, prob_flat, self.expected_rewards(rewards), terminal,
                           self.gamma if gamma is None else check_discount(gamma))
@@ -189,3 +212,35 @@ class GridMDP:
         from mazeplan.mdp.tabular import TabularMDP
 
         return TabularMDP.from_compact(self.compact())
+
+
+def _slip_outcomes(target: np.ndarray, slip: np.ndarray, table: np.ndarray,
+                   succ_dtype: type) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """CSR outcome lists of every (s, a): the intended move (1 - slip), then each deflection b
+    with ``table[a, b] > 0`` (slip * table[a, b]), only where slip > 0. Memory O(nnz)."""
+    s_count, a_count = target.shape
+    slippery = slip > 0
+    sure = slip >= 1.0
+    deflect = [np.flatnonzero(table[a] > 0) for a in range(a_count)]
+    counts = np.empty((s_count, a_count), dtype=np.int64)
+    for a in range(a_count):
+        counts[:, a] = np.where(slippery, len(deflect[a]), 0) + np.where(sure, 0, 1)
+    indptr = np.zeros(s_count * a_count + 1, dtype=np.int64)
+    np.cumsum(counts.ravel(), out=indptr[1:])
+    nnz = int(indptr[-1])
+    succ: np.ndarray = np.empty(nnz, dtype=succ_dtype)
+    prob = np.empty(nnz, dtype=np.float64)
+    starts = indptr[:-1].reshape(s_count, a_count)
+    slip_states = np.flatnonzero(slippery)
+    for a in range(a_count):
+        pos = starts[:, a].copy()
+        keep = ~sure
+        succ[pos[keep]] = target[keep, a]
+        prob[pos[keep]] = 1.0 - slip[keep]
+        pos[keep] += 1
+        for b in deflect[a]:
+            at = pos[slip_states]
+            succ[at] = target[slip_states, b]
+            prob[at] = slip[slip_states] * table[a, b]
+            pos[slip_states] += 1
+    return indptr, succ, prob

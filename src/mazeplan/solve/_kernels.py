@@ -1,8 +1,15 @@
 """Compiled Bellman kernels over the compact MDP (numba, cached on disk).
 
 Every kernel has a plain-numpy twin in :mod:`mazeplan.solve._reference`, which the tests
-compare against. ``order`` lists the states to update (non-terminal, value finite); all
-other states keep their value.
+compare against. All kernels work on K value columns at once (K reward policies or discounts
+sharing one set of transitions; K = 1 for a single solve), with the column axis innermost so
+that each successor lookup serves every column:
+
+- ``reward``: [S, A, K] expected rewards; ``gamma``: [K]; ``values``: [S, K]; ``policy``: [S, K].
+- ``order``: the states to update, grouped into blocks ``order[block_ptr[b]:block_ptr[b + 1]]``
+  that are solved one after the other (a block only depends on itself and on earlier blocks).
+- ``live``: [K] bool, the columns still running; other columns are left untouched, so a
+  column's arithmetic is the same whatever the other columns do.
 """
 
 from __future__ import annotations
@@ -10,91 +17,283 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+#: Below this, 1 - gamma * p(self) counts as zero: the action surely stays put forever.
+_SURE_LOOP = 1e-12
+
+
+@njit(cache=True)
+def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, order, block_ptr, tol,  # type: ignore[no-untyped-def]
+                 max_sweeps, solved, live, residuals, backups, sweeps):
+    """Gauss-Seidel sweeps, block by block, alternating forward and backward within a block.
+
+    ``greedy``: backups take the best action (value iteration), else ``policy``'s action
+    (policy evaluation). ``solved``: the self-loop of each backup is solved exactly,
+    ``V(s) = (r + gamma * sum_{s' != s} p V(s')) / (1 - gamma * p(s | s, a))``, the fixed point of
+    repeating that one backup (same fixed point as the plain backup); else the plain in-place
+    backup of the paper's Algorithm 1.
+
+    A block stops for column k when its largest change in a sweep is below ``tol`` or after
+    ``max_sweeps`` sweeps; a block of one state is exact after one solved backup.
+    Writes ``residuals[i, k]`` (max over blocks of the largest change in sweep i; sweeps past the
+    end fold into the last row), adds the state backups to ``backups[k]``, sets ``sweeps[k]``
+    to the most sweeps any block took. Returns [K] bool: every block met ``tol``.
+    """
+    n_actions = reward.shape[1]
+    n_cols = values.shape[1]
+    cap = residuals.shape[0]
+    ok = np.ones(n_cols, dtype=np.bool_)
+    if n_cols == 1:  # the same arithmetic without the column loops (a single solve)
+        if live[0]:
+            ok[0] = _sweep_one(indptr, succ, prob, reward, gamma[0], values, policy, greedy, order, block_ptr, tol,
+                               max_sweeps, solved, residuals, backups, sweeps)
+        return ok
+    run = np.zeros(n_cols, dtype=np.bool_)
+    acc = np.zeros(n_cols)
+    best = np.zeros(n_cols)
+    delta = np.zeros(n_cols)
+    for b in range(block_ptr.shape[0] - 1):
+        lo, hi = block_ptr[b], block_ptr[b + 1]
+        if hi == lo:
+            continue
+        single = solved and hi - lo == 1
+        n_run = 0
+        for k in range(n_cols):
+            run[k] = live[k]
+            if run[k]:
+                n_run += 1
+        i = 0
+        while n_run > 0 and i < max_sweeps:
+            backward = i % 2 == 1
+            for k in range(n_cols):
+                delta[k] = 0.0
+            for j in range(hi - lo):
+                s = order[hi - 1 - j] if backward else order[lo + j]
+                if greedy:
+                    for k in range(n_cols):
+                        best[k] = -np.inf
+                    for a in range(n_actions):
+                        row = s * n_actions + a
+                        own = 0.0
+                        for k in range(n_cols):
+                            acc[k] = 0.0
+                        for e in range(indptr[row], indptr[row + 1]):
+                            t = succ[e]
+                            p = prob[e]
+                            if solved and t == s:
+                                own += p
+                            else:
+                                for k in range(n_cols):
+                                    if run[k]:
+                                        acc[k] += p * values[t, k]
+                        for k in range(n_cols):
+                            if run[k]:
+                                q = _finish(reward[s, a, k], gamma[k], acc[k], own, solved)
+                                if q > best[k]:
+                                    best[k] = q
+                else:
+                    for k in range(n_cols):
+                        if run[k]:
+                            best[k] = _backup(indptr, succ, prob, reward, values, gamma[k], s,
+                                              policy[s, k], n_actions, k, solved)
+                for k in range(n_cols):
+                    if run[k]:
+                        d = abs(best[k] - values[s, k])
+                        if d > delta[k]:
+                            delta[k] = d
+                        values[s, k] = best[k]
+            slot = i if i < cap else cap - 1
+            for k in range(n_cols):
+                if run[k]:
+                    backups[k] += hi - lo
+                    if delta[k] > residuals[slot, k]:
+                        residuals[slot, k] = delta[k]
+            i += 1
+            for k in range(n_cols):
+                if run[k] and (delta[k] < tol or single):
+                    run[k] = False
+                    n_run -= 1
+                    if i > sweeps[k]:
+                        sweeps[k] = i
+        for k in range(n_cols):
+            if run[k]:
+                ok[k] = False
+                if i > sweeps[k]:
+                    sweeps[k] = i
+    return ok
+
+
+@njit(cache=True)
+def _sweep_one(indptr, succ, prob, reward, g, values, policy, greedy, order, block_ptr, tol, max_sweeps,  # type: ignore[no-untyped-def]
+               solved, residuals, backups, sweeps):
+    """:func:`sweep_blocks` for one column."""
+    n_actions = reward.shape[1]
+    cap = residuals.shape[0]
+    ok = True
+    for b in range(block_ptr.shape[0] - 1):
+        lo, hi = block_ptr[b], block_ptr[b + 1]
+        if hi == lo:
+            continue
+        single = solved and hi - lo == 1
+        i = 0
+        done = False
+        while i < max_sweeps:
+            backward = i % 2 == 1
+            delta = 0.0
+            for j in range(hi - lo):
+                s = order[hi - 1 - j] if backward else order[lo + j]
+                if greedy:
+                    best = -np.inf
+                    for a in range(n_actions):
+                        q = _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, 0, solved)
+                        if q > best:
+                            best = q
+                else:
+                    best = _backup(indptr, succ, prob, reward, values, g, s, policy[s, 0], n_actions, 0, solved)
+                d = abs(best - values[s, 0])
+                if d > delta:
+                    delta = d
+                values[s, 0] = best
+            backups[0] += hi - lo
+            slot = i if i < cap else cap - 1
+            if delta > residuals[slot, 0]:
+                residuals[slot, 0] = delta
+            i += 1
+            if delta < tol or single:
+                done = True
+                break
+        if i > sweeps[0]:
+            sweeps[0] = i
+        if not done:
+            ok = False
+    return ok
+
 
 @njit(cache=True, inline="always")
-def _q(indptr, succ, prob, reward, values, gamma, s, a, n_actions):  # type: ignore[no-untyped-def]
+def _finish(r, g, acc, own, solved):  # type: ignore[no-untyped-def]
+    if not solved:
+        return r + g * acc
+    denom = 1.0 - g * own
+    if denom <= _SURE_LOOP:
+        return -np.inf
+    return (r + g * acc) / denom
+
+
+@njit(cache=True, inline="always")
+def _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, k, solved):  # type: ignore[no-untyped-def]
     row = s * n_actions + a
     acc = 0.0
-    for k in range(indptr[row], indptr[row + 1]):
-        acc += prob[k] * values[succ[k]]
-    return reward[s, a] + gamma * acc
+    own = 0.0
+    for e in range(indptr[row], indptr[row + 1]):
+        t = succ[e]
+        if solved and t == s:
+            own += prob[e]
+        else:
+            acc += prob[e] * values[t, k]
+    return _finish(reward[s, a, k], g, acc, own, solved)
 
 
 @njit(cache=True)
-def evaluate_in_place(indptr, succ, prob, reward, gamma, policy, values, order, theta, max_sweeps, alternate):  # type: ignore[no-untyped-def]
-    """Gauss-Seidel evaluation of a deterministic policy until the largest change is below theta.
-
-    Returns (sweeps, last largest change). Sweeps go forward, or forward then backward when
-    ``alternate``.
-    """
-    n_actions = reward.shape[1]
-    n = order.shape[0]
-    delta = np.inf
-    sweeps = 0
-    while sweeps < max_sweeps:
-        delta = 0.0
-        backward = alternate and (sweeps % 2 == 1)
-        for i in range(n):
-            s = order[n - 1 - i] if backward else order[i]
-            v = _q(indptr, succ, prob, reward, values, gamma, s, policy[s], n_actions)
-            d = abs(v - values[s])
-            if d > delta:
-                delta = d
-            values[s] = v
-        sweeps += 1
-        if delta < theta:
-            break
-    return sweeps, delta
-
-
-@njit(cache=True)
-def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol):  # type: ignore[no-untyped-def]
+def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, live, changed, residual):  # type: ignore[no-untyped-def]
     """Greedy improvement in place; keeps an action unless another beats it by more than tie_tol.
 
-    A replaced action becomes the lowest-index action within tie_tol of the best.
-    Returns (number of changed states, Bellman residual max_s |max_a Q(s, a) - V(s)|).
+    A replaced action becomes the lowest-index action within tie_tol (relative to max(1, |best|))
+    of the best. Sets ``changed[k]`` (states whose action changed) and ``residual[k]`` (Bellman
+    residual max_s |max_a Q(s, a) - V(s)|) for live columns.
     """
     n_actions = reward.shape[1]
-    changed = 0
-    residual = 0.0
-    q = np.empty(n_actions)
+    n_cols = values.shape[1]
+    q = np.empty((n_actions, n_cols))
+    for k in range(n_cols):
+        if live[k]:
+            changed[k] = 0
+            residual[k] = 0.0
     for i in range(order.shape[0]):
         s = order[i]
-        best = -np.inf
         for a in range(n_actions):
-            q[a] = _q(indptr, succ, prob, reward, values, gamma, s, a, n_actions)
-            if q[a] > best:
-                best = q[a]
-        r = abs(best - values[s])
-        if r > residual:
-            residual = r
-        cur = policy[s]
-        tol = tie_tol * max(1.0, abs(best))
-        if cur < 0 or q[cur] < best - tol:
+            row = s * n_actions + a
+            for k in range(n_cols):
+                q[a, k] = 0.0
+            for e in range(indptr[row], indptr[row + 1]):
+                t = succ[e]
+                p = prob[e]
+                for k in range(n_cols):
+                    if live[k]:
+                        q[a, k] += p * values[t, k]
+            for k in range(n_cols):
+                q[a, k] = reward[s, a, k] + gamma[k] * q[a, k]
+        for k in range(n_cols):
+            if not live[k]:
+                continue
+            best = -np.inf
             for a in range(n_actions):
-                if q[a] >= best - tol:
-                    policy[s] = a
-                    break
-            if policy[s] != cur:
-                changed += 1
-    return changed, residual
+                if q[a, k] > best:
+                    best = q[a, k]
+            r = abs(best - values[s, k])
+            if r > residual[k]:
+                residual[k] = r
+            cur = policy[s, k]
+            tol = tie_tol * max(1.0, abs(best))
+            if cur < 0 or q[cur, k] < best - tol:
+                for a in range(n_actions):
+                    if q[a, k] >= best - tol:
+                        if a != cur:
+                            changed[k] += 1
+                        policy[s, k] = a
+                        break
 
 
 @njit(cache=True)
-def bellman_in_place(indptr, succ, prob, reward, gamma, values, order, backward):  # type: ignore[no-untyped-def]
-    """One Gauss-Seidel value-iteration sweep; returns the largest change."""
+def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  # type: ignore[no-untyped-def]
+    """Exact values of a deterministic policy on deterministic dynamics: one pass over its graph.
+
+    Every policy row must have exactly one outcome. Each state has one successor, so the
+    policy graph is a forest hanging off terminal (or fixed) states plus cycles: values are
+    filled back along each path from where it joins known values, and a cycle of length L gets
+    ``sum_i gamma^i r_i / (1 - gamma^L)`` (-inf or +inf at gamma = 1). States not in ``active``
+    keep their value. O(S) per column.
+    """
     n_actions = reward.shape[1]
-    n = order.shape[0]
-    delta = 0.0
-    for i in range(n):
-        s = order[n - 1 - i] if backward else order[i]
-        best = -np.inf
-        for a in range(n_actions):
-            v = _q(indptr, succ, prob, reward, values, gamma, s, a, n_actions)
-            if v > best:
-                best = v
-        d = abs(best - values[s])
-        if d > delta:
-            delta = d
-        values[s] = best
-    return delta
+    n_states = values.shape[0]
+    mark = np.zeros(n_states, dtype=np.int8)  # 0 fixed / done, 1 to do, 2 on the current path
+    path = np.empty(active.shape[0], dtype=np.int64)
+    pos = np.zeros(n_states, dtype=np.int64)
+    for k in range(values.shape[1]):
+        if not live[k]:
+            continue
+        g = gamma[k]
+        mark[:] = 0
+        for i in range(active.shape[0]):
+            mark[active[i]] = 1
+        for i in range(active.shape[0]):
+            s = active[i]
+            if mark[s] != 1:
+                continue
+            n = 0
+            while mark[s] == 1:
+                mark[s] = 2
+                pos[s] = n
+                path[n] = s
+                n += 1
+                s = succ[indptr[s * n_actions + policy[s, k]]]
+            if mark[s] == 2:  # a cycle: path[pos[s]:n]
+                start = pos[s]
+                total = 0.0
+                disc = 1.0
+                for j in range(start, n):
+                    total += disc * reward[path[j], policy[path[j], k], k]
+                    disc *= g
+                head = (-np.inf if total <= 0.0 else np.inf) if disc >= 1.0 else total / (1.0 - disc)
+                values[path[start], k] = head
+                nxt = head
+                for j in range(n - 1, start, -1):
+                    u = path[j]
+                    nxt = reward[u, policy[u, k], k] + g * nxt
+                    values[u, k] = nxt
+                for j in range(start, n):
+                    mark[path[j]] = 0
+                n = start
+            for j in range(n - 1, -1, -1):
+                u = path[j]
+                t = succ[indptr[u * n_actions + policy[u, k]]]
+                values[u, k] = reward[u, policy[u, k], k] + g * values[t, k]
+                mark[u] = 0

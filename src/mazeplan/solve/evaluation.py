@@ -21,9 +21,10 @@ def induced_chain(mdp: CompactMDP, policy: np.ndarray) -> CompactMDP:
         mdp: The MDP.
         policy: Action probabilities per state.  # [S, A], rows sum to 1
     """
-    weights = policy[mdp.outcome_rows() // mdp.n_actions, mdp.outcome_rows() % mdp.n_actions]
+    outcome_rows = mdp.outcome_rows()
+    weights = policy[outcome_rows // mdp.n_actions, outcome_rows % mdp.n_actions]
     keep = weights > 0
-    rows = mdp.outcome_rows()[keep] // mdp.n_actions
+    rows = outcome_rows[keep] // mdp.n_actions
     counts = np.bincount(rows, minlength=mdp.n_states)
     reward = (policy * mdp.reward).sum(axis=1, keepdims=True)
     return CompactMDP(np.r_[0, np.cumsum(counts)].astype(np.int64), mdp.succ[keep],
@@ -90,20 +91,27 @@ def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: floa
     compact = as_compact(mdp)
     chain = induced_chain(compact, _check_policy(compact, policy))
     prepared = prepare(chain) if compact.discount == 1.0 else None
-    if prepared is not None:
-        active = prepared.active
-    else:
-        active = np.flatnonzero(~compact.terminal).astype(np.int64)
+    active = prepared.active if prepared is not None else np.flatnonzero(~compact.terminal).astype(np.int64)
+    values = np.zeros((chain.n_states, 1))
+    zeros = np.zeros((chain.n_states, 1), dtype=np.int64)
+    gamma = np.array([chain.discount])
+    live = np.ones(1, dtype=bool)
     if method == "exact":
-        values = solve_linear(chain, active)
+        if chain.succ.shape[0] == chain.n_states:  # one outcome per state: one pass over the policy graph
+            _kernels.evaluate_chain(chain.indptr, chain.succ, chain.reward[:, :, None], gamma, zeros, values, active,
+                                    live)
+        else:
+            values[:, 0] = solve_linear(chain, active)
     elif method == "iterative":
         check_positive("theta", theta)
-        values = np.zeros(chain.n_states)
-        zeros = np.zeros(chain.n_states, dtype=np.int64)
-        _kernels.evaluate_in_place(chain.indptr, chain.succ, chain.prob, chain.reward, chain.discount, zeros,
-                                   values, active, float(theta), int(max_sweeps), True)
+        history = np.zeros((1, 1))
+        counts = np.zeros(1, dtype=np.int64)
+        _kernels.sweep_blocks(chain.indptr, chain.succ, chain.prob, chain.reward[:, :, None], gamma, values, zeros,
+                              False, active, np.array([0, active.size], dtype=np.int64), float(theta),
+                              int(max_sweeps), False, live, history, counts, counts.copy())
     else:
         raise MazeplanError(f"evaluation method must be 'exact' or 'iterative', got {method!r}")
+    out = values[:, 0]
     if prepared is not None:
-        values[prepared.unreachable] = -np.inf
-    return values
+        out[prepared.unreachable] = -np.inf
+    return out

@@ -1,4 +1,4 @@
-"""Policy iteration: the paper's Algorithms 1-3."""
+"""Policy iteration: the paper's Algorithms 1-3, and its fast variants."""
 
 from __future__ import annotations
 
@@ -9,30 +9,9 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.solve import _kernels
-from mazeplan.solve.evaluation import solve_linear
-from mazeplan.solve.problem import Prepared, check_positive, prepare, warn_not_converged
+from mazeplan.solve import columns as cl
+from mazeplan.solve.problem import Prepared, check_order, check_positive, prepare, warn_not_converged
 from mazeplan.solve.solution import Solution
-from mazeplan.mdp.compact import CompactMDP
-
-
-def evaluate_deterministic(prep: Prepared, policy: np.ndarray, values: np.ndarray, evaluation: str,
-                           theta: float, max_sweeps: int) -> int:
-    """Evaluate ``policy`` into ``values`` in place; returns the sweeps spent."""
-    mdp = prep.mdp
-    if evaluation == "exact":
-        chain = CompactMDP(*_policy_rows(mdp, policy), mdp.terminal, mdp.discount)
-        values[prep.active] = solve_linear(chain, prep.active)[prep.active]
-        return 0
-    sweeps, _ = _kernels.evaluate_in_place(mdp.indptr, mdp.succ, mdp.prob, mdp.reward, mdp.discount, policy,
-                                           values, prep.active, theta, max_sweeps, True)
-    return int(sweeps)
-
-
-def _policy_rows(mdp: CompactMDP, policy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    p = mdp.policy_matrix(policy)
-    reward = np.where(policy >= 0, mdp.reward[np.arange(mdp.n_states), np.maximum(policy, 0)], 0.0)
-    return p.indptr.astype(np.int64), p.indices.astype(np.int64), p.data, reward[:, None]
 
 
 @dataclass(frozen=True)
@@ -44,19 +23,28 @@ class PolicyIteration:
     another is better by more than ``tie_tol`` (relative to max(1, |Q|)); a replaced action
     becomes the lowest-index action within that tolerance of the best.
 
+    The defaults are the paper's algorithm: Gauss-Seidel evaluation sweeps over the states in
+    index order until the largest change is below ``theta``. The fast paths are options with
+    the same values within tolerance: ``order="goal"`` (blocks downstream first, states nearest
+    the goal first, self-loops solved exactly) and ``evaluation="exact"`` (one pass over the
+    policy graph on deterministic dynamics, else a sparse direct solve).
+
     Attributes:
-        evaluation: ``"iterative"`` (the paper's Gauss-Seidel sweeps to ``theta``, alternating
-            forward and backward) or ``"exact"`` (a sparse linear solve).
+        evaluation: ``"iterative"`` (Gauss-Seidel sweeps to ``theta``, alternating forward and
+            backward) or ``"exact"``.
         theta: Evaluation threshold on the largest change in a sweep.
         max_iter: Limit on improvement steps; hitting it warns and sets ``converged=False``.
         max_sweeps: Limit on sweeps of one evaluation.
         tie_tol: Improvement tolerance.
+        order: Sweep order, ``"index"`` (the paper) or ``"goal"`` (see :data:`~mazeplan.solve.problem.ORDERS`).
 
     Example:
         >>> from mazeplan import GridMDP, parse_text
         >>> sol = PolicyIteration().solve(GridMDP(parse_text("S..G"), gamma=1.0))
         >>> sol.values.round(6).tolist(), sol.converged
         ([197.0, 198.0, 199.0, 0.0], True)
+        >>> PolicyIteration(evaluation="exact", order="goal").solve(GridMDP(parse_text("S..G"), gamma=1.0)).iterations
+        1
     """
 
     evaluation: str = "iterative"
@@ -64,40 +52,65 @@ class PolicyIteration:
     max_iter: int = 10_000
     max_sweeps: int = 1_000_000
     tie_tol: float = 1e-9
+    order: str = "index"
 
     def __post_init__(self) -> None:
         if self.evaluation not in ("iterative", "exact"):
             raise MazeplanError(f"evaluation must be 'iterative' or 'exact', got {self.evaluation!r}")
         check_positive("theta", self.theta)
         check_positive("max_iter", self.max_iter)
+        check_order(self.order)
+
+    @property
+    def name(self) -> str:
+        """Short label for tables: ``pi-iterative``, ``pi-exact``, with ``-goal`` in goal order."""
+        return f"pi-{self.evaluation}" + ("-goal" if self.order == "goal" else "")
 
     def solve(self, mdp: Any, initial_policy: np.ndarray | None = None,
               initial_values: np.ndarray | None = None) -> Solution:
-        """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP)."""
+        """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
         t0 = time.perf_counter()
-        prep = prepare(mdp)
-        m = prep.mdp
-        policy = prep.reach.policy.copy() if initial_policy is None else np.asarray(initial_policy, np.int64).copy()
-        if policy.shape != (m.n_states,):
-            raise MazeplanError(f"initial policy must have shape [S] = ({m.n_states},), got {policy.shape}")
-        if m.discount == 1.0 and initial_policy is not None:
-            policy[prep.active] = np.where(policy[prep.active] < 0, prep.reach.policy[prep.active], policy[prep.active])
-        values = prep.initial_values()
-        if initial_values is not None:
-            values[prep.active] = np.asarray(initial_values, dtype=np.float64)[prep.active]
-        residuals: list[float] = []
-        sweeps = 0
-        converged = False
+        prep = prepare(mdp, self.order)
+        cols = cl.make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
+                              as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
+                              as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
+        return self.run(prep, cols, t0)[0]
+
+    def run(self, prep: Prepared, cols: cl.Columns, t0: float) -> list[Solution]:
+        """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`)."""
+        k = cols.k
+        cl.solve_closed(prep, cols, self.tie_tol, int(self.max_iter))
+        live = np.ones(k, dtype=bool)
+        converged = np.zeros(k, dtype=bool)
+        iterations = np.zeros(k, dtype=np.int64)
+        backups = np.zeros(k, dtype=np.int64)
+        residuals: list[list[float]] = [[] for _ in range(k)]
         for _ in range(int(self.max_iter)):
-            sweeps += evaluate_deterministic(prep, policy, values, self.evaluation, self.theta, self.max_sweeps)
-            changed, residual = _kernels.improve(m.indptr, m.succ, m.prob, m.reward, m.discount, values, policy,
-                                                 prep.active, self.tie_tol)
-            sweeps += 1
-            residuals.append(float(residual))
-            if changed == 0:
-                converged = True
+            if self.evaluation == "exact":
+                cl.evaluate_exact(prep, cols, prep.active, live)
+            else:
+                _, _, done, _ = cl.sweep(prep, cols, False, self.theta, self.max_sweeps, live)
+                backups += done
+            changed, residual = cl.improve(prep, cols, prep.active, self.tie_tol, live)
+            for j in np.flatnonzero(live):
+                residuals[j].append(float(residual[j]))
+            iterations[live] += 1
+            backups[live] += prep.active.size
+            stable = live & (changed == 0)
+            converged |= stable
+            live &= ~stable
+            if not live.any():
                 break
-        if not converged:
-            warn_not_converged("policy iteration", int(self.max_iter), residuals[-1])
-        return Solution(values, prep.finish_policy(policy), len(residuals), sweeps, np.array(residuals), converged,
-                        time.perf_counter() - t0, prep.unreachable, f"pi-{self.evaluation}")
+        if not converged.all():
+            warn_not_converged("policy iteration", int(self.max_iter), residuals[int(np.argmin(converged))][-1])
+        return cl.solutions(prep, cols, iterations, backups, residuals, converged, t0, self.name)
+
+
+def as_column(x: np.ndarray | None, n_states: int, what: str, dtype: type) -> np.ndarray | None:
+    """``x`` [S] as a [S, 1] array, or a clear error."""
+    if x is None:
+        return None
+    arr: np.ndarray = np.asarray(x, dtype=dtype)
+    if arr.shape != (n_states,):
+        raise MazeplanError(f"{what} must have shape [S] = ({n_states},), got {arr.shape}")
+    return arr[:, None].copy()

@@ -1,4 +1,4 @@
-"""What every solver does first: get the compact MDP, find the states to update."""
+"""What every solver does first: get the compact MDP, find the states to update and their order."""
 
 from __future__ import annotations
 
@@ -10,7 +10,14 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP
+from mazeplan.solve import _graph
 from mazeplan.solve.reachability import Reach, analyse
+
+#: Sweep orders: ``"index"`` sweeps all states in index order (the paper's Algorithm 1);
+#: ``"goal"`` solves strongly connected blocks downstream first (each in memory order), starts
+#: from the goal-directed policy's values, solves self-loops exactly, and the closed set that cannot reach a terminal
+#: state (gamma < 1) apart by exact policy iteration.
+ORDERS = ("index", "goal")
 
 
 class ConvergenceWarning(UserWarning):
@@ -32,19 +39,32 @@ class Prepared:
 
     Attributes:
         mdp: The compact MDP.
-        reach: Reachability analysis (proper states, goal-directed policy).
-        active: States updated by sweeps: non-terminal, and proper when gamma = 1.  # [n] int64
+        reach: Reachability analysis (proper states, goal-directed policy, distance order).
+        active: States updated by sweeps: non-terminal, and proper when gamma = 1; in ``"goal"``
+            order at gamma < 1, not those of ``closed``.  # [n] int64
         unreachable: States that cannot surely reach a terminal state.  # [S] bool
+        order: ``active`` in sweep order, grouped into blocks (topological order of the strongly
+            connected components, downstream first).  # [n] int64
+        block_ptr: Block b is ``order[block_ptr[b]:block_ptr[b + 1]]``.  # [B + 1] int64
+        solved: Whether backups solve their self-loop exactly (``"goal"`` order).
+        closed: States that reach no terminal state at all, solved apart (``"goal"`` order,
+            gamma < 1 only; else empty).  # [m] int64
+        deterministic: Every (state, action) has one outcome.
     """
 
     mdp: CompactMDP
     reach: Reach
     active: np.ndarray  # [n]
     unreachable: np.ndarray  # [S]
+    order: np.ndarray  # [n]
+    block_ptr: np.ndarray  # [B + 1]
+    solved: bool
+    closed: np.ndarray  # [m]
+    deterministic: bool
 
-    def initial_values(self) -> np.ndarray:
-        """0 everywhere, -inf on unreachable states when gamma = 1."""
-        values = np.zeros(self.mdp.n_states)
+    def initial_values(self, n_cols: int = 1) -> np.ndarray:
+        """0 everywhere, -inf on unreachable states when gamma = 1.  # [S, K]"""
+        values = np.zeros((self.mdp.n_states, n_cols))
         if self.mdp.discount == 1.0:
             values[self.unreachable] = -np.inf
         return values
@@ -58,24 +78,49 @@ class Prepared:
         return out
 
 
-def prepare(mdp: Any) -> Prepared:
-    """Analyse an MDP before solving it."""
+def prepare(mdp: Any, order: str = "index", row_reward: np.ndarray | None = None) -> Prepared:
+    """Analyse an MDP before solving it (``order``: one of :data:`ORDERS`)."""
+    if order not in ORDERS:
+        raise MazeplanError(f"order must be one of {', '.join(map(repr, ORDERS))}, got {order!r}")
     compact = as_compact(mdp)
-    reach = analyse(compact)
+    reach = analyse(compact, row_reward)
     unreachable = ~reach.proper
+    live = ~compact.terminal
+    deterministic = compact.succ.shape[0] == compact.n_states * compact.n_actions
     if compact.discount == 1.0:
         if not reach.proper.any():
             raise MazeplanError("with gamma = 1 some terminal state must be reachable; none is")
-        active = np.flatnonzero(reach.proper & ~compact.terminal)
+        mask = reach.proper & live
+    elif order == "goal":
+        mask = reach.reaches & live
     else:
-        active = np.flatnonzero(~compact.terminal)
-    return Prepared(compact, reach, active.astype(np.int64), unreachable)
+        mask = live
+    active = np.flatnonzero(mask).astype(np.int64)
+    closed = np.zeros(0, dtype=np.int64)
+    if order == "index":
+        return Prepared(compact, reach, active, unreachable, active, np.array([0, active.size], dtype=np.int64),
+                        False, closed, deterministic)
+    if compact.discount < 1.0:
+        closed = np.flatnonzero(~reach.reaches & live).astype(np.int64)
+    # blocks come in topological order; inside a block, memory order: sweeping in distance order
+    # costs a cache miss per state and, measured on random mazes, saves few sweeps
+    ranked = active
+    row_ok = np.ones(compact.n_states * compact.n_actions, dtype=bool)
+    comp = _graph.strong_components(compact.indptr, compact.succ, row_ok, mask, ranked, compact.n_actions)
+    sweep_order, block_ptr = _graph.group_by_component(comp, ranked)
+    return Prepared(compact, reach, active, unreachable, sweep_order, block_ptr, True, closed, deterministic)
 
 
 def check_positive(name: str, value: float) -> None:
     """A clear error unless value > 0 and finite."""
     if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
         raise MazeplanError(f"{name} must be a positive number, got {value!r}")
+
+
+def check_order(order: str) -> None:
+    """A clear error unless ``order`` is one of :data:`ORDERS`."""
+    if order not in ORDERS:
+        raise MazeplanError(f"order must be one of {', '.join(map(repr, ORDERS))}, got {order!r}")
 
 
 def warn_not_converged(algorithm: str, limit: int, residual: float) -> None:

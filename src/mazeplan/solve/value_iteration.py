@@ -9,8 +9,9 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.solve import _kernels
-from mazeplan.solve.problem import check_positive, prepare, warn_not_converged
+from mazeplan.solve import columns as cl
+from mazeplan.solve.policy_iteration import as_column
+from mazeplan.solve.problem import Prepared, check_order, check_positive, prepare, warn_not_converged
 from mazeplan.solve.solution import Solution
 
 
@@ -20,7 +21,11 @@ class ValueIteration:
 
     Stops when the largest change of a sweep is below ``tol``; for gamma < 1 the values are
     then within ``tol * gamma / (1 - gamma)`` of optimal. The policy is greedy with respect
-    to the final values (same tie rule as :class:`PolicyIteration`).
+    to the final values (same tie rule as :class:`~mazeplan.solve.policy_iteration.PolicyIteration`,
+    starting from ``initial_policy`` when given). In ``order="goal"`` (the default) each
+    strongly connected block is swept to ``tol`` downstream first, nearest the goal first, with
+    self-loops solved exactly, and states that reach no terminal state (gamma < 1) are solved
+    apart by exact policy iteration; ``order="index"`` sweeps all states in index order.
 
     Example:
         >>> from mazeplan import GridMDP, parse_text
@@ -31,41 +36,50 @@ class ValueIteration:
     tol: float = 1e-8
     max_iter: int = 1_000_000
     tie_tol: float = 1e-9
+    order: str = "goal"
 
     def __post_init__(self) -> None:
         check_positive("tol", self.tol)
         check_positive("max_iter", self.max_iter)
+        check_order(self.order)
 
-    def solve(self, mdp: Any, initial_values: np.ndarray | None = None) -> Solution:
-        """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP)."""
+    @property
+    def name(self) -> str:
+        """Short label for tables."""
+        return "vi" + ("-index" if self.order == "index" else "")
+
+    def solve(self, mdp: Any, initial_policy: np.ndarray | None = None,
+              initial_values: np.ndarray | None = None) -> Solution:
+        """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
         t0 = time.perf_counter()
-        prep = prepare(mdp)
-        m = prep.mdp
-        values = prep.initial_values()
-        if initial_values is not None:
-            values[prep.active] = np.asarray(initial_values, dtype=np.float64)[prep.active]
-        residuals: list[float] = []
-        converged = False
-        for i in range(int(self.max_iter)):
-            delta = _kernels.bellman_in_place(m.indptr, m.succ, m.prob, m.reward, m.discount, values, prep.active,
-                                              i % 2 == 1)
-            residuals.append(float(delta))
-            if delta < self.tol:
-                converged = True
-                break
-        if not converged:
-            warn_not_converged("value iteration", int(self.max_iter), residuals[-1])
-        policy = prep.reach.policy.copy()
-        _kernels.improve(m.indptr, m.succ, m.prob, m.reward, m.discount, values, policy, prep.active, self.tie_tol)
-        return Solution(values, prep.finish_policy(policy), len(residuals), len(residuals) + 1, np.array(residuals),
-                        converged, time.perf_counter() - t0, prep.unreachable, "vi")
+        prep = prepare(mdp, self.order)
+        cols = cl.make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
+                              as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
+                              as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
+        return self.run(prep, cols, t0, seed=initial_values is None)[0]
+
+    def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
+        """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`); ``seed``: start
+        from the start policy's values in ``"goal"`` order."""
+        cl.solve_closed(prep, cols, self.tie_tol, 10_000)
+        live = np.ones(cols.k, dtype=bool)
+        spent = cl.seed_values(prep, cols, self.tol, self.max_iter) if seed and prep.solved else 0
+        ok, history, backups, sweeps = cl.sweep(prep, cols, True, self.tol, self.max_iter, live)
+        backups += spent
+        cl.improve(prep, cols, prep.active, self.tie_tol, live)
+        backups += prep.active.size
+        residuals = [history[:sweeps[k], k].tolist() for k in range(cols.k)]
+        if not ok.all():
+            warn_not_converged("value iteration", int(self.max_iter), float(history[-1].max()))
+        return cl.solutions(prep, cols, sweeps, backups, residuals, ok, t0, self.name)
 
 
 @dataclass(frozen=True)
 class ModifiedPolicyIteration:
     """Modified policy iteration: greedy improvement, then ``sweeps_per_eval`` evaluation sweeps.
 
-    Stops when the Bellman residual max_s |max_a Q(s, a) - V(s)| falls below ``tol``.
+    Stops when the Bellman residual max_s |max_a Q(s, a) - V(s)| falls below ``tol``. ``order``
+    as for :class:`ValueIteration`.
 
     Example:
         >>> from mazeplan import GridMDP, parse_text
@@ -77,38 +91,56 @@ class ModifiedPolicyIteration:
     sweeps_per_eval: int = 20
     max_iter: int = 100_000
     tie_tol: float = 1e-9
+    order: str = "goal"
 
     def __post_init__(self) -> None:
         check_positive("tol", self.tol)
         check_positive("max_iter", self.max_iter)
+        check_order(self.order)
         if not (isinstance(self.sweeps_per_eval, int) and self.sweeps_per_eval >= 1):
             raise MazeplanError(f"sweeps_per_eval must be a positive integer, got {self.sweeps_per_eval!r}")
 
+    @property
+    def name(self) -> str:
+        """Short label for tables."""
+        return "mpi" + ("-index" if self.order == "index" else "")
+
     def solve(self, mdp: Any, initial_policy: np.ndarray | None = None,
               initial_values: np.ndarray | None = None) -> Solution:
-        """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP)."""
+        """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
         t0 = time.perf_counter()
-        prep = prepare(mdp)
-        m = prep.mdp
-        policy = prep.reach.policy.copy() if initial_policy is None else np.asarray(initial_policy, np.int64).copy()
-        values = prep.initial_values()
-        if initial_values is not None:
-            values[prep.active] = np.asarray(initial_values, dtype=np.float64)[prep.active]
-        residuals: list[float] = []
-        sweeps = 0
-        converged = False
+        prep = prepare(mdp, self.order)
+        cols = cl.make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
+                              as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
+                              as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
+        return self.run(prep, cols, t0, seed=initial_values is None)[0]
+
+    def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
+        """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`); ``seed``: start
+        from the start policy's values in ``"goal"`` order."""
+        k = cols.k
+        cl.solve_closed(prep, cols, self.tie_tol, 10_000)
+        live = np.ones(k, dtype=bool)
+        spent = cl.seed_values(prep, cols, self.tol, self.max_iter) if seed and prep.solved else 0
+        converged = np.zeros(k, dtype=bool)
+        iterations = np.zeros(k, dtype=np.int64)
+        backups = np.zeros(k, dtype=np.int64)
+        residuals: list[list[float]] = [[] for _ in range(k)]
+        backups += spent
         for _ in range(int(self.max_iter)):
-            _, residual = _kernels.improve(m.indptr, m.succ, m.prob, m.reward, m.discount, values, policy,
-                                           prep.active, self.tie_tol)
-            sweeps += 1
-            residuals.append(float(residual))
-            if residual < self.tol:
-                converged = True
+            _, residual = cl.improve(prep, cols, prep.active, self.tie_tol, live)
+            for j in np.flatnonzero(live):
+                residuals[j].append(float(residual[j]))
+            iterations[live] += 1
+            backups[live] += prep.active.size
+            done = live & (residual < self.tol)
+            converged |= done
+            live &= ~done
+            if not live.any():
                 break
-            done, _ = _kernels.evaluate_in_place(m.indptr, m.succ, m.prob, m.reward, m.discount, policy, values,
-                                                 prep.active, 0.0, self.sweeps_per_eval, True)
-            sweeps += int(done)
-        if not converged:
-            warn_not_converged("modified policy iteration", int(self.max_iter), residuals[-1])
-        return Solution(values, prep.finish_policy(policy), len(residuals), sweeps, np.array(residuals), converged,
-                        time.perf_counter() - t0, prep.unreachable, "mpi")
+            _, _, swept, _ = cl.sweep(prep, cols, False, 0.0, self.sweeps_per_eval, live)
+            backups += swept
+        if not converged.all():
+            warn_not_converged("modified policy iteration", int(self.max_iter),
+                               residuals[int(np.argmin(converged))][-1])
+        return cl.solutions(prep, cols, iterations, backups, residuals, converged, t0, self.name)

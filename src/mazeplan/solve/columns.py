@@ -1,0 +1,180 @@
+"""The solver loops, run on K value columns at once (K = 1 for a single solve).
+
+A column is one reward array and discount on the shared transitions of a :class:`Prepared`
+MDP. Each column stops by its own rule and is never touched after, so column k of a batch
+gets the same numbers as a solve of that column alone.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from mazeplan.solve import _kernels
+from mazeplan.solve.problem import Prepared
+from mazeplan.solve.solution import Solution
+
+#: Rows kept of the per-sweep residual history (later sweeps fold into the last row).
+HISTORY = 100_000
+
+
+@dataclass(eq=False)
+class Columns:
+    """The mutable state of K solves on one prepared MDP.
+
+    Attributes:
+        reward: Expected rewards of each column.  # [S, A, K] float64
+        gamma: Discount of each column.  # [K] float64
+        values: Values, updated in place.  # [S, K] float64
+        policy: Actions, updated in place.  # [S, K] int64
+    """
+
+    reward: np.ndarray  # [S, A, K]
+    gamma: np.ndarray  # [K]
+    values: np.ndarray  # [S, K]
+    policy: np.ndarray  # [S, K]
+
+    @property
+    def k(self) -> int:
+        """Number of columns K."""
+        return int(self.gamma.shape[0])
+
+
+def make_columns(prep: Prepared, reward: np.ndarray, gamma: np.ndarray, initial_policy: np.ndarray | None,
+                 initial_values: np.ndarray | None) -> Columns:
+    """Columns with the goal-directed start policy (or ``initial_policy`` [S, K], made proper where it
+    is not at gamma = 1) and zero start values (or ``initial_values`` [S, K] on the active states)."""
+    n_cols = int(gamma.shape[0])
+    values = prep.initial_values(n_cols)
+    policy = np.repeat(prep.reach.policy[:, None], n_cols, axis=1)
+    if initial_policy is not None:
+        for k in range(n_cols):
+            policy[:, k] = proper_start(prep, initial_policy[:, k])
+    if initial_values is not None:
+        values[prep.active] = initial_values[prep.active]
+        if prep.closed.size:
+            values[prep.closed] = initial_values[prep.closed]
+    return Columns(reward, gamma, values, policy)
+
+
+def proper_start(prep: Prepared, policy: np.ndarray) -> np.ndarray:
+    """``policy`` where it is valid and (gamma = 1) reaches a terminal state surely; the goal-directed
+    policy elsewhere. The mix is proper: the kept part is closed, the rest descends to it or the goal."""
+    m = prep.mdp
+    out = np.asarray(policy, dtype=np.int64).copy()
+    bad = (out < 0) | (out >= m.n_actions)
+    out[bad] = prep.reach.policy[bad]
+    if m.discount < 1.0:
+        return out
+    live = prep.reach.proper & ~m.terminal
+    pm = m.policy_matrix(np.where(live, out, -1)).tocsr()
+    # states that can reach a terminal state under the policy, then those that can reach one that cannot
+    reach = _backward_closure(pm, m.terminal)
+    doomed = _backward_closure(pm, live & ~reach)
+    fix = live & doomed
+    out[fix] = prep.reach.policy[fix]
+    return out
+
+
+def _backward_closure(p: sp.csr_matrix, seed: np.ndarray) -> np.ndarray:
+    from scipy.sparse.csgraph import breadth_first_order
+
+    n = p.shape[0]
+    if not seed.any():
+        return seed.copy()
+    graph = sp.vstack([p.T.tocsr(), sp.csr_matrix((np.ones(int(seed.sum())), (np.zeros(int(seed.sum()), int),
+                                                                                np.flatnonzero(seed))),
+                                                  shape=(1, n))]).tocsr()
+    graph = sp.hstack([graph, sp.csr_matrix((n + 1, 1))]).tocsr()
+    found = breadth_first_order(graph, n, directed=True, return_predecessors=False)
+    out = np.zeros(n + 1, dtype=bool)
+    out[found] = True
+    return out[:n]
+
+
+def sweep(prep: Prepared, cols: Columns, greedy: bool, tol: float, max_sweeps: int, live: np.ndarray
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Sweeps over the active states; returns (met tol [K], residual history [n, K], backups [K], sweeps [K])."""
+    m = prep.mdp
+    history = np.zeros((min(int(max_sweeps), HISTORY) + 1, cols.k))
+    backups = np.zeros(cols.k, dtype=np.int64)
+    sweeps = np.zeros(cols.k, dtype=np.int64)
+    ok = _kernels.sweep_blocks(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, greedy,
+                               prep.order, prep.block_ptr, float(tol), int(max_sweeps), prep.solved, live, history,
+                               backups, sweeps)
+    return ok, history[:max(int(sweeps.max(initial=0)), 1)], backups, sweeps
+
+
+def improve(prep: Prepared, cols: Columns, states: np.ndarray, tie_tol: float, live: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """Greedy improvement on ``states``; returns (changed [K], residual [K])."""
+    m = prep.mdp
+    changed = np.zeros(cols.k, dtype=np.int64)
+    residual = np.zeros(cols.k)
+    _kernels.improve(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, states,
+                     float(tie_tol), live, changed, residual)
+    return changed, residual
+
+
+def evaluate_exact(prep: Prepared, cols: Columns, states: np.ndarray, live: np.ndarray) -> None:
+    """Exact values of each live column's policy on ``states`` (others held fixed), in place:
+    one pass over the policy graph on deterministic dynamics, else a sparse direct solve."""
+    m = prep.mdp
+    if states.size == 0:
+        return
+    if prep.deterministic:
+        _kernels.evaluate_chain(m.indptr, m.succ, cols.reward, cols.gamma, cols.policy, cols.values, states, live)
+        return
+    inside = np.zeros(m.n_states, dtype=bool)
+    inside[states] = True
+    for k in np.flatnonzero(live):
+        p = m.policy_matrix(np.where(inside, cols.policy[:, k], -1)).tocsr()[states]
+        outside = cols.values[~inside, k]
+        b = cols.reward[states, cols.policy[states, k], k]
+        rest = p[:, ~inside]
+        if rest.nnz:
+            b = b + cols.gamma[k] * (rest @ np.where(np.isfinite(outside), outside, 0.0))
+        system = (sp.identity(states.size, format="csc") - cols.gamma[k] * p[:, states]).tocsc()
+        cols.values[states, k] = spla.spsolve(system, b)
+
+
+def seed_values(prep: Prepared, cols: Columns, tol: float, max_sweeps: int) -> int:
+    """Values of the current policies on the active states (``"goal"`` order, no start values given):
+    a lower bound that sweeps raise monotonically, where zeros above the true values would come
+    down only one step per sweep. Exact on deterministic dynamics, else sweeps to ``tol``.
+    Returns the state backups spent."""
+    live = np.ones(cols.k, dtype=bool)
+    if prep.deterministic:
+        evaluate_exact(prep, cols, prep.active, live)
+        return int(prep.active.size)
+    _, _, backups, _ = sweep(prep, cols, False, tol, max_sweeps, live)
+    return int(backups.max(initial=0))
+
+
+def solve_closed(prep: Prepared, cols: Columns, tie_tol: float, max_iter: int) -> int:
+    """Optimal values on the closed set (gamma < 1, ``"goal"`` order) by exact policy iteration;
+    sweeps would only converge there geometrically, at rate gamma. Returns the iterations."""
+    if prep.closed.size == 0:
+        return 0
+    live = np.ones(cols.k, dtype=bool)
+    for it in range(1, max_iter + 1):
+        evaluate_exact(prep, cols, prep.closed, live)
+        changed, _ = improve(prep, cols, prep.closed, tie_tol, live)
+        live &= changed > 0
+        if not live.any():
+            return it
+    return max_iter
+
+
+def solutions(prep: Prepared, cols: Columns, iterations: np.ndarray, backups: np.ndarray,
+              residuals: list[list[float]], converged: np.ndarray, t0: float, algorithm: str) -> list[Solution]:
+    """One :class:`Solution` per column (``seconds`` is the wall time of the whole run)."""
+    seconds = time.perf_counter() - t0
+    n = max(prep.active.size + prep.closed.size, 1)
+    return [Solution(cols.values[:, k].copy(), prep.finish_policy(cols.policy[:, k]), int(iterations[k]),
+                     int(round(backups[k] / n)), np.asarray(residuals[k], dtype=np.float64), bool(converged[k]),
+                     seconds, prep.unreachable, algorithm) for k in range(cols.k)]
