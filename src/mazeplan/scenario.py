@@ -238,10 +238,6 @@ class Scenario:
         self.reference.entry_rewards(self.maze.legend)
         self.true_dynamics.slip_by_code(self.maze.legend)
 
-    def __reduce__(self) -> tuple[Any, ...]:
-        # RewardPolicy and Dynamics hold mappingproxy fields, which do not pickle: go through JSON.
-        return (scenario_from_dict, (self.to_dict(), self.maze))
-
     @classmethod
     def default(cls, maze: Maze) -> Scenario:
         """The documented default true world on ``maze``."""

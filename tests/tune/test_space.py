@@ -6,7 +6,7 @@ from mazeplan.tune.space import DesignSpace, Knob, default_space
 
 def test_default_space_covers_the_papers_knobs():
     space = default_space()
-    assert space.size == 4320
+    assert space.size == 5600
     assert {"penalty.speed_bump", "penalty.oil", "step", "goal", "gamma", "theta"} <= set(space.names)
     gammas = dict(zip(space.names, space.knobs))["gamma"].levels
     assert min(gammas) == 0.5 and max(gammas) == 0.999

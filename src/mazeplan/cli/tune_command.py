@@ -50,12 +50,17 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     show.set_defaults(handler=study_show)
 
     b = sub.add_parser("bench-tuner", help="the tuner benchmark: speedup of each strategy over random search")
+    add_bench_arguments(b)
+    b.set_defaults(handler=bench_tuner)
+
+
+def add_bench_arguments(b: argparse.ArgumentParser) -> None:
+    """The tuner benchmark's options (``bench-tuner`` and ``bench tuner``)."""
     b.add_argument("--seeds", type=int, default=20, help="seeds per strategy and maze (default 20)")
     b.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
     b.add_argument("--cache", default="benchmarks/tuner", help="ground-truth cache folder")
     b.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON (PNG curves beside it)")
     b.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
-    b.set_defaults(handler=bench_tuner)
 
 
 def _load_scenario_data(path: str | None) -> dict[str, Any] | None:
@@ -179,7 +184,7 @@ def tune_train(args: argparse.Namespace) -> int:
             points = [space.point_at(int(j)) for j in idx]
             ev = PointEvaluator(sc, space)
             outcomes = [o for o, _ in engine.map(_call, [(ev, p) for p in points])]
-            data.append(TrainingMaze(maze, points, outcomes))
+            data.append(TrainingMaze(maze, points, outcomes, sc))
     eval_seconds = time.perf_counter() - t0
     model = train_model(data, space, seed=args.seed)
     model.info["training_evaluations"] = sum(len(d.points) for d in data)

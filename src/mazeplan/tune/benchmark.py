@@ -1,7 +1,7 @@
 """The tuner benchmark (``mazeplan bench-tuner``; ``mazeplan bench tuner`` once that exists).
 
 1. Tables (cached under ``benchmarks/tuner/``): every point of the default space on each
-   held-out test and out-of-distribution maze (the ground truth), 600 random points on each
+   held-out test and out-of-distribution maze (the ground truth), 1000 random points on each
    training maze.
 2. The ranking model is trained on the training tables (cost reported separately).
 3. Each strategy, ``seeds`` seeds, on each held-out maze, answered from the ground truth: the
@@ -30,7 +30,7 @@ from mazeplan.maze import Maze
 from mazeplan.scenario import Scenario, best_outcome, within
 from mazeplan.tune.groundtruth import LookupEvaluator, Table, evaluate_table
 from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
-from mazeplan.tune.ranking import mean_kendall_tau, ranking_levels
+from mazeplan.tune.ranking import mean_kendall_tau, ranking_levels, regret_levels
 from mazeplan.tune.space import DesignSpace, default_space
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import Study, Trial
@@ -38,7 +38,7 @@ from mazeplan.tune.study import Study, Trial
 EPSILONS = (0.01, 0.001, 0.0)
 PAPER = {"mean": 1.48, "peak": 1.82}
 CAPS = {"tpe": 200}
-TRAINING_POINTS = 600
+TRAINING_POINTS = 1000
 
 
 class _StopError(Exception):
@@ -153,6 +153,7 @@ def _maze_job(job: tuple[Maze, str, Sequence[str], int, dict[str, Any] | None]) 
     if model is not None:
         scores = model.scores(maze, [space.point_at(int(i)) for i in table.indices])
         out["kendall_tau"] = round(mean_kendall_tau(scores, ranking_levels(outcomes)), 4)
+        out["kendall_tau_regret_levels"] = round(mean_kendall_tau(scores, regret_levels(outcomes)), 4)
     return out
 
 
@@ -191,9 +192,17 @@ def summarise(per_maze: list[dict[str, Any]], test_names: Sequence[str], ood_nam
                         "geomean": round(math.exp(float(np.mean(np.log(ratios)))), 3),
                         "peak": round(max(ratios), 3), "worst": round(min(ratios), 3),
                         "per_maze": [round(r, 3) for r in ratios]}
+        # the ceiling: a strategy that always hits the target with its first evaluation
+        for e in map(str, EPSILONS):
+            ratios = [summary["mazes"][n]["random"][e]["median_evals"] for n in names]
+            out.setdefault("oracle_vs_random", {})[e] = {
+                "geomean": round(math.exp(float(np.mean(np.log(ratios)))), 3), "peak": round(max(ratios), 3),
+                "worst": round(min(ratios), 3), "per_maze": [round(r, 3) for r in ratios]}
         summary["speedup"][group] = out
-    taus = [m["kendall_tau"] for m in per_maze if "kendall_tau" in m and m["maze"] in test_names]
-    summary["kendall_tau_test_mean"] = round(float(np.mean(taus)), 4) if taus else None
+    for group, names in (("test", test_names), ("ood", ood_names)):
+        for key in ("kendall_tau", "kendall_tau_regret_levels"):
+            taus = [m[key] for m in per_maze if key in m and m["maze"] in names]
+            summary[f"{key}_{group}_mean"] = round(float(np.mean(taus)), 4) if taus else None
     return summary
 
 
@@ -261,4 +270,11 @@ def markdown_table(result: dict[str, Any]) -> str:
                 lines.append(f"| {group}: {name.replace('_', ' ')} | {float(e):g} | {v['geomean']}x | {v['peak']}x "
                              f"| {v['worst']}x |")
     lines.append(f"| paper (ordinal vs heuristics) | | {PAPER['mean']}x | {PAPER['peak']}x | |")
+    summ = result["summary"]
+    taus = ", ".join(f"{g} {summ.get(f'kendall_tau_{g}_mean')} "
+                     f"(regret levels {summ.get(f'kendall_tau_regret_levels_{g}_mean')})" for g in ("test", "ood"))
+    lines.append("")
+    lines.append(f"Kendall tau of the model's scores against the true ranking: {taus}; cross-validated on the "
+                 f"training mazes (C -> tau): {result['training']['cv_kendall_tau']}, C = {result['training']['C']}.")
+    lines.append("oracle: a strategy whose first evaluation always hits the target (the most any strategy can get).")
     return "\n".join(lines)

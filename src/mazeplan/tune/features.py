@@ -109,8 +109,9 @@ def _design_terms(t: np.ndarray) -> np.ndarray:
 def joint_features(q: np.ndarray, t: np.ndarray, kind: str = "joint") -> np.ndarray:
     """Phi(q, t) for one maze's features ``q`` [Q] and design encodings ``t`` [N, K].  # [N, F]
 
-    ``kind="joint"`` is the map described in the module docstring; ``kind="concat"`` is the
-    plain ``[q, t]`` that provably ranks every maze the same.
+    ``kind="joint"`` is the map described in the module docstring; ``kind="relative"`` is meant
+    for ``t`` = [knob encodings, :func:`context_features`] and keeps ``t``, ``t**2``, ``t_a t_b``
+    and ``t (x) q``; ``kind="concat"`` is the plain ``[q, t]`` that provably ranks every maze the same.
 
     Example:
         >>> joint_features(np.ones(2), np.zeros((3, 2))).shape
@@ -121,8 +122,78 @@ def joint_features(q: np.ndarray, t: np.ndarray, kind: str = "joint") -> np.ndar
     n = t.shape[0]
     if kind == "concat":
         return np.hstack([np.broadcast_to(q, (n, q.size)), t])
+    if kind == "relative":
+        return np.hstack([_design_terms(t), (t[:, :, None] * q[None, None, :]).reshape(n, -1)])
     if kind != "joint":
-        raise MazeplanError(f"feature map must be 'joint' or 'concat', got {kind!r}")
+        raise MazeplanError(f"feature map must be 'joint', 'relative' or 'concat', got {kind!r}")
     cross = (t[:, :, None] * q[None, None, :]).reshape(n, -1)
     cross2 = ((t**2)[:, :, None] * q[None, None, :]).reshape(n, -1)
     return np.hstack([_design_terms(t), cross, cross2])
+
+
+#: Names of :func:`context_features`, in order: each design point relative to the scenario's true world.
+CONTEXT_NAMES: tuple[str, ...] = (
+    "bump_cost_log_ratio", "bump_cost_log_ratio_abs", "oil_cost_log_ratio", "oil_cost_log_ratio_abs",
+    "wall_cost_log_ratio", "wall_cost_log_ratio_abs", "bump_slip_diff", "bump_slip_diff_abs",
+    "oil_slip_diff", "oil_slip_diff_abs", "log_horizon_per_shortest", "short_horizon",
+    "goal_signal_log10", "theta_per_signal_log10", "log_goal_per_path_cost",
+)
+_CONTEXT_TERRAINS = ("speed_bump", "oil")
+
+
+def _cost_log_ratio(step_p: float, extra_p: float, step_t: float, extra_t: float) -> float:
+    """log of (planner cost of a move with ``extra`` / its step cost) over the same for the true world."""
+    sp, st = max(-step_p, 1e-6), max(-step_t, 1e-6)
+    cp = max((sp - extra_p) / sp, 1e-3)
+    ct = max((st - extra_t) / st, 1e-3)
+    return math.log(cp / ct)
+
+
+def context_features(designs: list, scenario: object) -> np.ndarray:  # type: ignore[type-arg]
+    """Each design relative to the scenario's true world, in :data:`CONTEXT_NAMES` order.  # [N, R]
+
+    ``designs`` are :class:`~mazeplan.scenario.Design` objects and ``scenario`` a
+    :class:`~mazeplan.scenario.Scenario`: the tuner knows the world it is judged in (reference
+    rewards, true slip, horizon), so how far the planner's costs and assumed slips are from the
+    true ones, and how the planner's horizon ``1 / (1 - gamma)`` compares with the shortest path,
+    are fair features of a design point. They make "the best designs resemble the true world"
+    learnable across mazes (the ``q`` interactions then say how much each part matters where).
+
+    Example:
+        >>> from mazeplan import parse_text
+        >>> from mazeplan.rewards import RewardPolicy
+        >>> from mazeplan.scenario import Design, Scenario
+        >>> sc = Scenario.default(parse_text("S.b.\\n....\\n...G"))
+        >>> d = Design(RewardPolicy(penalty={"speed_bump": -5.0}, wall_bump=-2.0), gamma=0.99)
+        >>> r = context_features([d], sc)[0]
+        >>> float(r[CONTEXT_NAMES.index("bump_cost_log_ratio_abs")]), float(r[CONTEXT_NAMES.index("oil_slip_diff")])
+        (0.0, -0.3)
+    """
+    from mazeplan.scenario import Scenario, shortest_steps
+
+    assert isinstance(scenario, Scenario)
+    ref = scenario.reference
+    true_slip = dict(scenario.true_dynamics.slip)
+    d = max(1, shortest_steps(scenario.maze))
+    rows = []
+    for des in designs:
+        rw = des.rewards
+        out: list[float] = []
+        for name in _CONTEXT_TERRAINS:
+            f = _cost_log_ratio(rw.step, float(rw.penalty.get(name, 0.0)), ref.step, float(ref.penalty.get(name, 0.0)))
+            out += [f, abs(f)]
+        f = _cost_log_ratio(rw.step, rw.wall_bump, ref.step, ref.wall_bump)
+        out += [f, abs(f)]
+        slip = dict(des.dynamics.slip)
+        for name in _CONTEXT_TERRAINS:
+            s = float(slip.get(name, 0.0)) - float(true_slip.get(name, 0.0))
+            out += [s, abs(s)]
+        g = float(des.gamma)
+        horizon = 1e6 if g >= 1.0 else min(1e6, 1.0 / (1.0 - g))
+        lh = math.log(horizon / d)
+        signal = max(-30.0, d * math.log10(g)) if g < 1.0 else 0.0
+        path_cost = max(-rw.step, 1e-6) * d
+        out += [lh, min(lh, 0.0), signal, math.log10(des.theta) - signal,
+                math.copysign(math.log1p(abs(rw.goal) / path_cost), rw.goal)]
+        rows.append(out)
+    return np.asarray(rows, dtype=np.float64).reshape(len(designs), len(CONTEXT_NAMES))

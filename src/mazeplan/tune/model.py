@@ -19,12 +19,12 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome
-from mazeplan.tune.features import FEATURE_NAMES, joint_features, maze_features
-from mazeplan.tune.ranking import RankSVM, ranking_levels, select_c
+from mazeplan.scenario import Outcome, Scenario
+from mazeplan.tune.features import CONTEXT_NAMES, FEATURE_NAMES, context_features, joint_features, maze_features
+from mazeplan.tune.ranking import REGRET_BOUNDS, RankSVM, ranking_levels, regret_levels, select_c
 from mazeplan.tune.space import DesignSpace, Point
 
-FORMAT = "mazeplan-tuner-model/1"
+FORMAT = "mazeplan-tuner-model/2"
 DEFAULT_MODEL_FILE = "tuner_model.json"
 
 
@@ -54,25 +54,37 @@ class TunerModel:
         """Standardised maze features.  # [Q]"""
         return (maze_features(maze) - self.q_mean) / self.q_scale
 
-    def encode(self, points: Sequence[Mapping[str, float]]) -> np.ndarray:
-        """Design encodings t of ``points`` on this model's knob scales.  # [N, K]"""
+    def encode(self, points: Sequence[Mapping[str, float]], scenario: Scenario | None = None) -> np.ndarray:
+        """Design encodings t of ``points`` on this model's knob scales, followed (``kind="relative"``)
+        by their :func:`~mazeplan.tune.features.context_features` in ``scenario``.  # [N, K (+ R)]"""
         missing = set(self.space.names) - set(points[0]) if points else set()
         if missing:
             raise MazeplanError(f"the model was trained on knobs {list(self.space.names)}; "
                                 f"the points lack {sorted(missing)}")
-        return np.array([self.space.encode(p) for p in points])
+        t = np.array([self.space.encode(p) for p in points])
+        if self.kind != "relative":
+            return t
+        if scenario is None:
+            raise MazeplanError("a 'relative' tuner model needs the scenario to encode design points")
+        names = self.space.names
+        r = context_features([self.space.to_design({n: p[n] for n in names}) for p in points], scenario)
+        return np.hstack([t, r])
 
     def phi(self, q: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Phi(q, t).  # [N, F]"""
         return joint_features(q, t, self.kind)
 
-    def scores(self, maze: Maze, points: Sequence[Mapping[str, float]]) -> np.ndarray:
-        """Predicted ranking scores of ``points`` on ``maze`` (higher is better).  # [N]"""
-        return self.phi(self.maze_q(maze), self.encode(points)) @ self.coef
+    def scores(self, maze: Maze, points: Sequence[Mapping[str, float]], scenario: Scenario | None = None
+               ) -> np.ndarray:
+        """Predicted ranking scores of ``points`` on ``maze`` (higher is better; the default
+        scenario unless ``scenario`` is given).  # [N]"""
+        sc = scenario if scenario is not None else Scenario.default(maze)
+        return self.phi(self.maze_q(maze), self.encode(points, sc)) @ self.coef
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
         return {"format": FORMAT, "space": self.space.to_dict(), "features": list(FEATURE_NAMES),
+                "context": list(CONTEXT_NAMES) if self.kind == "relative" else [],
                 "q_mean": self.q_mean.tolist(), "q_scale": self.q_scale.tolist(), "coef": self.coef.tolist(),
                 "C": self.C, "kind": self.kind, "info": self.info}
 
@@ -93,7 +105,9 @@ class TunerModel:
                         str(data["kind"]), dict(data.get("info", {})))
         except (KeyError, TypeError, ValueError) as err:
             raise MazeplanError(f"{source}: broken tuner model ({err})") from None
-        k, q = len(model.space.knobs), len(FEATURE_NAMES)
+        if model.kind == "relative" and list(data.get("context", [])) != list(CONTEXT_NAMES):
+            raise MazeplanError(f"{source}: the model's design-context features differ from this version's; retrain it")
+        k, q = len(model.space.knobs) + (len(CONTEXT_NAMES) if model.kind == "relative" else 0), len(FEATURE_NAMES)
         expected = joint_features(np.zeros(q), np.zeros((1, k)), model.kind).shape[1]
         if model.coef.shape != (expected,):
             raise MazeplanError(f"{source}: the model has {model.coef.size} weights, expected {expected}")
@@ -128,6 +142,7 @@ class TrainingMaze:
     maze: Maze
     points: list[Point]
     outcomes: list[Outcome]
+    scenario: Scenario | None = None  # None: the default true world on ``maze``
 
 
 def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np.ndarray, q_scale: np.ndarray,
@@ -136,16 +151,29 @@ def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np
     xs, ys, gs = [], [], []
     for g, d in enumerate(data):
         q = (maze_features(d.maze) - q_mean) / q_scale
+        sc = d.scenario if d.scenario is not None else Scenario.default(d.maze)
         t = np.array([space.encode(p) for p in d.points])
+        if kind == "relative":
+            t = np.hstack([t, context_features([space.to_design(p) for p in d.points], sc)])
         xs.append(joint_features(q, t, kind))
         ys.append(ranking_levels(d.outcomes))
         gs.append(np.full(len(d.points), g))
     return np.vstack(xs), np.concatenate(ys), np.concatenate(gs)
 
 
-def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[float] = (10.0, 1e3, 1e5),
-                kind: str = "joint", max_pairs_per_group: int = 1500, seed: int = 0) -> TunerModel:
-    """Fit the ranking model on training mazes, C by cross-validation across mazes on Kendall tau."""
+def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[float] = (0.1, 0.3, 1.0, 3.0, 10.0),
+                kind: str = "relative", max_pairs_per_group: int = 3000, seed: int = 0, levels: str = "regret",
+                loss: str = "squared_hinge", regret_bounds: Sequence[float] = REGRET_BOUNDS) -> TunerModel:
+    """Fit the ranking model on training mazes, C by cross-validation across mazes on Kendall tau.
+
+    ``levels="regret"`` trains on :func:`~mazeplan.tune.ranking.regret_levels` (how close each
+    point comes to the maze's best), ``"ranking"`` on the full partial ranking
+    (:func:`~mazeplan.tune.ranking.ranking_levels`); ``regret_bounds`` are the regret levels'
+    bounds, ``kind`` the feature map (:func:`~mazeplan.tune.features.joint_features`), ``loss``
+    the RankSVM loss.
+    """
+    if levels not in ("regret", "ranking"):
+        raise MazeplanError(f"levels must be 'regret' or 'ranking', got {levels!r}")
     if len(data) < 2:
         raise MazeplanError(f"training needs at least 2 mazes, got {len(data)}")
     t0 = time.perf_counter()
@@ -154,10 +182,13 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
     spread = qs.std(axis=0)
     q_scale = np.where(spread > 1e-12, spread, 1.0)
     X, y, groups = training_matrix(data, space, q_mean, q_scale, kind)  # noqa: N806
-    params = {"max_pairs_per_group": max_pairs_per_group, "random_state": seed}
+    if levels == "regret":
+        y = np.concatenate([regret_levels(d.outcomes, regret_bounds) for d in data])
+    params = {"max_pairs_per_group": max_pairs_per_group, "random_state": seed, "loss": loss}
     best_c, table = select_c(X, y, groups, cs, **params)  # type: ignore[arg-type]
     svm = RankSVM(C=best_c, **params).fit(X, y, groups)  # type: ignore[arg-type]
     info = {"mazes": [d.maze.name for d in data], "points": int(len(y)), "pairs": int(svm.n_pairs_),
+            "levels": levels, "regret_bounds": list(regret_bounds), "loss": loss,
             "cv_kendall_tau": {str(c): round(t, 4) for c, t in table.items()},
             "train_kendall_tau": round(svm.score(X, y, groups), 4), "fit_seconds": round(time.perf_counter() - t0, 3)}
     return TunerModel(space, q_mean, q_scale, svm.coef_, best_c, kind, info)

@@ -88,7 +88,7 @@ def ranking_pairs(levels: np.ndarray, groups: np.ndarray, max_pairs_per_group: i
 
 
 class RankSVM(BaseEstimator):  # type: ignore[misc]
-    """Linear ranking SVM on partial rankings.
+    """Linear ranking SVM on partial rankings (hinge loss, or ``loss="squared_hinge"``).
 
     ``fit(X, y, groups)``: ``X`` [N, F] feature rows Phi(q_i, t_j), ``y`` [N] ranking levels
     (higher is better; equal levels are incomparable, see :func:`ranking_levels`), ``groups`` [N]
@@ -106,8 +106,9 @@ class RankSVM(BaseEstimator):  # type: ignore[misc]
     """
 
     def __init__(self, C: float = 1.0, max_pairs_per_group: int = 4000, max_iter: int = 3000,  # noqa: N803
-                 random_state: int = 0):
+                 random_state: int = 0, loss: str = "hinge"):
         self.C = C
+        self.loss = loss
         self.max_pairs_per_group = max_pairs_per_group
         self.max_iter = max_iter
         self.random_state = random_state
@@ -122,6 +123,8 @@ class RankSVM(BaseEstimator):  # type: ignore[misc]
                                 f"{y.shape}, {groups.shape}")
         if not self.C > 0:
             raise MazeplanError(f"RankSVM: C must be positive, got {self.C}")
+        if self.loss not in ("hinge", "squared_hinge"):
+            raise MazeplanError(f"RankSVM: loss must be 'hinge' or 'squared_hinge', got {self.loss!r}")
         pairs = ranking_pairs(y, groups, self.max_pairs_per_group, self.random_state)
         if len(pairs) == 0:
             raise MazeplanError("RankSVM.fit: no comparable pairs (every row ties or fails)")
@@ -131,7 +134,9 @@ class RankSVM(BaseEstimator):  # type: ignore[misc]
         sign = np.where(np.random.default_rng(self.random_state).random(len(diff)) < 0.5, -1.0, 1.0)
         sign[:2] = (1.0, -1.0)
         diff = diff * sign[:, None]
-        svm = LinearSVC(C=self.C / len(diff), loss="hinge", fit_intercept=False, dual=True,
+        # squared hinge: the L2-loss ranking SVM (Chapelle & Keerthi 2010), solved in the primal, much
+        # faster than the dual on many pairs
+        svm = LinearSVC(C=self.C / len(diff), loss=self.loss, fit_intercept=False, dual=self.loss == "hinge",
                         max_iter=self.max_iter, random_state=self.random_state)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ConvergenceWarning)
@@ -182,3 +187,46 @@ def select_c(X: np.ndarray, y: np.ndarray, groups: np.ndarray, cs: Sequence[floa
         table[float(c)] = float(np.mean(taus))
     best = max(table, key=lambda c: (table[c], -c))
     return best, table
+
+
+#: Relative regret bounds of :func:`regret_levels` (within 0.1 %, 1 %, 3 %, 10 %, 30 % of the best).
+REGRET_BOUNDS: tuple[float, ...] = (0.001, 0.01, 0.03, 0.1, 0.3)
+
+
+def regret_levels(outcomes: Sequence[Outcome], bounds: Sequence[float] = REGRET_BOUNDS) -> np.ndarray:
+    """Coarse levels by regret to the best outcome, higher is better.  # [N] int64
+
+    A point's level says how close it comes to the best of ``outcomes``: the best level for
+    success within ``1e-3`` of the best and true cost within ``bounds[0]``, one lower per bound
+    passed, then the other points that reach the goal, and failures at level 0. Points in one
+    level are incomparable, so the pairs of this partial ranking say only what matters when
+    searching for the best (is a point closer to it), not the order among far-off points.
+
+    Example:
+        >>> best = Outcome(1.0, -40.0, 40.0, {}, 40, True, 5, 100, 0.01)
+        >>> near = Outcome(1.0, -40.2, 40.0, {}, 40, True, 5, 100, 0.01)
+        >>> far = Outcome(1.0, -90.0, 90.0, {}, 90, True, 5, 100, 0.01)
+        >>> fail = Outcome(0.0, -90.0, 90.0, {}, 9, False, 5, 100, 0.01)
+        >>> regret_levels([best, near, far, fail]).tolist()
+        [7, 6, 2, 0]
+    """
+    from mazeplan.scenario import best_outcome, within
+
+    n = len(outcomes)
+    levels = np.zeros(n, dtype=np.int64)
+    if n == 0 or all(o.failed for o in outcomes):
+        return levels
+    best = best_outcome(list(outcomes))
+    top = len(bounds) + 2
+    for i, o in enumerate(outcomes):
+        if o.failed:
+            continue
+        level = 1
+        for k, eps in enumerate(bounds):
+            if within(o, best, eps):
+                level = top - k
+                break
+        else:
+            level = 1 if o.success_probability < best.success_probability - SUCCESS_TOL else 2
+        levels[i] = level
+    return levels

@@ -5,9 +5,12 @@ Knob names: ``step``, ``goal``, ``wall_bump`` (the planner's rewards), ``penalty
 ``slip.<terrain>`` (the slip the planner *assumes* on that terrain; the planner is otherwise
 deterministic). A knob left out of the space keeps its default value (:data:`KNOB_DEFAULTS`).
 
-The default space (:func:`default_space`) has 4320 points: speed-bump and oil penalties in
-{0, -1, -2, -4, -8, -16}, goal reward in {10, 100, 1000}, wall bump in {-1, -10}, gamma in
-{0.5, 0.8, 0.95, 0.99, 0.999}, theta in {1e-2, 1e-4}, assumed oil slip in {0, 0.3}, step -1.
+The default space (:func:`default_space`) has 5600 points: speed-bump penalty in
+{0, -1, -2, -3, -4, -5, -7, -10, -20, -50}, oil penalty in {0, -1, -3, -8, -20}, goal reward in
+{10, 1000}, wall bump in {-1, -10}, gamma in {0.5, 0.8, 0.9, 0.95, 0.99, 0.995, 0.999}, theta in
+{1e-2, 1e-4}, assumed oil slip in {0, 0.3}, step -1. A user who does not know the true costs
+searches a wide range of each knob, so only a few per cent of the points are within 1 % of the
+best on a maze where terrain forces trade-offs.
 """
 
 from __future__ import annotations
@@ -250,15 +253,14 @@ class DesignSpace:
 
 
 def default_space() -> DesignSpace:
-    """The default discrete space (4320 points; see the module docstring)."""
-    penalties = (0.0, -1.0, -2.0, -4.0, -8.0, -16.0)
+    """The default discrete space (5600 points; see the module docstring)."""
     return DesignSpace([
         Knob("step", (-1.0,)),
-        Knob("goal", (10.0, 100.0, 1000.0)),
+        Knob("goal", (10.0, 1000.0)),
         Knob("wall_bump", (-1.0, -10.0)),
-        Knob("penalty.speed_bump", penalties),
-        Knob("penalty.oil", penalties),
-        Knob("gamma", (0.5, 0.8, 0.95, 0.99, 0.999)),
+        Knob("penalty.speed_bump", (0.0, -1.0, -2.0, -3.0, -4.0, -5.0, -7.0, -10.0, -20.0, -50.0)),
+        Knob("penalty.oil", (0.0, -1.0, -3.0, -8.0, -20.0)),
+        Knob("gamma", (0.5, 0.8, 0.9, 0.95, 0.99, 0.995, 0.999)),
         Knob("theta", (1e-2, 1e-4)),
         Knob("slip.oil", (0.0, 0.3)),
     ])

@@ -172,7 +172,7 @@ class Study:
         limit = budget if budget is not None else self.space.size
         stored = {t.number: t for t in self.store.trials(self.study_id)} if self.store else {}
         t_start = time.perf_counter()
-        self.strategy.start(self.space, self.scenario.maze, self.seed)
+        self.strategy.start(self.space, self.scenario.maze, self.seed, self.scenario)
         result = StudyResult(resumed=len(stored))
         cache: dict[str, Outcome] = {}
         from tqdm import tqdm

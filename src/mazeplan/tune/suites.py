@@ -4,6 +4,11 @@ mazes, all 25 x 25, generated from fixed seeds (so the suites never change).
 Training and test mazes come from ``multi_modal`` (varied wall, bump and oil fractions) and
 ``multi_lane`` (3 to 5 lanes, lane width 1 or 2, random bump counts per lane); the
 out-of-distribution mazes are ``perfect`` mazes and ``rooms`` with speed bumps and oil.
+
+Terrain is dense (multi_modal: bumps 12-28 %, oil 8-20 % of inner cells; out-of-distribution:
+15 % bumps, 12 % oil): with the sparse terrain of the first version (3-12 %) a clean shortest
+path usually existed and three quarters of all design points were optimal, so there was nothing
+to tune. The ranges were set once for every suite alike, before any strategy was run on them.
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ def _multi_modal(seed: int) -> Maze:
 
     rng = np.random.default_rng([seed, 1])
     return multi_modal(SIZE, SIZE, seed=seed, wall_fraction=float(rng.uniform(0.1, 0.3)),
-                       bump_fraction=float(rng.uniform(0.03, 0.12)), oil_fraction=float(rng.uniform(0.03, 0.12)))
+                       bump_fraction=float(rng.uniform(0.12, 0.28)), oil_fraction=float(rng.uniform(0.08, 0.2)))
 
 
 def _multi_lane(seed: int) -> Maze:
@@ -48,7 +53,7 @@ def ood_mazes() -> list[Maze]:
     """4 out-of-distribution mazes: 2 perfect (corridor width 1 and 2), 2 rooms, with bumps and oil."""
     from mazeplan.generate import perfect, rooms
 
-    return [perfect(SIZE, SIZE, corridor_width=1, seed=300, bump_fraction=0.06, oil_fraction=0.06),
-            perfect(SIZE, SIZE, corridor_width=2, seed=301, bump_fraction=0.06, oil_fraction=0.06),
-            rooms(SIZE, SIZE, room_size=5, seed=302, bump_fraction=0.06, oil_fraction=0.06),
-            rooms(SIZE, SIZE, room_size=7, seed=303, bump_fraction=0.06, oil_fraction=0.06)]
+    return [perfect(SIZE, SIZE, corridor_width=1, seed=300, bump_fraction=0.15, oil_fraction=0.12),
+            perfect(SIZE, SIZE, corridor_width=2, seed=301, bump_fraction=0.15, oil_fraction=0.12),
+            rooms(SIZE, SIZE, room_size=5, seed=302, bump_fraction=0.15, oil_fraction=0.12),
+            rooms(SIZE, SIZE, room_size=7, seed=303, bump_fraction=0.15, oil_fraction=0.12)]

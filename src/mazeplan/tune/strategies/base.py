@@ -5,7 +5,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome
+from mazeplan.scenario import Outcome, Scenario
 from mazeplan.tune.space import DesignSpace, Point
 
 
@@ -19,11 +19,12 @@ class Strategy(ABC):
 
     name = "strategy"
 
-    def start(self, space: DesignSpace, maze: Maze, seed: int) -> None:
-        """Prepare for a search of ``space`` on ``maze``."""
+    def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
+        """Prepare for a search of ``space`` on ``maze`` judged in ``scenario`` (None: the default true world)."""
         self.space = space
         self.maze = maze
         self.seed = seed
+        self.scenario = scenario if scenario is not None else Scenario.default(maze)
 
     @abstractmethod
     def ask(self) -> Point | None:

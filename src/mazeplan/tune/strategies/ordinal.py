@@ -1,12 +1,15 @@
 """The paper's strategy: rank every candidate with the trained ordinal model, evaluate in order.
 
 On a new maze: score every candidate point (all points of a discrete space, else a seeded pool)
-with the trained model; propose the best-scored point not yet proposed; after each told result,
-refit a small ranking SVM on this maze's own partial ranking over [global score, design terms],
-whose scores then order the remaining candidates. A share ``explore`` of the proposals (chosen
-by a seeded coin per proposal number) is a uniformly random unproposed candidate; when the
-global model ranks this maze's results badly (Kendall tau below 0.1 after 8 results) the share
-rises to ``explore_unlike``, so that a maze unlike the training ones is searched nearly at random.
+with the trained model, in the study's scenario (a ``relative`` model sees each point relative
+to the true world). The first proposal is the model's top pick. After that, a share ``explore``
+of the proposals (a seeded coin per proposal number) is the next point of a seeded random
+permutation of the candidates, the others the best-scored unproposed point. Once ``refit_after``
+results are in, a small ranking SVM is refitted on this maze's own partial ranking over
+[global score, design terms] and its scores (standardised) are added to the global ones, with a
+weight that grows with the number of results. The model is checked against the maze's own
+ranking (in-maze Kendall tau of the global scores): below ``unlike_tau`` the exploration share
+rises to ``explore_unlike``, so a maze unlike the training ones is searched nearly at random.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome
+from mazeplan.scenario import Outcome, Scenario
 from mazeplan.tune.features import _design_terms
 from mazeplan.tune.model import TunerModel, default_model
 from mazeplan.tune.ranking import RankSVM, mean_kendall_tau, ranking_levels
@@ -33,21 +36,27 @@ class OrdinalSearch(Strategy):
         refit: Whether to refit on this maze's own results.
         pool: Candidates drawn from a space with continuous knobs.
         local_c: C of the per-maze refit.
+        refit_after: Results needed before the first refit (and before the in-maze tau check).
+        unlike_tau: In-maze Kendall tau of the global model below which the maze counts as unlike.
     """
 
     name = "ordinal"
 
-    def __init__(self, model: TunerModel | None = None, explore: float = 0.1, explore_unlike: float = 0.5,
-                 refit: bool = True, pool: int = 4096, local_c: float = 10.0):
+    def __init__(self, model: TunerModel | None = None, explore: float = 0.5, explore_unlike: float = 0.8,
+                 refit: bool = True, pool: int = 4096, local_c: float = 10.0, refit_after: int = 8,
+                 unlike_tau: float = 0.1):
         for what, v in (("explore", explore), ("explore_unlike", explore_unlike)):
             if not 0.0 <= v <= 1.0:
                 raise MazeplanError(f"{what} must be in [0, 1], got {v}")
+        if refit_after < 2:
+            raise MazeplanError(f"refit_after must be at least 2, got {refit_after}")
         self.model = model
         self.explore, self.explore_unlike = explore, explore_unlike
         self.refit, self.pool, self.local_c = refit, pool, local_c
+        self.refit_after, self.unlike_tau = refit_after, unlike_tau
 
-    def start(self, space: DesignSpace, maze: Maze, seed: int) -> None:
-        super().start(space, maze, seed)
+    def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
+        super().start(space, maze, seed, scenario)
         model = self.model or default_model()
         if set(model.space.names) != set(space.names):
             raise MazeplanError(f"the model was trained on knobs {list(model.space.names)}, "
@@ -59,12 +68,14 @@ class OrdinalSearch(Strategy):
             rng = np.random.default_rng([seed, 7])
             self._cands = [space.sample(rng) for _ in range(self.pool)]
         self._index = {space.key(p): i for i, p in enumerate(self._cands)}
-        t = model.encode(self._cands)
-        glob = model.phi(model.maze_q(maze), t) @ model.coef
+        u = model.encode(self._cands, self.scenario)
+        glob = model.phi(model.maze_q(maze), u) @ model.coef
         self._global = (glob - glob.mean()) / (glob.std() or 1.0)
-        self._local_x = np.hstack([self._global[:, None], _design_terms(t)])
+        self._local_x = np.hstack([self._global[:, None], _design_terms(u[:, : len(space.knobs)])])
         self._scores = self._global.copy()
         self._open = np.ones(len(self._cands), dtype=bool)
+        self._random_order = np.random.default_rng([seed, 13]).permutation(len(self._cands))
+        self._random_next = 0
         self._seen: list[int] = []
         self._outcomes: list[Outcome] = []
         self._fitted_at = 0
@@ -76,12 +87,15 @@ class OrdinalSearch(Strategy):
             return None
         self._update()
         coin = np.random.default_rng([self.seed, self._asked, 11])
-        self._asked += 1
         share = self.explore_unlike if self._unlike else self.explore
-        open_idx = np.flatnonzero(self._open)
-        if coin.random() < share:
-            i = int(open_idx[coin.integers(open_idx.size)])
+        explore = self._asked > 0 and coin.random() < share
+        self._asked += 1
+        if explore:
+            while not self._open[self._random_order[self._random_next]]:
+                self._random_next += 1
+            i = int(self._random_order[self._random_next])
         else:
+            open_idx = np.flatnonzero(self._open)
             i = int(open_idx[np.argmax(self._scores[open_idx])])
         self._open[i] = False
         return dict(self._cands[i])
@@ -96,7 +110,7 @@ class OrdinalSearch(Strategy):
 
     def _update(self) -> None:
         n = len(self._seen)
-        if not self.refit or n < 3 or n == self._fitted_at:
+        if not self.refit or n < self.refit_after or n == self._fitted_at:
             return
         if n > 64 and n < self._fitted_at * 1.1:  # past 64 results, refit every 10 % more
             return
@@ -105,9 +119,10 @@ class OrdinalSearch(Strategy):
         if np.unique(y).size < 2:
             return
         rows = np.array(self._seen)
-        if n >= 8:
-            self._unlike = mean_kendall_tau(self._global[rows], y) < 0.1
-        local = RankSVM(C=self.local_c, max_pairs_per_group=2000, random_state=self.seed)
+        self._unlike = mean_kendall_tau(self._global[rows], y) < self.unlike_tau
+        local = RankSVM(C=self.local_c, max_pairs_per_group=2000, random_state=self.seed, loss="squared_hinge")
         local.fit(self._local_x[rows], y)
         s = self._local_x @ local.coef_
-        self._scores = (s - s.mean()) / (s.std() or 1.0)
+        s = (s - s.mean()) / (s.std() or 1.0)
+        weight = n / (n + 2.0 * self.refit_after)
+        self._scores = (1.0 - weight) * self._global + weight * s

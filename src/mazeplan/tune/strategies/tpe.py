@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome
+from mazeplan.scenario import Outcome, Scenario
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.strategies.base import Strategy
 
@@ -21,10 +21,10 @@ class TPESearch(Strategy):
     def __init__(self, n_startup_trials: int = 10):
         self.n_startup_trials = n_startup_trials
 
-    def start(self, space: DesignSpace, maze: Maze, seed: int) -> None:
+    def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
         import optuna
 
-        super().start(space, maze, seed)
+        super().start(space, maze, seed, scenario)
         optuna.logging.set_verbosity(optuna.logging.WARNING)
         sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=self.n_startup_trials)
         self._study = optuna.create_study(direction="minimize", sampler=sampler)

@@ -1,0 +1,106 @@
+"""The scenario-relative ranking model, regret levels, and the ordinal strategy built on them."""
+
+import numpy as np
+import pytest
+
+from mazeplan import MazeplanError, parse_text
+from mazeplan.rewards import RewardPolicy
+from mazeplan.scenario import Design, Outcome, Scenario
+from mazeplan.tune.engines import InlineEngine, LocalEngine
+from mazeplan.tune.features import CONTEXT_NAMES, context_features
+from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
+from mazeplan.tune.ranking import ranking_pairs, regret_levels
+from mazeplan.tune.strategies import make_strategy
+from mazeplan.tune.strategies.base import Strategy
+from mazeplan.tune.study import PointEvaluator, Study
+
+OTHER = "S..b....\n.#.#.##.\n.o..b...\n.#o#.#b.\n...b..oG"
+
+
+def out(sp, cost):
+    return Outcome(sp, -cost, cost, {}, 1, sp > 0, 1, 10, 0.0)
+
+
+def test_context_features_are_zero_at_the_true_world(maze):
+    sc = Scenario.default(maze)
+    ref = sc.reference
+    mirror = Design(RewardPolicy(step=ref.step, goal=5.0, wall_bump=ref.wall_bump, penalty=dict(ref.penalty)),
+                    gamma=0.999, dynamics=sc.true_dynamics)
+    r = dict(zip(CONTEXT_NAMES, context_features([mirror], sc)[0]))
+    for name in ("bump_cost_log_ratio_abs", "oil_cost_log_ratio_abs", "wall_cost_log_ratio_abs", "oil_slip_diff_abs"):
+        assert r[name] == pytest.approx(0.0, abs=1e-12)
+    far = Design(RewardPolicy(penalty={"speed_bump": -50.0}), gamma=0.5)
+    r2 = dict(zip(CONTEXT_NAMES, context_features([far], sc)[0]))
+    assert r2["bump_cost_log_ratio"] > 0 and r2["oil_slip_diff"] == pytest.approx(-0.3)
+    assert r2["short_horizon"] < 0 == r["short_horizon"]
+
+
+def test_regret_levels_only_compare_what_matters():
+    outs = [out(1.0, 40.0), out(1.0, 40.0), out(1.0, 40.3), out(1.0, 90.0), out(1.0, 95.0), out(0.0, 5.0),
+            out(0.0, 50.0), out(0.5, 41.0)]
+    y = regret_levels(outs)
+    assert y[0] == y[1] > y[2] > y[3] == y[4] > y[7] > y[5] == y[6] == 0
+    pairs = {tuple(p) for p in ranking_pairs(y, np.zeros(len(y), int))}
+    assert (3, 4) not in pairs and (4, 3) not in pairs and (5, 6) not in pairs and (0, 2) in pairs
+    assert regret_levels([out(0.0, 1.0)]).tolist() == [0]
+
+
+@pytest.fixture(scope="module")
+def relative_model():
+    from tests.tune.conftest import MAZE_TEXT
+
+    from mazeplan.tune.space import DesignSpace, Knob
+
+    space = DesignSpace([Knob("penalty.speed_bump", (0.0, -2.0, -8.0)), Knob("penalty.oil", (0.0, -4.0)),
+                         Knob("gamma", (0.5, 0.9, 0.99)), Knob("slip.oil", (0.0, 0.3))])
+    data = []
+    for text in (MAZE_TEXT, OTHER):
+        m = parse_text(text)
+        sc = Scenario.default(m)
+        points = list(space.points())
+        data.append(TrainingMaze(m, points, [PointEvaluator(sc, space)(p) for p in points], sc))
+    return train_model(data, space, cs=(1.0,))
+
+
+def test_relative_model_round_trips_and_needs_the_scenario(tmp_path, relative_model, maze):
+    assert relative_model.kind == "relative" and relative_model.info["levels"] == "regret"
+    path = tmp_path / "m.json"
+    relative_model.save(path)
+    back = TunerModel.load(path)
+    points = list(relative_model.space.points())
+    assert np.allclose(back.scores(maze, points), relative_model.scores(maze, points))
+    with pytest.raises(MazeplanError, match="needs the scenario"):
+        back.encode(points)
+    other_world = Scenario(maze, reference=RewardPolicy(step=-1.0, wall_bump=-2.0, penalty={"speed_bump": -40.0}))
+    assert not np.allclose(back.scores(maze, points, other_world), back.scores(maze, points))
+
+
+def test_ordinal_first_pick_is_the_models_top_and_engines_agree(relative_model, maze):
+    space = relative_model.space
+    scores = relative_model.scores(maze, list(space.points()))
+    runs = []
+    for engine in (InlineEngine(), LocalEngine(workers=2)):
+        try:
+            strat = make_strategy("ordinal", model=relative_model, explore=0.5)
+            runs.append(Study(Scenario.default(maze), space, strat, seed=4, engine=engine, batch=3).run(budget=10))
+        finally:
+            engine.close()
+    first = [t.point for t in runs[0].trials]
+    assert first == [t.point for t in runs[1].trials]
+    assert space.index_of(first[0]) == int(np.argmax(scores))
+    assert len({space.key(p) for p in first}) == len(first)
+
+
+def test_study_gives_the_strategy_its_scenario(maze, small_space):
+    seen = {}
+
+    class Probe(Strategy):
+        def start(self, space, maze, seed, scenario=None):
+            super().start(space, maze, seed, scenario)
+            seen["horizon"] = self.scenario.horizon
+
+        def ask(self):
+            return None
+
+    Study(Scenario(maze, horizon=33), small_space, Probe()).run(budget=1)
+    assert seen["horizon"] == 33
