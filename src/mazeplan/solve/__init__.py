@@ -1,5 +1,6 @@
 """Solvers: frozen configs whose ``solve(mdp)`` returns a :class:`Solution`."""
 
+from mazeplan.solve.batch import solve_batch
 from mazeplan.solve.evaluation import evaluate_policy
 from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.problem import ConvergenceWarning
@@ -7,4 +8,4 @@ from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ModifiedPolicyIteration, ValueIteration
 
 __all__ = ["ConvergenceWarning", "ModifiedPolicyIteration", "PolicyIteration", "Solution", "ValueIteration",
-           "evaluate_policy"]
+           "evaluate_policy", "solve_batch"]

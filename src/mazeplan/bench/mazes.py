@@ -1,0 +1,77 @@
+"""The benchmark's mazes and cases (seeded, built directly from numpy so they never change)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mazeplan.dynamics import Dynamics
+from mazeplan.maze import Maze
+from mazeplan.mdp.grid import GridMDP
+from mazeplan.rewards import RewardPolicy
+
+
+def random_maze(size: int, wall_fraction: float = 0.25, oil_fraction: float = 0.0, seed: int = 0) -> Maze:
+    """A size x size grid with random walls (and oil), start at the top left, goal at the bottom right.
+
+    Example:
+        >>> random_maze(8).shape
+        (8, 8)
+    """
+    rng = np.random.default_rng(seed)
+    u = rng.random((size, size))
+    terrain = np.zeros((size, size), dtype=np.int8)
+    terrain[u < wall_fraction] = 1
+    terrain[(u >= wall_fraction) & (u < wall_fraction + oil_fraction)] = 3
+    terrain[0, 0] = terrain[-1, -1] = 0
+    return Maze(terrain, (0, 0), (size - 1, size - 1), name=f"random{size}")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One benchmark problem.
+
+    Attributes:
+        size: Side of the square grid.
+        kind: ``"det"`` (deterministic), ``"slip"`` (slip on every free cell) or ``"oil"``
+            (10% oil cells with slip, the rest deterministic).
+        gamma: Discount.
+        tol: Tolerance of every solver.
+        slip: Slip probability where there is slip.
+    """
+
+    size: int
+    kind: str
+    gamma: float
+    tol: float
+    slip: float = 0.1
+
+    @property
+    def label(self) -> str:
+        """Short name, e.g. ``512-slip-g0.99``."""
+        return f"{self.size}-{self.kind}-g{self.gamma:g}"
+
+    def maze(self) -> Maze:
+        """The maze."""
+        return random_maze(self.size, oil_fraction=0.1 if self.kind == "oil" else 0.0)
+
+    def mdp(self) -> GridMDP:
+        """The grid MDP: step reward -1 per move, goal +200, wall bump -1, oil -5."""
+        slip = {"free": self.slip} if self.kind == "slip" else {"oil": self.slip} if self.kind == "oil" else {}
+        return GridMDP(self.maze(), RewardPolicy(), Dynamics(slip=slip, deterministic_all=True), self.gamma)
+
+
+def default_cases(sizes: list[int]) -> list[Case]:
+    """The cases of the issue: deterministic at gamma 1 and 0.99, slip 0.1 at gamma 0.99 (tol 1e-8);
+    at 2048 and above, slip on oil cells, tol 1e-6."""
+    cases = []
+    for n in sizes:
+        if n >= 2048:
+            cases.append(Case(n, "oil", 0.99, 1e-6, slip=0.2))
+            cases.append(Case(n, "det", 1.0, 1e-6))
+            continue
+        cases.append(Case(n, "det", 1.0, 1e-8))
+        cases.append(Case(n, "det", 0.99, 1e-8))
+        cases.append(Case(n, "slip", 0.99, 1e-8))
+    return cases

@@ -1,0 +1,31 @@
+"""``mazeplan bench SUITE``: benchmark suites, registered by name.
+
+A suite is a module with ``add_arguments(parser)`` and ``run(args) -> exit code``. Add one by
+one line in :data:`SUITES` (name -> module path); it is imported only when run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+
+#: Suite name -> module providing ``add_arguments`` and ``run``.
+SUITES: dict[str, str] = {
+    "solvers": "mazeplan.bench.solvers",
+    "tuner": "mazeplan.tune.bench_suite",
+}
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add ``bench`` with one sub-parser per suite."""
+    p = sub.add_parser("bench", help="run a benchmark suite (" + ", ".join(SUITES) + ")")
+    suites = p.add_subparsers(dest="suite", required=True, metavar="SUITE")
+    for name, module in SUITES.items():
+        sp = suites.add_parser(name, help=f"the {name} benchmark")
+        importlib.import_module(module).add_arguments(sp)
+        sp.set_defaults(handler=bench, suite_module=module)
+
+
+def bench(args: argparse.Namespace) -> int:
+    """Run the chosen suite."""
+    return int(importlib.import_module(args.suite_module).run(args))

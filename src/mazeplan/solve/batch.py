@@ -1,0 +1,128 @@
+"""Solve one maze under many reward policies and discounts in one call, sharing the model.
+
+The transitions, the reachability analysis and the sweep order are built once; the kernels
+then sweep all K value columns together, so each successor lookup serves every column. Each
+column keeps its own stopping rule, so column k equals a separate solve of that design point
+(the same arithmetic; the tests check it).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from mazeplan.errors import MazeplanError
+from mazeplan.mdp.compact import CompactMDP, check_discount
+from mazeplan.rewards import RewardPolicy
+from mazeplan.solve import columns as cl
+from mazeplan.solve.problem import as_compact, prepare
+from mazeplan.solve.solution import Solution
+from mazeplan.solve.value_iteration import ValueIteration
+
+
+def solve_batch(mdp: Any, rewards: Sequence[RewardPolicy | np.ndarray] | None = None,
+                gammas: float | Sequence[float] | None = None, solver: Any = None,
+                initial_policy: np.ndarray | None = None, initial_values: np.ndarray | None = None) -> list[Solution]:
+    """Solve K design points (reward policy, gamma) of one MDP together.
+
+    Args:
+        mdp: A GridMDP (``rewards`` may then be RewardPolicy objects), or a TabularMDP/CompactMDP
+            (``rewards`` as [S, A] arrays).
+        rewards: K reward policies or [S, A] expected-reward arrays (default: the MDP's own, once
+            per gamma).
+        gammas: One discount for all, or K of them (default: the MDP's).
+        solver: A :class:`~mazeplan.solve.ValueIteration` (default, ``order="goal"``),
+            :class:`~mazeplan.solve.ModifiedPolicyIteration` or
+            :class:`~mazeplan.solve.PolicyIteration`; its settings apply to every column.
+        initial_policy: Warm start, [K, S] actions (or [S] for all).
+        initial_values: Warm start, [K, S] values (or [S] for all).
+
+    Returns:
+        K solutions, in input order (``seconds`` is the wall time of the whole batch).
+
+    Example:
+        >>> from mazeplan import GridMDP, RewardPolicy, parse_text
+        >>> mdp = GridMDP(parse_text("S.b.\\n....\\n...G"), gamma=0.95)
+        >>> sols = solve_batch(mdp, [RewardPolicy.low_penalty(), RewardPolicy.high_penalty()], gammas=[0.9, 0.99])
+        >>> [s.converged for s in sols]
+        [True, True]
+    """
+    t0 = time.perf_counter()
+    chosen = solver or ValueIteration()
+    base = as_compact(mdp)
+    arrays = _reward_arrays(mdp, base, rewards)
+    discounts = _discounts(base, gammas, len(arrays))
+    if len(arrays) == 1 and len(discounts) > 1:
+        arrays = arrays * len(discounts)
+    if len(arrays) != len(discounts):
+        raise MazeplanError(f"got {len(arrays)} reward policies but {len(discounts)} gammas")
+    k_all = len(arrays)
+    pol = _per_column(initial_policy, k_all, base.n_states, "initial_policy", np.int64)
+    val = _per_column(initial_values, k_all, base.n_states, "initial_values", np.float64)
+    out: list[Solution | None] = [None] * k_all
+    # gamma = 1 and gamma < 1 need different state sets: one shared preparation per group
+    for group in (np.flatnonzero(np.array(discounts) == 1.0), np.flatnonzero(np.array(discounts) < 1.0)):
+        if group.size == 0:
+            continue
+        g0 = float(discounts[group[0]])
+        first = CompactMDP(base.indptr, base.succ, base.prob, arrays[group[0]], base.terminal, g0)
+        prep = prepare(first, chosen.order)
+        reward = np.ascontiguousarray(np.stack([arrays[j] for j in group], axis=2))
+        cols = cl.make_columns(prep, reward, np.array([discounts[j] for j in group]),
+                               None if pol is None else np.ascontiguousarray(pol[group].T),
+                               None if val is None else np.ascontiguousarray(val[group].T))
+        kwargs = {} if isinstance(chosen, _no_seed()) else {"seed": val is None}
+        for j, sol in zip(group, chosen.run(prep, cols, t0, **kwargs)):
+            out[int(j)] = sol
+    return [s for s in out if s is not None]
+
+
+def _no_seed() -> type:
+    from mazeplan.solve.policy_iteration import PolicyIteration
+
+    return PolicyIteration
+
+
+def _reward_arrays(mdp: Any, base: CompactMDP, rewards: Sequence[Any] | None) -> list[np.ndarray]:
+    if rewards is None:
+        return [base.reward]
+    if len(rewards) == 0:
+        raise MazeplanError("solve_batch needs at least one reward policy")
+    arrays = []
+    for i, r in enumerate(rewards):
+        if isinstance(r, RewardPolicy):
+            if not hasattr(mdp, "expected_rewards"):
+                raise MazeplanError("RewardPolicy rewards need a GridMDP; pass [S, A] arrays for other MDPs")
+            arr = mdp.expected_rewards(r)
+        else:
+            arr = np.asarray(r, dtype=np.float64)
+            if arr.shape != base.reward.shape:
+                raise MazeplanError(f"rewards[{i}] must have shape [S, A] = {base.reward.shape}, got {arr.shape}")
+            arr = arr.copy()
+            arr[base.terminal] = 0.0
+        if not np.all(np.isfinite(arr)):
+            raise MazeplanError(f"rewards[{i}] must be finite numbers")
+        arrays.append(np.ascontiguousarray(arr))
+    return arrays
+
+
+def _discounts(base: CompactMDP, gammas: float | Sequence[float] | None, k: int) -> list[float]:
+    if gammas is None:
+        return [base.discount] * k
+    if isinstance(gammas, (int, float)):
+        return [check_discount(gammas)] * k
+    return [check_discount(g) for g in gammas]
+
+
+def _per_column(x: np.ndarray | None, k: int, n_states: int, what: str, dtype: type) -> np.ndarray | None:
+    if x is None:
+        return None
+    arr: np.ndarray = np.asarray(x, dtype=dtype)
+    if arr.shape == (n_states,):
+        arr = np.repeat(arr[None], k, axis=0)
+    if arr.shape != (k, n_states):
+        raise MazeplanError(f"{what} must have shape [K, S] = ({k}, {n_states}) or [S], got {arr.shape}")
+    return arr
