@@ -34,6 +34,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--repeat", type=int, default=3, help="timed runs per entrant below 1024 (median reported)")
     p.add_argument("--timeout", type=float, default=600.0, help="seconds per entrant and case")
     p.add_argument("--peer-max-size", type=int, default=512, help="largest size the peers are run at")
+    p.add_argument("--toolbox-max-size", type=int, default=128,
+                   help="largest size pymdptoolbox and mdptoolbox-hiive are run at (they build dense checks)")
     p.add_argument("--paper-max-size", type=int, default=1024, help="largest size the paper's PI is run at")
     p.add_argument("--only", nargs="+", help="run only these entrants")
     p.add_argument("--out", default="benchmarks/results", help="folder for solvers.json and solvers.png")
@@ -109,6 +111,8 @@ def skip_reason(name: str, case: Case, n_states: int, args: argparse.Namespace) 
         if name == "pi-paper" and case.size > args.paper_max_size:
             return f"paper's PI run up to {args.paper_max_size} (--paper-max-size)"
         return None
+    if name.split("-")[0] in ("pymdptoolbox", "hiive") and case.size > args.toolbox_max_size:
+        return f"toolboxes run up to {args.toolbox_max_size} (--toolbox-max-size)"
     if name != "bfs-bound" and case.size > args.peer_max_size:
         return f"peers run up to {args.peer_max_size} (--peer-max-size)"
     return why_not(name, case, n_states)

@@ -1,0 +1,68 @@
+"""solve_batch: K design points in one call equal K separate solves."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mazeplan import GridMDP, MazeplanError, ModifiedPolicyIteration, PolicyIteration, RewardPolicy, ValueIteration
+from mazeplan.solve import solve_batch
+
+from .strategies import grid_mdps
+
+SOLVERS = [ValueIteration(tol=1e-9), ModifiedPolicyIteration(tol=1e-9), PolicyIteration(theta=1e-9, order="goal"),
+           PolicyIteration(evaluation="exact", order="goal"), PolicyIteration(theta=1e-9)]
+
+
+def _points(seed: int, k: int) -> tuple[list[RewardPolicy], list[float]]:
+    rng = np.random.default_rng(seed)
+    rewards = [RewardPolicy(step=-1.0, goal=float(rng.choice([0.0, 100.0, 200.0])), wall_bump=-1.0,
+                            penalty={"speed_bump": float(-rng.integers(0, 10)), "oil": float(-rng.integers(0, 5))})
+               for _ in range(k)]
+    gammas = [float(rng.choice([0.9, 0.95, 1.0])) for _ in range(k)]
+    return rewards, gammas
+
+
+@settings(max_examples=30, deadline=None)
+@given(grid_mdps(), st.sampled_from(range(len(SOLVERS))), st.integers(1, 5), st.integers(0, 999))
+def test_batch_equals_separate_solves_from_the_same_start(mdp: GridMDP, which: int, k: int, seed: int) -> None:
+    """Same start policy: every column does the same arithmetic as its own solve."""
+    solver = SOLVERS[which]
+    rewards, gammas = _points(seed, k)
+    start = np.random.default_rng(seed).integers(0, mdp.n_actions, size=mdp.n_states)
+    batch = solve_batch(mdp, rewards, gammas, solver, initial_policy=start)
+    for sol, r, g in zip(batch, rewards, gammas):
+        alone = solver.solve(mdp.compact(r, g), initial_policy=start)
+        fin = np.isfinite(alone.values)
+        assert (np.isfinite(sol.values) == fin).all()
+        np.testing.assert_allclose(sol.values[fin], alone.values[fin], rtol=1e-12, atol=1e-9)
+        assert (sol.policy == alone.policy).all()
+        assert sol.converged == alone.converged and sol.iterations == alone.iterations
+
+
+@settings(max_examples=20, deadline=None)
+@given(grid_mdps(), st.integers(1, 4), st.integers(0, 999))
+def test_batch_values_equal_exact_solves(mdp: GridMDP, k: int, seed: int) -> None:
+    rewards, gammas = _points(seed, k)
+    for sol, r, g in zip(solve_batch(mdp, rewards, gammas, ValueIteration(tol=1e-10)), rewards, gammas):
+        exact = PolicyIteration(evaluation="exact", order="goal").solve(mdp.compact(r, g))
+        fin = np.isfinite(exact.values)
+        bound = 1e-6 if g == 1.0 else 50 * 1e-10 / (1 - g)
+        np.testing.assert_allclose(sol.values[fin], exact.values[fin], atol=max(bound, 1e-6))
+
+
+def test_batch_defaults_and_errors() -> None:
+    from mazeplan import parse_text
+
+    mdp = GridMDP(parse_text("S.b\n..G"), gamma=0.9)
+    [one] = solve_batch(mdp)
+    np.testing.assert_allclose(one.values, ValueIteration().solve(mdp).values)
+    assert len(solve_batch(mdp, gammas=[0.5, 0.9, 1.0])) == 3
+    with pytest.raises(MazeplanError, match="gammas"):
+        solve_batch(mdp, [RewardPolicy()] * 2, gammas=[0.5, 0.9, 0.99])
+    with pytest.raises(MazeplanError, match="shape"):
+        solve_batch(mdp, [np.zeros((2, 2))])
+    with pytest.raises(MazeplanError, match="initial_values"):
+        solve_batch(mdp, initial_values=np.zeros(3))

@@ -1,0 +1,47 @@
+"""Warm starts (a given policy or values) never change the answer, only the work."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mazeplan import GridMDP, ModifiedPolicyIteration, PolicyIteration, ValueIteration
+
+from .strategies import grid_mdps
+
+SOLVERS = [PolicyIteration(evaluation="exact", order="goal"), PolicyIteration(theta=1e-10),
+           PolicyIteration(theta=1e-10, order="goal"), ValueIteration(tol=1e-10), ModifiedPolicyIteration(tol=1e-10)]
+
+
+def _bound(mdp: GridMDP, tol: float) -> float:
+    return 1e-6 if mdp.gamma == 1.0 else max(1e-6, 50 * tol / (1 - mdp.gamma))
+
+
+@settings(max_examples=30, deadline=None)
+@given(grid_mdps(gammas=(0.9, 0.99, 1.0)), st.sampled_from(range(len(SOLVERS))), st.integers(0, 999))
+def test_warm_start_gives_the_same_values(mdp: GridMDP, which: int, seed: int) -> None:
+    solver = SOLVERS[which]
+    cold = PolicyIteration(evaluation="exact", order="goal").solve(mdp)
+    rng = np.random.default_rng(seed)
+    policy = rng.integers(0, mdp.n_actions, size=mdp.n_states)  # arbitrary, maybe improper
+    values = np.where(np.isfinite(cold.values), cold.values + rng.normal(size=mdp.n_states), 0.0)
+    for kwargs in ({"initial_policy": policy}, {"initial_values": values},
+                   {"initial_policy": cold.policy, "initial_values": cold.values}):
+        warm = solver.solve(mdp, **kwargs)
+        fin = np.isfinite(cold.values)
+        assert (np.isfinite(warm.values) == fin).all()
+        np.testing.assert_allclose(warm.values[fin], cold.values[fin], atol=_bound(mdp, 1e-10))
+        assert warm.converged
+
+
+@pytest.mark.parametrize("solver", SOLVERS, ids=lambda s: s.name)
+def test_warm_start_from_the_answer_is_cheap(solver) -> None:  # type: ignore[no-untyped-def]
+    from mazeplan import parse_text
+
+    mdp = GridMDP(parse_text("S...#....\n.##.#.##.\n.#.....#.\n...#.#..G"), gamma=0.95)
+    cold = solver.solve(mdp)
+    warm = solver.solve(mdp, initial_policy=cold.policy, initial_values=cold.values)
+    np.testing.assert_allclose(warm.values, cold.values, atol=1e-6)
+    assert warm.iterations <= cold.iterations
