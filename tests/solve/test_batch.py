@@ -28,10 +28,11 @@ def _points(seed: int, k: int) -> tuple[list[RewardPolicy], list[float]]:
 @settings(max_examples=30, deadline=None)
 @given(grid_mdps(), st.sampled_from(range(len(SOLVERS))), st.integers(1, 5), st.integers(0, 999))
 def test_batch_equals_separate_solves_from_the_same_start(mdp: GridMDP, which: int, k: int, seed: int) -> None:
-    """Same start policy: every column does the same arithmetic as its own solve."""
+    """Same proper start policy: every column does the same arithmetic as its own solve. (An improper
+    start is mended with the goal-directed policy, which a batch takes from its first column.)"""
     solver = SOLVERS[which]
     rewards, gammas = _points(seed, k)
-    start = np.random.default_rng(seed).integers(0, mdp.n_actions, size=mdp.n_states)
+    start = PolicyIteration(evaluation="exact", order="goal").solve(mdp.compact(rewards[0], 1.0)).policy
     batch = solve_batch(mdp, rewards, gammas, solver, initial_policy=start)
     for sol, r, g in zip(batch, rewards, gammas):
         alone = solver.solve(mdp.compact(r, g), initial_policy=start)
