@@ -104,3 +104,14 @@ def test_study_gives_the_strategy_its_scenario(maze, small_space):
 
     Study(Scenario(maze, horizon=33), small_space, Probe()).run(budget=1)
     assert seen["horizon"] == 33
+
+
+def test_fast_encodings_match_the_reference_ones(maze):
+    from mazeplan.tune.space import default_space
+
+    space = default_space()
+    points = [space.point_at(i) for i in range(0, space.size, 7)]
+    assert np.allclose(space.encode_many(points), np.array([space.encode(p) for p in points]), rtol=0, atol=1e-12)
+    sc = Scenario.default(maze)
+    assert np.array_equal(context_features([space.design_values(p) for p in points], sc),
+                          context_features([space.to_design(p) for p in points], sc))

@@ -61,13 +61,12 @@ class TunerModel:
         if missing:
             raise MazeplanError(f"the model was trained on knobs {list(self.space.names)}; "
                                 f"the points lack {sorted(missing)}")
-        t = np.array([self.space.encode(p) for p in points])
+        t = self.space.encode_many(points)
         if self.kind != "relative":
             return t
         if scenario is None:
             raise MazeplanError("a 'relative' tuner model needs the scenario to encode design points")
-        names = self.space.names
-        r = context_features([self.space.to_design({n: p[n] for n in names}) for p in points], scenario)
+        r = context_features([self.space.design_values(p) for p in points], scenario)
         return np.hstack([t, r])
 
     def phi(self, q: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -152,9 +151,9 @@ def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np
     for g, d in enumerate(data):
         q = (maze_features(d.maze) - q_mean) / q_scale
         sc = d.scenario if d.scenario is not None else Scenario.default(d.maze)
-        t = np.array([space.encode(p) for p in d.points])
+        t = space.encode_many(d.points)
         if kind == "relative":
-            t = np.hstack([t, context_features([space.to_design(p) for p in d.points], sc)])
+            t = np.hstack([t, context_features([space.design_values(p) for p in d.points], sc)])
         xs.append(joint_features(q, t, kind))
         ys.append(ranking_levels(d.outcomes))
         gs.append(np.full(len(d.points), g))

@@ -47,6 +47,17 @@ def _transform(name: str, value: float) -> float:
     return math.copysign(math.log1p(abs(value)), value)
 
 
+def _transform_array(name: str, values: np.ndarray) -> np.ndarray:
+    """:func:`_transform` of many values of one knob at once.  # [N]"""
+    if name == "theta":
+        return np.log10(values)
+    if name == "gamma":
+        return -np.log10(np.maximum(1.0 - values, 1e-4))
+    if name.startswith("slip."):
+        return values.astype(np.float64)
+    return np.copysign(np.log1p(np.abs(values)), values)
+
+
 @dataclass(frozen=True)
 class Knob:
     """One design knob: discrete ``levels`` or a continuous range ``[low, high]``.
@@ -228,6 +239,28 @@ class DesignSpace:
             v = _transform(k.name, float(point[k.name]))
             out[i] = 0.5 if hi == lo else (v - lo) / (hi - lo)
         return out
+
+    def encode_many(self, points: Sequence[Mapping[str, float]]) -> np.ndarray:
+        """:meth:`encode` of many points at once.  # [N, K]"""
+        out = np.empty((len(points), len(self.knobs)))
+        for i, k in enumerate(self.knobs):
+            lo, hi = k.bounds()
+            v = _transform_array(k.name, np.array([float(p[k.name]) for p in points], dtype=np.float64))
+            out[:, i] = 0.5 if hi == lo else (v - lo) / (hi - lo)
+        return out
+
+    def design_values(self, point: Mapping[str, float]) -> Any:
+        """The planner inputs of a valid point as a light namespace shaped like :class:`Design`
+        (``rewards.step/goal/wall_bump/penalty``, ``gamma``, ``theta``, ``dynamics.slip``), without
+        building and validating a :class:`RewardPolicy`: for featurising many candidates fast."""
+        from types import SimpleNamespace
+
+        plain = {**KNOB_DEFAULTS, **{n: float(point[n]) for n in self.names if n in _PLAIN}}
+        penalty = {n.split(".", 1)[1]: float(point[n]) for n in self.names if n.startswith("penalty.")}
+        slip = {n.split(".", 1)[1]: float(point[n]) for n in self.names if n.startswith("slip.")}
+        rewards = SimpleNamespace(step=plain["step"], goal=plain["goal"], wall_bump=plain["wall_bump"], penalty=penalty)
+        return SimpleNamespace(rewards=rewards, gamma=plain["gamma"], theta=plain["theta"],
+                               dynamics=SimpleNamespace(slip=slip))
 
     def to_design(self, point: Mapping[str, float]) -> Design:
         """The planner inputs of a point; knobs not in the space keep :data:`KNOB_DEFAULTS`."""

@@ -4,7 +4,8 @@ On a new maze: score every candidate point (all points of a discrete space, else
 with the trained model, in the study's scenario (a ``relative`` model sees each point relative
 to the true world). The first proposal is the model's top pick. After that, a share ``explore``
 of the proposals (a seeded coin per proposal number) is the next point of a seeded random
-permutation of the candidates, the others the best-scored unproposed point. Once ``refit_after``
+permutation of the candidates, the others the best-scored unproposed point, with a bonus
+(``diversity``) for differing in more knobs from every point evaluated so far. Once ``refit_after``
 results are in, a small ranking SVM is refitted on this maze's own partial ranking over
 [global score, design terms] and its scores (standardised) are added to the global ones, with a
 weight that grows with the number of results. The model is checked against the maze's own
@@ -38,13 +39,16 @@ class OrdinalSearch(Strategy):
         local_c: C of the per-maze refit.
         refit_after: Results needed before the first refit (and before the in-maze tau check).
         unlike_tau: In-maze Kendall tau of the global model below which the maze counts as unlike.
+        diversity: Bonus (in standardised score units) per knob, up to 3, by which a candidate
+            differs from the closest evaluated point: model picks then spread out instead of
+            proposing near-copies of a point that already missed.
     """
 
     name = "ordinal"
 
     def __init__(self, model: TunerModel | None = None, explore: float = 0.5, explore_unlike: float = 0.8,
                  refit: bool = True, pool: int = 4096, local_c: float = 10.0, refit_after: int = 8,
-                 unlike_tau: float = 0.1):
+                 unlike_tau: float = 0.1, diversity: float = 0.5):
         for what, v in (("explore", explore), ("explore_unlike", explore_unlike)):
             if not 0.0 <= v <= 1.0:
                 raise MazeplanError(f"{what} must be in [0, 1], got {v}")
@@ -53,7 +57,7 @@ class OrdinalSearch(Strategy):
         self.model = model
         self.explore, self.explore_unlike = explore, explore_unlike
         self.refit, self.pool, self.local_c = refit, pool, local_c
-        self.refit_after, self.unlike_tau = refit_after, unlike_tau
+        self.refit_after, self.unlike_tau, self.diversity = refit_after, unlike_tau, diversity
 
     def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
         super().start(space, maze, seed, scenario)
@@ -73,6 +77,9 @@ class OrdinalSearch(Strategy):
         self._global = (glob - glob.mean()) / (glob.std() or 1.0)
         self._local_x = np.hstack([self._global[:, None], _design_terms(u[:, : len(space.knobs)])])
         self._scores = self._global.copy()
+        self._levels = u[:, : len(space.knobs)]
+        # per candidate: knobs in which it differs from the closest evaluated point
+        self._near = np.full(len(self._cands), len(space.knobs), dtype=np.int64)
         self._open = np.ones(len(self._cands), dtype=bool)
         self._random_order = np.random.default_rng([seed, 13]).permutation(len(self._cands))
         self._random_next = 0
@@ -96,7 +103,8 @@ class OrdinalSearch(Strategy):
             i = int(self._random_order[self._random_next])
         else:
             open_idx = np.flatnonzero(self._open)
-            i = int(open_idx[np.argmax(self._scores[open_idx])])
+            bonus = self.diversity * np.minimum(self._near[open_idx], 3) if self.diversity else 0.0
+            i = int(open_idx[np.argmax(self._scores[open_idx] + bonus)])
         self._open[i] = False
         return dict(self._cands[i])
 
@@ -105,6 +113,9 @@ class OrdinalSearch(Strategy):
         if i is None:
             return
         self._open[i] = False
+        if self.diversity:
+            differ = (~np.isclose(self._levels, self._levels[i][None, :])).sum(axis=1)
+            self._near = np.minimum(self._near, differ)
         self._seen.append(i)
         self._outcomes.append(outcome)
 
