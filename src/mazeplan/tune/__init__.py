@@ -1,6 +1,18 @@
 """The auto-tuner: design spaces, studies, strategies, the ranking model and engines."""
 
+from typing import Any
+
 from mazeplan.tune.space import DesignSpace, Knob, default_space
 from mazeplan.tune.study import PointEvaluator, Study, StudyResult, Trial
 
-__all__ = ["DesignSpace", "Knob", "PointEvaluator", "Study", "StudyResult", "Trial", "default_space"]
+__all__ = ["DesignSpace", "Knob", "OrdinalSampler", "PointEvaluator", "Study", "StudyResult", "Trial",
+           "default_space", "design_objective"]
+
+
+def __getattr__(name: str) -> Any:
+    """``OrdinalSampler`` and ``design_objective`` load Optuna only when asked for."""
+    if name in ("OrdinalSampler", "design_objective"):
+        from mazeplan.tune import optuna_sampler
+
+        return getattr(optuna_sampler, name)
+    raise AttributeError(f"module 'mazeplan.tune' has no attribute {name!r}")
