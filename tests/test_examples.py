@@ -16,6 +16,7 @@ EXPECTED = {
                           "hates mud and ice: 15 steps"],
     "gym_rollouts.py": ["planned value at the start", "frame: (320, 320, 3)"],
     "tune_new_map.py": ["54 design points; evaluated 12, then resumed 13 stored trials", "#1: {"],
+    "ray_cluster.py": ["Ray with 2 CPUs: 16 evaluations, same proposals as one process: True", "best: {"],
 }
 
 
