@@ -21,6 +21,7 @@ class PaperConfig:
         top_policies: Reward policies shown per maze (the paper's R0..R11).
         tuner_seeds: Seeds per strategy in the speedup study.
         tuner_budget: Evaluations the tuner spends per maze of the gamma study.
+        rerun_tuner_benchmark: Rerun the tuner benchmark (minutes) instead of showing the recorded one.
     """
 
     seed: int = 0
@@ -34,9 +35,11 @@ class PaperConfig:
     top_policies: int = 12
     tuner_seeds: int = 20
     tuner_budget: int = 120
+    rerun_tuner_benchmark: bool = True
 
     @classmethod
     def quick(cls, seed: int = 0) -> PaperConfig:
         """Small mazes and budgets: minutes on 2 cores."""
         return cls(seed=seed, simple_shape=(11, 21), complex_shape=(20, 20), gammas=(0.5, 0.9, 0.95, 0.99, 0.999),
-                   study_shape=(21, 21), tuner_seeds=5, tuner_budget=40)
+                   study_shape=(21, 21), tuner_seeds=5, tuner_budget=40,
+                   rerun_tuner_benchmark=False)

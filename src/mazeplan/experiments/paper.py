@@ -17,6 +17,7 @@ from mazeplan.experiments.convergence import convergence
 from mazeplan.experiments.gamma_study import gamma_study
 from mazeplan.experiments.mazes import maze_kinds, policy_comparison, value_heatmaps
 from mazeplan.experiments.report import Section, write_report
+from mazeplan.experiments.speedup import speedup
 
 Experiment = Callable[[PaperConfig], Section]
 
@@ -27,6 +28,7 @@ EXPERIMENTS: dict[str, Experiment] = {
     "policies": policy_comparison,
     "gamma_study": gamma_study,
     "convergence": convergence,
+    "speedup": speedup,
 }
 
 

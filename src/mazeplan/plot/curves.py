@@ -103,27 +103,34 @@ def plot_pareto(planning_cost: Sequence[float], true_cost: Sequence[float], ax: 
     return ax
 
 
+def regret_figure(per_maze: Sequence[Mapping[str, Any]], test: Sequence[str], ood: Sequence[str],
+                  what: str = "evals") -> Figure:
+    """Anytime curves of a tuner benchmark, one panel per maze: best-so-far regret against
+    evaluations (``what="evals"``) or seconds (``"seconds"``), median and quartiles over seeds."""
+    xlabel = "evaluations" if what == "evals" else "seconds (overhead + planning)"
+    names = list(test) + list(ood)
+    by_name = {m["maze"]: m for m in per_maze}
+    cols = 4
+    rows = -(-len(names) // cols)
+    fig = Figure(figsize=(4 * cols, 3 * rows), layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False).ravel()
+    for ax, name in zip(axes, names):
+        runs = by_name[name]["runs"]
+        curves = {s: regret_curve([r["regret"] for r in rs], [r["times"] for r in rs] if what == "seconds" else None)
+                  for s, rs in runs.items() if any(r["regret"] for r in rs)}
+        plot_regret_curves(curves, ax, xlabel, f"{name}{' (OOD)' if name in ood else ''}")
+    for ax in axes[len(names):]:
+        ax.set_visible(False)
+    axes[0].legend(fontsize=7)
+    return fig
+
+
 def save_regret_figures(per_maze: Sequence[Mapping[str, Any]], folder: Path, test: Sequence[str],
                         ood: Sequence[str]) -> list[Path]:
     """Write ``tuner_regret_evals.png`` and ``tuner_regret_seconds.png`` (one panel per maze)."""
     written = []
-    names = list(test) + list(ood)
-    by_name = {m["maze"]: m for m in per_maze}
-    for what, xlabel in (("evals", "evaluations"), ("seconds", "seconds (overhead + planning)")):
-        cols = 4
-        rows = -(-len(names) // cols)
-        fig = Figure(figsize=(4 * cols, 3 * rows), layout="constrained")
-        axes = fig.subplots(rows, cols, squeeze=False).ravel()
-        for ax, name in zip(axes, names):
-            runs = by_name[name]["runs"]
-            curves = {s: regret_curve([r["regret"] for r in rs],
-                                      [r["times"] for r in rs] if what == "seconds" else None)
-                      for s, rs in runs.items() if any(r["regret"] for r in rs)}
-            plot_regret_curves(curves, ax, xlabel, f"{name}{' (OOD)' if name in ood else ''}")
-        for ax in axes[len(names):]:
-            ax.set_visible(False)
-        axes[0].legend(fontsize=7)
+    for what in ("evals", "seconds"):
         path = Path(folder) / f"tuner_regret_{what}.png"
-        fig.savefig(path, dpi=90)
+        regret_figure(per_maze, test, ood, what).savefig(path, dpi=90)
         written.append(path)
     return written
