@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test lint bench bench-tuner clean
+.PHONY: install demo test lint bench bench-tuner paper clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/mazeplan demo --out out
+	$(BIN)/mazeplan paper --quick --out out/paper
 
 test: $(STAMP)
 	$(BIN)/ruff check src tests
@@ -30,7 +30,10 @@ bench: $(STAMP)
 	$(BIN)/mazeplan bench solvers
 
 bench-tuner: $(STAMP)
-	$(BIN)/mazeplan bench tuner
+	$(BIN)/mazeplan bench tuner --write-model src/mazeplan/data/tuner_model.json
+
+paper: $(STAMP)
+	$(BIN)/mazeplan paper --out out/paper
 
 clean:
 	rm -rf $(VENV) out

@@ -10,10 +10,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from mazeplan.cli import bench_command, demo_command, maze_commands, paper_command, solve_command, tune_command
+from mazeplan.cli import bench_command, maze_commands, paper_command, solve_command, tune_command
 from mazeplan.errors import MazeplanError
 
-COMMAND_MODULES = [maze_commands, solve_command, demo_command, paper_command, tune_command, bench_command]
+COMMAND_MODULES = [maze_commands, solve_command, paper_command, tune_command, bench_command]
 
 
 def build_parser() -> argparse.ArgumentParser:
