@@ -156,7 +156,7 @@ def test_counts_that_are_fine() -> None:
 def test_a_horizon_of_zero_or_less_is_refused(horizon: object) -> None:
     mdp = GridMDP(parse_text("S..G"), gamma=0.9)
     policy = PolicyIteration().solve(mdp).policy
-    with pytest.raises(MazeplanError, match="horizon must be a positive number of steps"):
+    with pytest.raises(MazeplanError, match="horizon must be a positive whole number"):
         policy_outcome(mdp, policy, horizon=horizon)  # type: ignore[arg-type]
 
 
