@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from mazeplan.errors import MazeplanError
+from mazeplan.jsonfile import read_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -66,14 +67,7 @@ def add_bench_arguments(b: argparse.ArgumentParser) -> None:
 def _load_scenario_data(path: str | None) -> dict[str, Any] | None:
     if not path:
         return None
-    try:
-        text = Path(path).read_text()
-    except OSError as err:
-        raise MazeplanError(f"{path}: cannot read the scenario ({err.strerror})") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise MazeplanError(f"{path}, line {err.lineno}: not JSON ({err.msg})") from None
+    data = read_json(path, "the scenario")
     if not isinstance(data, dict):
         raise MazeplanError(f"{path}: a scenario must be a JSON object")
     return data

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.jsonfile import read_json
 from mazeplan.maze import Maze
 from mazeplan.scenario import Outcome, Scenario
 from mazeplan.tune.features import CONTEXT_NAMES, FEATURE_NAMES, context_features, joint_features, maze_features
@@ -115,15 +116,7 @@ class TunerModel:
     @classmethod
     def load(cls, path: str | Path) -> TunerModel:
         """Read a model file."""
-        try:
-            text = Path(path).read_text()
-        except OSError as err:
-            raise MazeplanError(f"{path}: cannot read the model ({err.strerror})") from None
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as err:
-            raise MazeplanError(f"{path}, line {err.lineno}: not JSON ({err.msg})") from None
-        return cls.from_dict(data, str(path))
+        return cls.from_dict(read_json(path, "the model"), str(path))
 
 
 def default_model() -> TunerModel:
