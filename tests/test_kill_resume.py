@@ -143,9 +143,6 @@ def _open_at_once(store: str, barrier: object) -> None:
     os._exit(0)
 
 
-@pytest.mark.xfail(reason="Store.study_id reads, then inserts outside one transaction: two processes opening a new "
-                          "study at the same moment race, and the loser gets sqlite3.IntegrityError (UNIQUE "
-                          "studies.key); fix: INSERT OR IGNORE then SELECT inside BEGIN IMMEDIATE", strict=False)
 def test_processes_opening_a_new_study_at_the_same_moment(tmp_path: Path) -> None:
     failures = 0
     for round_ in range(5):

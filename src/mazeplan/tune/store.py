@@ -90,16 +90,14 @@ class Store:
 
     def study_id(self, key: str, maze: str, strategy: str, seed: int, space: dict[str, Any],
                  scenario: dict[str, Any]) -> int:
-        """The id of the study with ``key``, created if new."""
-        row = self._db.execute("SELECT id FROM studies WHERE key = ?", (key,)).fetchone()
-        if row:
-            return int(row[0])
+        """The id of the study with ``key``, created if new (safe when processes race to create it)."""
         with self._transaction():
-            cur = self._db.execute(
-                "INSERT INTO studies (key, maze, strategy, seed, space, scenario, created) "
+            self._db.execute(
+                "INSERT OR IGNORE INTO studies (key, maze, strategy, seed, space, scenario, created) "
                 "VALUES (?, ?, ?, ?, ?, ?, ?)",
                 (key, maze, strategy, seed, json.dumps(space), json.dumps(scenario), time.time()))
-        return int(cur.lastrowid or 0)
+            row = self._db.execute("SELECT id FROM studies WHERE key = ?", (key,)).fetchone()
+        return int(row[0])
 
     def studies(self) -> list[StudyInfo]:
         """Every study, oldest first."""
