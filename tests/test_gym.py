@@ -18,6 +18,7 @@ from mazeplan import (
     parse_text,
     save_maze,
 )
+from mazeplan.generate import GENERATORS
 from mazeplan.gym import BUILTIN_MAZES, ENV_IDS, MazeEnv, builtin_maze
 from mazeplan.rollout import greedy_path, path_reward
 
@@ -76,12 +77,9 @@ def test_maze_option_takes_a_maze_or_a_file(tmp_path) -> None:  # type: ignore[n
     assert gymnasium.make("mazeplan/Maze-v0", maze=str(path)).unwrapped.maze == maze
 
 
-def test_generated_mazes_by_name_when_the_generators_exist() -> None:
-    generators = mazeplan.gym._generators()
-    if not generators:
-        pytest.skip("mazeplan.generate is not there")
-    name = sorted(generators)[0]
-    assert MazeEnv(name, maze_seed=3).maze == generators[name](seed=3)
+def test_generated_mazes_by_name() -> None:
+    for name, make in GENERATORS.items():
+        assert MazeEnv(name, maze_seed=3).maze == make(seed=3)
 
 
 @pytest.mark.parametrize(("kwargs", "message"), [

@@ -34,6 +34,7 @@ from gymnasium import spaces
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
 from mazeplan.formats.text import parse_text
+from mazeplan.generate import GENERATORS
 from mazeplan.limits import check_count, check_memory
 from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.grid import GridMDP
@@ -109,20 +110,11 @@ def builtin_maze(name: str, seed: int = 0) -> Maze:
     """
     if name in BUILTIN_MAZES:
         return parse_text(BUILTIN_MAZES[name], name=name)
-    generators = _generators()
     key = name.replace("_", "-")
-    if key in generators:
-        return generators[key](seed=seed)
-    known = sorted(BUILTIN_MAZES) + sorted(generators)
+    if key in GENERATORS:
+        return GENERATORS[key](seed=seed)
+    known = sorted(BUILTIN_MAZES) + sorted(GENERATORS)
     raise MazeplanError(f"unknown maze {name!r}; built-in: {', '.join(known)}; or give a Maze or a file path")
-
-
-def _generators() -> dict[str, Any]:
-    try:
-        from mazeplan.generate import GENERATORS
-    except ImportError:  # the generators are optional here
-        return {}
-    return dict(GENERATORS)
 
 
 def _as_model(kind: type, value: Any) -> Any:
