@@ -11,6 +11,7 @@ import json
 import multiprocessing
 import multiprocessing.process
 import os
+import traceback
 import signal
 import sqlite3
 import time
@@ -138,7 +139,8 @@ def _open_at_once(store: str, barrier: object) -> None:
     barrier.wait()  # type: ignore[attr-defined]
     try:
         _study(1, store).close()
-    except Exception:  # the exit code carries the failure to the parent
+    except Exception:  # the exit code carries the failure to the parent, the traceback goes to stderr
+        traceback.print_exc()
         os._exit(1)
     os._exit(0)
 

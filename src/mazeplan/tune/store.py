@@ -72,11 +72,24 @@ class Store:
             raise MazeplanError(f"{self.path}: the folder {Path(self.path).parent} does not exist")
         try:
             self._db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
-            self._db.execute("PRAGMA journal_mode=WAL")
-            self._db.execute("PRAGMA synchronous=NORMAL")
-            self._db.executescript(_SCHEMA)
+            self._set_up()
         except sqlite3.DatabaseError as err:
             raise MazeplanError(f"{self.path}: not a mazeplan study store ({err})") from None
+
+    def _set_up(self, patience: float = 30.0) -> None:
+        """WAL mode and the schema; switching a new file to WAL does not wait for a busy lock, so
+        processes opening one new store at the same moment retry here."""
+        deadline = time.monotonic() + patience
+        while True:
+            try:
+                self._db.execute("PRAGMA journal_mode=WAL")
+                self._db.execute("PRAGMA synchronous=NORMAL")
+                self._db.executescript(_SCHEMA)
+                return
+            except sqlite3.OperationalError as err:
+                if "locked" not in str(err) or time.monotonic() > deadline:
+                    raise
+                time.sleep(0.05)
 
     def __enter__(self) -> Store:
         return self
