@@ -11,10 +11,10 @@ import json
 import multiprocessing
 import multiprocessing.process
 import os
-import traceback
 import signal
 import sqlite3
 import time
+import traceback
 from pathlib import Path
 
 import numpy as np
