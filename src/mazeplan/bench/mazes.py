@@ -15,6 +15,9 @@ from mazeplan.rewards import RewardPolicy
 def random_maze(size: int, wall_fraction: float = 0.25, oil_fraction: float = 0.0, seed: int = 0) -> Maze:
     """A size x size grid with random walls (and oil), start at the top left, goal at the bottom right.
 
+    Where walls cut the goal off from the start (1024 x 1024 at seed 0), the cells around both are
+    opened; other mazes are left as drawn.
+
     Example:
         >>> random_maze(8).shape
         (8, 8)
@@ -25,7 +28,18 @@ def random_maze(size: int, wall_fraction: float = 0.25, oil_fraction: float = 0.
     terrain[u < wall_fraction] = 1
     terrain[(u >= wall_fraction) & (u < wall_fraction + oil_fraction)] = 3
     terrain[0, 0] = terrain[-1, -1] = 0
+    if not _connected(terrain != 1):  # walls around the start or the goal: open their 3 x 3 neighbourhoods
+        terrain[:2, :2] = np.where(terrain[:2, :2] == 1, 0, terrain[:2, :2])
+        terrain[-2:, -2:] = np.where(terrain[-2:, -2:] == 1, 0, terrain[-2:, -2:])
     return Maze(terrain, (0, 0), (size - 1, size - 1), name=f"random{size}")
+
+
+def _connected(free: np.ndarray) -> bool:
+    """Whether the top-left and bottom-right cells are 4-connected through non-wall cells."""
+    from scipy.ndimage import label
+
+    labels, _ = label(free)
+    return bool(labels[0, 0] == labels[-1, -1] != 0)
 
 
 @dataclass(frozen=True)
