@@ -69,12 +69,7 @@ class PolicyIteration:
     def solve(self, mdp: Any, initial_policy: np.ndarray | None = None,
               initial_values: np.ndarray | None = None) -> Solution:
         """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
-        t0 = time.perf_counter()
-        prep = prepare(mdp, self.order)
-        cols = cl.make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
-                              as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
-                              as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
-        return self.run(prep, cols, t0)[0]
+        return solve_one(self, mdp, initial_policy, initial_values)
 
     def run(self, prep: Prepared, cols: cl.Columns, t0: float) -> list[Solution]:
         """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`)."""
@@ -104,6 +99,17 @@ class PolicyIteration:
         if not converged.all():
             warn_not_converged("policy iteration", int(self.max_iter), residuals[int(np.argmin(converged))][-1])
         return cl.solutions(prep, cols, iterations, backups, residuals, converged, t0, self.name)
+
+
+def solve_one(solver: Any, mdp: Any, initial_policy: np.ndarray | None, initial_values: np.ndarray | None,
+              **run_options: Any) -> Solution:
+    """One MDP through a column solver's ``run``: prepare it, one reward column, the warm start."""
+    t0 = time.perf_counter()
+    prep = prepare(mdp, solver.order)
+    cols = cl.make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
+                          as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
+                          as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
+    return solver.run(prep, cols, t0, **run_options)[0]  # type: ignore[no-any-return]
 
 
 def as_column(x: np.ndarray | None, n_states: int, what: str, dtype: type) -> np.ndarray | None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -10,8 +9,8 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.solve import columns as cl
-from mazeplan.solve.policy_iteration import as_column
-from mazeplan.solve.problem import Prepared, check_order, check_positive, prepare, warn_not_converged
+from mazeplan.solve.policy_iteration import solve_one
+from mazeplan.solve.problem import Prepared, check_order, check_positive, warn_not_converged
 from mazeplan.solve.solution import Solution
 
 
@@ -51,12 +50,7 @@ class ValueIteration:
     def solve(self, mdp: Any, initial_policy: np.ndarray | None = None,
               initial_values: np.ndarray | None = None) -> Solution:
         """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
-        t0 = time.perf_counter()
-        prep = prepare(mdp, self.order)
-        cols = cl.make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
-                              as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
-                              as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
-        return self.run(prep, cols, t0, seed=initial_values is None)[0]
+        return solve_one(self, mdp, initial_policy, initial_values, seed=initial_values is None)
 
     def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
         """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`); ``seed``: start
@@ -108,12 +102,7 @@ class ModifiedPolicyIteration:
     def solve(self, mdp: Any, initial_policy: np.ndarray | None = None,
               initial_values: np.ndarray | None = None) -> Solution:
         """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
-        t0 = time.perf_counter()
-        prep = prepare(mdp, self.order)
-        cols = cl.make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
-                              as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
-                              as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
-        return self.run(prep, cols, t0, seed=initial_values is None)[0]
+        return solve_one(self, mdp, initial_policy, initial_values, seed=initial_values is None)
 
     def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
         """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`); ``seed``: start
