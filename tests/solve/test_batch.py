@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from mazeplan import GridMDP, MazeplanError, ModifiedPolicyIteration, PolicyIteration, RewardPolicy, ValueIteration
 from mazeplan.solve import solve_batch
+from mazeplan.solve.batch import TILE
 
 from .strategies import grid_mdps
 
@@ -26,9 +27,9 @@ def _points(seed: int, k: int) -> tuple[list[RewardPolicy], list[float]]:
 
 
 @settings(max_examples=30, deadline=None)
-@given(grid_mdps(), st.sampled_from(range(len(SOLVERS))), st.integers(1, 5), st.integers(0, 999))
+@given(grid_mdps(), st.sampled_from(range(len(SOLVERS))), st.integers(1, 2 * TILE + 1), st.integers(0, 999))
 def test_batch_equals_separate_solves_from_the_same_start(mdp: GridMDP, which: int, k: int, seed: int) -> None:
-    """Same proper start policy: every column does the same arithmetic as its own solve. (An improper
+    """Same proper start policy: every column does the same arithmetic as its own solve, across tiles. (An improper
     start is mended with the goal-directed policy, which a batch takes from its first column.)"""
     solver = SOLVERS[which]
     rewards, gammas = _points(seed, k)

@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 
+from mazeplan.bench.batching import SOLVERS
 from mazeplan.bench.mazes import Case, default_cases, random_maze
 from mazeplan.bench.ours import OURS, run_ours
 from mazeplan.bench.peers import absorbing, run_peer, why_not
@@ -50,3 +51,14 @@ def test_suite_runs_end_to_end(tmp_path, capsys) -> None:  # type: ignore[no-unt
     assert plot_data(rows)
     assert (tmp_path / "solvers.png").stat().st_size > 0
     assert "8-slip-g0.99" in capsys.readouterr().out
+
+
+def test_batch_suite_runs_end_to_end(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    assert "batch" in SUITES
+    code = main(["bench", "batch", "--size", "12", "-k", "10", "--repeat", "1", "--out", str(tmp_path)])
+    assert code == 0
+    rows = json.loads((tmp_path / "batch.json").read_text())["rows"]
+    assert {(r["maze"], r["solver"]) for r in rows} == {(f"12-{k}", s) for k in ("det", "oil") for s in SOLVERS}
+    assert all(r["agree"] and r["speedup"] > 0 for r in rows)
+    assert "| 12-oil | pi-exact-goal | 10 |" in (tmp_path / "batch.md").read_text()
+    assert "separate" in capsys.readouterr().err

@@ -12,6 +12,7 @@ import importlib
 #: Suite name -> module providing ``add_arguments`` and ``run``.
 SUITES: dict[str, str] = {
     "solvers": "mazeplan.bench.solvers",
+    "batch": "mazeplan.bench.batching",
     "tuner": "mazeplan.tune.bench_suite",
 }
 

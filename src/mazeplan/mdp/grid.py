@@ -139,21 +139,30 @@ class GridMDP:
         slip_code = self.dynamics.slip_by_code(self.maze.legend)
         return slip_code[self.maze.terrain[self.maze.passable]]
 
+    @cached_property
+    def landing_terrain(self) -> np.ndarray:
+        """Terrain code of the cell each move enters; -1 for a blocked move, -2 for entering the goal.  # [S, A] intp"""
+        moves = self.moves
+        codes = self.maze.terrain[self.maze.passable].astype(np.intp)[moves.target]
+        codes[moves.target == self.goal_state] = -2
+        codes[moves.blocked] = -1
+        return codes
+
     def move_rewards(self, rewards: RewardPolicy | None = None) -> np.ndarray:
         """Reward of actually moving in direction b from state s (not the expectation over slip).  # [S, A]"""
         policy = self.rewards if rewards is None else rewards
         entry = np.asarray(policy.entry_rewards(self.maze.legend), dtype=np.float64)
-        state_terrain = self.maze.terrain[self.maze.passable]
-        moves = self.moves
-        step = policy.step * self.dynamics.lengths  # [A]
-        r = np.empty(moves.target.shape)
-        for b in range(self.n_actions):  # per direction: no [S, A] integer temporaries
-            t = moves.target[:, b]
-            col = step[b] + entry[state_terrain[t]]
-            col[t == self.goal_state] += policy.goal
-            col[moves.blocked[:, b]] = step[b] + policy.wall_bump
-            r[:, b] = col
+        codes = self.landing_terrain
+        # codes -2 (the goal's terrain, the goal reward added below) and -1 (a bump) index the end
+        table = np.concatenate([entry, [entry[self.maze.terrain[self.maze.goal]], policy.wall_bump]])
+        r = policy.step * self.dynamics.lengths[None, :] + np.take(table, codes)
+        r.flat[self._into_goal] += policy.goal
         return r
+
+    @cached_property
+    def _into_goal(self) -> np.ndarray:
+        """Flat [S, A] positions of the moves that enter the goal.  # [n] int64"""
+        return np.flatnonzero(self.landing_terrain == -2)
 
     @cached_property
     def outcome_probs(self) -> np.ndarray:

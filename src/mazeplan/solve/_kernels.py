@@ -82,9 +82,8 @@ def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, orde
                             if solved and t == s:
                                 own += p
                             else:
-                                for k in range(n_cols):
-                                    if run[k]:
-                                        acc[k] += p * values[t, k]
+                                for k in range(n_cols):  # every column, so that the loop vectorizes
+                                    acc[k] += p * values[t, k]
                         for k in range(n_cols):
                             if run[k]:
                                 q = _finish(reward[s, a, k], gamma[k], acc[k], own, solved)
@@ -250,20 +249,27 @@ def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  
     policy graph is a forest hanging off terminal (or fixed) states plus cycles: values are
     filled back along each path from where it joins known values, and a cycle of length L gets
     ``sum_i gamma^i r_i / (1 - gamma^L)`` (-inf or +inf at gamma = 1). States not in ``active``
-    keep their value. O(S) per column.
+    keep their value. O(len(active)) per column, on contiguous scratch (the walk jumps around
+    the states, and a row of a [S, K] array is K values apart).
     """
     n_actions = reward.shape[1]
     n_states = values.shape[0]
-    mark = np.zeros(n_states, dtype=np.int8)  # 0 fixed / done, 1 to do, 2 on the current path
+    mark = np.zeros(n_states, dtype=np.int8)  # 0 fixed, 1 to do, 2 on the current path, 3 done
     path = np.empty(active.shape[0], dtype=np.int64)
     pos = np.zeros(n_states, dtype=np.int64)
+    nxt_state = np.empty(n_states, dtype=np.int64)
+    gain = np.empty(n_states)
+    v = np.empty(n_states)
     for k in range(values.shape[1]):
         if not live[k]:
             continue
         g = gamma[k]
-        mark[:] = 0
         for i in range(active.shape[0]):
-            mark[active[i]] = 1
+            s = active[i]
+            mark[s] = 1
+            a = policy[s, k]
+            nxt_state[s] = succ[indptr[s * n_actions + a]]
+            gain[s] = reward[s, a, k]
         for i in range(active.shape[0]):
             s = active[i]
             if mark[s] != 1:
@@ -274,26 +280,32 @@ def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  
                 pos[s] = n
                 path[n] = s
                 n += 1
-                s = succ[indptr[s * n_actions + policy[s, k]]]
+                s = nxt_state[s]
             if mark[s] == 2:  # a cycle: path[pos[s]:n]
                 start = pos[s]
                 total = 0.0
                 disc = 1.0
                 for j in range(start, n):
-                    total += disc * reward[path[j], policy[path[j], k], k]
+                    total += disc * gain[path[j]]
                     disc *= g
                 head = (-np.inf if total <= 0.0 else np.inf) if disc >= 1.0 else total / (1.0 - disc)
-                values[path[start], k] = head
+                v[path[start]] = head
                 nxt = head
                 for j in range(n - 1, start, -1):
                     u = path[j]
-                    nxt = reward[u, policy[u, k], k] + g * nxt
-                    values[u, k] = nxt
+                    nxt = gain[u] + g * nxt
+                    v[u] = nxt
                 for j in range(start, n):
-                    mark[path[j]] = 0
+                    mark[path[j]] = 3
                 n = start
-            for j in range(n - 1, -1, -1):
-                u = path[j]
-                t = succ[indptr[u * n_actions + policy[u, k]]]
-                values[u, k] = reward[u, policy[u, k], k] + g * values[t, k]
-                mark[u] = 0
+            if n > 0:
+                nxt = values[s, k] if mark[s] == 0 else v[s]
+                for j in range(n - 1, -1, -1):
+                    u = path[j]
+                    nxt = gain[u] + g * nxt
+                    v[u] = nxt
+                    mark[u] = 3
+        for i in range(active.shape[0]):
+            s = active[i]
+            values[s, k] = v[s]
+            mark[s] = 0

@@ -1,15 +1,17 @@
 """Solve one maze under many reward policies and discounts in one call, sharing the model.
 
 The transitions, the reachability analysis and the sweep order are built once; the kernels
-then sweep all K value columns together, so each successor lookup serves every column. Each
-column keeps its own stopping rule, so column k equals a separate solve of that design point
-(the same arithmetic; the tests check it).
+then sweep :data:`TILE` value columns at a time, so each successor lookup serves every column
+of the tile while the tile's values and rewards stay in cache. Each column keeps its own
+stopping rule, so column k equals a separate solve of that design point (the same arithmetic;
+the tests check it).
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -21,6 +23,10 @@ from mazeplan.solve import columns as cl
 from mazeplan.solve.problem import as_compact, prepare
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
+
+#: Columns swept together: measured on 256 x 256 mazes with K = 64, 8 beats 4, 16 and all 64
+#: (64 columns of values and rewards, 100 MB, no longer fit in cache).
+TILE = 8
 
 
 def solve_batch(mdp: Any, rewards: Sequence[RewardPolicy | np.ndarray] | None = None,
@@ -70,14 +76,16 @@ def solve_batch(mdp: Any, rewards: Sequence[RewardPolicy | np.ndarray] | None = 
         g0 = float(discounts[group[0]])
         first = CompactMDP(base.indptr, base.succ, base.prob, arrays[group[0]], base.terminal, g0)
         prep = prepare(first, chosen.order)
-        reward = np.ascontiguousarray(np.stack([arrays[j] for j in group], axis=2))
-        cols = cl.make_columns(prep, reward, np.array([discounts[j] for j in group]),
-                               None if pol is None else np.ascontiguousarray(pol[group].T),
-                               None if val is None else np.ascontiguousarray(val[group].T))
         kwargs = {} if isinstance(chosen, _no_seed()) else {"seed": val is None}
-        for j, sol in zip(group, chosen.run(prep, cols, t0, **kwargs)):
-            out[int(j)] = sol
-    return [s for s in out if s is not None]
+        for tile in np.array_split(group, -(-group.size // TILE)):
+            reward = np.stack([arrays[j] for j in tile], axis=2)
+            cols = cl.make_columns(prep, reward, np.array([discounts[j] for j in tile]),
+                                   None if pol is None else np.ascontiguousarray(pol[tile].T),
+                                   None if val is None else np.ascontiguousarray(val[tile].T))
+            for j, sol in zip(tile, chosen.run(prep, cols, t0, **kwargs)):
+                out[int(j)] = sol
+    seconds = time.perf_counter() - t0
+    return [replace(s, seconds=seconds) for s in out if s is not None]
 
 
 def _no_seed() -> type:
