@@ -11,6 +11,7 @@ from mazeplan import (
     ModifiedPolicyIteration,
     PolicyIteration,
     RewardPolicy,
+    TabularMDP,
     ValueIteration,
     parse_text,
 )
@@ -45,3 +46,15 @@ def test_slippery_corridor(solver, gamma):
         enter = step + (goal if d == 1 else 0.0)
         expected.append(((1 - p) * (enter + gamma * expected[-1]) + p * (step + wb)) / (1 - p * gamma))
     np.testing.assert_allclose(solver.solve(mdp).values, expected[::-1], atol=1e-7)
+
+
+def test_mpi_stops_when_two_actions_are_nearly_tied_at_large_values() -> None:
+    """Action 1 beats action 0 by 5e-7: inside the relative tie margin (1e-9 * 1000), above tol. Started
+    on action 0, MPI must still switch, or its Bellman residual stays at 5e-7 > tol forever."""
+    p = np.zeros((2, 2, 2))
+    p[:, :, 1] = 1.0  # both actions end in the terminal state 1
+    reward = np.array([[-1000.0, -1000.0 + 5e-7], [0.0, 0.0]])
+    mdp = TabularMDP(p, reward, 0.9, terminal=np.array([False, True]))
+    sol = ModifiedPolicyIteration(tol=1e-8, max_iter=50).solve(mdp, initial_policy=np.array([0, 0]))
+    assert sol.converged and sol.policy[0] == 1
+    assert sol.values[0] == pytest.approx(-1000.0 + 5e-7, abs=1e-9)

@@ -44,7 +44,7 @@ def test_sweeps_match_the_numpy_twin(mdp: GridMDP, k: int, greedy: bool, solved:
         hist = np.zeros((6, k))
         backups = np.zeros(k, dtype=np.int64)
         sweeps = np.zeros(k, dtype=np.int64)
-        ok = impl.sweep_blocks(c.indptr, c.succ, c.prob, reward, gamma, v, policy, greedy, prep.order, prep.block_ptr,
+        ok = impl.sweep_blocks(c.indptr, c.succ, c.prob, reward, gamma, v, policy, greedy, *prep.blocks,
                                1e-9, 5, solved, live, hist, backups, sweeps)
         outs.append((v, hist, backups, sweeps, ok))
     (v1, h1, b1, s1, ok1), (v2, h2, b2, s2, ok2) = outs
@@ -65,7 +65,7 @@ def test_improvement_matches_the_numpy_twin(mdp: GridMDP, k: int, seed: int) -> 
         pol = policy.copy()
         changed = np.zeros(k, dtype=np.int64)
         residual = np.zeros(k)
-        impl.improve(c.indptr, c.succ, c.prob, reward, gamma, values, pol, order, 1e-9, live, changed, residual)
+        impl.improve(c.indptr, c.succ, c.prob, reward, gamma, values, pol, order, 1e-9, np.inf, live, changed, residual)
         results.append((pol, changed, residual))
     assert (results[0][0] == results[1][0]).all()
     assert (results[0][1] == results[1][1]).all()

@@ -192,12 +192,14 @@ def _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, k, solved): 
 
 
 @njit(cache=True)
-def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, live, changed, residual):  # type: ignore[no-untyped-def]
-    """Greedy improvement in place; keeps an action unless another beats it by more than tie_tol.
+def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, tie_cap, live, changed,  # type: ignore[no-untyped-def]
+            residual):
+    """Greedy improvement in place; keeps an action unless another beats it by more than the tie margin.
 
-    A replaced action becomes the lowest-index action within tie_tol (relative to max(1, |best|))
-    of the best. Sets ``changed[k]`` (states whose action changed) and ``residual[k]`` (Bellman
-    residual max_s |max_a Q(s, a) - V(s)|) for live columns.
+    The margin is tie_tol relative to max(1, |best|), at most tie_cap; a replaced action becomes
+    the lowest-index action within that margin of the best. Sets ``changed[k]`` (states whose
+    action changed) and ``residual[k]`` (Bellman residual max_s |max_a Q(s, a) - V(s)|) for live
+    columns.
     """
     n_actions = reward.shape[1]
     n_cols = values.shape[1]
@@ -231,7 +233,7 @@ def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, l
             if r > residual[k]:
                 residual[k] = r
             cur = policy[s, k]
-            tol = tie_tol * max(1.0, abs(best))
+            tol = min(tie_tol * max(1.0, abs(best)), tie_cap)
             if cur < 0 or q[cur, k] < best - tol:
                 for a in range(n_actions):
                     if q[a, k] >= best - tol:

@@ -63,7 +63,8 @@ def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, orde
     return ok
 
 
-def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, live, changed, residual):  # type: ignore[no-untyped-def]
+def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, tie_cap, live, changed,  # type: ignore[no-untyped-def]
+            residual):
     """Twin of :func:`mazeplan.solve._kernels.improve`, vectorised per column."""
     n_states, n_actions = reward.shape[0], reward.shape[1]
     for k in np.flatnonzero(live):
@@ -72,7 +73,7 @@ def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, l
         q = q_values(mdp, values[:, k])[order]
         best = q.max(axis=1)
         residual[k] = float(np.abs(best - values[order, k]).max()) if order.size else 0.0
-        tol = tie_tol * np.maximum(1.0, np.abs(best))
+        tol = np.minimum(tie_tol * np.maximum(1.0, np.abs(best)), tie_cap)
         cur = policy[order, k]
         q_cur = np.where(cur >= 0, q[np.arange(order.size), np.clip(cur, 0, n_actions - 1)], -np.inf)
         replace = (cur < 0) | (q_cur < best - tol)

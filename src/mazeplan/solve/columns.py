@@ -103,20 +103,22 @@ def sweep(prep: Prepared, cols: Columns, greedy: bool, tol: float, max_sweeps: i
     history = np.zeros((min(int(max_sweeps), HISTORY) + 1, cols.k))
     backups = np.zeros(cols.k, dtype=np.int64)
     sweeps = np.zeros(cols.k, dtype=np.int64)
+    order, block_ptr = prep.blocks
     ok = _kernels.sweep_blocks(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, greedy,
-                               prep.order, prep.block_ptr, float(tol), int(max_sweeps), prep.solved, live, history,
+                               order, block_ptr, float(tol), int(max_sweeps), prep.solved, live, history,
                                backups, sweeps)
     return ok, history[:max(int(sweeps.max(initial=0)), 1)], backups, sweeps
 
 
-def improve(prep: Prepared, cols: Columns, states: np.ndarray, tie_tol: float, live: np.ndarray
-            ) -> tuple[np.ndarray, np.ndarray]:
-    """Greedy improvement on ``states``; returns (changed [K], residual [K])."""
+def improve(prep: Prepared, cols: Columns, states: np.ndarray, tie_tol: float, live: np.ndarray,
+            tie_cap: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
+    """Greedy improvement on ``states`` (tie margin: ``tie_tol`` relative, at most ``tie_cap``);
+    returns (changed [K], residual [K])."""
     m = prep.mdp
     changed = np.zeros(cols.k, dtype=np.int64)
     residual = np.zeros(cols.k)
     _kernels.improve(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, states,
-                     float(tie_tol), live, changed, residual)
+                     float(tie_tol), float(tie_cap), live, changed, residual)
     return changed, residual
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -43,10 +44,7 @@ class Prepared:
         active: States updated by sweeps: non-terminal, and proper when gamma = 1; in ``"goal"``
             order at gamma < 1, not those of ``closed``.  # [n] int64
         unreachable: States that cannot surely reach a terminal state.  # [S] bool
-        order: ``active`` in sweep order, grouped into blocks (topological order of the strongly
-            connected components, downstream first).  # [n] int64
-        block_ptr: Block b is ``order[block_ptr[b]:block_ptr[b + 1]]``.  # [B + 1] int64
-        solved: Whether backups solve their self-loop exactly (``"goal"`` order).
+        solved: Whether backups solve their self-loop exactly, in blocks (``"goal"`` order).
         closed: States that reach no terminal state at all, solved apart (``"goal"`` order,
             gamma < 1 only; else empty).  # [m] int64
         deterministic: Every (state, action) has one outcome.
@@ -56,11 +54,26 @@ class Prepared:
     reach: Reach
     active: np.ndarray  # [n]
     unreachable: np.ndarray  # [S]
-    order: np.ndarray  # [n]
-    block_ptr: np.ndarray  # [B + 1]
     solved: bool
     closed: np.ndarray  # [m]
     deterministic: bool
+
+    @cached_property
+    def blocks(self) -> tuple[np.ndarray, np.ndarray]:
+        """(order, block_ptr): ``active`` in sweep order, grouped into blocks; block b is
+        ``order[block_ptr[b]:block_ptr[b + 1]]``. In ``"goal"`` order the blocks are the strongly
+        connected components, downstream first, each in memory order (sweeping in distance order
+        costs a cache miss per state and, measured on random mazes, saves few sweeps); else one
+        block. Found on first use: exact evaluation on deterministic dynamics never sweeps.  # [n], [B + 1]"""
+        if not self.solved:
+            return self.active, np.array([0, self.active.size], dtype=np.int64)
+        m = self.mdp
+        mask = np.zeros(m.n_states, dtype=bool)
+        mask[self.active] = True
+        row_ok = np.ones(m.n_states * m.n_actions, dtype=bool)
+        comp = _graph.strong_components(m.indptr, m.succ, row_ok, mask, self.active, m.n_actions)
+        order, block_ptr = _graph.group_by_component(comp, self.active)
+        return order, block_ptr
 
     def initial_values(self, n_cols: int = 1) -> np.ndarray:
         """0 everywhere, -inf on unreachable states when gamma = 1.  # [S, K]"""
@@ -97,18 +110,9 @@ def prepare(mdp: Any, order: str = "index", row_reward: np.ndarray | None = None
         mask = live
     active = np.flatnonzero(mask).astype(np.int64)
     closed = np.zeros(0, dtype=np.int64)
-    if order == "index":
-        return Prepared(compact, reach, active, unreachable, active, np.array([0, active.size], dtype=np.int64),
-                        False, closed, deterministic)
-    if compact.discount < 1.0:
+    if order == "goal" and compact.discount < 1.0:
         closed = np.flatnonzero(~reach.reaches & live).astype(np.int64)
-    # blocks come in topological order; inside a block, memory order: sweeping in distance order
-    # costs a cache miss per state and, measured on random mazes, saves few sweeps
-    ranked = active
-    row_ok = np.ones(compact.n_states * compact.n_actions, dtype=bool)
-    comp = _graph.strong_components(compact.indptr, compact.succ, row_ok, mask, ranked, compact.n_actions)
-    sweep_order, block_ptr = _graph.group_by_component(comp, ranked)
-    return Prepared(compact, reach, active, unreachable, sweep_order, block_ptr, True, closed, deterministic)
+    return Prepared(compact, reach, active, unreachable, order == "goal", closed, deterministic)
 
 
 def check_positive(name: str, value: float) -> None:

@@ -72,8 +72,9 @@ class ValueIteration:
 class ModifiedPolicyIteration:
     """Modified policy iteration: greedy improvement, then ``sweeps_per_eval`` evaluation sweeps.
 
-    Stops when the Bellman residual max_s |max_a Q(s, a) - V(s)| falls below ``tol``. ``order``
-    as for :class:`ValueIteration`.
+    Stops when the Bellman residual max_s |max_a Q(s, a) - V(s)| falls below ``tol`` (so the tie
+    margin of the improvement is capped at ``tol / 2``: a kept, nearly tied action would hold the
+    residual above ``tol``). ``order`` as for :class:`ValueIteration`.
 
     Example:
         >>> from mazeplan import GridMDP, parse_text
@@ -117,7 +118,8 @@ class ModifiedPolicyIteration:
         residuals: list[list[float]] = [[] for _ in range(k)]
         backups += spent
         for _ in range(int(self.max_iter)):
-            _, residual = cl.improve(prep, cols, prep.active, self.tie_tol, live)
+            # a tie margin above tol would keep an action whose residual never falls below tol
+            _, residual = cl.improve(prep, cols, prep.active, self.tie_tol, live, tie_cap=0.5 * self.tol)
             for j in np.flatnonzero(live):
                 residuals[j].append(float(residual[j]))
             iterations[live] += 1
