@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from mazeplan import GridMDP, MazeplanError, ModifiedPolicyIteration, PolicyIteration, RewardPolicy, ValueIteration
@@ -30,7 +30,7 @@ def _points(seed: int, k: int) -> tuple[list[RewardPolicy], list[float]]:
 @given(grid_mdps(), st.sampled_from(range(len(SOLVERS))), st.integers(1, 2 * TILE + 1), st.integers(0, 999))
 def test_batch_equals_separate_solves_from_the_same_start(mdp: GridMDP, which: int, k: int, seed: int) -> None:
     """Same proper start policy: every column does the same arithmetic as its own solve, across tiles. (An improper
-    start is mended with the goal-directed policy, which a batch takes from its first column.)"""
+    start is mended with the goal-directed policy, which a deterministic batch takes from its first column.)"""
     solver = SOLVERS[which]
     rewards, gammas = _points(seed, k)
     start = PolicyIteration(evaluation="exact", order="goal").solve(mdp.compact(rewards[0], 1.0)).policy
@@ -42,6 +42,20 @@ def test_batch_equals_separate_solves_from_the_same_start(mdp: GridMDP, which: i
         np.testing.assert_allclose(sol.values[fin], alone.values[fin], rtol=1e-12, atol=1e-9)
         assert (sol.policy == alone.policy).all()
         assert sol.converged == alone.converged and sol.iterations == alone.iterations
+
+
+@settings(max_examples=20, deadline=None)
+@given(grid_mdps(), st.sampled_from(range(len(SOLVERS))), st.integers(1, TILE + 1), st.integers(0, 999))
+def test_stochastic_batch_columns_start_as_their_own_solves(mdp: GridMDP, which: int, k: int, seed: int) -> None:
+    """No start given, a stochastic MDP: each column gets its own goal-directed start, as alone."""
+    assume(mdp.is_stochastic)
+    solver = SOLVERS[which]
+    rewards, gammas = _points(seed, k)
+    for sol, r, g in zip(solve_batch(mdp, rewards, gammas, solver), rewards, gammas):
+        alone = solver.solve(mdp.compact(r, g))
+        assert sol.iterations == alone.iterations and (sol.policy == alone.policy).all()
+        fin = np.isfinite(alone.values)
+        np.testing.assert_allclose(sol.values[fin], alone.values[fin], rtol=1e-12, atol=1e-9)
 
 
 @settings(max_examples=20, deadline=None)

@@ -3,8 +3,8 @@
 The transitions, the reachability analysis and the sweep order are built once; the kernels
 then sweep :data:`TILE` value columns at a time, so each successor lookup serves every column
 of the tile while the tile's values and rewards stay in cache. Each column keeps its own
-stopping rule, so column k equals a separate solve of that design point (the same arithmetic;
-the tests check it).
+stopping rule (and, on stochastic MDPs, its own goal-directed start policy), so column k equals a
+separate solve of that design point (the same arithmetic; the tests check it).
 """
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP, check_discount
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import columns as cl
-from mazeplan.solve.problem import as_compact, prepare
+from mazeplan.solve.problem import Prepared, as_compact, prepare
+from mazeplan.solve.reachability import analyse
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
 
@@ -79,13 +80,24 @@ def solve_batch(mdp: Any, rewards: Sequence[RewardPolicy | np.ndarray] | None = 
         kwargs = {} if isinstance(chosen, _no_seed()) else {"seed": val is None}
         for tile in np.array_split(group, -(-group.size // TILE)):
             reward = np.stack([arrays[j] for j in tile], axis=2)
+            start = pol[tile] if pol is not None else _own_starts(prep, [arrays[j] for j in tile])
             cols = cl.make_columns(prep, reward, np.array([discounts[j] for j in tile]),
-                                   None if pol is None else np.ascontiguousarray(pol[tile].T),
+                                   None if start is None else np.ascontiguousarray(start.T),
                                    None if val is None else np.ascontiguousarray(val[tile].T))
             for j, sol in zip(tile, chosen.run(prep, cols, t0, **kwargs)):
                 out[int(j)] = sol
     seconds = time.perf_counter() - t0
     return [replace(s, seconds=seconds) for s in out if s is not None]
+
+
+def _own_starts(prep: Prepared, rewards: list[np.ndarray]) -> np.ndarray | None:
+    """Each column's own goal-directed start policy [K, S] on a stochastic MDP, as a separate solve
+    would have (measured on 128 x 128 with oil: up to 2.5x fewer improvements than the first
+    column's); None on a deterministic one, whose solves take one or two improvements from either
+    and where a Dijkstra search per column would cost more than the whole batch."""
+    if prep.deterministic:
+        return None
+    return np.array([analyse(prep.mdp, r).policy for r in rewards])
 
 
 def _no_seed() -> type:
