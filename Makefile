@@ -28,6 +28,7 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/mazeplan bench solvers
+	$(BIN)/mazeplan bench batch
 
 bench-tuner: $(STAMP)
 	$(BIN)/mazeplan bench tuner --write-model src/mazeplan/data/tuner_model.json
