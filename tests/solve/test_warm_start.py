@@ -45,4 +45,3 @@ def test_warm_start_from_the_answer_is_cheap(solver) -> None:  # type: ignore[no
     warm = solver.solve(mdp, initial_policy=cold.policy, initial_values=cold.values)
     np.testing.assert_allclose(warm.values, cold.values, atol=1e-6)
     assert warm.iterations <= cold.iterations
-

@@ -141,10 +141,9 @@ class GridMDP:
 
     @cached_property
     def landing_terrain(self) -> np.ndarray:
-        """Terrain code of the cell each move enters; -1 for a blocked move, -2 for entering the goal.  # [S, A] intp"""
+        """Terrain code of the cell each move enters, -1 for a blocked move.  # [S, A] intp"""
         moves = self.moves
         codes = self.maze.terrain[self.maze.passable].astype(np.intp)[moves.target]
-        codes[moves.target == self.goal_state] = -2
         codes[moves.blocked] = -1
         return codes
 
@@ -152,17 +151,15 @@ class GridMDP:
         """Reward of actually moving in direction b from state s (not the expectation over slip).  # [S, A]"""
         policy = self.rewards if rewards is None else rewards
         entry = np.asarray(policy.entry_rewards(self.maze.legend), dtype=np.float64)
-        codes = self.landing_terrain
-        # codes -2 (the goal's terrain, the goal reward added below) and -1 (a bump) index the end
-        table = np.concatenate([entry, [entry[self.maze.terrain[self.maze.goal]], policy.wall_bump]])
-        r = policy.step * self.dynamics.lengths[None, :] + np.take(table, codes)
+        table = np.append(entry, policy.wall_bump)  # code -1, a bump, indexes the end
+        r = policy.step * self.dynamics.lengths[None, :] + np.take(table, self.landing_terrain)
         r.flat[self._into_goal] += policy.goal
         return r
 
     @cached_property
     def _into_goal(self) -> np.ndarray:
         """Flat [S, A] positions of the moves that enter the goal.  # [n] int64"""
-        return np.flatnonzero(self.landing_terrain == -2)
+        return np.flatnonzero((self.moves.target == self.goal_state) & ~self.moves.blocked)
 
     @cached_property
     def outcome_probs(self) -> np.ndarray:

@@ -97,7 +97,7 @@ def _own_starts(prep: Prepared, rewards: list[np.ndarray]) -> np.ndarray | None:
     and where a Dijkstra search per column would cost more than the whole batch."""
     if prep.deterministic:
         return None
-    return np.array([analyse(prep.mdp, r).policy for r in rewards])
+    return np.array([prep.reach.policy if r is prep.mdp.reward else analyse(prep.mdp, r).policy for r in rewards])
 
 
 def _no_seed() -> type:

@@ -118,7 +118,6 @@ class ModifiedPolicyIteration:
         residuals: list[list[float]] = [[] for _ in range(k)]
         backups += spent
         for _ in range(int(self.max_iter)):
-            # a tie margin above tol would keep an action whose residual never falls below tol
             _, residual = cl.improve(prep, cols, prep.active, self.tie_tol, live, tie_cap=0.5 * self.tol)
             for j in np.flatnonzero(live):
                 residuals[j].append(float(residual[j]))
