@@ -9,14 +9,13 @@ import pytest
 
 matplotlib.use("Agg")
 
-#: Outside reference data laid beside the checkout (Moving AI maps and scenarios).
-SHARED = Path(__file__).resolve().parents[1].parent / "shared"
-MOVINGAI = SHARED / "data" / "movingai"
+#: Outside reference data vendored with the tests (Moving AI maps and scenarios; see its README.md).
+MOVINGAI = Path(__file__).resolve().parent / "data" / "movingai"
 
 
 @pytest.fixture(scope="session")
 def movingai_dir() -> Path:
-    """The Moving AI data folder; these tests need it (CI lays shared/ beside the checkout)."""
+    """The vendored Moving AI data folder."""
     if not MOVINGAI.is_dir():
         pytest.fail(f"reference data not found at {MOVINGAI}")
     return MOVINGAI
