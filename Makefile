@@ -31,7 +31,8 @@ bench: $(STAMP)
 	$(BIN)/mazeplan bench batch
 
 bench-tuner: $(STAMP)
-	$(BIN)/mazeplan bench tuner --write-model src/mazeplan/data/tuner_model.json
+	$(BIN)/mazeplan bench tuner --write-model src/mazeplan/data/tuner_model.json \
+		--write-record src/mazeplan/data/tuner_benchmark.json
 
 paper: $(STAMP)
 	$(BIN)/mazeplan paper --out out/paper

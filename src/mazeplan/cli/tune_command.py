@@ -62,6 +62,8 @@ def add_bench_arguments(b: argparse.ArgumentParser) -> None:
     b.add_argument("--cache", default="benchmarks/tuner", help="ground-truth cache folder")
     b.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON (PNG curves beside it)")
     b.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
+    b.add_argument("--write-record", metavar="PATH", help="also save the compact record (summary and curves, "
+                   "what 'mazeplan paper --quick' shows) there")
 
 
 def _load_scenario_data(path: str | None) -> dict[str, Any] | None:
@@ -234,7 +236,8 @@ def bench_tuner(args: argparse.Namespace) -> int:
     _check_positive("--seeds", args.seeds)
     _check_positive("--workers", args.workers)
     result = run_benchmark(Path(args.cache), Path(args.out), seeds=args.seeds, workers=args.workers,
-                           model_out=Path(args.write_model) if args.write_model else None)
+                           model_out=Path(args.write_model) if args.write_model else None,
+                           record_out=Path(args.write_record) if args.write_record else None)
     print(markdown_table(result))
     print(f"wrote {args.out} in {result['seconds']} s")
     return 0

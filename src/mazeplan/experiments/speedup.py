@@ -2,36 +2,29 @@
 
 from __future__ import annotations
 
-import json
 import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from mazeplan.errors import MazeplanError
 from mazeplan.experiments.agreement import PAPER_MEAN, PAPER_PEAK
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.report import Section, Table
 from mazeplan.plot.curves import regret_figure
 
-#: The recorded full tuner benchmark (``mazeplan bench tuner``), used by ``--quick``.
-RECORDED = Path("benchmarks/results/tuner.json")
-#: Its ground-truth cache (exhaustive evaluation of the default space on the test mazes).
+#: The ground-truth cache of a rerun (exhaustive evaluation of the space on the test mazes).
 CACHE = Path("benchmarks/tuner")
 
 
 def _benchmark(config: PaperConfig) -> tuple[dict[str, Any], str]:
-    if config.rerun_tuner_benchmark:
-        from mazeplan.tune.benchmark import run_benchmark
+    from mazeplan.tune.benchmark import RECORD_FILE, load_record, record, run_benchmark
 
+    if config.rerun_tuner_benchmark:
         with tempfile.TemporaryDirectory() as tmp:
             result = run_benchmark(CACHE, Path(tmp) / "tuner.json", seeds=config.tuner_seeds, progress=False)
-        return result, f"rerun now with {config.tuner_seeds} seeds"
-    if not RECORDED.exists():
-        raise MazeplanError(f"{RECORDED} not found: run 'mazeplan bench tuner' from the repository first, "
-                            "or the full 'mazeplan paper'")
-    return json.loads(RECORDED.read_text()), f"the recorded run in {RECORDED} ({RECORDED.stat().st_size} bytes)"
+        return record(result), f"rerun now with {config.tuner_seeds} seeds"
+    return load_record(), f"the recorded run shipped in the package (mazeplan/data/{RECORD_FILE})"
 
 
 def _ratio(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
@@ -69,11 +62,10 @@ def speedup(config: PaperConfig) -> Section:
                 table.rows.append([group, name.replace("_", " "), float(eps), v["geomean"], v["peak"], v["worst"],
                                    PAPER_MEAN, PAPER_PEAK])
     s.tables.append(table)
-    names = [m["maze"] for m in result["per_maze"]]
-    test, ood = names[:n_test], names[n_test:]
+    test, ood = result["test"], result["ood"]
     for what, caption in (("evals", "Best-so-far regret against evaluations (median and quartiles over seeds)"),
                           ("seconds", "Best-so-far regret against wall time, tuner overhead included")):
-        s.figures.append((f"tuner_regret_{what}", regret_figure(result["per_maze"], test, ood, what), caption))
+        s.figures.append((f"tuner_regret_{what}", regret_figure(result["curves"], test, ood, what), caption))
     main = s_all["test"]["ordinal_vs_random"]["0.01"]
     s.data = {"ordinal_vs_random": {"geo_mean": main["geomean"], "peak": main["peak"]},
               "setting": "held-out mazes, eps = 1%", "summary": result["summary"], "source": source,

@@ -103,34 +103,71 @@ def plot_pareto(planning_cost: Sequence[float], true_cost: Sequence[float], ax: 
     return ax
 
 
-def regret_figure(per_maze: Sequence[Mapping[str, Any]], test: Sequence[str], ood: Sequence[str],
+def thin(curve: RegretCurve, points: int = 80) -> RegretCurve:
+    """The curve at about ``points`` evaluations spread evenly on a log scale (the first and
+    last kept): what a log-x plot needs, at a fraction of the size.
+
+    Example:
+        >>> c = thin(regret_curve([[1.0] * 999 + [0.0]]), points=5)
+        >>> c.x.tolist(), c.median.tolist()
+        ([1, 6, 32, 178, 999, 1000], [1.0, 1.0, 1.0, 1.0, 1.0, 0.0])
+    """
+    n = len(curve.x)
+    keep = np.unique(np.r_[np.round(np.geomspace(1, n, points)).astype(np.int64) - 1, n - 2, n - 1].clip(0, n - 1))
+    return RegretCurve(curve.x[keep], curve.median[keep], curve.low[keep], curve.high[keep])
+
+
+def curve_to_dict(curve: RegretCurve, digits: int = 4) -> dict[str, list[float]]:
+    """JSON-ready lists (``x``, ``median``, ``low``, ``high``), rounded to ``digits`` significant digits."""
+    return {k: [float(f"{v:.{digits}g}") for v in getattr(curve, k)] for k in ("x", "median", "low", "high")}
+
+
+def curve_from_dict(d: Mapping[str, Sequence[float]]) -> RegretCurve:
+    """Inverse of :func:`curve_to_dict`."""
+    return RegretCurve(*(np.asarray(d[k], float) for k in ("x", "median", "low", "high")))
+
+
+def benchmark_curves(per_maze: Sequence[Mapping[str, Any]], points: int = 80) -> dict[str, Any]:
+    """The anytime curves of a tuner benchmark's runs, thinned for shipping: maze -> strategy ->
+    ``evals`` / ``seconds`` -> :func:`curve_to_dict` (strategies with no evaluation left out)."""
+    out: dict[str, Any] = {}
+    for m in per_maze:
+        row = out.setdefault(m["maze"], {})
+        for s, rs in m["runs"].items():
+            if not any(r["regret"] for r in rs):
+                continue
+            regret = [r["regret"] for r in rs]
+            row[s] = {"evals": curve_to_dict(thin(regret_curve(regret), points)),
+                      "seconds": curve_to_dict(thin(regret_curve(regret, [r["times"] for r in rs]), points))}
+    return out
+
+
+def regret_figure(curves: Mapping[str, Mapping[str, Any]], test: Sequence[str], ood: Sequence[str],
                   what: str = "evals") -> Figure:
-    """Anytime curves of a tuner benchmark, one panel per maze: best-so-far regret against
-    evaluations (``what="evals"``) or seconds (``"seconds"``), median and quartiles over seeds."""
+    """Anytime curves of a tuner benchmark (:func:`benchmark_curves`), one panel per maze:
+    best-so-far regret against evaluations (``what="evals"``) or seconds (``"seconds"``), median
+    and quartiles over seeds."""
     xlabel = "evaluations" if what == "evals" else "seconds (overhead + planning)"
     names = list(test) + list(ood)
-    by_name = {m["maze"]: m for m in per_maze}
     cols = 4
     rows = -(-len(names) // cols)
     fig = Figure(figsize=(4 * cols, 3 * rows), layout="constrained")
     axes = fig.subplots(rows, cols, squeeze=False).ravel()
     for ax, name in zip(axes, names):
-        runs = by_name[name]["runs"]
-        curves = {s: regret_curve([r["regret"] for r in rs], [r["times"] for r in rs] if what == "seconds" else None)
-                  for s, rs in runs.items() if any(r["regret"] for r in rs)}
-        plot_regret_curves(curves, ax, xlabel, f"{name}{' (OOD)' if name in ood else ''}")
+        by_strategy = {s: curve_from_dict(c[what]) for s, c in curves[name].items()}
+        plot_regret_curves(by_strategy, ax, xlabel, f"{name}{' (OOD)' if name in ood else ''}")
     for ax in axes[len(names):]:
         ax.set_visible(False)
     axes[0].legend(fontsize=7)
     return fig
 
 
-def save_regret_figures(per_maze: Sequence[Mapping[str, Any]], folder: Path, test: Sequence[str],
+def save_regret_figures(curves: Mapping[str, Mapping[str, Any]], folder: Path, test: Sequence[str],
                         ood: Sequence[str]) -> list[Path]:
     """Write ``tuner_regret_evals.png`` and ``tuner_regret_seconds.png`` (one panel per maze)."""
     written = []
     for what in ("evals", "seconds"):
         path = Path(folder) / f"tuner_regret_{what}.png"
-        regret_figure(per_maze, test, ood, what).savefig(path, dpi=90)
+        regret_figure(curves, test, ood, what).savefig(path, dpi=90)
         written.append(path)
     return written

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
 from mazeplan.scenario import Scenario, best_outcome, within
 from mazeplan.tune.groundtruth import LookupEvaluator, Table, evaluate_table
@@ -39,6 +40,10 @@ EPSILONS = (0.01, 0.001, 0.0)
 PAPER = {"mean": 1.48, "peak": 1.82}
 CAPS = {"tpe": 200}
 TRAINING_POINTS = 1000
+#: Format tag of the compact record (:func:`record`) shipped as package data.
+RECORD_FORMAT = "mazeplan-tuner-benchmark/1"
+#: The shipped record, in the package's data folder (what ``mazeplan paper --quick`` shows).
+RECORD_FILE = "tuner_benchmark.json"
 
 
 class _StopError(Exception):
@@ -206,10 +211,40 @@ def summarise(per_maze: list[dict[str, Any]], test_names: Sequence[str], ood_nam
     return summary
 
 
+def record(result: dict[str, Any], points: int = 80) -> dict[str, Any]:
+    """The compact record of a benchmark result: its summary and the thinned anytime curves,
+    without the per-seed runs (what the paper report shows; tens of kB instead of megabytes)."""
+    from mazeplan.plot.curves import benchmark_curves
+
+    keep = ("command", "space_points", "seeds", "epsilons", "caps", "ground_truth", "training", "summary", "test",
+            "ood", "seconds")
+    return {"format": RECORD_FORMAT, **{k: result[k] for k in keep if k in result},
+            "curves": benchmark_curves(result["per_maze"], points)}
+
+
+def load_record(source: str | Path | None = None) -> dict[str, Any]:
+    """A compact record (:func:`record`): the one shipped in the package unless ``source`` is a file."""
+    from importlib import resources
+
+    if source is None:
+        ref = resources.files("mazeplan") / "data" / RECORD_FILE
+        text, where = (ref.read_text() if ref.is_file() else ""), f"mazeplan/data/{RECORD_FILE}"
+    else:
+        text, where = (Path(source).read_text() if Path(source).is_file() else ""), str(source)
+    if not text:
+        raise MazeplanError(f"{where}: no recorded tuner benchmark; run 'mazeplan bench tuner --write-record PATH'")
+    data = json.loads(text)
+    if not isinstance(data, dict) or data.get("format") != RECORD_FORMAT:
+        raise MazeplanError(f"{where}: not a tuner benchmark record (expected format {RECORD_FORMAT!r})")
+    return data
+
+
 def run_benchmark(cache: Path = Path("benchmarks/tuner"), out: Path = Path("benchmarks/results/tuner.json"),
                   seeds: int = 20, workers: int = 2, strategies: Sequence[str] = ("random", "grid", "tpe", "ordinal"),
-                  model_out: Path | None = None, progress: bool = True) -> dict[str, Any]:
-    """Build the tables, train, run every strategy, write the JSON and the curves."""
+                  model_out: Path | None = None, progress: bool = True,
+                  record_out: Path | None = None) -> dict[str, Any]:
+    """Build the tables, train, run every strategy, write the JSON (and the compact record to
+    ``record_out``) and the curves."""
     from mazeplan.tune import suites
 
     def say(msg: str) -> None:
@@ -247,14 +282,18 @@ def run_benchmark(cache: Path = Path("benchmarks/tuner"), out: Path = Path("benc
                      "evaluation_one_core_seconds": round(training_eval_seconds, 1),
                      "fit_seconds": round(train_seconds, 2), "C": model.C,
                      "cv_kendall_tau": model.info["cv_kendall_tau"]},
-        "summary": summary, "per_maze": per_maze, "seconds": round(time.perf_counter() - t0, 1),
+        "summary": summary, "test": [m.name for m in test], "ood": [m.name for m in ood], "per_maze": per_maze,
+        "seconds": round(time.perf_counter() - t0, 1),
     }
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1))
+    compact = record(result)
+    if record_out:
+        record_out.write_text(json.dumps(compact, separators=(",", ":")))
     try:
         from mazeplan.plot.curves import save_regret_figures
 
-        save_regret_figures(per_maze, out.parent, [m.name for m in test], [m.name for m in ood])
+        save_regret_figures(compact["curves"], out.parent, compact["test"], compact["ood"])
     except ImportError:  # matplotlib missing
         pass
     return result
