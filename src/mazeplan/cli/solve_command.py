@@ -6,15 +6,15 @@ import argparse
 import json
 import math
 
+from mazeplan.cli.map_options import add_map_options, load_for_solve, write_path_out
 from mazeplan.cli.options import add_model_options, cell, check_gamma, dynamics_from, rewards_from
-from mazeplan.formats import load_maze
 from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Add ``solve``."""
     p = sub.add_parser("solve", help="solve a maze and trace the path")
-    p.add_argument("maze", help="maze file: mazeplan text (.txt), .json, or Moving AI .map")
+    p.add_argument("maze", help="maze file: mazeplan text (.txt), .json, Moving AI .map, or a ROS map .yaml")
     p.add_argument("--algorithm", choices=("pi", "vi", "mpi"), default="pi",
                    help="policy iteration (default), value iteration, modified policy iteration")
     p.add_argument("--evaluation", choices=("iterative", "exact"), default="iterative",
@@ -27,6 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--plot", metavar="OUT", help="write the value heatmap with the path (.png or .svg)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_model_options(p)
+    add_map_options(p)
     p.set_defaults(handler=solve)
 
 
@@ -44,7 +45,7 @@ def solve(args: argparse.Namespace) -> int:
     from mazeplan.planning import plan
 
     check_gamma(args.gamma)
-    maze = load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=args.scen_index)
+    maze, frame = load_for_solve(args)
     result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
     sol, path = result.solution, result.path
     report = {
@@ -71,6 +72,7 @@ def solve(args: argparse.Namespace) -> int:
         from mazeplan.plot import save_plan_figure
 
         save_plan_figure(result, args.plot)
+    write_path_out(args, path.cells, frame)
     if args.json:
         print(json.dumps(report))
     else:
@@ -82,6 +84,7 @@ def solve(args: argparse.Namespace) -> int:
         print(f"path: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}, "
               f"{path.steps} steps, length {path.length:.6g}, terrain entered: {hits}")
         print(f"accumulated reward {report['accumulated_reward']:.6g} (discounted {report['discounted_reward']:.6g})")
-        if args.plot:
-            print(f"wrote {args.plot}")
+        for out in (args.plot, args.path_out):
+            if out:
+                print(f"wrote {out}")
     return 0 if path.reached and not math.isinf(result.value_at_start) else 1

@@ -1,4 +1,4 @@
-"""Maze file formats: mazeplan text, Moving AI .map/.scen, JSON."""
+"""Maze file formats: mazeplan text, Moving AI .map/.scen, JSON, ROS map_server maps (.yaml), path files."""
 
 from mazeplan.formats.loading import load_maze, save_maze
 from mazeplan.formats.movingai import Scenario as MovingAIScenario

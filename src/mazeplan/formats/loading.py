@@ -7,7 +7,7 @@ from pathlib import Path
 
 from mazeplan.errors import FormatError, MazeplanError
 from mazeplan.formats import json as json_format
-from mazeplan.formats import movingai, text
+from mazeplan.formats import movingai, ros, text
 from mazeplan.formats._io import read_text
 from mazeplan.maze import Cell, Maze
 
@@ -15,7 +15,7 @@ from mazeplan.maze import Cell, Maze
 def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None = None,
               scen: str | Path | None = None, scen_index: int = 0) -> Maze:
     """Load a maze: ``.map`` (Moving AI; start and goal from ``scen`` line ``scen_index`` or
-    given), ``.json``, or anything else as mazeplan text.
+    given), ``.json``, ``.yaml`` (a ROS map), or anything else as mazeplan text.
 
     Example:
         >>> import tempfile, pathlib
@@ -24,6 +24,8 @@ def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None 
         (0, 2)
     """
     p = Path(path)
+    if p.suffix in ros.SUFFIXES:
+        return ros.load_ros_maze(p, start, goal)
     body = read_text(p)
     if p.suffix == ".map":
         grid = movingai.parse_map(body, str(p))
@@ -56,6 +58,9 @@ def _with_file(path: Path, make: Callable[[], Maze]) -> Maze:
 
 
 def save_maze(maze: Maze, path: str | Path) -> None:
-    """Save a maze as JSON (``.json``) or mazeplan text (anything else)."""
+    """Save a maze as JSON (``.json``), a ROS map (``.yaml``, with its image) or mazeplan text (anything else)."""
     p = Path(path)
-    p.write_text(json_format.format_json(maze) if p.suffix == ".json" else text.format_text(maze))
+    if p.suffix in ros.SUFFIXES:
+        ros.write_ros_map(maze, p)
+    else:
+        p.write_text(json_format.format_json(maze) if p.suffix == ".json" else text.format_text(maze))

@@ -1,0 +1,74 @@
+"""``solve``'s options for ROS maps (endpoints in metres, unknown cells, terrain layer, cell size) and path files."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from mazeplan.errors import MazeplanError
+from mazeplan.formats.frame import MapFrame
+from mazeplan.maze import Maze
+
+
+def point(text: str) -> tuple[float, float]:
+    """Parse ``X,Y`` (metres)."""
+    try:
+        x, y = (float(v) for v in text.split(","))
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise ValueError
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X,Y in metres, got {text!r}") from None
+    return (x, y)
+
+
+def color(text: str) -> tuple[str, str]:
+    """Parse ``NAME=COLOR``."""
+    name, sep, value = text.partition("=")
+    if not (sep and name and value):
+        raise argparse.ArgumentTypeError(f"expected NAME=COLOR (e.g. oil=#ff33cc), got {text!r}")
+    return name, value
+
+
+def add_map_options(p: argparse.ArgumentParser) -> None:
+    """The option group for ROS maps and path output."""
+    g = p.add_argument_group("ROS maps (.yaml) and path output")
+    g.add_argument("--start-xy", type=point, metavar="X,Y", help="start in map metres (write --start-xy=-1,2 "
+                   "for a negative x)")
+    g.add_argument("--goal-xy", type=point, metavar="X,Y", help="goal in map metres")
+    g.add_argument("--cell-size", type=float, metavar="M", help="plan on cells of M metres, a whole multiple of "
+                   "the map's resolution (merged cells keep walls and terrain)")
+    g.add_argument("--unknown", metavar="TERRAIN", help="terrain of unknown cells (default: wall)")
+    g.add_argument("--terrain-layer", metavar="IMAGE", help="image the map's size whose colours mark terrain")
+    g.add_argument("--terrain-color", type=color, action="append", default=[], metavar="NAME=COLOR",
+                   help="colour of terrain NAME in the layer (repeatable; built-in: speed_bump=#ff8c00, "
+                   "oil=#ff33cc)")
+    g.add_argument("--path-out", metavar="FILE", help="write the path: .csv (cells and metres) or .json / .yaml "
+                   "(nav_msgs/Path poses in the map frame)")
+
+
+def load_for_solve(args: argparse.Namespace) -> tuple[Maze, MapFrame]:
+    """The maze the options name and its metric frame (1 m cells for files that are not ROS maps)."""
+    from mazeplan.formats import load_maze
+    from mazeplan.formats.paths import check_path_file
+    from mazeplan.formats.ros import SUFFIXES, read_ros_map
+
+    if args.path_out:
+        check_path_file(args.path_out)
+    if str(args.maze).endswith(SUFFIXES):
+        ros = read_ros_map(args.maze, unknown=args.unknown, terrain_image=args.terrain_layer,
+                           colors=dict(args.terrain_color), cell_size=args.cell_size)
+        return ros.maze(args.start, args.goal, args.start_xy, args.goal_xy), ros.frame
+    used = [f"--{k.replace('_', '-')}" for k in ("start_xy", "goal_xy", "cell_size", "unknown", "terrain_layer")
+            if getattr(args, k) is not None] + (["--terrain-color"] if args.terrain_color else [])
+    if used:
+        raise MazeplanError(f"{used[0]} needs a ROS map (.yaml); {args.maze} is not one")
+    maze = load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=args.scen_index)
+    return maze, MapFrame.of_maze(maze.shape)
+
+
+def write_path_out(args: argparse.Namespace, cells: list[tuple[int, int]], frame: MapFrame) -> None:
+    """Write ``--path-out`` if given."""
+    if args.path_out:
+        from mazeplan.formats.paths import write_path
+
+        write_path(args.path_out, cells, frame)
