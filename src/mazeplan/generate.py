@@ -13,9 +13,6 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
-import scipy.ndimage as ndi
-import scipy.sparse as sp
-from scipy.sparse.csgraph import dijkstra
 
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell, Maze
@@ -89,9 +86,14 @@ def _add_terrain(grid: np.ndarray, rng: np.random.Generator, keep: Sequence[Cell
 
 def _open_path(grid: np.ndarray, start: Cell, goal: Cell) -> None:
     """Make ``goal`` reachable from ``start`` by opening the fewest inner walls (nothing if it is)."""
+    import scipy.ndimage as ndi  # here, not at the top: importing scipy takes longer than most mazes
+
     labels, _ = ndi.label(grid != _WALL)
     if labels[start] == labels[goal]:
         return
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import dijkstra
+
     h, w = grid.shape
     index = np.arange(h * w).reshape(h, w)
     inner = np.zeros((h, w), dtype=bool)

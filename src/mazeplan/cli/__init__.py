@@ -1,42 +1,98 @@
 """The ``mazeplan`` command: one thin handler per subcommand over the public API.
 
 Each subcommand lives in its own module with ``register(subparsers)``, which adds its parser
-and sets ``handler`` (a function of the parsed arguments returning an exit code).
+and sets ``handler`` (a function of the parsed arguments returning an exit code). Registering
+imports nothing heavy (numba, scipy, scikit-learn, Optuna, matplotlib): handlers import what they
+use, so ``mazeplan --help`` starts fast.
+
+Exit codes: 0 success; 1 the command ran but its result failed (``solve``: the path does not
+reach the goal; ``paper``: an experiment failed); 2 bad input (one line ``mazeplan: error: ...``);
+130 interrupted (Ctrl-C); 141 the reader of the output went away (broken pipe); 143 terminated
+(SIGTERM). Interrupted and terminated runs stop cleanly: what a study store holds stays intact.
 """
 
 from __future__ import annotations
 
-import argparse
+import os
+import signal
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from types import FrameType
 
 from mazeplan.cli import bench_command, maze_commands, paper_command, solve_command, tune_command
+from mazeplan.cli.parser import Parser
 from mazeplan.errors import MazeplanError
 
 COMMAND_MODULES = [maze_commands, solve_command, paper_command, tune_command, bench_command]
 
 
-def build_parser() -> argparse.ArgumentParser:
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program is so that it stops as cleanly as after Ctrl-C."""
+
+
+def build_parser() -> Parser:
     """The argument parser with every subcommand."""
-    parser = argparse.ArgumentParser(prog="mazeplan", description="Plan paths on grid maps with dynamic programming "
-                                     "and tune the planner's reward design.")
+    parser = Parser(prog="mazeplan", description="Plan paths on grid maps with dynamic programming "
+                    "and tune the planner's reward design.")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in COMMAND_MODULES:
         module.register(sub)
     return parser
 
 
+def _terminate(signum: int, frame: FrameType | None) -> None:
+    raise Terminated
+
+
+@contextmanager
+def _command_line() -> Iterator[None]:
+    """SIGTERM raises :class:`Terminated`; warnings print as one line ``mazeplan: warning: ...``."""
+    format_warning = warnings.formatwarning
+    warnings.formatwarning = lambda message, *args, **kwargs: f"mazeplan: warning: {message}\n"
+    old = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
+    try:
+        yield
+    finally:
+        warnings.formatwarning = format_warning
+        if old is not None:
+            signal.signal(signal.SIGTERM, old)
+
+
+def _main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null so that flushing it at exit raises no second broken pipe."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command; errors in the input print one line and return exit code 2."""
-    args = build_parser().parse_args(argv)
-    try:
-        return int(args.handler(args))
-    except MazeplanError as err:
-        print(f"mazeplan: error: {err}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("mazeplan: interrupted", file=sys.stderr)
-        return 130
+    with _command_line():
+        try:
+            args = build_parser().parse_args(argv)
+            return int(args.handler(args))
+        except MazeplanError as err:
+            print(f"mazeplan: error: {err}", file=sys.stderr)
+            return 2
+        except BrokenPipeError:
+            _quiet_stdout()
+            return 141
+        except Terminated:
+            print("mazeplan: terminated", file=sys.stderr)
+            return 143
+        except KeyboardInterrupt:
+            print("mazeplan: interrupted", file=sys.stderr)
+            return 130
 
 
 if __name__ == "__main__":

@@ -7,7 +7,10 @@ one line in :data:`SUITES` (name -> module path); it is imported only when run.
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
+
+from mazeplan.cli.parser import defer
 
 #: Suite name -> module providing ``add_arguments`` and ``run``.
 SUITES: dict[str, str] = {
@@ -23,8 +26,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     suites = p.add_subparsers(dest="suite", required=True, metavar="SUITE")
     for name, module in SUITES.items():
         sp = suites.add_parser(name, help=f"the {name} benchmark")
-        importlib.import_module(module).add_arguments(sp)
+        defer(sp, functools.partial(_suite_arguments, module))
         sp.set_defaults(handler=bench, suite_module=module)
+
+
+def _suite_arguments(module: str, parser: argparse.ArgumentParser) -> None:
+    importlib.import_module(module).add_arguments(parser)
 
 
 def bench(args: argparse.Namespace) -> int:

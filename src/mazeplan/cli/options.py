@@ -1,26 +1,48 @@
-"""Argument types and option groups shared by several subcommands."""
+"""Argument types and option groups shared by several subcommands.
+
+Groups: :func:`add_problem_options` (which maze cells are start and goal), :func:`add_model_options`
+(rewards, dynamics, discount). A subcommand adds the groups it needs and its own; a new option
+goes into the group it belongs to. Nothing here imports numpy or the solvers at import time.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
+from typing import TYPE_CHECKING, Any
 
-from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
-from mazeplan.maze import Cell
-from mazeplan.rewards import RewardPolicy
+
+if TYPE_CHECKING:
+    from mazeplan.dynamics import Dynamics
+    from mazeplan.maze import Maze
+    from mazeplan.rewards import RewardPolicy
+
+#: Suffixes whose moves default to 8-connected (the Moving AI benchmark's rule).
+EIGHT_CONNECTED_SUFFIXES = (".map",)
 
 
-def cell(text: str) -> Cell:
-    """Parse ``R,C``."""
+def cell(text: str) -> tuple[int, int]:
+    """Parse ``R,C`` (whole numbers; negative ones are refused later, by the maze, with its size).
+
+    Example:
+        >>> cell("3,-1")
+        (3, -1)
+    """
     try:
         r, c = (int(x) for x in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected ROW,COL, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected ROW,COL (two whole numbers), got {text!r}") from None
     return (r, c)
 
 
 def named_number(text: str) -> tuple[str, float]:
-    """Parse ``NAME=VALUE``."""
+    """Parse ``NAME=VALUE``.
+
+    Example:
+        >>> named_number("oil=-5")
+        ('oil', -5.0)
+    """
     name, sep, value = text.partition("=")
     try:
         if not sep or not name:
@@ -30,11 +52,42 @@ def named_number(text: str) -> tuple[str, float]:
         raise argparse.ArgumentTypeError(f"expected NAME=NUMBER, got {text!r}") from None
 
 
+def whole(minimum: int) -> Any:
+    """An argparse type: a whole number >= ``minimum``.
+
+    Example:
+        >>> whole(0)("7")
+        7
+    """
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be >= {minimum}, got {value}")
+        return value
+
+    parse.__name__ = "whole number"
+    return parse
+
+
+def add_problem_options(p: argparse.ArgumentParser) -> None:
+    """Start and goal: from the maze, given as cells, or from a Moving AI scenario."""
+    g = p.add_argument_group("start and goal")
+    g.add_argument("--start", type=cell, metavar="R,C", help="override the start cell")
+    g.add_argument("--goal", type=cell, metavar="R,C", help="override the goal cell")
+    g.add_argument("--scen", help="Moving AI .scen file (start and goal for a .map)")
+    g.add_argument("--scen-index", type=whole(0), default=0, metavar="K",
+                   help="problem line of --scen (0 = first; default 0)")
+
+
 def add_model_options(p: argparse.ArgumentParser) -> None:
     """Reward, dynamics and discount options."""
     g = p.add_argument_group("model")
     g.add_argument("--gamma", type=float, default=0.95, help="discount factor in (0, 1] (default 0.95)")
-    g.add_argument("--connectivity", type=int, choices=(4, 8), default=4, help="4 or 8 moves (default 4)")
+    g.add_argument("--connectivity", type=int, choices=(4, 8),
+                   help="4 or 8 moves (default 8 for a Moving AI .map or with --scen, else 4)")
     g.add_argument("--preset", choices=("low_penalty", "high_penalty"), help="start from a reward preset")
     g.add_argument("--reward-step", type=float, help="reward per unit of move length (default -1)")
     g.add_argument("--reward-goal", type=float, help="reward on entering the goal (default 200)")
@@ -48,8 +101,26 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--deterministic", action="store_true", help="no slip anywhere unless set by --slip")
 
 
+def load_problem(args: argparse.Namespace) -> Maze:
+    """The maze of ``args.maze`` with the start and goal the options give."""
+    from mazeplan.formats import load_maze
+
+    return load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=args.scen_index)
+
+
+def connectivity_of(args: argparse.Namespace) -> tuple[int, str]:
+    """(connectivity, why): the flag if given, else 8 for a Moving AI map, else 4."""
+    if args.connectivity is not None:
+        return args.connectivity, "--connectivity"
+    if args.maze.endswith(EIGHT_CONNECTED_SUFFIXES) or getattr(args, "scen", None) is not None:
+        return 8, "the default for Moving AI maps; --connectivity 4 to change"
+    return 4, "the default; --connectivity 8 for diagonals"
+
+
 def rewards_from(args: argparse.Namespace) -> RewardPolicy:
     """The RewardPolicy the options describe."""
+    from mazeplan.rewards import RewardPolicy
+
     base = RewardPolicy.preset(args.preset) if args.preset else RewardPolicy()
     return RewardPolicy(
         step=base.step if args.reward_step is None else args.reward_step,
@@ -62,12 +133,32 @@ def rewards_from(args: argparse.Namespace) -> RewardPolicy:
 
 def dynamics_from(args: argparse.Namespace) -> Dynamics:
     """The Dynamics the options describe."""
-    return Dynamics(connectivity=args.connectivity, slip=dict(args.slip), slip_model=args.slip_model,
+    from mazeplan.dynamics import Dynamics
+
+    return Dynamics(connectivity=connectivity_of(args)[0], slip=dict(args.slip), slip_model=args.slip_model,
                     deterministic_all=args.deterministic)
 
 
+def check_terrain_options(args: argparse.Namespace, maze: Maze) -> None:
+    """Refuse ``--penalty`` and ``--slip`` on terrain that is never entered (walls): they would be ignored."""
+    for flag, pairs in (("--penalty", args.penalty), ("--slip", args.slip)):
+        for name, _ in pairs:
+            terrain = maze.legend.terrains[maze.legend.code(name)]
+            if not terrain.passable:
+                raise MazeplanError(f"{flag} {name}=...: {name} is impassable, so it is never entered and the "
+                                    f"value would be ignored" + ("; --reward-wall sets the reward for bumping "
+                                                                 "into it" if flag == "--penalty" else ""))
+
+
 def check_gamma(gamma: float) -> float:
-    """gamma, or a clear error."""
-    if not 0.0 < gamma <= 1.0:
+    """gamma, or a clear error.
+
+    Example:
+        >>> check_gamma(0.0)
+        Traceback (most recent call last):
+        ...
+        mazeplan.errors.MazeplanError: --gamma must be in (0, 1], got 0.0
+    """
+    if not (math.isfinite(gamma) and 0.0 < gamma <= 1.0):
         raise MazeplanError(f"--gamma must be in (0, 1], got {gamma}")
     return gamma

@@ -5,18 +5,24 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from mazeplan.cli.parser import defer
+
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
-    """Add ``paper``."""
+    """Add ``paper`` (its options, which list the experiments, are added when it is used)."""
+    p = sub.add_parser("paper", help="reproduce every experiment and figure of the paper as a report")
+    defer(p, _paper_options)
+    p.set_defaults(handler=paper)
+
+
+def _paper_options(p: argparse.ArgumentParser) -> None:
     from mazeplan.experiments.paper import EXPERIMENTS
 
-    p = sub.add_parser("paper", help="reproduce every experiment and figure of the paper as a report")
     p.add_argument("--out", default="out/paper", help="report folder (default out/paper)")
     p.add_argument("--quick", action="store_true", help="smaller mazes and budgets (a few minutes)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--only", nargs="+", choices=sorted(EXPERIMENTS), help="run only these experiments")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.set_defaults(handler=paper)
 
 
 def paper(args: argparse.Namespace) -> int:

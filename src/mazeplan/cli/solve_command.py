@@ -5,34 +5,53 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from typing import Any
 
 from mazeplan.cli.map_options import add_map_options, load_for_solve, write_path_out
-from mazeplan.cli.options import add_model_options, cell, check_gamma, dynamics_from, rewards_from
-from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
+from mazeplan.cli.options import (
+    add_model_options,
+    add_problem_options,
+    check_gamma,
+    check_terrain_options,
+    connectivity_of,
+    dynamics_from,
+    rewards_from,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Add ``solve``."""
     p = sub.add_parser("solve", help="solve a maze and trace the path")
     p.add_argument("maze", help="maze file: mazeplan text (.txt), .json, Moving AI .map, or a ROS map .yaml")
-    p.add_argument("--algorithm", choices=("pi", "vi", "mpi"), default="pi",
-                   help="policy iteration (default), value iteration, modified policy iteration")
-    p.add_argument("--evaluation", choices=("iterative", "exact"), default="iterative",
-                   help="policy evaluation of pi: the paper's iterative sweeps (default) or a linear solve")
-    p.add_argument("--theta", type=float, default=1e-6, help="evaluation threshold of pi / tolerance of vi, mpi")
-    p.add_argument("--start", type=cell, metavar="R,C", help="override the start cell")
-    p.add_argument("--goal", type=cell, metavar="R,C", help="override the goal cell")
-    p.add_argument("--scen", help="Moving AI .scen file (start and goal for a .map)")
-    p.add_argument("--scen-index", type=int, default=0, help="problem line of --scen (0 = first)")
-    p.add_argument("--plot", metavar="OUT", help="write the value heatmap with the path (.png or .svg)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_solver_options(p)
+    add_problem_options(p)
     add_model_options(p)
+    add_output_options(p)
     add_map_options(p)
     p.set_defaults(handler=solve)
 
 
-def solver_from(args: argparse.Namespace) -> PolicyIteration | ValueIteration | ModifiedPolicyIteration:
+def add_solver_options(p: argparse.ArgumentParser) -> None:
+    """Which solver, and its stopping rule."""
+    g = p.add_argument_group("solver")
+    g.add_argument("--algorithm", choices=("pi", "vi", "mpi"), default="pi",
+                   help="policy iteration (default), value iteration, modified policy iteration")
+    g.add_argument("--evaluation", choices=("iterative", "exact"), default="iterative",
+                   help="policy evaluation of pi: the paper's iterative sweeps (default) or a linear solve")
+    g.add_argument("--theta", type=float, default=1e-6, help="evaluation threshold of pi / tolerance of vi, mpi")
+
+
+def add_output_options(p: argparse.ArgumentParser) -> None:
+    """What the command writes besides the summary."""
+    g = p.add_argument_group("output")
+    g.add_argument("--plot", metavar="OUT", help="write the value heatmap with the path (.png or .svg)")
+    g.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def solver_from(args: argparse.Namespace) -> Any:
     """The solver the options describe."""
+    from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
+
     if args.algorithm == "vi":
         return ValueIteration(tol=args.theta)
     if args.algorithm == "mpi":
@@ -46,6 +65,7 @@ def solve(args: argparse.Namespace) -> int:
 
     check_gamma(args.gamma)
     maze, frame = load_for_solve(args)
+    check_terrain_options(args, maze)
     result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
     sol, path = result.solution, result.path
     report = {
@@ -77,7 +97,9 @@ def solve(args: argparse.Namespace) -> int:
         print(json.dumps(report))
     else:
         hits = ", ".join(f"{k} {v}" for k, v in path.terrain_hits.items()) or "none"
-        print(f"{maze.name}: {maze.shape[0]} x {maze.shape[1]}, start {maze.start}, goal {maze.goal}")
+        connectivity, why = connectivity_of(args)
+        print(f"{maze.name}: {maze.shape[0]} x {maze.shape[1]}, start {maze.start}, goal {maze.goal}, "
+              f"{connectivity}-connected ({why})")
         print(f"{solver_from(args)!r}")
         print(f"converged {sol.converged} after {sol.iterations} iterations, {sol.sweeps} sweeps, {sol.seconds:.3f} s")
         print(f"value at start {result.value_at_start:.6g}")

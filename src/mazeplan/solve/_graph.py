@@ -9,7 +9,8 @@ every stored outcome has positive probability.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from mazeplan.jitcache import njit
 
 
 @njit(cache=True)
