@@ -82,8 +82,8 @@ def njit(*args: Any, **options: Any) -> Any:
                 _warn_once(f"neither the install folder nor $HOME is writable: compiled kernels are cached in "
                            f"{folder} (set NUMBA_CACHE_DIR to choose the folder)")
                 return compiled
-        _warn_once(f"cannot cache {fn.__qualname__}: no writable folder for numba's cache (install folder, $HOME, NUMBA_CACHE_DIR or the temporary "
-                   "folder): the kernels are compiled again in every process")
+        _warn_once(f"cannot cache {fn.__qualname__}: no writable folder for numba's cache (install folder, $HOME, "
+                   "NUMBA_CACHE_DIR or the temporary folder): the kernels are compiled again in every process")
         return numba.njit(*args, **{**options, "cache": False})(fn)
 
     return decorate
