@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import argparse
 import math
+from typing import TYPE_CHECKING
 
 from mazeplan.errors import MazeplanError
-from mazeplan.formats.frame import MapFrame
-from mazeplan.maze import Maze
+
+if TYPE_CHECKING:  # imported where used: registering the options must not import numpy (mazeplan --help)
+    from mazeplan.formats.frame import MapFrame
+    from mazeplan.maze import Maze
 
 
 def point(text: str) -> tuple[float, float]:
@@ -49,6 +52,7 @@ def add_map_options(p: argparse.ArgumentParser) -> None:
 def load_for_solve(args: argparse.Namespace) -> tuple[Maze, MapFrame]:
     """The maze the options name and its metric frame (1 m cells for files that are not ROS maps)."""
     from mazeplan.formats import load_maze
+    from mazeplan.formats.frame import MapFrame
     from mazeplan.formats.paths import check_path_file
     from mazeplan.formats.ros import SUFFIXES, read_ros_map
 

@@ -63,9 +63,6 @@ def _with_file(path: Path, make: Callable[[], Maze]) -> Maze:
 def save_maze(maze: Maze, path: str | Path) -> None:
     """Save a maze as JSON (``.json``), a ROS map (``.yaml``, with its image) or mazeplan text (anything else)."""
     p = Path(path)
-    if scen is not None and p.suffix != ".map":
-        raise MazeplanError(f"{scen}: a scenario file gives start and goal for a Moving AI .map, and {p} is not "
-                            "one; give --start and --goal instead")
     if p.suffix in ros.SUFFIXES:
         ros.write_ros_map(maze, p)
     else:
