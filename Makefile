@@ -4,12 +4,12 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test lint bench bench-tuner paper clean
+.PHONY: install demo test lint bench bench-tuner paper docs notebook clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[dev,gym,ray,bench]"
+	$(BIN)/python -m pip install --quiet -e ".[dev,gym,ray,bench,notebook,docs]"
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -37,5 +37,15 @@ bench-tuner: $(STAMP)
 paper: $(STAMP)
 	$(BIN)/mazeplan paper --out out/paper
 
+# The documentation site (out/docs/index.html); any Sphinx warning fails the build.
+docs: $(STAMP)
+	$(BIN)/sphinx-build -q -W --keep-going -b html docs out/docs
+
+# Re-execute examples/notebook.ipynb in place, so that its stored outputs match the code.
+notebook: $(STAMP)
+	cd examples && ../$(BIN)/python -c "import nbformat; from nbclient import NotebookClient; \
+	nb = nbformat.read('notebook.ipynb', as_version=4); NotebookClient(nb, timeout=300).execute(); \
+	nbformat.write(nb, 'notebook.ipynb')"
+
 clean:
-	rm -rf $(VENV) out
+	rm -rf $(VENV) out docs/_generated

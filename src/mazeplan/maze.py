@@ -89,6 +89,12 @@ class Maze:
         """A copy with another start and/or goal."""
         return replace(self, start=start or self.start, goal=goal or self.goal)
 
+    def _repr_png_(self) -> bytes:
+        """The maze as a picture in Jupyter (:func:`mazeplan.plot.notebook.maze_png`)."""
+        from mazeplan.plot.notebook import maze_png
+
+        return maze_png(self)
+
     def __eq__(self, other: object) -> bool:
         return (
             isinstance(other, Maze)

@@ -34,6 +34,12 @@ class Plan:
         plain, disc = path_reward(self.mdp, self.path, rewards)
         return disc if discounted else plain
 
+    def _repr_png_(self) -> bytes:
+        """The value heatmap with the path in Jupyter (:func:`mazeplan.plot.notebook.plan_png`)."""
+        from mazeplan.plot.notebook import plan_png
+
+        return plan_png(self)
+
 
 def plan(maze: Maze, rewards: RewardPolicy | None = None, dynamics: Dynamics | None = None, gamma: float = 0.95,
          solver: Any = None) -> Plan:

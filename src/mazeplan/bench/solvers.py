@@ -119,8 +119,8 @@ def skip_reason(name: str, case: Case, n_states: int, args: argparse.Namespace) 
 
 
 def check_agreement(rows: list[dict[str, Any]], values: dict[str, np.ndarray]) -> None:
-    """Max |V - V_ref| on states the reference finds finite; -inf must match. The reference is
-    mazeplan's exact PI (else VI). Agreement: within 1e-4 relative to max(1, max |V|)."""
+    """Max ``|V - V_ref|`` on states the reference finds finite; -inf must match. The reference is
+    mazeplan's exact PI (else VI). Agreement: within 1e-4 relative to ``max(1, max |V|)``."""
     ref_name = "pi-exact-goal" if "pi-exact-goal" in values else "vi" if "vi" in values else None
     if ref_name is None:
         return

@@ -20,7 +20,7 @@ class PolicyIteration:
 
     Starts from a goal-directed policy (see :mod:`mazeplan.solve.reachability`) unless
     ``initial_policy`` is given to ``solve``. Improvement keeps the current action unless
-    another is better by more than ``tie_tol`` (relative to max(1, |Q|)); a replaced action
+    another is better by more than ``tie_tol`` (relative to ``max(1, |Q|)``); a replaced action
     becomes the lowest-index action within that tolerance of the best.
 
     The defaults are the paper's algorithm: Gauss-Seidel evaluation sweeps over the states in

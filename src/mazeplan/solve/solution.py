@@ -34,3 +34,9 @@ class Solution:
     seconds: float
     unreachable: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))  # [S]
     algorithm: str = ""
+
+    def _repr_html_(self) -> str:
+        """A summary table in Jupyter (:func:`mazeplan.plot.notebook.solution_html`)."""
+        from mazeplan.plot.notebook import solution_html
+
+        return solution_html(self)

@@ -72,7 +72,7 @@ class ValueIteration:
 class ModifiedPolicyIteration:
     """Modified policy iteration: greedy improvement, then ``sweeps_per_eval`` evaluation sweeps.
 
-    Stops when the Bellman residual max_s |max_a Q(s, a) - V(s)| falls below ``tol`` (so the tie
+    Stops when the Bellman residual ``max_s |max_a Q(s, a) - V(s)|`` falls below ``tol`` (so the tie
     margin of the improvement is capped at ``tol / 2``: a kept, nearly tied action would hold the
     residual above ``tol``). ``order`` as for :class:`ValueIteration`.
 

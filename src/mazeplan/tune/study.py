@@ -119,6 +119,12 @@ class StudyResult:
         """The ``n`` best distinct points, best first."""
         return top_trials(self.trials, n)
 
+    def _repr_html_(self) -> str:
+        """The top design points as a table in Jupyter (:func:`mazeplan.plot.notebook.study_html`)."""
+        from mazeplan.plot.notebook import study_html
+
+        return study_html(self)
+
 
 def top_trials(trials: list[Trial], n: int = 12) -> list[Trial]:
     """The ``n`` best distinct design points among ``trials``, best first."""

@@ -1,0 +1,65 @@
+"""Sphinx configuration: the API pages from the docstrings, the CLI reference from the argparse parser,
+the guides from the README's sections, the example notebook with its stored outputs."""
+
+from __future__ import annotations
+
+import pkgutil
+import shutil
+from pathlib import Path
+
+import mazeplan
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+GENERATED = HERE / "_generated"
+
+project = "mazeplan"
+author = "the mazeplan authors"
+release = version = mazeplan.__version__
+extensions = ["sphinx.ext.autodoc", "sphinx.ext.napoleon", "sphinx.ext.viewcode", "sphinxarg.ext", "myst_nb"]
+source_suffix = {".md": "myst-nb", ".ipynb": "myst-nb", ".rst": "restructuredtext"}
+exclude_patterns = ["_build", "*.png", "**/.ipynb_checkpoints"]
+html_theme = "furo"
+html_title = f"mazeplan {release}"
+myst_enable_extensions = ["colon_fence"]
+myst_heading_anchors = 3
+nb_execution_mode = "off"  # the committed notebook holds its outputs; the test suite executes it
+napoleon_google_docstring = True
+napoleon_numpy_docstring = False
+napoleon_use_ivar = True
+autodoc_member_order = "bysource"
+autodoc_typehints = "description"
+# scikit-learn's generated metadata-routing methods carry docstrings that refer to its own glossary
+autodoc_default_options = {"members": True, "exclude-members": "set_fit_request,set_score_request,"
+                           "set_predict_request,set_params,get_params,get_metadata_routing"}
+# An unqualified annotation such as ``Scenario`` names two classes (the tuner's and Moving AI's); Sphinx
+# warns that it picks one. Only that ambiguity warning is silenced.
+suppress_warnings = ["ref.python"]
+
+
+def _api_pages() -> None:
+    """One page per public module of mazeplan (packages show their overview, modules their members)."""
+    api = GENERATED / "api"
+    api.mkdir(parents=True, exist_ok=True)
+    names = ["mazeplan"] + sorted(m.name for m in pkgutil.walk_packages(mazeplan.__path__, "mazeplan.")
+                                  if not any(part.startswith("_") for part in m.name.split(".")))
+    toc = []
+    for name in names:
+        is_package = name == "mazeplan" or hasattr(__import__(name, fromlist=["_"]), "__path__")
+        options = "   :no-members:\n" if is_package else ""
+        (api / f"{name}.rst").write_text(f"{name}\n{'=' * len(name)}\n\n.. automodule:: {name}\n{options}")
+        toc.append(f"   {name}")
+    (api / "index.rst").write_text("API reference\n=============\n\nEvery public module, from its docstrings; "
+                                   "the examples in them are doctests that the test suite runs.\n\n"
+                                   ".. toctree::\n   :maxdepth: 1\n\n" + "\n".join(toc) + "\n")
+
+
+def _copy_notebook() -> None:
+    shutil.copyfile(ROOT / "examples" / "notebook.ipynb", GENERATED / "notebook.ipynb")
+
+
+def setup(app: object) -> None:
+    """Generate the API pages and copy the notebook before the build reads its sources."""
+    GENERATED.mkdir(exist_ok=True)
+    _api_pages()
+    _copy_notebook()

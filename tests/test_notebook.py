@@ -1,0 +1,64 @@
+"""Jupyter: how mazes, plans, solutions and study results show themselves; examples/notebook.ipynb runs cleanly."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import nbformat
+from IPython.core.formatters import DisplayFormatter
+from nbclient import NotebookClient
+from PIL import Image
+
+from mazeplan import GridMDP, PolicyIteration, RewardPolicy, parse_text, plan
+from mazeplan.scenario import Scenario
+from mazeplan.tune.space import DesignSpace, Knob
+from mazeplan.tune.strategies import GridSearch
+from mazeplan.tune.study import Study
+
+NOTEBOOK = Path(__file__).resolve().parents[1] / "examples" / "notebook.ipynb"
+MAZE = parse_text("S.b.\n.#..\n...G")
+
+
+def shown(obj) -> dict:
+    """What IPython would send to the notebook for ``obj``: mime type -> data."""
+    data, _ = DisplayFormatter().format(obj)
+    return data
+
+
+def png_size(data: bytes) -> tuple[int, int]:
+    with Image.open(io.BytesIO(data)) as img:
+        return img.size
+
+
+def test_maze_and_plan_show_as_pictures():
+    for obj in (MAZE, plan(MAZE, RewardPolicy.high_penalty())):
+        data = shown(obj)
+        assert "image/png" in data and "text/html" not in data
+        w, h = png_size(data["image/png"])
+        assert 100 < w < 1200 and 100 < h < 1200
+
+
+def test_solution_shows_a_summary_table():
+    sol = PolicyIteration().solve(GridMDP(MAZE, gamma=0.9))
+    html = shown(sol)["text/html"]
+    assert "<td>pi-iterative</td><td>11</td><td>True</td>" in html and f"<td>{sol.iterations}</td>" in html
+
+
+def test_study_result_shows_its_top_designs():
+    space = DesignSpace([Knob("penalty.speed_bump", (0.0, -10.0)), Knob("gamma", (0.9, 0.99))])
+    result = Study(Scenario.default(MAZE), space, GridSearch()).run()
+    html = shown(result)["text/html"]
+    assert html.count("<tr>") == 1 + 4  # header + the 4 distinct design points
+    assert "<th>penalty.speed_bump</th><th>gamma</th>" in html and "<td>R0</td>" in html
+    assert "4 trials: 4 evaluations, 0 cache hits" in html
+
+
+def test_example_notebook_runs_without_errors():
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    NotebookClient(nb, timeout=180, kernel_name="python3", resources={"metadata": {"path": NOTEBOOK.parent}}).execute()
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
+    assert not [o for o in outputs if o.output_type == "error"]
+    assert not [o.text for o in outputs if o.output_type == "stream" and o.name == "stderr"]  # no warnings
+    mimes = [set(o.get("data", {})) for o in outputs]
+    assert sum("image/png" in m for m in mimes) >= 5 and sum("text/html" in m for m in mimes) == 2
