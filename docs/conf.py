@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import pkgutil
 import shutil
+import sys
 from pathlib import Path
 
 import mazeplan
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))  # _cli.py: the parser for the CLI reference
 ROOT = HERE.parent
 GENERATED = HERE / "_generated"
 
@@ -18,7 +20,7 @@ author = "the mazeplan authors"
 release = version = mazeplan.__version__
 extensions = ["sphinx.ext.autodoc", "sphinx.ext.napoleon", "sphinx.ext.viewcode", "sphinxarg.ext", "myst_nb"]
 source_suffix = {".md": "myst-nb", ".ipynb": "myst-nb", ".rst": "restructuredtext"}
-exclude_patterns = ["_build", "*.png", "**/.ipynb_checkpoints"]
+exclude_patterns = ["_build", "*.png", "**/.ipynb_checkpoints", "_cli.py"]
 html_theme = "furo"
 html_title = f"mazeplan {release}"
 myst_enable_extensions = ["colon_fence"]

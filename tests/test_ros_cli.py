@@ -94,8 +94,8 @@ def test_downsampled_plan(capsys, tmp_path):
     coarse = free.reshape(25, 2, 40, 2).all(axis=(1, 3))[::-1]
     start, goal = (20, 4), (5, 35)  # pixel (col 8, row 40) is 9 rows up: coarse row 24 - 4; (70, 10): 24 - 19
     out = tmp_path / "path.json"
-    code, text, err = run(capsys, "solve", LAB / "lab.yaml", f"--start-xy={START_XY[0]},{START_XY[1]}",
-                          f"--goal-xy={GOAL_XY[0]},{GOAL_XY[1]}", "--cell-size", "0.1", "--path-out", out,
+    code, text, err = run(capsys, "solve", LAB / "lab.yaml", "--start-xy", f"{START_XY[0]},{START_XY[1]}",
+                          "--goal-xy", f"{GOAL_XY[0]},{GOAL_XY[1]}", "--cell-size", "0.1", "--path-out", out,
                           "--json", *SHORTEST)
     assert code == 0, err
     report = json.loads(text)

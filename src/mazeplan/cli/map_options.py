@@ -35,8 +35,7 @@ def color(text: str) -> tuple[str, str]:
 def add_map_options(p: argparse.ArgumentParser) -> None:
     """The option group for ROS maps and path output."""
     g = p.add_argument_group("ROS maps (.yaml) and path output")
-    g.add_argument("--start-xy", type=point, metavar="X,Y", help="start in map metres (write --start-xy=-1,2 "
-                   "for a negative x)")
+    g.add_argument("--start-xy", type=point, metavar="X,Y", help="start in map metres")
     g.add_argument("--goal-xy", type=point, metavar="X,Y", help="goal in map metres")
     g.add_argument("--cell-size", type=float, metavar="M", help="plan on cells of M metres, a whole multiple of "
                    "the map's resolution (merged cells keep walls and terrain)")
