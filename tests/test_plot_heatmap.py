@@ -201,12 +201,32 @@ def test_heatmap_on_given_axes_without_arrows_or_title():
     assert "path" not in " ".join(legend_texts(ax))
 
 
-def test_unreachable_pockets_at_gamma_one():
+def test_unreachable_pockets_are_grey_and_labelled_at_every_gamma():
     maze = parse_text("#######\n#S..#.#\n#.#.###\n#..G#.#\n#######", name="pockets")
-    p = plan(maze, gamma=1.0)
-    ax = plot_value_heatmap(heatmap_data(p), path=p.path)
-    assert "cannot reach goal" in legend_texts(ax)
-    assert "cannot reach goal" not in legend_texts(plot_value_heatmap(heatmap_data(plan(maze, gamma=0.9))))
+    for gamma in (1.0, 0.9):
+        p = plan(maze, gamma=gamma)
+        ax = plot_value_heatmap(heatmap_data(p), path=p.path)
+        assert "cannot reach goal" in legend_texts(ax)
+        shown = ax.images[0].get_array()
+        assert shown.mask[1, 5] and shown.mask[3, 5] and not shown.mask[1, 1]
+
+
+def test_walled_off_pocket_does_not_stretch_the_colour_scale():
+    # gamma 0.9: the pocket's value is the discounted cost of bumping, -(1 + 1) / (1 - 0.9) = -20;
+    # the farthest reachable cell is 4 moves from the goal: -1 - 0.9 - 0.81 + 0.729 * 199 > 140.
+    maze = parse_text("#######\n#S..#.#\n#.#.###\n#..G#.#\n#######", name="pockets")
+    d = heatmap_data(plan(maze, gamma=0.9))
+    assert d.values[1, 5] == pytest.approx(-20.0, abs=1e-4)
+    low, high = value_range(d)
+    assert low > 140.0 and high == pytest.approx(199.0)
+    ax = plot_value_heatmap(d)
+    assert ax.images[0].norm.vmin == low and ax.images[0].norm.vmax == high
+
+
+def test_shared_colour_limits():
+    p = plan(parse_text(MULTI), gamma=0.9)
+    ax = plot_value_heatmap(heatmap_data(p), vlim=(-50.0, 250.0))
+    assert (ax.images[0].norm.vmin, ax.images[0].norm.vmax) == (-50.0, 250.0)
 
 
 def test_custom_terrain_is_drawn_and_labelled():

@@ -228,10 +228,13 @@ def arrow_field(data: HeatmapData, max_per_side: int = MAX_ARROWS_PER_SIDE) -> A
 
 
 def value_range(data: HeatmapData, skip_goal: bool = True) -> tuple[float, float]:
-    """(min, max) of the finite values: the colour range of the heatmap; (0, 1) when there are none.
+    """(min, max) of the finite values of the cells that can reach the goal: the colour range of
+    the heatmap; (0, 1) when there are none.
 
-    The terminal goal has value 0 by convention, not an expected return, so it is left out
-    unless ``skip_goal`` is False.
+    Cells walled off from the goal (``data.unreachable``) are left out: their value is only the
+    discounted cost of bumping into walls, and an enclosed pocket would stretch the scale until
+    every reachable cell has the same colour. The terminal goal has value 0 by convention, not an
+    expected return, so it is left out unless ``skip_goal`` is False.
 
     Example:
         >>> from mazeplan import parse_text
@@ -240,7 +243,7 @@ def value_range(data: HeatmapData, skip_goal: bool = True) -> tuple[float, float
         >>> value_range(d), value_range(d, skip_goal=False)
         ((198.0, 199.0), (0.0, 199.0))
     """
-    keep = np.isfinite(data.values)
+    keep = np.isfinite(data.values) & ~np.asarray(data.unreachable, dtype=bool)
     if skip_goal:
         keep[data.goal] = False
     finite = data.values[keep]
@@ -250,7 +253,8 @@ def value_range(data: HeatmapData, skip_goal: bool = True) -> tuple[float, float
 
 
 def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: Path | None = None,
-                       arrows: bool | None = None, title: str | None = None) -> Axes:
+                       arrows: bool | None = None, title: str | None = None,
+                       vlim: tuple[float, float] | None = None) -> Axes:
     """Draw the state-value heatmap with walls, terrain, policy arrows, start, goal and path.
 
     Args:
@@ -260,6 +264,8 @@ def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: Path | N
         arrows: Policy arrows: None draws them on mazes up to ``AUTO_ARROW_LIMIT`` cells a side,
             True always, False never. Large mazes get one arrow per block of cells.
         title: Axes title; a default naming the maze and gamma when None, none when ``""``.
+        vlim: Colour limits (low, high), e.g. shared by panels that compare; default
+            :func:`value_range`. Cells that cannot reach the goal are grey either way.
 
     Returns:
         The axes drawn on.
@@ -275,9 +281,10 @@ def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: Path | N
     shape = data.shape
     ax = _draw.new_axes(ax, shape, extra_width=1.3)
     styles = terrain_styles(data.legend)
-    vmin, vmax = value_range(data)
+    vmin, vmax = value_range(data) if vlim is None else vlim
     cmap = _value_cmap()
-    image = ax.imshow(np.ma.masked_invalid(data.values), cmap=cmap, norm=Normalize(vmin, vmax),
+    shown_values = np.where(np.asarray(data.unreachable, dtype=bool), np.nan, data.values)
+    image = ax.imshow(np.ma.masked_invalid(shown_values), cmap=cmap, norm=Normalize(vmin, vmax),
                       extent=_draw.extent(shape), interpolation="nearest", zorder=1)
     _draw.draw_solid(ax, np.asarray(data.terrain), styles, zorder=2)
     ax.add_patch(Rectangle((data.goal[1] - 0.5, data.goal[0] - 0.5), 1.0, 1.0, facecolor="white",
@@ -294,7 +301,7 @@ def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: Path | N
     present = set(np.unique(np.asarray(data.terrain)).tolist())
     solid = [s for s in styles if not s.passable and s.code in present]
     handles += _draw.terrain_handles(solid) + _draw.terrain_handles(shown, hatched=hatched)
-    if data.unreachable.any() and np.isneginf(data.values).any():
+    if data.unreachable.any():
         handles.append(Patch(facecolor=UNREACHABLE_COLOR, edgecolor="#888888", label="cannot reach goal"))
     if path is not None:
         xy = path_xy(path)
