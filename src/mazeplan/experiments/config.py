@@ -22,6 +22,10 @@ class PaperConfig:
         tuner_seeds: Seeds per strategy in the speedup study.
         tuner_budget: Evaluations the tuner spends per maze of the gamma study.
         rerun_tuner_benchmark: Rerun the tuner benchmark (minutes) instead of showing the recorded one.
+        seeds: Maze seeds of the robustness tables of Figures 2-8 (``seed``, ``seed + 1``, ...);
+            the figures show the first.
+        repeats: Timed runs behind each wall time (median and range).
+        quick_mode: Whether this is the quick configuration (the report says so at the top).
     """
 
     seed: int = 0
@@ -36,10 +40,13 @@ class PaperConfig:
     tuner_seeds: int = 20
     tuner_budget: int = 120
     rerun_tuner_benchmark: bool = True
+    seeds: int = 10
+    repeats: int = 7
+    quick_mode: bool = False
 
     @classmethod
     def quick(cls, seed: int = 0) -> PaperConfig:
         """Small mazes and budgets: minutes on 2 cores."""
         return cls(seed=seed, simple_shape=(11, 21), complex_shape=(20, 20), gammas=(0.5, 0.9, 0.95, 0.99, 0.999),
                    study_shape=(21, 21), tuner_seeds=5, tuner_budget=40,
-                   rerun_tuner_benchmark=False)
+                   rerun_tuner_benchmark=False, seeds=5, repeats=5, quick_mode=True)

@@ -2,71 +2,114 @@
 
 from __future__ import annotations
 
-import statistics
-import time
+from typing import Any
+
+import numpy as np
 
 from mazeplan.dynamics import Dynamics
 from mazeplan.experiments.config import PaperConfig
-from mazeplan.experiments.mazes import paper_mazes
+from mazeplan.experiments.mazes import PAPER_GAMMA, PAPER_SOLVER, paper_mazes
+from mazeplan.experiments.numbers import Timing, fmt, timed
 from mazeplan.experiments.report import Section, Table
+from mazeplan.generate import multi_modal
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.plot.convergence import plot_against_gamma, plot_residuals, residual_curve
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
 
+PAPER = "PI (paper: iterative evaluation)"
+EXACT = "PI (exact evaluation)"
 SOLVERS: dict[str, PolicyIteration | ModifiedPolicyIteration | ValueIteration] = {
-    "PI (paper: iterative evaluation)": PolicyIteration(evaluation="iterative", theta=1e-8),
-    "PI (exact evaluation)": PolicyIteration(evaluation="exact"),
-    "modified PI": ModifiedPolicyIteration(tol=1e-8),
-    "VI": ValueIteration(tol=1e-8),
+    PAPER: PolicyIteration(evaluation="iterative", theta=1e-8),
+    EXACT: PolicyIteration(evaluation="exact"),
+    "modified PI (goal order)": ModifiedPolicyIteration(tol=1e-8),
+    "VI (goal order)": ValueIteration(tol=1e-8),
+    "VI (index order)": ValueIteration(tol=1e-8, order="index"),
 }
-
-
-def _timed(solver, mdp: GridMDP, repeats: int = 3):  # type: ignore[no-untyped-def]
-    """The solution and the median wall time of ``repeats`` solves."""
-    times, sol = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        sol = solver.solve(mdp)
-        times.append(time.perf_counter() - t0)
-    return sol, statistics.median(times)
+#: Slip probability on oil in this study (our choice).
+OIL_SLIP = 0.2
 
 
 def convergence(config: PaperConfig) -> Section:
     """Residual curves at gamma 0.99 on the complex maze (with slip on oil), and a gamma sweep."""
     maze = paper_mazes(config)["complex"]
-    dynamics = Dynamics(slip={"oil": 0.2})
-    s = Section("convergence", "Convergence of policy iteration and value iteration",
-                "Residual after each iteration on the complex maze (oil slips with probability 0.2, high-penalty "
-                "rewards, gamma 0.99), then iterations and wall time (median of 3) against gamma. Policy iteration "
-                "needs a handful of improvement steps at every gamma; value iteration's sweeps grow like "
-                "1 / (1 - gamma).")
+    dynamics = Dynamics(slip={"oil": OIL_SLIP})
     mdp = GridMDP(maze, RewardPolicy.high_penalty(), dynamics, 0.99)
     curves = [residual_curve(label, solver.solve(mdp)) for label, solver in SOLVERS.items()]
+    figures = []
     for by in ("iterations", "sweeps"):
         ax = plot_residuals(curves, by=by)
         ax.set_title(f"residual against {by} (gamma 0.99)")
-        s.figures.append((f"convergence_residual_{by}", ax.figure, f"Residual against {by}"))  # type: ignore[arg-type]
-    s.data["residuals"] = {c.label: c.residuals.tolist() for c in curves}
-    iterations: dict[str, list[float]] = {label: [] for label in SOLVERS}
-    seconds: dict[str, list[float]] = {label: [] for label in SOLVERS}
-    table = Table(["gamma", *[f"{k} iterations" for k in SOLVERS], *[f"{k} s" for k in SOLVERS]], [],
-                  "Iterations and median seconds against gamma")
+        figures.append((f"convergence_residual_{by}", ax.figure, f"Residual against {by}, gamma 0.99"))
+    table = Table(["gamma", "solver", "iterations", "sweeps", "wall time"], [],
+                  f"Iterations (PI, MPI: improvement steps; VI: sweeps), Bellman sweeps, and wall time (median "
+                  f"[min-max] of {config.repeats} runs, at least 3 where they take over a second)")
+    cost: dict[str, dict[str, list[Any]]] = {k: {label: [] for label in SOLVERS} for k in ("iterations", "sweeps")}
+    seconds: dict[str, list[Timing]] = {label: [] for label in SOLVERS}
+    gap = dict.fromkeys(SOLVERS, 0.0)  # largest |V - V of exact PI| over the gammas
     for gamma in config.gammas:
         mdp = GridMDP(maze, RewardPolicy.high_penalty(), dynamics, gamma)
-        row: list[object] = [gamma]
-        times = []
+        exact = SOLVERS[EXACT].solve(mdp).values
         for label, solver in SOLVERS.items():
-            sol, t = _timed(solver, mdp)
-            iterations[label].append(sol.iterations)
+            sol, t = timed(lambda: solver.solve(mdp), config.repeats)  # noqa: B023 - called at once
+            cost["iterations"][label].append(sol.iterations)
+            cost["sweeps"][label].append(sol.sweeps)
             seconds[label].append(t)
-            row.append(sol.iterations)
-            times.append(t)
-        table.rows.append(row + times)
-    s.tables.append(table)
-    for name, series, label in (("iterations", iterations, "iterations"), ("seconds", seconds, "seconds (median)")):
-        ax = plot_against_gamma(config.gammas, series, label)
+            table.rows.append([gamma, label, sol.iterations, sol.sweeps, t])
+            gap[label] = max(gap[label], _gap(sol.values, exact))
+    median = {label: [t.seconds.median for t in ts] for label, ts in seconds.items()}
+    for name, series, ylabel in (("iterations", cost["iterations"], "iterations"),
+                                 ("sweeps", cost["sweeps"], "Bellman sweeps"),
+                                 ("seconds", median, "seconds (median)")):
+        ax = plot_against_gamma(config.gammas, series, ylabel)
         ax.set_title(f"{name} against gamma")
-        s.figures.append((f"convergence_{name}_vs_gamma", ax.figure, f"{label} against gamma"))  # type: ignore[arg-type]
-    s.data.update({"gammas": list(config.gammas), "iterations": iterations, "seconds": seconds})
+        figures.append((f"convergence_{name}_vs_gamma", ax.figure, f"{ylabel} against gamma"))
+    s = Section("convergence", "Convergence of policy iteration and value iteration", _text(config, cost),
+                tables=[table], figures=figures)  # type: ignore[arg-type]
+    s.data.update({"residuals": {c.label: c.residuals.tolist() for c in curves}, "gammas": list(config.gammas),
+                   "iterations": cost["iterations"], "sweeps": cost["sweeps"], "oil_slip": OIL_SLIP,
+                   "seconds": {label: [t.to_dict() for t in ts] for label, ts in seconds.items()},
+                   "max_value_gap_to_exact": gap, "scaling": _scaling(config)})
     return s
+
+
+def _gap(values: np.ndarray, exact: np.ndarray) -> float:
+    """Largest |difference| over the states with finite values."""
+    ok = np.isfinite(exact)
+    return float(np.max(np.abs(values[ok] - exact[ok]), initial=0.0))
+
+
+def _scaling(config: PaperConfig) -> dict[str, Any]:
+    """Wall time of the paper's policy iteration (Figures 4-8's settings) on multi-modal mazes of
+    once, twice and four times the complex maze's side, and the exponent k of time ~ states^k."""
+    rows, cols = config.complex_shape
+    states, times = [], []
+    for f in (1, 2, 4):
+        maze = multi_modal(rows=rows * f, cols=cols * f, seed=config.seed)
+        mdp = GridMDP(maze, RewardPolicy.high_penalty(), Dynamics.deterministic(), PAPER_GAMMA)
+        _, t = timed(lambda: PAPER_SOLVER.solve(mdp), config.repeats)  # noqa: B023 - called at once
+        states.append(mdp.n_states)
+        times.append(t.seconds.median)
+    k = float(np.polyfit(np.log(states), np.log(times), 1)[0])
+    return {"states": states, "seconds": times, "exponent": k}
+
+
+def _span(xs: list[Any]) -> str:
+    return fmt(min(xs)) if min(xs) == max(xs) else f"{fmt(min(xs))}-{fmt(max(xs))}"
+
+
+def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]]) -> str:
+    g0, g1 = config.gammas[0], config.gammas[-1]
+    it, sw = cost["iterations"], cost["sweeps"]
+    horizon = (1 - g0) / (1 - g1)
+    vi_growth = sw["VI (index order)"][-1] / sw["VI (index order)"][0]
+    return (f"The complex maze with oil that slips with probability {OIL_SLIP} and the high-penalty rewards (our "
+            "choices); every solver to the tolerance 1e-8 (the paper's theta of the other sections, 0.01, would "
+            "stop its evaluations early). First the residual after each iteration at gamma 0.99, then the cost "
+            f"at each gamma from {g0} to {g1}, over which 1 / (1 - gamma) grows {fmt(horizon)}x.\n\n"
+            f"What the table shows: the paper's policy iteration needs {_span(it[PAPER])} improvement steps at "
+            f"every gamma, but its evaluation sweeps grow from {fmt(sw[PAPER][0])} at gamma {g0} to "
+            f"{fmt(sw[PAPER][-1])} at {g1}. Value iteration in index order (the textbook sweep) needs "
+            f"{fmt(sw['VI (index order)'][0])} to {fmt(sw['VI (index order)'][-1])} sweeps ({fmt(vi_growth)}x); "
+            f"in goal order (blocks nearest the goal first, mazeplan's default) it needs {_span(sw['VI (goal order)'])}"
+            f" sweeps, and exact policy evaluation {_span(it[EXACT])} improvement steps.")

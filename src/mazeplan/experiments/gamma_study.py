@@ -70,7 +70,8 @@ def gamma_study(config: PaperConfig) -> Section:
         plot_radar(radar_data(labels, costs), ax=ax, title=maze.name)
         wins = int(np.sum(np.array(costs[f"gamma {high}"]) < np.array(costs[f"gamma {low}"])))
         table.rows.append([maze.name, *best[low], *best[high], f"{wins} of {len(policies)}"])
-        s.data[maze.name] = {"policies": policies, "cost": costs}
+        s.data[maze.name] = {"policies": policies, "cost": costs,
+                             "best": {f"gamma {g}": best[g][0] for g in best}}  # the table's winners
     fig.suptitle(f"Expected true cost (lower is better) of the top reward policies at gamma {low} and {high}")
     fig.subplots_adjust(wspace=0.6, hspace=0.45)
     s.figures.append(("fig9_spider_gamma", fig, "Figure 9: spider plots of R0..R11 per maze at low and high gamma"))

@@ -1,98 +1,120 @@
-"""The paper's maze experiments: Figures 2-8 and the policy table."""
+"""The paper's mazes and state values: Figures 2-5, each with a table over several maze seeds."""
 
 from __future__ import annotations
 
+import numpy as np
+
 from mazeplan.dynamics import Dynamics
 from mazeplan.experiments.config import PaperConfig
+from mazeplan.experiments.numbers import Spread, jsonable
 from mazeplan.experiments.report import Section, Table
 from mazeplan.generate import multi_lane, multi_modal
 from mazeplan.maze import Maze
 from mazeplan.planning import Plan, plan
 from mazeplan.plot import heatmap_data, plot_path, plot_value_heatmap
 from mazeplan.rewards import RewardPolicy
+from mazeplan.rollout import Path
 from mazeplan.solve import PolicyIteration
 
-#: The paper's policy iteration: iterative evaluation, in-place sweeps, theta = 0.01.
+#: The paper's policy iteration (Algorithms 1-3: in-place evaluation sweeps to theta, greedy
+#: improvement). theta = 0.01 is our choice (the paper gives none; the course exercise uses it).
 PAPER_SOLVER = PolicyIteration(evaluation="iterative", theta=0.01)
-#: The figures' discount. At the course default 0.95 the discounted goal reward outweighs the bumps
-#: and both presets take the same lane of the multi-lane maze; the table shows both.
+#: The discount of Figures 4-8 (our choice; the paper gives none). At 0.95 the discounted goal
+#: reward outweighs the bumps and both penalty levels take the same lane; the table shows both.
 PAPER_GAMMA = 0.99
-TABLE_GAMMAS = (0.95, 0.99)
 PRESETS = ("low_penalty", "high_penalty")
+KINDS = {"simple": "multi-lane", "complex": "multi-modal"}
 
 
-def paper_mazes(config: PaperConfig) -> dict[str, Maze]:
-    """The simple (multi-lane, Figure 2) and complex (multi-modal, Figure 3) mazes."""
+def paper_mazes(config: PaperConfig, seed: int | None = None) -> dict[str, Maze]:
+    """The simple (multi-lane, Figure 2) and complex (multi-modal, Figure 3) mazes of ``seed``
+    (default the config's)."""
     (sr, sc), (cr, cc) = config.simple_shape, config.complex_shape
-    return {"simple": multi_lane(rows=sr, cols=sc, seed=config.seed),
-            "complex": multi_modal(rows=cr, cols=cc, seed=config.seed)}
+    s = config.seed if seed is None else seed
+    return {"simple": multi_lane(rows=sr, cols=sc, seed=s), "complex": multi_modal(rows=cr, cols=cc, seed=s)}
+
+
+def seeds(config: PaperConfig) -> list[int]:
+    """The maze seeds of the robustness tables, the figures' first."""
+    return [config.seed + k for k in range(config.seeds)]
 
 
 def solve_presets(maze: Maze, gamma: float = PAPER_GAMMA) -> dict[str, Plan]:
-    """The maze solved with the low- and high-penalty policies as the paper does."""
+    """The maze solved with the low- and high-penalty rewards by the paper's policy iteration."""
     return {p: plan(maze, RewardPolicy.preset(p), Dynamics.deterministic(), gamma, PAPER_SOLVER) for p in PRESETS}
 
 
+def obstacles(path: Path) -> int:
+    """Speed bumps and oil cells entered along ``path``."""
+    return sum(path.terrain_hits.values())
+
+
+def _route(maze: Maze, penalty: float) -> Path:
+    """Shortest path when each obstacle costs ``penalty`` extra steps (0: ignored; large: fewest obstacles)."""
+    rewards = RewardPolicy(goal=0.0, penalty={"speed_bump": penalty, "oil": penalty}, name="route")
+    return plan(maze, rewards, Dynamics.deterministic(), 1.0, PolicyIteration(evaluation="exact")).path
+
+
 def maze_kinds(config: PaperConfig) -> Section:
-    """Figures 2 and 3: the two maze kinds."""
-    mazes = paper_mazes(config)
+    """Figures 2 and 3: the two maze kinds, and their routes over several seeds."""
     s = Section("maze_kinds", "The maze kinds (Figures 2 and 3)",
-                "The multi-lane maze: a closer lane with more speed bumps against farther lanes with fewer. "
-                "The multi-modal maze: walls, speed bumps and oil spills mixed. The line is the shortest path when "
-                "obstacles cost nothing.")
-    blind = RewardPolicy(goal=0.0, penalty={"speed_bump": 0.0, "oil": 0.0}, name="shortest")
-    for key, caption in (("simple", "Figure 2: multi-lane maze with speed bumps"),
-                         ("complex", "Figure 3: multi-modal maze with walls, speed bumps and oil")):
-        shortest = plan(mazes[key], blind, Dynamics.deterministic(), 1.0, PolicyIteration(evaluation="exact")).path
-        ax = plot_path(mazes[key], [shortest], labels=["shortest path, obstacles ignored"], title=caption)
-        s.figures.append((f"fig{2 if key == 'simple' else 3}_{key}_maze", ax.figure, caption))  # type: ignore[arg-type]
-        s.data[key] = {"name": mazes[key].name, "shape": list(mazes[key].shape), "counts": mazes[key].counts()}
+                "The multi-lane maze (Figure 2): a closer lane with more speed bumps against farther lanes with "
+                "fewer. The multi-modal maze (Figure 3): walls, speed bumps and oil spills mixed. Both are our "
+                "generators (the paper shows its mazes only as pictures, without sizes); the line is the shortest "
+                f"path when obstacles cost nothing. The table gives the same routes on {config.seeds} maze seeds "
+                f"({config.seed}-{config.seed + config.seeds - 1}; the figures show seed {config.seed}).")
+    table = Table(["maze", "size", "walls", "speed bumps", "oil", "shortest path: steps", "its obstacles",
+                   "fewest-obstacle path: steps", "its obstacles", "seeds with a trade-off"], [],
+                  f"The routes over {config.seeds} seeds: median [min-max]")
+    per_seed: dict[str, list[dict[str, float]]] = {k: [] for k in KINDS}
+    for seed in seeds(config):
+        for key, maze in paper_mazes(config, seed).items():
+            short, clean = _route(maze, 0.0), _route(maze, -1000.0)
+            counts = maze.counts()
+            per_seed[key].append({"walls": counts.get("wall", 0), "speed bumps": counts.get("speed_bump", 0),
+                                  "oil": counts.get("oil", 0), "short steps": short.steps,
+                                  "short obstacles": obstacles(short), "clean steps": clean.steps,
+                                  "clean obstacles": obstacles(clean)})
+            if seed == config.seed:
+                caption = (f"Figure {2 if key == 'simple' else 3}: {KINDS[key]} maze "
+                           + ("with speed bumps" if key == "simple" else "with walls, speed bumps and oil"))
+                ax = plot_path(maze, [short], labels=["shortest path, obstacles ignored"], title=caption)
+                s.figures.append((f"fig{2 if key == 'simple' else 3}_{key}_maze", ax.figure, caption))  # type: ignore[arg-type]
+    shapes = {"simple": config.simple_shape, "complex": config.complex_shape}
+    for key, rows in per_seed.items():
+        col = {k: Spread.of([r[k] for r in rows]) for k in rows[0]}
+        trade = sum(r["clean steps"] > r["short steps"] and r["clean obstacles"] < r["short obstacles"] for r in rows)
+        table.rows.append([KINDS[key], f"{shapes[key][0]} x {shapes[key][1]}", col["walls"], col["speed bumps"],
+                           col["oil"], col["short steps"], col["short obstacles"], col["clean steps"],
+                           col["clean obstacles"], f"{trade} of {len(rows)}"])
+        s.data[key] = {"per_seed": rows, "tradeoff_seeds": trade, "seeds": len(rows), **jsonable(col)}
+    s.tables.append(table)
     return s
 
 
 def value_heatmaps(config: PaperConfig) -> Section:
-    """Figures 4 and 5: state values with policy arrows (high-penalty policy)."""
+    """Figures 4 and 5: state values and the greedy policy (high-penalty rewards), and over seeds."""
     s = Section("value_heatmaps", "State values (Figures 4 and 5)",
-                f"State-value heatmaps under the high-penalty policy, gamma = {PAPER_GAMMA}, with the greedy "
-                "policy's arrows and the path from start to goal.")
-    for n, (key, maze) in zip((4, 5), paper_mazes(config).items()):
-        p = solve_presets(maze)["high_penalty"]
-        caption = f"Figure {n}: state values of the {key} maze"
-        ax = plot_value_heatmap(heatmap_data(p), path=p.path, title=caption)
-        s.figures.append((f"fig{n}_{key}_values", ax.figure, caption))  # type: ignore[arg-type]
-        s.data[key] = {"value_at_start": p.value_at_start, "iterations": p.solution.iterations}
-    return s
-
-
-def policy_comparison(config: PaperConfig) -> Section:
-    """Figures 6-8 and the table of what the paper measures per policy."""
-    s = Section("policies", "Low- against high-penalty policy (Figures 6, 7 and 8)",
-                "Each maze solved with the paper's two reward policies (policy iteration, iterative evaluation, "
-                f"theta = {PAPER_SOLVER.theta}; figures at gamma = {PAPER_GAMMA}). The final reward is accumulated "
-                "along the path under each plan's own reward policy; 'reference reward' judges both paths by the "
-                "high-penalty policy so that they are comparable. At the course's gamma = 0.95 the discounted goal "
-                "reward outweighs the speed bumps and both policies take the same lane of the multi-lane maze; at "
-                "0.99 the high-penalty policy takes the detour.")
-    table = Table(["maze", "gamma", "policy", "final reward", "reference reward", "steps", "time (s)",
-                   "obstacles hit", "PI iterations"], [], "What the paper measures for each policy")
-    figure_no = {"simple": (6, 7), "complex": (8, 8)}
-    for key, maze in paper_mazes(config).items():
-        for gamma in TABLE_GAMMAS:
-            for preset, p in solve_presets(maze, gamma).items():
-                row = [key, gamma, preset, p.accumulated_reward(), p.accumulated_reward(RewardPolicy.high_penalty()),
-                       p.path.steps, p.solution.seconds, p.path.terrain_hits, p.solution.iterations]
-                table.rows.append(row)
-                s.data[f"{key}/{gamma}/{preset}"] = dict(zip(table.columns, row))
-        plans = solve_presets(maze)
-        if key == "simple":
-            for n, preset in zip(figure_no[key], PRESETS):
-                caption = f"Figure {n}: {preset.replace('_', '-')} policy on the simple maze"
-                ax = plot_value_heatmap(heatmap_data(plans[preset]), path=plans[preset].path, title=caption)
-                s.figures.append((f"fig{n}_simple_{preset}", ax.figure, caption))  # type: ignore[arg-type]
-        else:
-            caption = "Figure 8: both policies on the complex maze"
-            ax = plot_path(maze, [plans[p].path for p in PRESETS], labels=[p.replace("_", " ") for p in PRESETS],
-                           title=caption)
-            s.figures.append(("fig8_complex_policies", ax.figure, caption))  # type: ignore[arg-type]
+                f"State-value diagrams under the high-penalty rewards at gamma = {PAPER_GAMMA}: the colour is the "
+                "value of each cell, the arrow the greedy policy's move. The colour scale spans the cells that can "
+                "reach the goal; cells walled off from it (they have no path to the goal, only the discounted cost "
+                "of bumping into walls) are grey. The paths themselves are Figures 6-8. The table gives the value at "
+                f"the start and the policy-iteration cost on {config.seeds} maze seeds.")
+    table = Table(["maze", "value at start", "PI improvement steps", "evaluation sweeps", "cells walled off"], [],
+                  f"State values over {config.seeds} seeds: median [min-max]")
+    per_seed: dict[str, list[dict[str, float]]] = {k: [] for k in KINDS}
+    for seed in seeds(config):
+        for n, (key, maze) in zip((4, 5), paper_mazes(config, seed).items()):
+            p = solve_presets(maze)["high_penalty"]
+            per_seed[key].append({"value at start": p.value_at_start, "iterations": p.solution.iterations,
+                                  "sweeps": p.solution.sweeps, "walled off": int(np.sum(p.solution.unreachable))})
+            if seed == config.seed:
+                caption = f"Figure {n}: state values and policy of the {KINDS[key]} maze (high penalty)"
+                ax = plot_value_heatmap(heatmap_data(p), title=caption)
+                s.figures.append((f"fig{n}_{key}_values", ax.figure, caption))  # type: ignore[arg-type]
+    for key, rows in per_seed.items():
+        col = {k: Spread.of([r[k] for r in rows]) for k in rows[0]}
+        table.rows.append([KINDS[key], col["value at start"], col["iterations"], col["sweeps"], col["walled off"]])
+        s.data[key] = {"per_seed": rows, **jsonable(col)}
     s.tables.append(table)
     return s

@@ -12,10 +12,13 @@ from pathlib import Path
 from tqdm import tqdm
 
 from mazeplan.experiments.agreement import agreement
+from mazeplan.experiments.autotuner import autotuner
+from mazeplan.experiments.choices import choices
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.convergence import convergence
 from mazeplan.experiments.gamma_study import gamma_study
-from mazeplan.experiments.mazes import maze_kinds, policy_comparison, value_heatmaps
+from mazeplan.experiments.mazes import maze_kinds, value_heatmaps
+from mazeplan.experiments.policies import policy_comparison
 from mazeplan.experiments.report import Section, write_report
 from mazeplan.experiments.speedup import speedup
 
@@ -29,7 +32,44 @@ EXPERIMENTS: dict[str, Experiment] = {
     "gamma_study": gamma_study,
     "convergence": convergence,
     "speedup": speedup,
+    "choices": choices,
+    "autotuner": autotuner,
 }
+
+
+def source_commit() -> str:
+    """The git commit of the mazeplan source this runs from (``+dirty`` with uncommitted changes to
+    tracked files), or ``unknown`` outside a git checkout (an installed wheel)."""
+    import subprocess
+
+    import mazeplan
+
+    where = Path(mazeplan.__file__).resolve().parent
+    try:
+        head = subprocess.run(["git", "-C", str(where), "rev-parse", "--short=10", "HEAD"], capture_output=True,
+                              text=True, timeout=10)
+        dirty = subprocess.run(["git", "-C", str(where), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    if head.returncode != 0:
+        return "unknown"
+    return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+
+
+def banner(config: PaperConfig, sections: list[Section]) -> str | None:
+    """What a reader must know first: a quick run, and which sections were not measured by this run."""
+    parts = []
+    if config.quick_mode:
+        (sr, sc), (cr, cc), (tr, tc) = config.simple_shape, config.complex_shape, config.study_shape
+        parts.append(f"Quick run (mazeplan paper --quick): small mazes ({sr} x {sc}, {cr} x {cc}, Figure 9's "
+                     f"{tr} x {tc}), {config.seeds} maze seeds, {config.repeats} timed runs per time, a tuner budget "
+                     f"of {config.tuner_budget}. The full run is 'mazeplan paper'.")
+    recorded = [s.title for s in sections if s.recorded]
+    if recorded:
+        parts.append("Not measured by this run (numbers from a recorded run, source under each title): "
+                     + "; ".join(recorded) + ".")
+    return " ".join(parts) or None
 
 
 def versions() -> dict[str, str]:
@@ -69,8 +109,9 @@ def run_paper(config: PaperConfig, out: Path, only: list[str] | None = None,
         section.data["seconds"] = round(time.perf_counter() - started, 3)
         sections.append(section)
     sections.append(agreement(sections))
-    meta = {"command": "mazeplan paper" + (" --quick" if config.simple_shape == PaperConfig.quick().simple_shape
-                                           else ""), "seed": config.seed, "config": config.__dict__,
-            "seconds": round(time.perf_counter() - t0, 1), **versions()}
-    files = write_report(sections, out, "mazeplan: Path Planning using Reinforcement Learning, reproduced", meta)
+    meta = {"command": "mazeplan paper" + (" --quick" if config.quick_mode else ""), "seed": config.seed,
+            "commit": source_commit(), "seconds": round(time.perf_counter() - t0, 1), **versions(),
+            "config": config.__dict__}
+    files = write_report(sections, out, "mazeplan: Path Planning using Reinforcement Learning, reproduced", meta,
+                         banner(config, sections))
     return sections, files

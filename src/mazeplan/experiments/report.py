@@ -10,13 +10,15 @@ from pathlib import Path
 from typing import Any
 
 from matplotlib.figure import Figure
+from PIL import Image
 
+from mazeplan.experiments.numbers import Spread, Timing, jsonable
 from mazeplan.plot import save_figure
 
 
 @dataclass
 class Table:
-    """A table: a header row and data rows (numbers are formatted to 4 significant digits)."""
+    """A table: a header row and data rows (floats to 4 significant digits, other values as ``str``)."""
 
     columns: list[str]
     rows: list[list[Any]]
@@ -25,7 +27,12 @@ class Table:
 
 @dataclass
 class Section:
-    """One experiment's part of the report; ``data`` is written as JSON beside the figures."""
+    """One experiment's part of the report; ``data`` is written as JSON beside the figures.
+
+    ``recorded`` says where the section's numbers come from when they are not measured by this
+    run (e.g. a recorded full benchmark and the commit that recorded it); the report shows it
+    under the section's title and in the banner.
+    """
 
     key: str
     title: str
@@ -34,6 +41,7 @@ class Section:
     tables: list[Table] = field(default_factory=list)
     data: dict[str, Any] = field(default_factory=dict)
     error: str | None = None
+    recorded: str | None = None
 
 
 def _cell(x: Any) -> str:
@@ -46,59 +54,116 @@ def _cell(x: Any) -> str:
 
 def _markdown_table(t: Table) -> str:
     lines = ["| " + " | ".join(t.columns) + " |", "|" + "---|" * len(t.columns)]
-    lines += ["| " + " | ".join(_cell(x) for x in row) + " |" for row in t.rows]
+    lines += ["| " + " | ".join(_cell(x).replace("|", "\\|") for x in row) + " |" for row in t.rows]
     return (f"*{t.caption}*\n\n" if t.caption else "") + "\n".join(lines) + "\n"
+
+
+def _align(x: Any) -> str:
+    """Numbers (and their spreads) right-aligned, text left."""
+    return " class=num" if isinstance(x, (int, float, Spread, Timing)) and not isinstance(x, bool) else ""
 
 
 def _html_table(t: Table) -> str:
     head = "".join(f"<th>{html.escape(c)}</th>" for c in t.columns)
-    body = "".join("<tr>" + "".join(f"<td>{html.escape(_cell(x))}</td>" for x in row) + "</tr>" for row in t.rows)
+    body = "".join("<tr>" + "".join(f"<td{_align(x)}>{html.escape(_cell(x))}</td>" for x in row) + "</tr>"
+                   for row in t.rows)
     cap = f"<caption>{html.escape(t.caption)}</caption>" if t.caption else ""
-    return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+    return f"<div class='scroll'><table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></div>"
 
 
 def _paragraphs(text: str) -> str:
     return "".join(f"<p>{html.escape(p.strip())}</p>" for p in text.split("\n\n") if p.strip())
 
 
-STYLE = """body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
+#: Images at least this many pixels wide for each pixel of height take the report's full width
+#: (others at most 820 px, so that a square maze fits on a screen); none is drawn wider than it is.
+WIDE_ASPECT = 1.6
+#: Images more than this many pixels wide (multi-panel grids) take the full width too.
+WIDE_PIXELS = 1800
+
+STYLE = """body{font-family:system-ui,sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222}
 h1{border-bottom:2px solid #446}h2{margin-top:2em;border-bottom:1px solid #ccc}
-figure{display:inline-block;margin:.5em;vertical-align:top;max-width:48%}figure img{max-width:100%}
-figcaption{font-size:.9em;color:#555}table{border-collapse:collapse;margin:1em 0}
-td,th{border:1px solid #ccc;padding:.25em .6em;text-align:right}caption{text-align:left;color:#555}
-.error{background:#fee;border:1px solid #c33;padding:.5em}.meta{color:#666;font-size:.9em}"""
+figure{display:block;margin:1em auto;max-width:min(100%,820px)}figure.wide{max-width:100%}
+figure img{width:100%;height:auto;cursor:zoom-in;border:1px solid #eee}
+figcaption{font-size:.9em;color:#555}table{border-collapse:collapse;margin:1em 0}.scroll{overflow-x:auto}
+td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left;vertical-align:top}td.num{text-align:right}
+caption{text-align:left;color:#555}
+.error{background:#fee;border:1px solid #c33;padding:.5em}.meta{color:#666;font-size:.9em}
+.banner{background:#fff6d6;border:2px solid #e0a800;padding:.6em 1em;font-size:1.05em}
+.recorded{background:#eef4ff;border-left:4px solid #4a7bd0;padding:.4em .8em}
+#lightbox{display:none;position:fixed;inset:0;background:rgba(0,0,0,.85);overflow:auto;z-index:10;cursor:zoom-out}
+#lightbox.open{display:block}#lightbox img{display:block;margin:1em auto;background:#fff;max-width:none}
+#lightbox p{color:#fff;text-align:center;margin:.5em}"""
+
+#: Click an image: it opens at its full size over the page; click again or press Escape to close.
+SCRIPT = """const box=document.getElementById('lightbox'),big=box.querySelector('img'),cap=box.querySelector('p');
+document.querySelectorAll('figure img').forEach(i=>i.addEventListener('click',()=>{big.src=i.src;big.alt=i.alt;
+cap.textContent=i.alt+' (click or Escape to close)';box.classList.add('open');}));
+box.addEventListener('click',()=>box.classList.remove('open'));
+document.addEventListener('keydown',e=>{if(e.key==='Escape')box.classList.remove('open');});"""
 
 
-def write_report(sections: list[Section], out: Path, title: str, meta: dict[str, Any]) -> dict[str, Path]:
+def _figure_html(png: Path, caption: str) -> str:
+    with Image.open(png) as im:
+        width, height = im.size
+    wide = width >= WIDE_ASPECT * height or width > WIDE_PIXELS
+    encoded = base64.b64encode(png.read_bytes()).decode("ascii")
+    return (f"<figure{' class=wide' if wide else ''} style='width:{width}px'><img alt='{html.escape(caption)}' "
+            f"width='{width}' "
+            f"height='{height}' src='data:image/png;base64,{encoded}'><figcaption>{html.escape(caption)}"
+            "</figcaption></figure>")
+
+
+def _section(s: Section, out: Path, md: list[str], body: list[str]) -> None:
+    md.append(f"\n## {s.title}\n\n")
+    body.append(f"<section id='{s.key}'><h2>{html.escape(s.title)}</h2>")
+    if s.recorded:
+        md.append(f"> **Not measured by this run:** {s.recorded}\n\n")
+        body.append(f"<p class='recorded'><b>Not measured by this run:</b> {html.escape(s.recorded)}</p>")
+    md.append(f"{s.text}\n")
+    body.append(_paragraphs(s.text))
+    if s.error:
+        md.append(f"\n**This experiment failed:** `{s.error}`\n")
+        body.append(f"<div class='error'>This experiment failed: {html.escape(s.error)}</div>")
+    for t in s.tables:
+        md.append("\n" + _markdown_table(t))
+        body.append(_html_table(t))
+    for stem, fig, caption in s.figures:
+        png = save_figure(fig, out / "figures" / f"{stem}.png")
+        save_figure(fig, out / "figures" / f"{stem}.svg")
+        md.append(f"\n![{caption}](figures/{stem}.png)\n\n*{caption}*\n")
+        body.append(_figure_html(png, caption))
+    body.append("</section>")
+    (out / "data" / f"{s.key}.json").write_text(json.dumps(
+        jsonable({"title": s.title, "error": s.error, "recorded": s.recorded, **s.data}), indent=1, default=str))
+
+
+def write_report(sections: list[Section], out: Path, title: str, meta: dict[str, Any],
+                 banner: str | None = None) -> dict[str, Path]:
     """Write every figure (PNG and SVG), each section's JSON, ``report.md`` and a self-contained
-    ``report.html`` (figures embedded) under ``out``; returns the main files."""
+    ``report.html`` (figures embedded, each opening full size on click) under ``out``; returns the
+    main files. ``banner`` (e.g. that this is a quick run) goes at the top of both."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "figures").mkdir(exist_ok=True)
     (out / "data").mkdir(exist_ok=True)
-    md = [f"# {title}\n", "".join(f"- {k}: {v}\n" for k, v in meta.items())]
-    body = [f"<h1>{html.escape(title)}</h1><p class='meta'>" +
-            "<br>".join(f"{html.escape(str(k))}: {html.escape(str(v))}" for k, v in meta.items()) + "</p>"]
+    shown = {k: v for k, v in meta.items() if k != "config"}
+    md = [f"# {title}\n\n"]
+    body = [f"<h1>{html.escape(title)}</h1>"]
+    if banner:
+        md.append(f"> **{banner}**\n\n")
+        body.append(f"<p class='banner'>{html.escape(banner)}</p>")
+    md.append("".join(f"- {k}: {v}\n" for k, v in shown.items()))
+    body.append("<p class='meta'>" + "<br>".join(f"{html.escape(str(k))}: {html.escape(str(v))}"
+                                                 for k, v in shown.items()) + "</p>")
+    md.append("\nSections: " + ", ".join(s.title for s in sections) + "\n")
+    body.append("<nav><ul>" + "".join(f"<li><a href='#{s.key}'>{html.escape(s.title)}</a></li>" for s in sections)
+                + "</ul></nav>")
     for s in sections:
-        md.append(f"\n## {s.title}\n\n{s.text}\n")
-        body.append(f"<h2 id='{s.key}'>{html.escape(s.title)}</h2>{_paragraphs(s.text)}")
-        if s.error:
-            md.append(f"\n**This experiment failed:** `{s.error}`\n")
-            body.append(f"<div class='error'>This experiment failed: {html.escape(s.error)}</div>")
-        for t in s.tables:
-            md.append("\n" + _markdown_table(t))
-            body.append(_html_table(t))
-        for stem, fig, caption in s.figures:
-            png = save_figure(fig, out / "figures" / f"{stem}.png")
-            save_figure(fig, out / "figures" / f"{stem}.svg")
-            md.append(f"\n![{caption}](figures/{stem}.png)\n\n*{caption}*\n")
-            encoded = base64.b64encode(png.read_bytes()).decode("ascii")
-            body.append(f"<figure><img alt='{html.escape(caption)}' src='data:image/png;base64,{encoded}'>"
-                        f"<figcaption>{html.escape(caption)}</figcaption></figure>")
-        (out / "data" / f"{s.key}.json").write_text(json.dumps({"title": s.title, "error": s.error, **s.data},
-                                                              indent=1, default=str))
+        _section(s, out, md, body)
     (out / "report.md").write_text("".join(md))
+    lightbox = "<div id='lightbox' role='dialog'><p></p><img alt=''></div>"
     page = (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-            f"<style>{STYLE}</style></head><body>{''.join(body)}</body></html>")
+            f"<style>{STYLE}</style></head><body>{''.join(body)}{lightbox}<script>{SCRIPT}</script></body></html>")
     (out / "report.html").write_text(page)
-    (out / "data" / "meta.json").write_text(json.dumps(meta, indent=1, default=str))
+    (out / "data" / "meta.json").write_text(json.dumps(jsonable(meta), indent=1, default=str))
     return {"html": out / "report.html", "markdown": out / "report.md"}

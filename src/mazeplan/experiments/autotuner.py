@@ -1,0 +1,66 @@
+"""How our auto-tuner works, read from the shipped model and the ordinal strategy's settings
+(so that the description is of what ran)."""
+
+from __future__ import annotations
+
+import inspect
+from collections import Counter
+from typing import Any
+
+from mazeplan.experiments.config import PaperConfig
+from mazeplan.experiments.numbers import fmt
+from mazeplan.experiments.report import Section, Table
+from mazeplan.tune.model import DEFAULT_MODEL_FILE, default_model
+from mazeplan.tune.strategies.ordinal import OrdinalSearch
+
+
+def _defaults(cls: type) -> dict[str, Any]:
+    return {k: p.default for k, p in inspect.signature(cls).parameters.items()
+            if p.default is not inspect.Parameter.empty}
+
+
+def _kinds(names: list[str]) -> str:
+    """'11 multi_modal-25x25, 5 multi_lane-25x25' from maze names like 'multi_modal-25x25-s100'."""
+    counts = Counter(name.rsplit("-s", 1)[0] for name in names)
+    return ", ".join(f"{n} {kind}" for kind, n in counts.items())
+
+
+def autotuner(config: PaperConfig) -> Section:
+    """The tuner's features, training, partial rankings, C, exploration and shipped model."""
+    model = default_model()
+    info = model.info
+    opts = _defaults(OrdinalSearch)
+    context = model.to_dict()["context"]
+    cv = info.get("cv_kendall_tau", {})
+    levels = info.get("levels", "ranking")
+    ranking = ("coarse regret levels: how close each design point comes to the maze's best outcome (bounds "
+               + ", ".join(f"{100 * b:g} %" for b in info.get("regret_bounds", [])) + " of its true cost), "
+               "failures lowest" if levels == "regret" else "the full partial ranking of the maze's outcomes")
+    rows = [
+        ["paper", "ordinal regression (a ranking SVM) on partial rankings P_1..P_n of training problems, "
+                  "minimising 1/2 w'w + C/m' sum xi over the pairs (its equations after Cosenza et al.)"],
+        ["features q of a maze", f"{len(model.q_mean)}: " + ", ".join(model.to_dict()["features"])],
+        ["design encoding t", f"each knob of the design space on its own scale ({len(model.space.knobs)} knobs)"
+         + (f", and {len(context)} terms relative to the true world: " + ", ".join(context) if context else "")],
+        ["feature map Phi(q, t)", f"'{model.kind}' (products of maze features and design terms)"],
+        ["training mazes", f"{len(info.get('mazes', []))}: {_kinds(list(info.get('mazes', [])))}; "
+                           f"{info.get('points', '?')} evaluated design points"],
+        ["partial rankings", f"per training maze: {ranking}; points of one level are incomparable, pairs only "
+                             f"within a maze ({info.get('pairs', '?')} pairs in all)"],
+        ["C", f"{fmt(model.C)}, chosen by cross-validation with whole mazes held out, on Kendall tau: "
+              + ", ".join(f"C = {c}: {t}" for c, t in cv.items())],
+        ["search on a new maze", f"the model's top pick first; then a share {opts['explore']} of proposals at "
+                                 "random (seeded), the rest the best-scored unevaluated point (a bonus for differing "
+                                 f"from evaluated points); after {opts['refit_after']} results a per-maze ranking SVM "
+                                 f"(C = {fmt(opts['local_c'])}) is refitted on the maze's own results"],
+        ["exploration rate", f"{opts['explore']}; {opts['explore_unlike']} once the model ranks the maze's own results "
+                             f"with Kendall tau below {opts['unlike_tau']}"],
+        ["model used here", f"the one shipped in the package (mazeplan/data/{DEFAULT_MODEL_FILE}, trained by "
+                            "`make bench-tuner`); this report does not retrain it"],
+    ]
+    table = Table(["", "ours"], rows, "The ordinal auto-tuner")
+    text = ("The paper gives the optimisation problem of its auto-tuner but not its features, training problems or "
+            f"settings. Ours, as used by Figure 9 (budget {config.tuner_budget} evaluations per maze) and the speedup "
+            "section:")
+    return Section("autotuner", "How our auto-tuner works", text, tables=[table],
+                   data={"rows": rows, "C": model.C, "cv_kendall_tau": cv, "strategy": opts})

@@ -1,0 +1,94 @@
+"""Our choices: every number the experiments need that the paper does not give, in one table,
+read from the code that uses it (so the table cannot drift from what ran)."""
+
+from __future__ import annotations
+
+from mazeplan.dynamics import Dynamics
+from mazeplan.experiments.config import PaperConfig
+from mazeplan.experiments.convergence import OIL_SLIP, SOLVERS
+from mazeplan.experiments.mazes import PAPER_GAMMA, PAPER_SOLVER, paper_mazes
+from mazeplan.experiments.numbers import fmt
+from mazeplan.experiments.policies import TABLE_GAMMAS
+from mazeplan.experiments.report import Section, Table
+from mazeplan.rewards import RewardPolicy
+from mazeplan.scenario import SUCCESS_TOL, Scenario
+from mazeplan.tune import default_space
+
+#: The one rule for "best" in this report (Figure 9's winners, the agreement section).
+BEST_RULE = (f"highest success probability (in steps of {SUCCESS_TOL:g}), then lowest expected true cost, then "
+             "fewest planning sweeps; a tie left after that goes to the lower R number")
+
+
+def describe_rewards(r: RewardPolicy) -> str:
+    """One line: step, goal, wall bump and terrain penalties.
+
+    Example:
+        >>> describe_rewards(RewardPolicy.high_penalty())
+        'step -1 per unit length, goal +200, wall bump -1, speed_bump -10, oil -5'
+    """
+    terrain = ", ".join(f"{k} {fmt(v)}" for k, v in r.penalty.items())
+    return f"step {fmt(r.step)} per unit length, goal {r.goal:+g}, wall bump {fmt(r.wall_bump)}" + (
+        f", {terrain}" if terrain else "")
+
+
+def describe_dynamics(d: Dynamics) -> str:
+    """One line: connectivity and slip.
+
+    Example:
+        >>> describe_dynamics(Dynamics(slip={"oil": 0.3}))
+        '4-connected; a move started on oil slips with probability 0.3 (sideways)'
+    """
+    slips = ", ".join(f"on {k} slips with probability {fmt(p)}" for k, p in d.slip.items() if p > 0)
+    return f"{d.connectivity}-connected; " + (f"a move started {slips} ({d.slip_model})" if slips else "no slip")
+
+
+def describe_space() -> str:
+    """The tuner's default design space: each knob and its levels."""
+    space = default_space()
+    parts = []
+    for k in space.knobs:
+        levels = "{" + ", ".join(fmt(v) for v in k.levels) + "}" if k.levels else f"[{fmt(k.low)}, {fmt(k.high)}]"  # type: ignore[arg-type]
+        parts.append(f"{k.name} {levels}")
+    return f"{space.size} points: " + "; ".join(parts)
+
+
+def choices(config: PaperConfig) -> Section:
+    """The table of our choices."""
+    low, high = RewardPolicy.low_penalty(), RewardPolicy.high_penalty()
+    world = Scenario.default(paper_mazes(config)["complex"])
+    (sr, sc), (cr, cc), (tr, tc) = config.simple_shape, config.complex_shape, config.study_shape
+    rows = [
+        ["low-penalty rewards", "'does not penalize obstacles heavily'; no numbers", describe_rewards(low)],
+        ["high-penalty rewards", "'heavily penalizes obstacles'; no numbers", describe_rewards(high)],
+        ["theta (evaluation threshold)", "'our threshold to halt computation'; no value",
+         f"{PAPER_SOLVER.theta:g} in Figures 4-8; "
+         f"{SOLVERS['PI (paper: iterative evaluation)'].theta:g} in the convergence study"],  # type: ignore[union-attr]
+        ["gamma of Figures 4-8", "not given", f"{PAPER_GAMMA}; the policy table also {TABLE_GAMMAS[0]}"],
+        ["low and high gamma of Figure 9", "'low' and 'high'", f"{config.low_gamma} and {config.high_gamma}"],
+        ["gammas of the convergence study", "no such study", ", ".join(f"{g:g}" for g in config.gammas)],
+        ["moves", "'actions'", f"Figures 2-8: {describe_dynamics(Dynamics.deterministic())}; convergence study: "
+         f"{describe_dynamics(Dynamics(slip={'oil': OIL_SLIP}))}"],
+        ["start policy of policy iteration", "'an initial, randomly generated policy'",
+         "goal-directed (a shortest-path tree to the goal); the policy table also counts improvement steps from a "
+         "random start"],
+        ["Algorithm 1's loop", "printed as 'while Delta < theta'", "sweep until Delta < theta (as printed the loop "
+         "would never run); sweeps alternate forward and backward over the states"],
+        ["Algorithm 2's stop", "returns inside the loop over states", "after a full pass in which no state changed "
+         "its action (an action is kept unless another is better by more than 1e-9, relative)"],
+        ["mazes of Figures 2-8", "pictures, no sizes", f"multi-lane {sr} x {sc}, multi-modal {cr} x {cc} (our "
+         f"generators), seeds {config.seed}-{config.seed + config.seeds - 1}; figures from seed {config.seed}"],
+        ["mazes of Figure 9", "'eight large mazes of the same size'", f"{config.study_mazes} mazes of {tr} x {tc}"],
+        ["design space of the tuner", "'reward policy and discount factor'", describe_space()],
+        ["scoring world (the 'accumulated reward' of Figure 9 and the tuner's ranking)", "not given",
+         f"true moves: {describe_dynamics(world.true_dynamics)}; true costs: {describe_rewards(world.reference)}; "
+         f"horizon: {world.horizon} moves on the {cr} x {cc} maze"],
+        ["best reward policy", "'the highest accumulated reward'", BEST_RULE],
+        ["heuristic baseline of the speedup", "'heuristics', 'the previous state of the art' (unnamed)",
+         "random search (also grid search and Optuna's TPE), to reach a design within eps of the exhaustive best"],
+        ["tuner budget per maze in Figure 9", "not given", f"{config.tuner_budget} evaluations"],
+    ]
+    table = Table(["what", "the paper", "we chose"], rows, "The paper does not give these numbers; we chose them")
+    text = ("The paper describes its experiments in words; every number below is ours. Where the paper does say "
+            "something, its words are quoted.")
+    return Section("choices", "Our choices (not the paper's)", text, tables=[table],
+                   data={"rows": rows, "best_rule": BEST_RULE})
