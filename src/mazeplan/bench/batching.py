@@ -35,7 +35,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="maze kinds (default det oil: 10%% oil cells with slip 0.2)")
     p.add_argument("--solvers", nargs="+", default=list(SOLVERS), choices=SOLVERS, help="solvers to time")
     p.add_argument("--repeat", type=int, default=3, help="timed runs of each (median reported)")
-    p.add_argument("--out", default="benchmarks/results", help="folder for batch.json and batch.md")
+    p.add_argument("--out", default="benchmarks/results", help="folder for batch.json and batch.md "
+                   "(default benchmarks/results, relative to the current folder)")
 
 
 def design_points(k: int, seed: int = 0) -> tuple[list[RewardPolicy], list[float]]:

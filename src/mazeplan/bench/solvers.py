@@ -38,7 +38,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="largest size pymdptoolbox and mdptoolbox-hiive are run at (they build dense checks)")
     p.add_argument("--paper-max-size", type=int, default=1024, help="largest size the paper's PI is run at")
     p.add_argument("--only", nargs="+", help="run only these entrants")
-    p.add_argument("--out", default="benchmarks/results", help="folder for solvers.json and solvers.png")
+    p.add_argument("--out", default="benchmarks/results", help="folder for solvers.json and solvers.png "
+                   "(default benchmarks/results, relative to the current folder)")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -18,9 +18,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def _paper_options(p: argparse.ArgumentParser) -> None:
     from mazeplan.experiments.paper import EXPERIMENTS
 
-    p.add_argument("--out", default="out/paper", help="report folder (default out/paper)")
-    p.add_argument("--quick", action="store_true", help="smaller mazes and budgets (a few minutes)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", default="out/paper", help="report folder, written there: report.html, report.md, "
+                   "figures/, data/ (default out/paper, relative to the current folder)")
+    p.add_argument("--quick", action="store_true", help="small mazes and budgets, the recorded tuner benchmark "
+                   "(under a minute); without it the full run also reruns the tuner benchmark, reading and writing "
+                   "its ground-truth cache in benchmarks/tuner relative to the current folder")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first maze of each kind and of the tuner "
+                   "(default 0)")
     p.add_argument("--only", nargs="+", choices=sorted(EXPERIMENTS), help="run only these experiments")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 

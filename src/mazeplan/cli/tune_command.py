@@ -59,8 +59,10 @@ def add_bench_arguments(b: argparse.ArgumentParser) -> None:
     """The tuner benchmark's options (``bench-tuner`` and ``bench tuner``)."""
     b.add_argument("--seeds", type=int, default=20, help="seeds per strategy and maze (default 20)")
     b.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
-    b.add_argument("--cache", default="benchmarks/tuner", help="ground-truth cache folder")
-    b.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON (PNG curves beside it)")
+    b.add_argument("--cache", default="benchmarks/tuner", help="ground-truth cache folder, read and "
+                   "written (default benchmarks/tuner, relative to the current folder)")
+    b.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON, PNG curves beside it "
+                   "(default benchmarks/results/tuner.json, relative to the current folder)")
     b.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
     b.add_argument("--write-record", metavar="PATH", help="also save the compact record (summary and curves, "
                    "what 'mazeplan paper --quick' shows) there")

@@ -21,6 +21,7 @@ from mazeplan.experiments.mazes import maze_kinds, value_heatmaps
 from mazeplan.experiments.policies import policy_comparison
 from mazeplan.experiments.report import Section, write_report
 from mazeplan.experiments.speedup import speedup
+from mazeplan.provenance import source_commit
 
 Experiment = Callable[[PaperConfig], Section]
 
@@ -35,26 +36,6 @@ EXPERIMENTS: dict[str, Experiment] = {
     "choices": choices,
     "autotuner": autotuner,
 }
-
-
-def source_commit() -> str:
-    """The git commit of the mazeplan source this runs from (``+dirty`` with uncommitted changes to
-    tracked files), or ``unknown`` outside a git checkout (an installed wheel)."""
-    import subprocess
-
-    import mazeplan
-
-    where = Path(mazeplan.__file__).resolve().parent
-    try:
-        head = subprocess.run(["git", "-C", str(where), "rev-parse", "--short=10", "HEAD"], capture_output=True,
-                              text=True, timeout=10)
-        dirty = subprocess.run(["git", "-C", str(where), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=10)
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    if head.returncode != 0:
-        return "unknown"
-    return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
 
 
 def banner(config: PaperConfig, sections: list[Section]) -> str | None:

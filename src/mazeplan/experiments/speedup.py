@@ -70,4 +70,8 @@ def speedup(config: PaperConfig) -> Section:
     s.data = {"ordinal_vs_random": {"geo_mean": main["geomean"], "peak": main["peak"]},
               "setting": "held-out mazes, eps = 1%", "summary": result["summary"], "source": source,
               "training": result.get("training"), "ground_truth": result.get("ground_truth")}
+    if not config.rerun_tuner_benchmark:
+        s.recorded = (f"every number of this section is from the recorded full run ('{result.get('command', '?')}', "
+                      f"{result['seeds']} seeds), {source}; commit that recorded it: "
+                      f"{result.get('commit', 'not stated in the record')}")
     return s
