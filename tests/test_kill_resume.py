@@ -73,6 +73,8 @@ def _rows(store: str) -> list[tuple[int, int, str, str]]:
     # Closed at once: no connection of this process may be open when it forks the next child.
     with contextlib.closing(sqlite3.connect(store)) as db:
         assert db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+        if not db.execute("SELECT 1 FROM sqlite_master WHERE name = 'trials'").fetchone():
+            return []  # killed before the store had its tables
         rows = db.execute("SELECT study, number, design, outcome FROM trials ORDER BY study, number").fetchall()
     return [(study, number, json.dumps(json.loads(d)), _outcome(o)) for study, number, d, o in rows]
 

@@ -13,6 +13,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.solve import _graph
 from mazeplan.solve.reachability import Reach, analyse
+from mazeplan.solve.wellposed import check_well_posed
 
 #: Sweep orders: ``"index"`` sweeps all states in index order (the paper's Algorithm 1);
 #: ``"goal"`` solves strongly connected blocks downstream first (each in memory order), starts
@@ -96,6 +97,7 @@ def prepare(mdp: Any, order: str = "index", row_reward: np.ndarray | None = None
     if order not in ORDERS:
         raise MazeplanError(f"order must be one of {', '.join(map(repr, ORDERS))}, got {order!r}")
     compact = as_compact(mdp)
+    check_well_posed(compact, getattr(mdp, "cell_of", None))  # before anything sums rewards
     reach = analyse(compact, row_reward)
     unreachable = ~reach.proper
     live = ~compact.terminal

@@ -1,0 +1,201 @@
+"""Is the MDP well posed? Refuse, before solving, rewards that make the values infinite or undefined.
+
+Two checks, both O(nnz) (no S x S matrix):
+
+- **Overflow** (any gamma): every reward must be finite, and the largest magnitude times the
+  horizon (1 / (1 - gamma) steps, or 2**53 at gamma = 1, the most steps a float counts exactly)
+  must stay below :data:`VALUE_LIMIT`; else sums of rewards could overflow.
+- **Gamma = 1**: the problem must be a stochastic shortest path problem: no policy may stay away
+  from the terminal states forever without losing reward every round. A policy that stays away
+  forever has a closed class (a set of states whose chosen actions only lead within it); if the
+  class earns 0 or more per round on average, the values are +inf, or the optimum is a policy that
+  never arrives. Certificate: for every action that may stay away (no terminal outcome), its reward
+  plus the best such reward of each state it may lead to is negative; then every closed class loses
+  on average (a class's mean reward is a mean over its transitions of that pair's half-sum). When
+  the certificate fails, a witness is sought: a closed class of actions earning 0 or more each
+  (exact when no reward is positive), or two deterministic moves there and back earning 0 or
+  more together (exact on 4-connected deterministic grids, whose cycle mean is a mean of such pairs).
+  When neither is found the problem is refused too, as unproven.
+
+The error names the cells (or states) of the cycle in one line.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from mazeplan.errors import MazeplanError
+from mazeplan.jitcache import njit
+from mazeplan.mdp.compact import CompactMDP
+
+#: Largest magnitude a value may reach (leaves room below the largest float, 1.8e308, for sums).
+VALUE_LIMIT = 1e300
+#: Steps counted at gamma = 1: the most a float counts exactly.
+UNDISCOUNTED_HORIZON = 2.0**53
+#: Cells named in an error before the rest is counted.
+NAMED = 8
+
+
+class IllPosedError(MazeplanError):
+    """Rewards under which the values are infinite, undefined, or too large for a float."""
+
+
+def check_well_posed(mdp: CompactMDP, label: Callable[[int], object] | None = None) -> None:
+    """Raise :class:`IllPosedError` unless the values of ``mdp`` are finite and well defined.
+
+    Args:
+        mdp: The compact MDP.
+        label: Names a state in the message (e.g. ``GridMDP.cell_of``); default ``state N``.
+
+    Example:
+        >>> from mazeplan import GridMDP, RewardPolicy, parse_text
+        >>> grid = GridMDP(parse_text("S..G"), RewardPolicy(step=1.0), gamma=1.0)
+        >>> check_well_posed(grid.compact(), grid.cell_of)  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        mazeplan.solve.wellposed.IllPosedError: with gamma = 1, the move that stays at (0, 0) (into a wall) earns 0 ...
+    """
+    name = label or (lambda s: f"state {s}")
+    _check_magnitude(mdp)
+    if mdp.discount < 1.0:
+        return
+    n_actions = mdp.n_actions
+    reward = mdp.reward.reshape(-1)
+    counts = np.diff(mdp.indptr)
+    row_state = np.arange(reward.size) // n_actions
+    may_stay = ~np.repeat(mdp.terminal, n_actions)
+    candidates = np.flatnonzero(may_stay & (reward >= 0))
+    if candidates.size == 0:
+        return  # every action that does not end at a terminal state loses reward
+    stays = _rows_without(mdp.indptr, mdp.succ, mdp.terminal, may_stay.copy())
+    if not stays[candidates].any():
+        return
+    best = np.full(mdp.n_states, -np.inf)
+    np.maximum.at(best, row_state[stays], reward[stays])
+    pair = np.repeat(np.where(stays, reward, -np.inf), counts) + best[mdp.succ]
+    if pair.max() < 0:
+        return
+    found = _witness(mdp, stays, reward, np.flatnonzero(pair >= 0))
+    if found is not None:
+        cycle, earned = found
+        if len(cycle) == 2:
+            what = f"the move that stays at {name(cycle[0])} (into a wall) earns {earned:g}"
+        else:
+            more = f" ... ({len(cycle) - 1} moves)" if len(cycle) > NAMED + 1 else ""
+            what = f"the moves {' -> '.join(str(name(s)) for s in cycle[:NAMED + 1])}{more} earn {earned:g} a round"
+        raise IllPosedError(f"with gamma = 1, {what} and can repeat forever, so the values are infinite or undefined; "
+                            "make every move's reward negative or use gamma < 1")
+    e = int(np.argmax(pair))
+    x, y = int(row_state[np.searchsorted(mdp.indptr, e, side="right") - 1]), int(mdp.succ[e])
+    raise IllPosedError(f"with gamma = 1, the moves from {name(x)} to {name(y)} and on earn {pair[e] / 2:g} or more "
+                        "per move on average and mazeplan cannot show that no policy repeats them forever; "
+                        "make every move's reward negative or use gamma < 1")
+
+
+def _check_magnitude(mdp: CompactMDP) -> None:
+    if not np.isfinite(mdp.reward).all():
+        raise IllPosedError("every reward must be a finite number; the MDP has inf or nan rewards")
+    largest = float(np.abs(mdp.reward).max(initial=0.0))
+    horizon = UNDISCOUNTED_HORIZON if mdp.discount == 1.0 else 1.0 / (1.0 - mdp.discount)
+    if largest * horizon > VALUE_LIMIT:
+        steps = "2**53 steps at gamma = 1" if mdp.discount == 1.0 else f"about {horizon:.3g} steps at gamma " \
+            f"{mdp.discount:g}"
+        raise IllPosedError(f"rewards as large as {largest:g} in magnitude can sum past the largest float over the "
+                            f"horizon ({steps}); keep every reward below {VALUE_LIMIT / horizon:.3g} in magnitude")
+
+
+def _rows_without(indptr: np.ndarray, succ: np.ndarray, banned: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """``rows`` (bool per row) minus the rows with an outcome in ``banned``."""
+    hit = np.zeros(rows.size, dtype=bool)
+    counts = np.diff(indptr)
+    nonempty = counts > 0
+    hit[nonempty] = np.logical_or.reduceat(banned[succ], indptr[:-1][nonempty])
+    return rows & ~hit
+
+
+def _witness(mdp: CompactMDP, stays: np.ndarray, reward: np.ndarray,
+             suspects: np.ndarray) -> tuple[list[int], float] | None:
+    """(states of a cycle, first repeated at the end; its expected reward a round) whose moves earn
+    0 or more and can repeat forever, or None. ``suspects`` are the outcomes (indices into
+    ``succ``) whose move and best next move earn 0 or more together."""
+    n_actions = mdp.n_actions
+    alive = stays & (reward >= 0)
+    _prune(mdp.indptr, mdp.succ, alive, n_actions, mdp.n_states)
+    if alive.any():
+        return _follow(mdp.indptr, mdp.succ, alive, reward, n_actions, int(np.flatnonzero(alive)[0]) // n_actions)
+    single = stays & (np.diff(mdp.indptr) == 1)  # deterministic moves x -> y and back y -> x, >= 0 together
+    rows = np.searchsorted(mdp.indptr, suspects, side="right") - 1
+    for r in rows[single[rows]]:
+        x, y = int(r) // n_actions, int(mdp.succ[mdp.indptr[r]])
+        back = y * n_actions + np.arange(n_actions)
+        back = back[single[back] & (mdp.succ[mdp.indptr[back]] == x)]
+        if back.size and reward[r] + reward[back].max() >= 0:
+            return ([x, x], float(reward[r])) if x == y else ([x, y, x], float(reward[r] + reward[back].max()))
+    return None
+
+
+@njit(cache=True)
+def _prune(indptr, succ, alive, n_actions, n_states):  # type: ignore[no-untyped-def]
+    """Keep (in place) the largest set of ``alive`` rows whose states each keep a row and whose
+    outcomes all lie in those states: the rows a policy can follow forever. Worklist, O(nnz)."""
+    kept = np.zeros(n_states, dtype=np.int64)  # alive rows per state
+    for r in range(alive.shape[0]):
+        if alive[r]:
+            kept[r // n_actions] += 1
+    ptr = np.zeros(n_states + 1, dtype=np.int64)  # reverse index: state -> alive rows with it as an outcome
+    for r in range(alive.shape[0]):
+        if alive[r]:
+            for e in range(indptr[r], indptr[r + 1]):
+                ptr[succ[e] + 1] += 1
+    for s in range(n_states):
+        ptr[s + 1] += ptr[s]
+    fill = ptr[:-1].copy()
+    into = np.empty(ptr[n_states], dtype=np.int64)
+    for r in range(alive.shape[0]):
+        if alive[r]:
+            for e in range(indptr[r], indptr[r + 1]):
+                into[fill[succ[e]]] = r
+                fill[succ[e]] += 1
+    queue = np.empty(n_states, dtype=np.int64)
+    gone = np.zeros(n_states, dtype=np.bool_)
+    size = 0
+    for s in range(n_states):
+        if kept[s] == 0:
+            gone[s] = True
+            queue[size] = s
+            size += 1
+    head = 0
+    while head < size:
+        s = queue[head]
+        head += 1
+        for k in range(ptr[s], ptr[s + 1]):
+            r = into[k]
+            if alive[r]:
+                alive[r] = False
+                p = r // n_actions
+                kept[p] -= 1
+                if kept[p] == 0 and not gone[p]:
+                    gone[p] = True
+                    queue[size] = p
+                    size += 1
+
+
+def _follow(indptr: np.ndarray, succ: np.ndarray, alive: np.ndarray, reward: np.ndarray, n_actions: int,
+            start: int) -> tuple[list[int], float]:
+    """From ``start``, take each state's first alive row and its first outcome until a state repeats."""
+    seen: dict[int, int] = {}
+    path: list[int] = []
+    earned: list[float] = []
+    s = start
+    while s not in seen:
+        seen[s] = len(path)
+        path.append(s)
+        row = s * n_actions + int(np.flatnonzero(alive[s * n_actions:(s + 1) * n_actions])[0])
+        earned.append(float(reward[row]))
+        s = int(succ[indptr[row]])
+    return [*path[seen[s]:], s], sum(earned[seen[s]:])
+
+
+__all__ = ["NAMED", "UNDISCOUNTED_HORIZON", "VALUE_LIMIT", "IllPosedError", "check_well_posed"]
