@@ -57,8 +57,9 @@ def main(readme_path: str, ros_data: str) -> int:
         test = doctest.DocTestParser().get_doctest(python, {}, "README quick start", readme_path, 0)
         runner = doctest.DocTestRunner()
         runner.run(test)
-        if runner.failures:
+        if runner.failures or not runner.tries:
             return 1
+        print(f"README quick start: {runner.tries} Python examples passed")
     for name in ("lab.yaml", "lab.pgm", "lab.terrain.png"):
         shutil.copy(Path(ros_data) / name, here / name)
     run([str(bin_dir / "mazeplan"), "solve", "lab.yaml", "--start-xy=-1.57,-0.52", "--goal-xy=1.52,0.97",

@@ -118,7 +118,7 @@ def parse_map_yaml(text: str, source: str = "<string>") -> tuple[MapMetadata, Ma
     if not resolution > 0:
         raise FormatError(f"'resolution' must be positive, got {resolution:g}", source)
     meta = MapMetadata(Path(doc["image"]), resolution, pose, bool(doc["negate"]), occ, free, mode)  # type: ignore[arg-type]
-    return meta, _section(doc.get("mazeplan", {}), source)
+    return meta, _section(doc.get("mazeplan") or {}, source)
 
 
 def _section(sec: Any, source: str) -> MazeplanSection:
