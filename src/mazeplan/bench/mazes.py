@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -53,6 +53,8 @@ class Case:
         gamma: Discount.
         tol: Tolerance of every solver.
         slip: Slip probability where there is slip.
+        cost: The plain expected-cost formulation (step -1, no goal bonus, no wall or oil
+            cost) instead of the paper-style rewards (goal +200, wall bump -1, oil -5).
     """
 
     size: int
@@ -60,32 +62,47 @@ class Case:
     gamma: float
     tol: float
     slip: float = 0.1
+    cost: bool = False
 
     @property
     def label(self) -> str:
-        """Short name, e.g. ``512-slip-g0.99``."""
-        return f"{self.size}-{self.kind}-g{self.gamma:g}"
+        """Short name, e.g. ``512-slip-g0.99`` or ``512-cost-oil-g1``."""
+        return f"{self.size}-{'cost-' if self.cost else ''}{self.kind}-g{self.gamma:g}"
 
     def maze(self) -> Maze:
         """The maze."""
         return random_maze(self.size, oil_fraction=0.1 if self.kind == "oil" else 0.0)
 
+    def rewards(self) -> RewardPolicy:
+        """Step -1 per move; paper-style: goal +200, wall bump -1, oil -5; expected cost: nothing else."""
+        if self.cost:
+            return RewardPolicy(step=-1.0, goal=0.0, wall_bump=0.0, penalty={"oil": 0.0}, name="expected_cost")
+        return RewardPolicy()
+
     def mdp(self) -> GridMDP:
-        """The grid MDP: step reward -1 per move, goal +200, wall bump -1, oil -5."""
+        """The grid MDP of the case."""
         slip = {"free": self.slip} if self.kind == "slip" else {"oil": self.slip} if self.kind == "oil" else {}
-        return GridMDP(self.maze(), RewardPolicy(), Dynamics(slip=slip, deterministic_all=True), self.gamma)
+        return GridMDP(self.maze(), self.rewards(), Dynamics(slip=slip, deterministic_all=True), self.gamma)
+
+    def warm_up(self) -> Case:
+        """The same kind of case on a 16 x 16 maze (imports, compiled-code cache)."""
+        return replace(self, size=16)
 
 
 def default_cases(sizes: list[int]) -> list[Case]:
-    """The cases of the issue: deterministic at gamma 1 and 0.99, slip 0.1 at gamma 0.99 (tol 1e-8);
-    at 2048 and above, slip on oil cells, tol 1e-6."""
+    """The cases of the issues: deterministic at gamma 1 and 0.99, slip 0.1 at gamma 0.99 (tol 1e-8);
+    at 512, the expected-cost formulation with slip 0.1 on 10% oil cells and on every free cell,
+    gamma 0.99 and 1; at 2048 and above, slip 0.2 on oil cells at gamma 0.99 and 1, tol 1e-6."""
     cases = []
     for n in sizes:
         if n >= 2048:
             cases.append(Case(n, "oil", 0.99, 1e-6, slip=0.2))
+            cases.append(Case(n, "oil", 1.0, 1e-6, slip=0.2))
             cases.append(Case(n, "det", 1.0, 1e-6))
             continue
         cases.append(Case(n, "det", 1.0, 1e-8))
         cases.append(Case(n, "det", 0.99, 1e-8))
         cases.append(Case(n, "slip", 0.99, 1e-8))
+        if n == 512:
+            cases.extend(Case(n, kind, gamma, 1e-8, cost=True) for kind in ("oil", "slip") for gamma in (0.99, 1.0))
     return cases

@@ -30,7 +30,7 @@ def why_not(name: str, case: Case, n_states: int) -> str | None:
         return f"not installed (pip install {'mdptoolbox-hiive' if family == 'hiive' else family})"
     if name == "bfs-bound":
         return None if case.kind == "det" else "bound is for deterministic mazes"
-    if case.gamma >= 1.0 and name != "bfs-bound":
+    if case.gamma >= 1.0 and name != "scipy-vi":
         return "needs gamma < 1"
     if family in ("pymdptoolbox", "hiive"):
         dense = 8 * 4 * n_states**2
@@ -114,13 +114,22 @@ def _scipy(name: str, c: CompactMDP, stacked: sp.csr_matrix, reward: np.ndarray,
     v = np.zeros(s_count)
     it = 0
     if name == "scipy-vi":  # plain Jacobi value iteration, same stopping rule as mazeplan's
+        keep = _can_reach(c, stacked) if case.gamma >= 1.0 else np.ones(s_count, dtype=bool)
+        kept = np.flatnonzero(keep)
+        rows = (kept[:, None] * a_count + np.arange(a_count)).ravel()
+        sub = stacked[rows][:, kept].tocsr()
+        r = reward[kept]
+        r = np.where((sub @ np.ones(kept.size)).reshape(-1, a_count) > 1.0 - 1e-12, r, -np.inf)  # no way out
+        u = np.zeros(kept.size)
         while True:
             it += 1
-            new = (reward + case.gamma * (stacked @ v).reshape(s_count, a_count)).max(axis=1)
-            delta = np.abs(new - v).max()
-            v = new
+            new = (r + case.gamma * (sub @ u).reshape(-1, a_count)).max(axis=1)
+            delta = np.abs(new - u).max()
+            u = new
             if delta < case.tol:
                 break
+        v = np.full(s_count, -np.inf)
+        v[kept] = u
     else:  # exact policy iteration: sparse direct solve, improvement with a tie tolerance
         import scipy.sparse.linalg as spla
 
@@ -138,6 +147,20 @@ def _scipy(name: str, c: CompactMDP, stacked: sp.csr_matrix, reward: np.ndarray,
             policy = np.where(keep, policy, q.argmax(axis=1))
     t2 = time.perf_counter()
     return {"build_s": t1 - t0, "solve_s": t2 - t1, "iterations": it, "values": v}
+
+
+def _can_reach(c: CompactMDP, stacked: sp.csr_matrix) -> np.ndarray:
+    """States that reach the goal with positive probability (a breadth-first search backwards from it,
+    scipy.sparse.csgraph); at gamma = 1 the others have value -inf and are left out."""
+    from scipy.sparse.csgraph import breadth_first_order
+
+    graph = stacked.tocoo()
+    back = sp.csr_matrix((np.ones(graph.nnz, dtype=np.int8), (graph.col, graph.row // c.n_actions)),
+                         shape=(c.n_states, c.n_states))
+    found = breadth_first_order(back, int(np.flatnonzero(c.terminal)[0]), directed=True, return_predecessors=False)
+    keep = np.zeros(c.n_states, dtype=bool)
+    keep[found] = True
+    return keep
 
 
 def _bfs(c: CompactMDP, t0: float) -> dict[str, Any]:

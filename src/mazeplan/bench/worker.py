@@ -39,7 +39,7 @@ def main(argv: list[str]) -> int:
     spec = json.loads(argv[0])
     case = Case(**spec["case"])
     name = spec["name"]
-    run(name, Case(16, case.kind, case.gamma, case.tol, case.slip))  # warm-up: imports, compiled-code cache
+    run(name, case.warm_up())  # warm-up: imports, compiled-code cache
     base = rss_now()
     runs = [run(name, case) for _ in range(int(spec.get("repeat", 1)))]
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024

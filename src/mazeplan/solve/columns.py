@@ -12,9 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
-from mazeplan.solve import _kernels
+from mazeplan.solve import _kernels, structured
 from mazeplan.solve.problem import Prepared
 from mazeplan.solve.solution import Solution
 
@@ -124,24 +123,15 @@ def improve(prep: Prepared, cols: Columns, states: np.ndarray, tie_tol: float, l
 
 def evaluate_exact(prep: Prepared, cols: Columns, states: np.ndarray, live: np.ndarray) -> None:
     """Exact values of each live column's policy on ``states`` (others held fixed), in place:
-    one pass over the policy graph on deterministic dynamics, else a sparse direct solve."""
+    one pass over the policy graph on deterministic dynamics, else block by block in the policy
+    graph's topological order (:mod:`mazeplan.solve.structured`)."""
     m = prep.mdp
     if states.size == 0:
         return
     if prep.deterministic:
         _kernels.evaluate_chain(m.indptr, m.succ, cols.reward, cols.gamma, cols.policy, cols.values, states, live)
         return
-    inside = np.zeros(m.n_states, dtype=bool)
-    inside[states] = True
-    for k in np.flatnonzero(live):
-        p = m.policy_matrix(np.where(inside, cols.policy[:, k], -1)).tocsr()[states]
-        outside = cols.values[~inside, k]
-        b = cols.reward[states, cols.policy[states, k], k]
-        rest = p[:, ~inside]
-        if rest.nnz:
-            b = b + cols.gamma[k] * (rest @ np.where(np.isfinite(outside), outside, 0.0))
-        system = (sp.identity(states.size, format="csc") - cols.gamma[k] * p[:, states]).tocsc()
-        cols.values[states, k] = spla.spsolve(system, b)
+    structured.evaluate(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, states, live)
 
 
 def seed_values(prep: Prepared, cols: Columns, tol: float, max_sweeps: int) -> int:

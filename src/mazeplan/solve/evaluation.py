@@ -5,12 +5,10 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP
-from mazeplan.solve import _kernels
+from mazeplan.solve import _kernels, structured
 from mazeplan.solve.problem import as_compact, check_positive, prepare
 
 
@@ -52,18 +50,6 @@ def _check_policy(mdp: CompactMDP, policy: Any) -> np.ndarray:
     raise MazeplanError(f"policy must be [S] actions or [S, A] probabilities, got shape {pi.shape}")
 
 
-def solve_linear(chain: CompactMDP, active: np.ndarray) -> np.ndarray:
-    """Exact values of a one-action chain: (I - gamma P) v = r on the active states."""
-    values = np.zeros(chain.n_states)
-    if active.size == 0:
-        return values
-    p = chain.policy_matrix(np.zeros(chain.n_states, dtype=np.int64))
-    p_aa = p[active][:, active]
-    system = sp.identity(active.size, format="csc") - chain.discount * p_aa.tocsc()
-    values[active] = spla.spsolve(system, chain.reward[active, 0])
-    return values
-
-
 def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: float = 1e-10,
                     max_sweeps: int = 1_000_000) -> np.ndarray:
     """Values of a given policy (the paper's Algorithm 1 when ``method="iterative"``).
@@ -71,8 +57,8 @@ def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: floa
     Args:
         mdp: A GridMDP, TabularMDP or CompactMDP.
         policy: [S] actions (deterministic) or [S, A] action probabilities.
-        method: ``"exact"`` (a sparse linear solve) or ``"iterative"`` (Gauss-Seidel sweeps
-            until the largest change is below ``theta``).
+        method: ``"exact"`` (block by block, see :mod:`mazeplan.solve.structured`) or ``"iterative"``
+            (Gauss-Seidel sweeps until the largest change is below ``theta``).
         theta: Threshold of the iterative method.
         max_sweeps: Sweep limit of the iterative method.
 
@@ -100,8 +86,9 @@ def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: floa
         if chain.succ.shape[0] == chain.n_states:  # one outcome per state: one pass over the policy graph
             _kernels.evaluate_chain(chain.indptr, chain.succ, chain.reward[:, :, None], gamma, zeros, values, active,
                                     live)
-        else:
-            values[:, 0] = solve_linear(chain, active)
+        else:  # block by block in the chain's topological order
+            structured.evaluate(chain.indptr, chain.succ, chain.prob, chain.reward[:, :, None], gamma, values, zeros,
+                                active, live)
     elif method == "iterative":
         check_positive("theta", theta)
         history = np.zeros((1, 1))

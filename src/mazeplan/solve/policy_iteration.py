@@ -9,9 +9,15 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.solve import _upstream
 from mazeplan.solve import columns as cl
 from mazeplan.solve.problem import Prepared, check_order, check_positive, prepare, warn_not_converged
 from mazeplan.solve.solution import Solution
+
+#: Policy iteration re-evaluates only upstream of the changed actions when fewer than 1 / FEW of
+#: the states changed (measured on 512 x 512 slippery mazes: upstream sets are 20-200 times the
+#: changed sets, and finding them costs about as much per state as evaluating).
+FEW = 256
 
 
 @dataclass(frozen=True)
@@ -75,17 +81,26 @@ class PolicyIteration:
         """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`)."""
         k = cols.k
         cl.solve_closed(prep, cols, self.tie_tol, int(self.max_iter))
-        live = np.ones(k, dtype=bool)
         converged = np.zeros(k, dtype=bool)
         iterations = np.zeros(k, dtype=np.int64)
         backups = np.zeros(k, dtype=np.int64)
         residuals: list[list[float]] = [[] for _ in range(k)]
+        if self.evaluation == "exact":
+            for col in range(k):
+                iterations[col], backups[col], converged[col] = self._exact_column(prep, cols, col, residuals[col])
+        else:
+            self._iterative_columns(prep, cols, iterations, backups, residuals, converged)
+        if not converged.all():
+            warn_not_converged("policy iteration", int(self.max_iter), residuals[int(np.argmin(converged))][-1])
+        return cl.solutions(prep, cols, iterations, backups, residuals, converged, t0, self.name)
+
+    def _iterative_columns(self, prep: Prepared, cols: cl.Columns, iterations: np.ndarray, backups: np.ndarray,
+                           residuals: list[list[float]], converged: np.ndarray) -> None:
+        """The paper's loop on every column: Gauss-Seidel evaluation to theta, then improvement."""
+        live = np.ones(cols.k, dtype=bool)
         for _ in range(int(self.max_iter)):
-            if self.evaluation == "exact":
-                cl.evaluate_exact(prep, cols, prep.active, live)
-            else:
-                _, _, done, _ = cl.sweep(prep, cols, False, self.theta, self.max_sweeps, live)
-                backups += done
+            _, _, done, _ = cl.sweep(prep, cols, False, self.theta, self.max_sweeps, live)
+            backups += done
             changed, residual = cl.improve(prep, cols, prep.active, self.tie_tol, live)
             for j in np.flatnonzero(live):
                 residuals[j].append(float(residual[j]))
@@ -96,10 +111,36 @@ class PolicyIteration:
             live &= ~stable
             if not live.any():
                 break
-        if not converged.all():
-            warn_not_converged("policy iteration", int(self.max_iter), residuals[int(np.argmin(converged))][-1])
-        return cl.solutions(prep, cols, iterations, backups, residuals, converged, t0, self.name)
 
+    def _exact_column(self, prep: Prepared, cols: cl.Columns, k: int, residuals: list[float]) -> tuple[int, int, bool]:
+        """Exact PI on column ``k``: after the first step, only the states upstream of a changed
+        action are re-evaluated and only those with an outcome among them re-improved (the others
+        keep their values and Q-values). The tie margin is capped at ``theta / 2``, so a stable
+        policy has a Bellman residual below ``theta``. Returns (iterations, backups, converged)."""
+        m = prep.mdp
+        in_ptr, in_rows = prep.incoming
+        inside = np.zeros(m.n_states, dtype=bool)
+        inside[prep.active] = True
+        mark = np.zeros(m.n_states, dtype=bool)
+        only = np.zeros(cols.k, dtype=bool)
+        only[k] = True
+        dirty = recheck = everything = prep.active
+        backups = 0
+        for it in range(1, int(self.max_iter) + 1):
+            cl.evaluate_exact(prep, cols, dirty, only)
+            recheck = everything if dirty is everything else _upstream.touching(in_ptr, in_rows, inside, dirty,
+                                                                               m.n_actions, mark)
+            before = cols.policy[recheck, k].copy()
+            _, residual = cl.improve(prep, cols, recheck, self.tie_tol, only, tie_cap=0.5 * self.theta)
+            backups += recheck.size
+            residuals.append(float(residual[k]))
+            changed = recheck[cols.policy[recheck, k] != before]
+            if changed.size == 0:
+                return it, backups, True
+            # a search upstream costs about as much as evaluating everything: only when few changed
+            dirty = everything if changed.size * FEW > everything.size else _upstream.upstream(
+                in_ptr, in_rows, cols.policy, k, inside, changed, m.n_actions, mark)
+        return int(self.max_iter), backups, False
 
 def solve_one(solver: Any, mdp: Any, initial_policy: np.ndarray | None, initial_values: np.ndarray | None,
               **run_options: Any) -> Solution:

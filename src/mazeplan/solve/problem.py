@@ -76,6 +76,16 @@ class Prepared:
         order, block_ptr = _graph.group_by_component(comp, self.active)
         return order, block_ptr
 
+    @cached_property
+    def incoming(self) -> tuple[np.ndarray, np.ndarray]:
+        """(ptr, rows): for each state, the rows ``s * A + a`` that may lead to it (see
+        :func:`mazeplan.solve._upstream.incoming`). Built on first use.  # [S + 1], [nnz]"""
+        from mazeplan.solve import _upstream
+
+        m = self.mdp
+        rows = np.empty(m.succ.shape[0], dtype=np.int32 if m.indptr.shape[0] < 2**31 else np.int64)
+        return _upstream.incoming(m.indptr, m.succ, m.n_states, rows), rows
+
     def initial_values(self, n_cols: int = 1) -> np.ndarray:
         """0 everywhere, -inf on unreachable states when gamma = 1.  # [S, K]"""
         values = np.zeros((self.mdp.n_states, n_cols))

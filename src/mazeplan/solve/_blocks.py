@@ -1,0 +1,263 @@
+"""Compiled kernels of exact evaluation by the policy's own structure (numba, cached on disk).
+
+A deterministic policy on a compact MDP induces a graph: each state points to the outcomes of
+its chosen action. Its strongly connected blocks, in topological order from the terminal states,
+can be evaluated one after the other, each from the exact values of the blocks below it: a block
+of one state in closed form (its self-loop divided out), a small block by a dense solve, a large
+one by a sparse factorization (done in Python, :mod:`mazeplan.solve.structured`).
+
+Arrays as in :mod:`mazeplan.solve._kernels`: ``reward`` [S, A, K], ``values`` and ``policy``
+[S, K], column ``k``; ``inside`` [S] bool marks the states being evaluated (the others keep
+their values and act as boundary values).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+#: Below this, 1 - gamma * p(self) counts as zero: the action surely stays put forever.
+_SURE_LOOP = 1e-12
+
+
+@njit(cache=True)
+def evaluate_graph(indptr, succ, prob, reward, gamma, values, policy, k, inside, roots, n_actions,  # type: ignore[no-untyped-def]
+                   dense_max, local, matrix, rhs, profile):
+    """Tarjan's strongly connected components of column ``k``'s policy graph on ``inside`` states
+    (iterative, roots tried in ``roots`` order), each block evaluated exactly as Tarjan emits it:
+    every block it leads to was emitted, and evaluated, before it.
+
+    Evaluation stops at the first block of more than ``dense_max`` states (left, with every
+    block after it, to one sparse solve); later blocks are only numbered. Returns (component id
+    [S], -1 off ``inside``, numbered so that a component only has edges into itself and into
+    smaller ids; the number of components; the id of the first block left unevaluated, the
+    number of components if none).
+
+    ``local`` is [S] int64 scratch filled with -1 (left so); ``matrix`` [dense_max, dense_max],
+    ``rhs`` [dense_max] and ``profile`` [2, dense_max] int64 are scratch. A block with no way
+    out at gamma = 1 (no outcome leaves it) gets -inf, as does a state that surely stays put.
+    """
+    n_states = inside.shape[0]
+    index = np.full(n_states, -1, dtype=np.int64)
+    low = np.zeros(n_states, dtype=np.int64)
+    onstack = np.zeros(n_states, dtype=np.bool_)
+    stack = np.empty(roots.shape[0], dtype=np.int64)
+    comp = np.full(n_states, -1, dtype=np.int64)
+    f_node = np.empty(roots.shape[0], dtype=np.int64)
+    f_edge = np.empty(roots.shape[0], dtype=np.int64)
+    counter = 0
+    sp = 0
+    n_comp = 0
+    pending = -1
+    for i in range(roots.shape[0]):
+        root = roots[i]
+        if index[root] >= 0:
+            continue
+        depth = 0
+        f_node[0] = root
+        f_edge[0] = indptr[root * n_actions + policy[root, k]]
+        index[root] = counter
+        low[root] = counter
+        counter += 1
+        stack[sp] = root
+        sp += 1
+        onstack[root] = True
+        while depth >= 0:
+            v = f_node[depth]
+            e = f_edge[depth]
+            end = indptr[v * n_actions + policy[v, k] + 1]
+            pushed = False
+            while e < end:
+                w = succ[e]
+                e += 1
+                if not inside[w]:
+                    continue
+                if index[w] < 0:
+                    f_edge[depth] = e
+                    depth += 1
+                    f_node[depth] = w
+                    f_edge[depth] = indptr[w * n_actions + policy[w, k]]
+                    index[w] = counter
+                    low[w] = counter
+                    counter += 1
+                    stack[sp] = w
+                    sp += 1
+                    onstack[w] = True
+                    pushed = True
+                    break
+                if onstack[w] and index[w] < low[v]:
+                    low[v] = index[w]
+            if pushed:
+                continue
+            if low[v] == index[v]:
+                top = sp
+                while True:
+                    sp -= 1
+                    x = stack[sp]
+                    onstack[x] = False
+                    comp[x] = n_comp
+                    if x == v:
+                        break
+                if pending < 0:
+                    if top - sp == 1:
+                        values[v, k] = _single(indptr, succ, prob, reward, gamma[k], values, policy, k, v, n_actions)
+                    elif top - sp > dense_max:
+                        pending = n_comp
+                    else:
+                        stack[sp:top].sort()  # memory order: nearly banded
+                        _evaluate_block(indptr, succ, prob, reward, gamma[k], values, policy, k, stack, sp, top,
+                                        local, matrix, rhs, profile)
+                n_comp += 1
+            depth -= 1
+            if depth >= 0:
+                parent = f_node[depth]
+                if low[v] < low[parent]:
+                    low[parent] = low[v]
+    return comp, n_comp, n_comp if pending < 0 else pending
+
+
+@njit(cache=True, inline="always")
+def _single(indptr, succ, prob, reward, g, values, policy, k, s, n_actions):  # type: ignore[no-untyped-def]
+    """Exact value of a state whose successors other than itself are known (its self-loop divided out)."""
+    a = policy[s, k]
+    row = s * n_actions + a
+    acc = 0.0
+    own = 0.0
+    for e in range(indptr[row], indptr[row + 1]):
+        t = succ[e]
+        if t == s:
+            own += prob[e]
+        else:
+            acc += prob[e] * values[t, k]
+    denom = 1.0 - g * own
+    return -np.inf if denom <= _SURE_LOOP else (reward[s, a, k] + g * acc) / denom
+
+
+@njit(cache=True)
+def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, lo, hi, local, matrix,  # type: ignore[no-untyped-def]
+                    rhs, profile):
+    """Exact values of one block whose successors outside it are known: closed form for one
+    state, else Gaussian elimination on (I - g P_BB) (an M-matrix: no pivoting needed)."""
+    n_actions = reward.shape[1]
+    n = hi - lo
+    if n == 1:
+        values[members[lo], k] = _single(indptr, succ, prob, reward, g, values, policy, k, members[lo], n_actions)
+        return
+    for i in range(n):
+        local[members[lo + i]] = i
+    exit_mass = 0.0
+    last = profile[0]  # last nonzero column of each row
+    lowest = profile[1]  # last nonzero row of each column
+    for i in range(n):
+        last[i] = i
+        lowest[i] = i
+    for i in range(n):
+        s = members[lo + i]
+        a = policy[s, k]
+        row = s * n_actions + a
+        for j in range(n):
+            matrix[i, j] = 0.0
+        matrix[i, i] = 1.0
+        acc = reward[s, a, k]
+        for e in range(indptr[row], indptr[row + 1]):
+            t = succ[e]
+            j = local[t]
+            if j >= 0:
+                matrix[i, j] -= g * prob[e]
+                last[i] = max(last[i], j)
+                lowest[j] = max(lowest[j], i)
+            else:
+                acc += g * prob[e] * values[t, k]
+                exit_mass += prob[e]
+        rhs[i] = acc
+    for i in range(n):
+        local[members[lo + i]] = -1
+    if g >= 1.0 and exit_mass <= _SURE_LOOP:
+        for i in range(n):
+            values[members[lo + i], k] = -np.inf
+        return
+    _skyline_solve(matrix, rhs, n, profile)
+    for i in range(n):
+        values[members[lo + i], k] = rhs[i]
+
+
+@njit(cache=True, inline="always")
+def _skyline_solve(matrix, rhs, n, profile):  # type: ignore[no-untyped-def]
+    """Solve ``matrix[:n, :n] x = rhs[:n]`` in place (x in ``rhs``) by Gaussian elimination without
+    pivoting (an M-matrix needs none), skipping the zeros outside each row's and column's
+    profile: a block in memory order is nearly banded, so this costs about n * band^2.
+    ``profile`` holds each row's last nonzero column and each column's last nonzero row."""
+    last = profile[0]
+    lowest = profile[1]
+    for c in range(n):  # forward elimination
+        piv = matrix[c, c]
+        end = last[c]
+        for i in range(c + 1, lowest[c] + 1):
+            f = matrix[i, c] / piv
+            if f == 0.0:
+                continue
+            for j in range(c + 1, end + 1):
+                matrix[i, j] -= f * matrix[c, j]
+            rhs[i] -= f * rhs[c]
+            if end > last[i]:
+                last[i] = end
+            for j in range(c + 1, end + 1):
+                if i > lowest[j]:
+                    lowest[j] = i
+    for i in range(n - 1, -1, -1):  # back substitution
+        acc = rhs[i]
+        for j in range(i + 1, last[i] + 1):
+            acc -= matrix[i, j] * rhs[j]
+        rhs[i] = acc / matrix[i, i]
+
+
+@njit(cache=True)
+def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, local):  # type: ignore[no-untyped-def]
+    """The linear system (I - gamma P_BB) v_B = r_B + gamma P_B,out v_out of column ``k``'s policy
+    on the block ``states`` (local numbering = position in ``states``), as CSR arrays.
+
+    ``local`` is [S] int64 scratch filled with -1 (left so). Returns (indptr [n + 1], indices,
+    data, rhs [n], exit mass: the probability summed over outcomes that leave the block).
+    """
+    n_actions = reward.shape[1]
+    g = gamma[k]
+    n = states.shape[0]
+    for i in range(n):
+        local[states[i]] = i
+    nnz = 0
+    for i in range(n):
+        s = states[i]
+        row = s * n_actions + policy[s, k]
+        nnz += indptr[row + 1] - indptr[row] + 1
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    idx = np.empty(nnz, dtype=np.int32)
+    data = np.empty(nnz)
+    rhs = np.empty(n)
+    exit_mass = 0.0
+    pos = 0
+    for i in range(n):
+        s = states[i]
+        a = policy[s, k]
+        row = s * n_actions + a
+        acc = reward[s, a, k]
+        diag = 1.0
+        for e in range(indptr[row], indptr[row + 1]):
+            t = succ[e]
+            j = local[t]
+            if j == i:
+                diag -= g * prob[e]
+            elif j >= 0:
+                idx[pos] = j
+                data[pos] = -g * prob[e]
+                pos += 1
+            else:
+                acc += g * prob[e] * values[t, k]
+                exit_mass += prob[e]
+        idx[pos] = i
+        data[pos] = diag
+        pos += 1
+        ptr[i + 1] = pos
+        rhs[i] = acc
+    for i in range(n):
+        local[states[i]] = -1
+    return ptr, idx[:pos], data[:pos], rhs, exit_mass

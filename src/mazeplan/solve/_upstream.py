@@ -1,0 +1,93 @@
+"""Which states a change of action affects (numba, cached on disk).
+
+After a policy improvement only the states upstream of the changed ones (those whose policy
+graph leads to a changed state) get new values, and only the states with an outcome among those
+get new Q-values. Policy iteration re-evaluates and re-improves just these: after the first few
+improvements they are a small part of the maze.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def incoming(indptr, succ, n_states, rows):  # type: ignore[no-untyped-def]
+    """Reverse adjacency: for each state t, the rows ``s * A + a`` with t among their outcomes
+    (a row listing t twice appears twice), written to ``rows`` [nnz]. Returns ptr [S + 1]: the
+    rows of t are ``rows[ptr[t]:ptr[t + 1]]``."""
+    n_rows = indptr.shape[0] - 1
+    ptr = np.zeros(n_states + 1, dtype=np.int64)
+    for e in range(succ.shape[0]):
+        ptr[succ[e] + 1] += 1
+    for s in range(n_states):
+        ptr[s + 1] += ptr[s]
+    fill = ptr[:-1].copy()
+    for r in range(n_rows):
+        for e in range(indptr[r], indptr[r + 1]):
+            t = succ[e]
+            rows[fill[t]] = r
+            fill[t] += 1
+    return ptr
+
+
+@njit(cache=True)
+def upstream(in_ptr, in_rows, policy, k, inside, changed, n_actions, mark):  # type: ignore[no-untyped-def]
+    """The ``inside`` states whose policy graph (column ``k``) leads to a state of ``changed``,
+    those included, in ascending order. ``mark`` is [S] bool scratch, all False (left so)."""
+    queue = np.empty(inside.shape[0], dtype=np.int64)
+    n = 0
+    for i in range(changed.shape[0]):
+        s = changed[i]
+        if inside[s] and not mark[s]:
+            mark[s] = True
+            queue[n] = s
+            n += 1
+    head = 0
+    while head < n:
+        t = queue[head]
+        head += 1
+        for j in range(in_ptr[t], in_ptr[t + 1]):
+            r = in_rows[j]
+            s = r // n_actions
+            if not mark[s] and inside[s] and policy[s, k] == r - s * n_actions:
+                mark[s] = True
+                queue[n] = s
+                n += 1
+    return _collect(mark, n)
+
+
+@njit(cache=True)
+def touching(in_ptr, in_rows, inside, states, n_actions, mark):  # type: ignore[no-untyped-def]
+    """The ``inside`` states that are in ``states`` or have an outcome (of any action) in it, in
+    ascending order: those whose Q-values change when the values of ``states`` do. ``mark`` as
+    for :func:`upstream`."""
+    found = np.empty(inside.shape[0], dtype=np.int64)
+    n = 0
+    for i in range(states.shape[0]):
+        t = states[i]
+        if inside[t] and not mark[t]:
+            mark[t] = True
+            found[n] = t
+            n += 1
+        for j in range(in_ptr[t], in_ptr[t + 1]):
+            s = in_rows[j] // n_actions
+            if inside[s] and not mark[s]:
+                mark[s] = True
+                found[n] = s
+                n += 1
+    return _collect(mark, n)
+
+
+@njit(cache=True)
+def _collect(mark, n):  # type: ignore[no-untyped-def]
+    """The ``n`` marked states in ascending order, unmarked (a scan: cheaper than sorting)."""
+    out = np.empty(n, dtype=np.int64)
+    j = 0
+    for s in range(mark.shape[0]):
+        if mark[s]:
+            mark[s] = False
+            out[j] = s
+            j += 1
+    return out

@@ -1,0 +1,65 @@
+"""Exact policy evaluation by the policy's own structure.
+
+The policy graph is split into strongly connected blocks (compiled Tarjan, O(S)), which are
+evaluated in topological order from the terminal states, each from the exact values of the
+blocks it leads to: a block of one state in closed form, a block of up to :data:`DENSE_MAX`
+states by a dense solve, a larger one by a sparse LU factorization. Deterministic dynamics never
+get here: their policy graph is a forest with cycles, evaluated in one pass
+(:func:`mazeplan.solve._kernels.evaluate_chain`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mazeplan.solve import _blocks
+
+#: Largest block solved densely. Its states in memory order make a nearly banded matrix, so
+#: the elimination costs about n * band^2; on 512 x 512 slippery mazes at gamma = 1 the largest
+#: blocks have a few hundred states, and a sparse solve through SciPy costs a millisecond or more
+#: per call before any arithmetic.
+DENSE_MAX = 512
+
+
+def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.ndarray, gamma: np.ndarray,
+             values: np.ndarray, policy: np.ndarray, states: np.ndarray, live: np.ndarray) -> None:
+    """Exact values of each live column's policy on ``states`` (others held fixed), in place.
+
+    Args:
+        indptr, succ, prob: The compact MDP's outcome lists.
+        reward: [S, A, K] expected rewards; ``gamma`` [K]; ``values``, ``policy`` [S, K].
+        states: The states to evaluate.  # [n] int64
+        live: Columns to evaluate.  # [K] bool
+    """
+    n_states, n_actions = reward.shape[0], reward.shape[1]
+    inside = np.zeros(n_states, dtype=bool)
+    inside[states] = True
+    local = np.full(n_states, -1, dtype=np.int64)
+    matrix = np.empty((DENSE_MAX, DENSE_MAX))
+    rhs = np.empty(DENSE_MAX)
+    profile = np.empty((2, DENSE_MAX), dtype=np.int64)
+    for k in np.flatnonzero(live):
+        comp, n_comp, first = _blocks.evaluate_graph(indptr, succ, prob, reward, gamma, values, policy, int(k), inside,
+                                                     states, n_actions, DENSE_MAX, local, matrix, rhs, profile)
+        if first < n_comp:  # a large block: it and the blocks upstream of it in one sparse solve
+            rest = states[comp[states] >= first]
+            values[rest, k] = _solve_sparse(indptr, succ, prob, reward, gamma, values, policy, int(k), rest, local)
+
+
+def _solve_sparse(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.ndarray, gamma: np.ndarray,
+                  values: np.ndarray, policy: np.ndarray, k: int, block: np.ndarray, local: np.ndarray) -> np.ndarray:
+    """Exact values of column ``k``'s policy on ``block`` (its successors outside it known) by SuperLU."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    ptr, idx, data, rhs, exit_mass = _blocks.block_system(indptr, succ, prob, reward, gamma, values, policy, k, block,
+                                                          local)
+    if gamma[k] >= 1.0 and exit_mass <= 1e-12:
+        return np.full(block.size, -np.inf)
+    n = block.size
+    system = sp.csr_matrix((data, idx, ptr), shape=(n, n))
+    system.sum_duplicates()
+    # an M-matrix needs no pivoting: diagonal pivots (measured on 512 x 512 with slip and loitering cells,
+    # COLAMD with them beat COLAMD with partial pivoting, MMD on A'A and MMD on A' + A)
+    lu = spla.splu(system.tocsc(), diag_pivot_thresh=0.0)
+    return np.asarray(lu.solve(rhs))
