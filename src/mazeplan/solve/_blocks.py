@@ -14,7 +14,8 @@ their values and act as boundary values).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from mazeplan.jitcache import njit
 
 #: Below this, 1 - gamma * p(self) counts as zero: the action surely stays put forever.
 _SURE_LOOP = 1e-12

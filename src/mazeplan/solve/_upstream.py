@@ -9,7 +9,8 @@ improvements they are a small part of the maze.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from mazeplan.jitcache import njit
 
 
 @njit(cache=True)
