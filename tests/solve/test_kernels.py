@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.sparse.csgraph import connected_components, dijkstra
 
 from mazeplan import GridMDP, PolicyIteration, evaluate_policy
-from mazeplan.solve import _graph, _kernels, _reference
+from mazeplan.solve import _blocks, _kernels, _reference
 from mazeplan.solve.problem import prepare
 from mazeplan.solve.reachability import analyse
 
@@ -136,7 +136,7 @@ def test_dijkstra_and_components_match_scipy(mdp: GridMDP) -> None:
     inside = mask[e_src] & mask[e_dst]
     g2 = sp.csr_matrix((np.ones(int(inside.sum())), (e_src[inside], e_dst[inside])), shape=(n, n))
     _, labels = connected_components(g2, directed=True, connection="strong")
-    comp = _graph.strong_components(c.indptr, c.succ, np.ones(n * c.n_actions, bool), mask, prep.active, c.n_actions)
+    comp = _blocks.strong_components(c.indptr, c.succ, np.ones(n * c.n_actions, bool), mask, prep.active, c.n_actions)
     for s in prep.active:
         same_ref = labels[prep.active] == labels[s]
         same_ours = comp[prep.active] == comp[s]

@@ -21,12 +21,24 @@ from mazeplan.jitcache import njit
 _SURE_LOOP = 1e-12
 
 
+def strong_components(indptr, succ, row_ok, inside, roots, n_actions):  # type: ignore[no-untyped-def]
+    """Tarjan's strongly connected components of the graph on ``inside`` states whose edges are the
+    outcomes of ``row_ok`` rows [S * A] (roots tried in ``roots`` order). Returns component ids [S],
+    -1 off ``inside``, numbered so that a component only has edges into itself and into smaller ids."""
+    none = np.zeros((1, 1))
+    comp, _, _ = tarjan(indptr, succ, none[0], none[:, :, None], none[0], none, np.zeros((1, 1), dtype=np.int64),
+                        -1, row_ok, inside, roots, n_actions, 0, np.zeros(1, dtype=np.int64), none, none[0],
+                        np.zeros((2, 1), dtype=np.int64))
+    return comp
+
+
 @njit(cache=True)
-def evaluate_graph(indptr, succ, prob, reward, gamma, values, policy, k, inside, roots, n_actions,  # type: ignore[no-untyped-def]
-                   dense_max, local, matrix, rhs, profile):
-    """Tarjan's strongly connected components of column ``k``'s policy graph on ``inside`` states
-    (iterative, roots tried in ``roots`` order), each block evaluated exactly as Tarjan emits it:
-    every block it leads to was emitted, and evaluated, before it.
+def tarjan(indptr, succ, prob, reward, gamma, values, policy, k, row_ok, inside, roots, n_actions,  # type: ignore[no-untyped-def]
+           dense_max, local, matrix, rhs, profile):
+    """Tarjan's strongly connected components (iterative, roots tried in ``roots`` order) of a graph on
+    ``inside`` states: column ``k``'s policy graph, each block evaluated exactly as Tarjan emits it
+    (every block it leads to was emitted, and evaluated, before it); or, with ``k = -1``, the graph
+    of the outcomes of the ``row_ok`` rows [S * A], nothing evaluated.
 
     Evaluation stops at the first block of more than ``dense_max`` states (left, with every
     block after it, to one sparse solve); later blocks are only numbered. Returns (component id
@@ -46,49 +58,53 @@ def evaluate_graph(indptr, succ, prob, reward, gamma, values, policy, k, inside,
     comp = np.full(n_states, -1, dtype=np.int64)
     f_node = np.empty(roots.shape[0], dtype=np.int64)
     f_edge = np.empty(roots.shape[0], dtype=np.int64)
+    f_row = np.empty(roots.shape[0], dtype=np.int64)
+    by_policy = k >= 0
     counter = 0
     sp = 0
     n_comp = 0
-    pending = -1
+    pending = -1 if by_policy else 0
     for i in range(roots.shape[0]):
-        root = roots[i]
-        if index[root] >= 0:
+        w = roots[i]
+        if index[w] >= 0 or not inside[w]:
             continue
-        depth = 0
-        f_node[0] = root
-        f_edge[0] = indptr[root * n_actions + policy[root, k]]
-        index[root] = counter
-        low[root] = counter
-        counter += 1
-        stack[sp] = root
-        sp += 1
-        onstack[root] = True
-        while depth >= 0:
+        depth = -1
+        while True:
+            if w >= 0:  # push w
+                depth += 1
+                f_node[depth] = w
+                f_row[depth] = w * n_actions + (policy[w, k] if by_policy else 0)
+                f_edge[depth] = indptr[f_row[depth]]
+                index[w] = counter
+                low[w] = counter
+                counter += 1
+                stack[sp] = w
+                sp += 1
+                onstack[w] = True
+                w = -1
             v = f_node[depth]
             e = f_edge[depth]
-            end = indptr[v * n_actions + policy[v, k] + 1]
-            pushed = False
+            r = f_row[depth]
+            end = indptr[r + 1] if by_policy else indptr[(v + 1) * n_actions]
             while e < end:
-                w = succ[e]
+                if not by_policy:
+                    while e >= indptr[r + 1]:
+                        r += 1
+                    if not row_ok[r]:
+                        e = indptr[r + 1]
+                        continue
+                t = succ[e]
                 e += 1
-                if not inside[w]:
+                if not inside[t]:
                     continue
-                if index[w] < 0:
+                if index[t] < 0:
                     f_edge[depth] = e
-                    depth += 1
-                    f_node[depth] = w
-                    f_edge[depth] = indptr[w * n_actions + policy[w, k]]
-                    index[w] = counter
-                    low[w] = counter
-                    counter += 1
-                    stack[sp] = w
-                    sp += 1
-                    onstack[w] = True
-                    pushed = True
+                    f_row[depth] = r
+                    w = t
                     break
-                if onstack[w] and index[w] < low[v]:
-                    low[v] = index[w]
-            if pushed:
+                if onstack[t] and index[t] < low[v]:
+                    low[v] = index[t]
+            if w >= 0:
                 continue
             if low[v] == index[v]:
                 top = sp
@@ -110,10 +126,11 @@ def evaluate_graph(indptr, succ, prob, reward, gamma, values, policy, k, inside,
                                         local, matrix, rhs, profile)
                 n_comp += 1
             depth -= 1
-            if depth >= 0:
-                parent = f_node[depth]
-                if low[v] < low[parent]:
-                    low[parent] = low[v]
+            if depth < 0:
+                break
+            parent = f_node[depth]
+            if low[v] < low[parent]:
+                low[parent] = low[v]
     return comp, n_comp, n_comp if pending < 0 else pending
 
 

@@ -1,5 +1,6 @@
-"""Compiled graph kernels over the compact MDP: Dijkstra to the terminal states, strongly
-connected components, the goal-directed policy (numba, cached on disk).
+"""Compiled graph kernels over the compact MDP: Dijkstra to the terminal states, the goal-directed
+policy, grouping states by component (numba, cached on disk; Tarjan's strongly connected
+components are in :mod:`mazeplan.solve._blocks`).
 
 The tests compare them with scipy.sparse.csgraph (``dijkstra``, ``connected_components``).
 Outcomes are listed per row ``s * A + a`` as in :class:`~mazeplan.mdp.compact.CompactMDP`;
@@ -167,92 +168,6 @@ def descending_policy(indptr, succ, prob, row_reward, safe_row, dist, terminal, 
                 best = score
                 policy[s] = a
     return policy
-
-
-@njit(cache=True)
-def strong_components(indptr, succ, row_ok, active, roots, n_actions):  # type: ignore[no-untyped-def]
-    """Tarjan's strongly connected components of the graph on ``active`` states whose edges are
-    the outcomes of ``row_ok`` rows (iterative, no recursion). Roots are tried in ``roots`` order.
-
-    Returns component ids [S] (-1 off ``active``), numbered in reverse topological order: a
-    component only has edges into itself and into components with a smaller id.
-    """
-    n_states = active.shape[0]
-    index = np.full(n_states, -1, dtype=np.int64)
-    low = np.zeros(n_states, dtype=np.int64)
-    onstack = np.zeros(n_states, dtype=np.bool_)
-    stack = np.empty(n_states, dtype=np.int64)
-    comp = np.full(n_states, -1, dtype=np.int64)
-    f_node = np.empty(n_states, dtype=np.int64)
-    f_edge = np.empty(n_states, dtype=np.int64)
-    f_row = np.empty(n_states, dtype=np.int64)
-    counter = 0
-    sp = 0
-    n_comp = 0
-    for i in range(roots.shape[0]):
-        root = roots[i]
-        if index[root] >= 0 or not active[root]:
-            continue
-        depth = 0
-        f_node[0] = root
-        f_edge[0] = indptr[root * n_actions]
-        f_row[0] = root * n_actions
-        index[root] = counter
-        low[root] = counter
-        counter += 1
-        stack[sp] = root
-        sp += 1
-        onstack[root] = True
-        while depth >= 0:
-            v = f_node[depth]
-            e = f_edge[depth]
-            r = f_row[depth]
-            end = indptr[(v + 1) * n_actions]
-            pushed = False
-            while e < end:
-                while e >= indptr[r + 1]:
-                    r += 1
-                if not row_ok[r]:
-                    e = indptr[r + 1]
-                    continue
-                w = succ[e]
-                e += 1
-                if not active[w]:
-                    continue
-                if index[w] < 0:
-                    f_edge[depth] = e
-                    f_row[depth] = r
-                    depth += 1
-                    f_node[depth] = w
-                    f_edge[depth] = indptr[w * n_actions]
-                    f_row[depth] = w * n_actions
-                    index[w] = counter
-                    low[w] = counter
-                    counter += 1
-                    stack[sp] = w
-                    sp += 1
-                    onstack[w] = True
-                    pushed = True
-                    break
-                if onstack[w] and index[w] < low[v]:
-                    low[v] = index[w]
-            if pushed:
-                continue
-            if low[v] == index[v]:
-                while True:
-                    sp -= 1
-                    x = stack[sp]
-                    onstack[x] = False
-                    comp[x] = n_comp
-                    if x == v:
-                        break
-                n_comp += 1
-            depth -= 1
-            if depth >= 0:
-                parent = f_node[depth]
-                if low[v] < low[parent]:
-                    low[parent] = low[v]
-    return comp
 
 
 @njit(cache=True)

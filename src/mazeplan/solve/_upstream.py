@@ -40,11 +40,7 @@ def upstream(in_ptr, in_rows, policy, k, inside, changed, n_actions, mark):  # t
     queue = np.empty(inside.shape[0], dtype=np.int64)
     n = 0
     for i in range(changed.shape[0]):
-        s = changed[i]
-        if inside[s] and not mark[s]:
-            mark[s] = True
-            queue[n] = s
-            n += 1
+        n = _add(changed[i], inside, mark, queue, n)
     head = 0
     while head < n:
         t = queue[head]
@@ -52,10 +48,8 @@ def upstream(in_ptr, in_rows, policy, k, inside, changed, n_actions, mark):  # t
         for j in range(in_ptr[t], in_ptr[t + 1]):
             r = in_rows[j]
             s = r // n_actions
-            if not mark[s] and inside[s] and policy[s, k] == r - s * n_actions:
-                mark[s] = True
-                queue[n] = s
-                n += 1
+            if policy[s, k] == r - s * n_actions:
+                n = _add(s, inside, mark, queue, n)
     return _collect(mark, n)
 
 
@@ -68,17 +62,20 @@ def touching(in_ptr, in_rows, inside, states, n_actions, mark):  # type: ignore[
     n = 0
     for i in range(states.shape[0]):
         t = states[i]
-        if inside[t] and not mark[t]:
-            mark[t] = True
-            found[n] = t
-            n += 1
+        n = _add(t, inside, mark, found, n)
         for j in range(in_ptr[t], in_ptr[t + 1]):
-            s = in_rows[j] // n_actions
-            if inside[s] and not mark[s]:
-                mark[s] = True
-                found[n] = s
-                n += 1
+            n = _add(in_rows[j] // n_actions, inside, mark, found, n)
     return _collect(mark, n)
+
+
+@njit(cache=True, inline="always")
+def _add(s, inside, mark, found, n):  # type: ignore[no-untyped-def]
+    """Append ``s`` to ``found[:n]`` if it is inside and unmarked; returns the new count."""
+    if inside[s] and not mark[s]:
+        mark[s] = True
+        found[n] = s
+        return n + 1
+    return n
 
 
 @njit(cache=True)

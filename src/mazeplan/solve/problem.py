@@ -11,7 +11,7 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP
-from mazeplan.solve import _graph
+from mazeplan.solve import _blocks, _graph
 from mazeplan.solve.reachability import Reach, analyse
 from mazeplan.solve.wellposed import check_well_posed
 
@@ -72,7 +72,7 @@ class Prepared:
         mask = np.zeros(m.n_states, dtype=bool)
         mask[self.active] = True
         row_ok = np.ones(m.n_states * m.n_actions, dtype=bool)
-        comp = _graph.strong_components(m.indptr, m.succ, row_ok, mask, self.active, m.n_actions)
+        comp = _blocks.strong_components(m.indptr, m.succ, row_ok, mask, self.active, m.n_actions)
         order, block_ptr = _graph.group_by_component(comp, self.active)
         return order, block_ptr
 

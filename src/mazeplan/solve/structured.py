@@ -38,9 +38,10 @@ def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.
     matrix = np.empty((DENSE_MAX, DENSE_MAX))
     rhs = np.empty(DENSE_MAX)
     profile = np.empty((2, DENSE_MAX), dtype=np.int64)
+    no_rows = np.zeros(1, dtype=bool)  # the policy's rows only
     for k in np.flatnonzero(live):
-        comp, n_comp, first = _blocks.evaluate_graph(indptr, succ, prob, reward, gamma, values, policy, int(k), inside,
-                                                     states, n_actions, DENSE_MAX, local, matrix, rhs, profile)
+        comp, n_comp, first = _blocks.tarjan(indptr, succ, prob, reward, gamma, values, policy, int(k), no_rows,
+                                             inside, states, n_actions, DENSE_MAX, local, matrix, rhs, profile)
         if first < n_comp:  # a large block: it and the blocks upstream of it in one sparse solve
             rest = states[comp[states] >= first]
             values[rest, k] = _solve_sparse(indptr, succ, prob, reward, gamma, values, policy, int(k), rest, local)
