@@ -9,6 +9,7 @@ import base64
 import dataclasses
 import json
 import os
+import re
 import shutil
 from pathlib import Path
 
@@ -41,7 +42,8 @@ def test_report_files(report):
     html = report["html"].read_text()
     pngs = sorted((folder / "figures").glob("*.png"))
     assert html.count("<figure") == len(pngs) >= 14
-    assert "src='figures" not in html and "http" not in html.split("<body>")[1]  # self-contained
+    sources = re.findall(r"""(?:src|href)=['"]([^'"#][^'"]{0,30})""", html)
+    assert sources and all(x.startswith("data:image/png;base64,") for x in sources), set(sources)  # self-contained
     assert all((folder / "figures" / f"{p.stem}.svg").exists() for p in pngs)
     assert {p.stem for p in (folder / "data").glob("*.json")} >= {*EXPERIMENTS, "agreement", "meta"}
     md = report["markdown"].read_text()

@@ -43,7 +43,7 @@ def convergence(config: PaperConfig) -> Section:
         figures.append((f"convergence_residual_{by}", ax.figure, f"Residual against {by}, gamma 0.99"))
     table = Table(["gamma", "solver", "iterations", "sweeps", "wall time"], [],
                   f"Iterations (PI, MPI: improvement steps; VI: sweeps), Bellman sweeps, and wall time (median "
-                  f"[min-max] of {config.repeats} runs, at least 3 where they take over a second)")
+                  f"[min-max] of {config.repeats} runs, at least 3 where they take over half a second)")
     cost: dict[str, dict[str, list[Any]]] = {k: {label: [] for label in SOLVERS} for k in ("iterations", "sweeps")}
     seconds: dict[str, list[Timing]] = {label: [] for label in SOLVERS}
     gap = dict.fromkeys(SOLVERS, 0.0)  # largest |V - V of exact PI| over the gammas

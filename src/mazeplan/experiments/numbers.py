@@ -81,7 +81,7 @@ class Timing:
 MIN_REPEATS = 3
 
 
-def timed(fn: Callable[[], T], repeats: int, budget: float = 1.0) -> tuple[T, Timing]:
+def timed(fn: Callable[[], T], repeats: int, budget: float = 0.5) -> tuple[T, Timing]:
     """Run ``fn`` once untimed (compilation, caches), then up to ``repeats`` times timed, stopping
     early once ``budget`` seconds are spent and at least :data:`MIN_REPEATS` runs are in.
 
