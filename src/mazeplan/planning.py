@@ -45,6 +45,9 @@ def plan(maze: Maze, rewards: RewardPolicy | None = None, dynamics: Dynamics | N
          solver: Any = None) -> Plan:
     """Build the grid MDP, solve it, and trace the path; a clear error if the goal is unreachable.
 
+    The solver defaults to :meth:`PolicyIteration.fast() <mazeplan.solve.PolicyIteration.fast>`
+    (exact evaluation by blocks); the paper's algorithm is ``solver=PolicyIteration()``.
+
     Example:
         >>> from mazeplan import parse_text
         >>> p = plan(parse_text("S.b.\\n....\\n...G"), gamma=0.99)
@@ -55,7 +58,7 @@ def plan(maze: Maze, rewards: RewardPolicy | None = None, dynamics: Dynamics | N
     mdp = GridMDP(maze, rewards or RewardPolicy(), dynamics or Dynamics(), gamma)
     if mdp.start_state == mdp.goal_state:
         raise MazeplanError(f"maze {maze.name!r}: start and goal are the same cell {maze.start}")
-    chosen = solver or PolicyIteration()
+    chosen = solver or PolicyIteration.fast()
     solution = chosen.solve(mdp)
     if solution.unreachable[mdp.start_state]:
         raise MazeplanError(f"maze {maze.name!r}: the goal {maze.goal} cannot be reached from the start {maze.start}")

@@ -17,7 +17,7 @@ def solver_for(name: str, case: Case) -> Any:
     return {
         "pi-paper": PolicyIteration(evaluation="iterative", theta=tol),
         "pi-iterative-goal": PolicyIteration(evaluation="iterative", theta=tol, order="goal"),
-        "pi-exact-goal": PolicyIteration(evaluation="exact", order="goal"),
+        "pi-exact-goal": PolicyIteration.fast(theta=tol),
         "vi": ValueIteration(tol=tol),
         "mpi": ModifiedPolicyIteration(tol=tol),
     }[name]

@@ -36,8 +36,9 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("solver")
     g.add_argument("--algorithm", choices=("pi", "vi", "mpi"), default="pi",
                    help="policy iteration (default), value iteration, modified policy iteration")
-    g.add_argument("--evaluation", choices=("iterative", "exact"), default="iterative",
-                   help="policy evaluation of pi: the paper's iterative sweeps (default) or a linear solve")
+    g.add_argument("--evaluation", choices=("iterative", "exact"), default="exact",
+                   help="policy evaluation of pi: exact, block by block (default, the fastest), or the paper's "
+                        "iterative sweeps (its Algorithms 1-3)")
     g.add_argument("--theta", type=float, default=1e-6, help="evaluation threshold of pi / tolerance of vi, mpi")
 
 
@@ -56,12 +57,17 @@ def solver_from(args: argparse.Namespace) -> Any:
         return ValueIteration(tol=args.theta)
     if args.algorithm == "mpi":
         return ModifiedPolicyIteration(tol=args.theta)
-    return PolicyIteration(evaluation=args.evaluation, theta=args.theta)
+    if args.evaluation == "exact":
+        return PolicyIteration.fast(theta=args.theta)
+    return PolicyIteration(evaluation="iterative", theta=args.theta)
 
 
 def solve(args: argparse.Namespace) -> int:
     """Solve, print the summary or JSON, draw the plot."""
+    import numpy as np
+
     from mazeplan.planning import plan
+    from mazeplan.solve.hidden import hidden_goal
 
     check_gamma(args.gamma)
     maze, frame = load_for_solve(args)
@@ -88,6 +94,10 @@ def solve(args: argparse.Namespace) -> int:
         "accumulated_reward": result.accumulated_reward(),
         "discounted_reward": result.accumulated_reward(discounted=True),
     }
+    hidden = hidden_goal(result.mdp, sol)
+    report["hidden_goal"] = {"cells": hidden.count, "suggested_gamma": hidden.suggested_gamma,
+                             **({"min_moves": int(hidden.steps.min()), "median_moves": float(np.median(hidden.steps)),
+                                 "max_moves": int(hidden.steps.max())} if hidden.count else {})}
     if args.plot:
         from mazeplan.plot import save_plan_figure
 
@@ -106,6 +116,8 @@ def solve(args: argparse.Namespace) -> int:
         print(f"path: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}, "
               f"{path.steps} steps, length {path.length:.6g}, terrain entered: {hits}")
         print(f"accumulated reward {report['accumulated_reward']:.6g} (discounted {report['discounted_reward']:.6g})")
+        if hidden.count:
+            print(hidden.summary())
         for out in (args.plot, args.path_out):
             if out:
                 print(f"wrote {out}")

@@ -252,9 +252,30 @@ def value_range(data: HeatmapData, skip_goal: bool = True) -> tuple[float, float
     return (float(finite.min()), float(finite.max()))
 
 
+def hidden_goal_grid(source: Plan | GridMDP, solution: Solution | None = None) -> np.ndarray:
+    """[H, W] bool: the cells the discount hides the goal from (they could reach it, their policy
+    circles instead; see :func:`mazeplan.solve.hidden.hidden_goal`), for ``hidden=`` of
+    :func:`plot_value_heatmap`.
+
+    Example:
+        >>> from mazeplan import parse_text
+        >>> from mazeplan.planning import plan
+        >>> hidden_goal_grid(plan(parse_text("S.G"), gamma=0.9)).any()
+        np.False_
+    """
+    from mazeplan.solve.hidden import hidden_goal
+
+    mdp, sol = (source.mdp, source.solution) if isinstance(source, Plan) else (source, solution)
+    if sol is None:
+        raise MazeplanError("hidden_goal_grid needs a Plan, or a GridMDP and its Solution")
+    per_state = np.zeros(mdp.n_states, dtype=bool)
+    per_state[hidden_goal(mdp, sol).states] = True
+    return np.asarray(mdp.to_grid(per_state, fill=False), dtype=bool)
+
+
 def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: Path | None = None,
                        arrows: bool | None = None, title: str | None = None,
-                       vlim: tuple[float, float] | None = None) -> Axes:
+                       vlim: tuple[float, float] | None = None, hidden: np.ndarray | None = None) -> Axes:
     """Draw the state-value heatmap with walls, terrain, policy arrows, start, goal and path.
 
     Args:
@@ -266,6 +287,8 @@ def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: Path | N
         title: Axes title; a default naming the maze and gamma when None, none when ``""``.
         vlim: Colour limits (low, high), e.g. shared by panels that compare; default
             :func:`value_range`. Cells that cannot reach the goal are grey either way.
+        hidden: [H, W] bool from :func:`hidden_goal_grid`: cells the discount hides the goal
+            from, drawn hatched.
 
     Returns:
         The axes drawn on.
@@ -303,6 +326,10 @@ def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: Path | N
     handles += _draw.terrain_handles(solid) + _draw.terrain_handles(shown, hatched=hatched)
     if data.unreachable.any():
         handles.append(Patch(facecolor=UNREACHABLE_COLOR, edgecolor="#888888", label="cannot reach goal"))
+    if hidden is not None and np.asarray(hidden).any():
+        ax.contourf(np.arange(shape[1]), np.arange(shape[0]), np.asarray(hidden, dtype=float), levels=[0.5, 1.5],
+                    colors="none", hatches=["////"], zorder=4)  # cell (r, c) at x = c, y = r
+        handles.append(Patch(facecolor="none", edgecolor="#444444", hatch="////", label="goal hidden by discount"))
     if path is not None:
         xy = path_xy(path)
         width = float(np.clip(_draw.cell_points(ax, shape) / 6.0, 1.2, 3.0))

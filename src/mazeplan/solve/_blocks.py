@@ -38,7 +38,8 @@ def tarjan(indptr, succ, prob, reward, gamma, values, policy, k, row_ok, inside,
     """Tarjan's strongly connected components (iterative, roots tried in ``roots`` order) of a graph on
     ``inside`` states: column ``k``'s policy graph, each block evaluated exactly as Tarjan emits it
     (every block it leads to was emitted, and evaluated, before it); or, with ``k = -1``, the graph
-    of the outcomes of the ``row_ok`` rows [S * A], nothing evaluated.
+    of the outcomes of the ``row_ok`` rows [S * A]. Nothing is evaluated if ``k = -1`` or
+    ``dense_max = 0``.
 
     Evaluation stops at the first block of more than ``dense_max`` states (left, with every
     block after it, to one sparse solve); later blocks are only numbered. Returns (component id
@@ -63,7 +64,7 @@ def tarjan(indptr, succ, prob, reward, gamma, values, policy, k, row_ok, inside,
     counter = 0
     sp = 0
     n_comp = 0
-    pending = -1 if by_policy else 0
+    pending = -1 if by_policy and dense_max > 0 else 0
     for i in range(roots.shape[0]):
         w = roots[i]
         if index[w] >= 0 or not inside[w]:

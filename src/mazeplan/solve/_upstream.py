@@ -1,4 +1,4 @@
-"""Which states a change of action affects (numba, cached on disk).
+"""Which states a change of action affects, and searches backwards from the goal (numba, cached on disk).
 
 After a policy improvement only the states upstream of the changed ones (those whose policy
 graph leads to a changed state) get new values, and only the states with an outcome among those
@@ -89,3 +89,29 @@ def _collect(mark, n):  # type: ignore[no-untyped-def]
             out[j] = s
             j += 1
     return out
+
+
+@njit(cache=True)
+def moves_to(in_ptr, in_rows, targets, n_actions):  # type: ignore[no-untyped-def]
+    """Fewest moves from each state to one of ``targets`` along outcomes of any action (a
+    breadth-first search backwards), -1 where there is none.  # [S] int64"""
+    n_states = in_ptr.shape[0] - 1
+    dist = np.full(n_states, -1, dtype=np.int64)
+    queue = np.empty(n_states, dtype=np.int64)
+    n = 0
+    for i in range(targets.shape[0]):
+        if dist[targets[i]] < 0:
+            dist[targets[i]] = 0
+            queue[n] = targets[i]
+            n += 1
+    head = 0
+    while head < n:
+        t = queue[head]
+        head += 1
+        for j in range(in_ptr[t], in_ptr[t + 1]):
+            s = in_rows[j] // n_actions
+            if dist[s] < 0:
+                dist[s] = dist[t] + 1
+                queue[n] = s
+                n += 1
+    return dist

@@ -95,14 +95,15 @@ def _backward_closure(p: sp.csr_matrix, seed: np.ndarray) -> np.ndarray:
     return out[:n]
 
 
-def sweep(prep: Prepared, cols: Columns, greedy: bool, tol: float, max_sweeps: int, live: np.ndarray
-          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Sweeps over the active states; returns (met tol [K], residual history [n, K], backups [K], sweeps [K])."""
+def sweep(prep: Prepared, cols: Columns, greedy: bool, tol: float, max_sweeps: int, live: np.ndarray,
+          blocks: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Sweeps over the active states, block by block (``blocks``: (order, block_ptr), default
+    ``prep.blocks``); returns (met tol [K], residual history [n, K], backups [K], sweeps [K])."""
     m = prep.mdp
     history = np.zeros((min(int(max_sweeps), HISTORY) + 1, cols.k))
     backups = np.zeros(cols.k, dtype=np.int64)
     sweeps = np.zeros(cols.k, dtype=np.int64)
-    order, block_ptr = prep.blocks
+    order, block_ptr = prep.blocks if blocks is None else blocks
     ok = _kernels.sweep_blocks(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, greedy,
                                order, block_ptr, float(tol), int(max_sweeps), prep.solved, live, history,
                                backups, sweeps)

@@ -29,11 +29,13 @@ class PolicyIteration:
     another is better by more than ``tie_tol`` (relative to ``max(1, |Q|)``); a replaced action
     becomes the lowest-index action within that tolerance of the best.
 
-    The defaults are the paper's algorithm: Gauss-Seidel evaluation sweeps over the states in
-    index order until the largest change is below ``theta``. The fast paths are options with
-    the same values within tolerance: ``order="goal"`` (blocks downstream first, states nearest
-    the goal first, self-loops solved exactly) and ``evaluation="exact"`` (one pass over the
-    policy graph on deterministic dynamics, else a sparse direct solve).
+    The defaults are the paper's algorithm (Algorithms 1-3): Gauss-Seidel evaluation sweeps over
+    the states in index order until the largest change is below ``theta``. The fast paths are
+    options: ``order="goal"`` (blocks downstream first, self-loops solved exactly) and
+    ``evaluation="exact"``: the policy graph's strongly connected blocks evaluated exactly in
+    topological order from the goal (:mod:`mazeplan.solve.structured`), after the first step only
+    upstream of the changed actions, with the tie margin capped at ``theta / 2`` so that the
+    stable policy's Bellman residual is below ``theta``. :meth:`fast` is that choice.
 
     Attributes:
         evaluation: ``"iterative"`` (Gauss-Seidel sweeps to ``theta``, alternating forward and
@@ -66,6 +68,19 @@ class PolicyIteration:
         check_positive("theta", self.theta)
         check_positive("max_iter", self.max_iter)
         check_order(self.order)
+
+    @classmethod
+    def fast(cls, theta: float = 1e-6, max_iter: int = 10_000) -> PolicyIteration:
+        """The fastest exact method, what :func:`~mazeplan.planning.plan` and ``mazeplan solve`` use
+        unless told otherwise: exact evaluation by the policy's own blocks, in goal order. The paper's
+        algorithm is one flag away: ``PolicyIteration(evaluation="iterative")``
+        (``mazeplan solve --evaluation iterative``).
+
+        Example:
+            >>> PolicyIteration.fast().name
+            'pi-exact-goal'
+        """
+        return cls(evaluation="exact", theta=theta, max_iter=max_iter, order="goal")
 
     @property
     def name(self) -> str:

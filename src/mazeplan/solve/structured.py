@@ -64,3 +64,17 @@ def _solve_sparse(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward
     # COLAMD with them beat COLAMD with partial pivoting, MMD on A'A and MMD on A' + A)
     lu = spla.splu(system.tocsc(), diag_pivot_thresh=0.0)
     return np.asarray(lu.solve(rhs))
+
+
+def policy_blocks(indptr: np.ndarray, succ: np.ndarray, policy: np.ndarray, k: int, inside: np.ndarray,
+                  states: np.ndarray, n_actions: int) -> tuple[np.ndarray, np.ndarray]:
+    """(order, block_ptr): ``states`` grouped into the strongly connected blocks of column ``k``'s
+    policy graph, downstream blocks first, each in ``states`` order.  # [n], [B + 1]"""
+    from mazeplan.solve import _graph
+
+    none = np.zeros((1, 1))
+    comp, _, _ = _blocks.tarjan(indptr, succ, none[0], none[:, :, None], none[0], none, policy, k,
+                                np.zeros(1, dtype=bool), inside, states, n_actions, 0, np.zeros(1, dtype=np.int64), none,
+                                none[0], np.zeros((2, 1), dtype=np.int64))
+    order, block_ptr = _graph.group_by_component(comp, states)
+    return order, block_ptr

@@ -9,6 +9,7 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.solve import columns as cl
+from mazeplan.solve import structured
 from mazeplan.solve.policy_iteration import solve_one
 from mazeplan.solve.problem import Prepared, check_order, check_positive, warn_not_converged
 from mazeplan.solve.solution import Solution
@@ -57,6 +58,8 @@ class ValueIteration:
         from the start policy's values in ``"goal"`` order."""
         cl.solve_closed(prep, cols, self.tie_tol, 10_000)
         live = np.ones(cols.k, dtype=bool)
+        if prep.solved and not prep.deterministic:
+            return self._policy_ordered(prep, cols, t0, seed)
         spent = cl.seed_values(prep, cols, self.tol, self.max_iter) if seed and prep.solved else 0
         ok, history, backups, sweeps = cl.sweep(prep, cols, True, self.tol, self.max_iter, live)
         backups += spent
@@ -66,6 +69,46 @@ class ValueIteration:
         if not ok.all():
             warn_not_converged("value iteration", int(self.max_iter), float(history[-1].max()))
         return cl.solutions(prep, cols, sweeps, backups, residuals, ok, t0, self.name)
+
+    def _policy_ordered(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool) -> list[Solution]:
+        """Stochastic dynamics in ``"goal"`` order: passes over the blocks of the current greedy
+        policy's graph in topological order, each block swept to ``tol`` (greedy backups, self-loops
+        solved), then the greedy policy of the new values; until a pass whose first sweep of every
+        block changes no value by ``tol``. From the start policy's exact values (a lower bound that
+        backups only raise), on expected-cost mazes the blocks are small and a pass carries the values
+        from the goal to the far end. Where the policy graph has a block of more than
+        :data:`~mazeplan.solve.structured.DENSE_MAX` states (cells that loiter), its order brings
+        nothing and every pass would sweep that block to ``tol`` again: the rest is plain value
+        iteration over the MDP's blocks. ``iterations`` counts passes and plain sweeps,
+        ``residuals`` their first sweeps."""
+        m = prep.mdp
+        inside = np.zeros(m.n_states, dtype=bool)
+        inside[prep.active] = True
+        passes = np.zeros(cols.k, dtype=np.int64)
+        backups = np.zeros(cols.k, dtype=np.int64)
+        ok = np.zeros(cols.k, dtype=bool)
+        residuals: list[list[float]] = [[] for _ in range(cols.k)]
+        for k in range(cols.k):
+            only = np.zeros(cols.k, dtype=bool)
+            only[k] = True
+            if seed:
+                cl.evaluate_exact(prep, cols, prep.active, only)
+            for _ in range(int(self.max_iter)):
+                blocks: tuple[np.ndarray, np.ndarray] | None = structured.policy_blocks(
+                    m.indptr, m.succ, cols.policy, k, inside, prep.active, m.n_actions)
+                if np.diff(blocks[1]).max(initial=0) > structured.DENSE_MAX:
+                    blocks = None  # a large, nearly closed block (loitering): sweep the MDP's blocks to tol
+                met, history, done, sweeps = cl.sweep(prep, cols, True, self.tol, self.max_iter, only, blocks)
+                cl.improve(prep, cols, prep.active, self.tie_tol, only)
+                passes[k] += 1 if blocks is not None else sweeps[k]
+                backups[k] += done[k] + prep.active.size
+                residuals[k].extend(history[:1 if blocks is not None else sweeps[k], k].tolist())
+                if met[k] and (blocks is None or history[0, k] < self.tol):
+                    ok[k] = True
+                    break
+        if not ok.all():
+            warn_not_converged("value iteration", int(self.max_iter), residuals[int(np.argmin(ok))][-1])
+        return cl.solutions(prep, cols, passes, backups, residuals, ok, t0, self.name)
 
 
 @dataclass(frozen=True)

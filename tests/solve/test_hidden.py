@@ -1,0 +1,105 @@
+"""Cells the discount hides the goal from, against expected move counts from SuperLU."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from mazeplan import Dynamics, GridMDP, PolicyIteration, RewardPolicy, parse_text
+from mazeplan.solve.hidden import SLACK, hidden_goal
+
+# a free room, then a corridor of oil to the goal: slips bump into its walls
+MAZE = parse_text("...oooooooooooooooooooG\nS..####################\n...####################")
+SLIPPERY = Dynamics(slip={"oil": 0.5}, deterministic_all=True)
+
+
+def _expected_moves(mdp: GridMDP, policy: np.ndarray) -> np.ndarray:
+    """Expected moves to the goal under ``policy`` (inf where it may never get there), by SuperLU."""
+    c = mdp.compact()
+    live = np.flatnonzero(~c.terminal)
+    p = c.policy_matrix(np.where(c.terminal, -1, policy)).tocsr()[live][:, live]
+    system = (sp.identity(live.size, format="csc") - p).tocsc()
+    out = np.zeros(c.n_states)
+    with np.errstate(all="ignore"):
+        try:
+            out[live] = spla.splu(system).solve(np.ones(live.size))
+        except RuntimeError:  # singular: some state never gets there
+            out[live] = np.inf
+    return out
+
+
+def test_loitering_cells_are_found() -> None:
+    """A +1 goal at gamma 0.9 is worth less than the bumps of the corridor: far cells stay in the room."""
+    mdp = GridMDP(MAZE, RewardPolicy(step=0.0, goal=1.0, wall_bump=-1.0, penalty={"oil": 0.0}), SLIPPERY, 0.9)
+    sol = PolicyIteration(evaluation="exact").solve(mdp)
+    hidden = hidden_goal(mdp, sol)
+    assert hidden.count > 0 and hidden.suggested_gamma is not None
+    assert 1 / (1 - hidden.suggested_gamma) >= hidden.steps.max()
+    start = mdp.start_state
+    assert start in hidden.states  # the start cell circles in the room
+    assert sol.policy[start] >= 0
+    assert "hides the goal from" in hidden.summary() and "--gamma 1" in hidden.summary()
+
+
+def test_expected_cost_hides_nothing() -> None:
+    """Step costs alone (no bonus to fade): every cell heads for the goal, at gamma 0.9 and 1."""
+    for gamma in (0.9, 1.0):
+        mdp = GridMDP(MAZE, RewardPolicy(step=-1.0, goal=0.0, wall_bump=0.0, penalty={"oil": 0.0}), SLIPPERY, gamma)
+        sol = PolicyIteration(evaluation="exact").solve(mdp)
+        moves = _expected_moves(mdp, np.where(sol.policy < 0, 0, sol.policy))
+        hidden = hidden_goal(mdp, sol)
+        assert hidden.count == 0 and hidden.summary() == ""
+        assert np.isfinite(moves).all()
+
+
+def test_hidden_cells_take_far_more_moves_than_needed() -> None:
+    """Independent check of the definition: the expected moves under the policy (SuperLU, or never)
+    exceed SLACK times the fewest moves exactly on the hidden cells."""
+    mdp = GridMDP(MAZE, RewardPolicy(step=-0.01, goal=1.0, wall_bump=-1.0, penalty={"oil": 0.0}), SLIPPERY, 0.9)
+    sol = PolicyIteration(evaluation="exact").solve(mdp)
+    hidden = hidden_goal(mdp, sol)
+    c = mdp.compact()
+    pm = c.policy_matrix(np.where(c.terminal, -1, np.where(sol.policy < 0, 0, sol.policy))).tocsr()
+    # states that may reach the goal under the policy, by powers of the policy matrix
+    reach = c.terminal.astype(float)
+    for _ in range(c.n_states):
+        reach = np.maximum(reach, (pm @ reach > 0).astype(float))
+    moves = np.full(c.n_states, np.inf)
+    sure = np.flatnonzero(reach > 0)
+    if sure.size:
+        inner = pm[sure][:, sure]
+        mass = np.asarray(inner.sum(axis=1)).ravel()
+        ok = np.isclose(mass, 1.0) | c.terminal[sure]
+        live = sure[ok & ~c.terminal[sure]]
+        sub = pm[live][:, live]
+        try:
+            moves[live] = spla.splu((sp.identity(live.size, format="csc") - sub).tocsc()).solve(np.ones(live.size))
+        except RuntimeError:
+            pass
+    expect = np.flatnonzero(~c.terminal & (moves > SLACK * _fewest_moves(mdp)))
+    np.testing.assert_array_equal(hidden.states, expect)
+
+
+def _fewest_moves(mdp: GridMDP) -> np.ndarray:
+    """Fewest moves from each state to the goal along possible outcomes (scipy.sparse.csgraph)."""
+    from scipy.sparse.csgraph import shortest_path
+
+    c = mdp.compact()
+    rows = c.outcome_rows() // c.n_actions
+    graph = sp.csr_matrix((np.ones(rows.size), (rows, c.succ)), shape=(c.n_states, c.n_states))
+    return shortest_path(graph.T.tocsr(), unweighted=True, indices=np.flatnonzero(c.terminal), directed=True).min(axis=0)
+
+
+def test_heatmap_overlay_marks_the_hidden_cells() -> None:
+    from mazeplan.planning import plan
+    from mazeplan.plot.heatmap import heatmap_data, hidden_goal_grid, plot_value_heatmap
+
+    p = plan(MAZE, RewardPolicy(step=0.0, goal=1.0, wall_bump=-1.0, penalty={"oil": 0.0}), SLIPPERY, 0.9)
+    grid = hidden_goal_grid(p)
+    assert grid.shape == MAZE.shape
+    rows, cols = np.nonzero(grid)
+    states = np.sort([p.mdp.state_of((int(r), int(c))) for r, c in zip(rows, cols)])
+    np.testing.assert_array_equal(states, hidden_goal(p.mdp, p.solution).states)
+    ax = plot_value_heatmap(heatmap_data(p), hidden=grid)
+    assert "goal hidden by discount" in [t.get_text() for t in ax.get_legend().get_texts()]
