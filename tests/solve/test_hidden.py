@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -73,10 +75,8 @@ def test_hidden_cells_take_far_more_moves_than_needed() -> None:
         ok = np.isclose(mass, 1.0) | c.terminal[sure]
         live = sure[ok & ~c.terminal[sure]]
         sub = pm[live][:, live]
-        try:
+        with contextlib.suppress(RuntimeError):  # singular: some state never gets there
             moves[live] = spla.splu((sp.identity(live.size, format="csc") - sub).tocsc()).solve(np.ones(live.size))
-        except RuntimeError:
-            pass
     expect = np.flatnonzero(~c.terminal & (moves > SLACK * _fewest_moves(mdp)))
     np.testing.assert_array_equal(hidden.states, expect)
 
@@ -88,7 +88,8 @@ def _fewest_moves(mdp: GridMDP) -> np.ndarray:
     c = mdp.compact()
     rows = c.outcome_rows() // c.n_actions
     graph = sp.csr_matrix((np.ones(rows.size), (rows, c.succ)), shape=(c.n_states, c.n_states))
-    return shortest_path(graph.T.tocsr(), unweighted=True, indices=np.flatnonzero(c.terminal), directed=True).min(axis=0)
+    goal = np.flatnonzero(c.terminal)
+    return shortest_path(graph.T.tocsr(), unweighted=True, indices=goal, directed=True).min(axis=0)
 
 
 def test_heatmap_overlay_marks_the_hidden_cells() -> None:

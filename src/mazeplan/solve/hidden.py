@@ -18,7 +18,6 @@ from mazeplan.solve import _upstream, structured
 from mazeplan.solve.problem import as_compact
 from mazeplan.solve.solution import Solution
 
-
 #: A cell heads for the goal if its policy gets there in at most this many times the fewest moves
 #: on average (slip 0.5 sideways along a wall takes twice as many moves; cells that loiter take
 #: thousands of times as many).

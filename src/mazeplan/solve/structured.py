@@ -74,7 +74,7 @@ def policy_blocks(indptr: np.ndarray, succ: np.ndarray, policy: np.ndarray, k: i
 
     none = np.zeros((1, 1))
     comp, _, _ = _blocks.tarjan(indptr, succ, none[0], none[:, :, None], none[0], none, policy, k,
-                                np.zeros(1, dtype=bool), inside, states, n_actions, 0, np.zeros(1, dtype=np.int64), none,
-                                none[0], np.zeros((2, 1), dtype=np.int64))
+                                np.zeros(1, dtype=bool), inside, states, n_actions, 0, np.zeros(1, dtype=np.int64),
+                                none, none[0], np.zeros((2, 1), dtype=np.int64))
     order, block_ptr = _graph.group_by_component(comp, states)
     return order, block_ptr

@@ -94,10 +94,11 @@ class ValueIteration:
             if seed:
                 cl.evaluate_exact(prep, cols, prep.active, only)
             for _ in range(int(self.max_iter)):
-                blocks: tuple[np.ndarray, np.ndarray] | None = structured.policy_blocks(
-                    m.indptr, m.succ, cols.policy, k, inside, prep.active, m.n_actions)
-                if np.diff(blocks[1]).max(initial=0) > structured.DENSE_MAX:
-                    blocks = None  # a large, nearly closed block (loitering): sweep the MDP's blocks to tol
+                order, block_ptr = structured.policy_blocks(m.indptr, m.succ, cols.policy, k, inside, prep.active,
+                                                            m.n_actions)
+                # a large, nearly closed block (loitering): sweep the MDP's blocks to tol instead
+                large = np.diff(block_ptr).max(initial=0) > structured.DENSE_MAX
+                blocks = None if large else (order, block_ptr)
                 met, history, done, sweeps = cl.sweep(prep, cols, True, self.tol, self.max_iter, only, blocks)
                 cl.improve(prep, cols, prep.active, self.tie_tol, only)
                 passes[k] += 1 if blocks is not None else sweeps[k]
