@@ -50,8 +50,11 @@ def run(args: argparse.Namespace) -> int:
         rows.extend(run_case(case, args))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "solvers.json").write_text(json.dumps({"command": " ".join(["mazeplan", "bench", "solvers", *sys.argv[3:]]),
-                                                  "rows": rows}, indent=1) + "\n")
+    command = " ".join(["mazeplan", "bench", "solvers", *sys.argv[3:]])
+    rows = merged(out / "solvers.json", rows, command)
+    (out / "solvers.json").write_text(json.dumps({"commands": sorted({r["command"] for r in rows}), "rows": rows},
+                                                 indent=1) + "\n")
+    (out / "solvers.md").write_text(markdown_table(rows) + "\n\n" + "\n".join(ratio_lines(rows)) + "\n")
     print(markdown_table(rows))
     print()
     for line in ratio_lines(rows):
@@ -60,6 +63,19 @@ def run(args: argparse.Namespace) -> int:
         write_plot(rows, out / "solvers.png")
     print(f"\nwrote {out / 'solvers.json'}")
     return 1 if any(r.get("agree") is False for r in rows) else 0
+
+
+def merged(path: Path, rows: list[dict[str, Any]], command: str) -> list[dict[str, Any]]:
+    """The rows of an earlier run at ``path`` whose cases this run did not redo, then this run's
+    (each row keeps the command that produced it), sorted by cells."""
+    for r in rows:
+        r["command"] = command
+    done = {r["case"] for r in rows}
+    old: list[dict[str, Any]] = []
+    if path.exists():
+        earlier = json.loads(path.read_text())
+        old = [{"command": earlier.get("command", ""), **r} for r in earlier["rows"] if r["case"] not in done]
+    return sorted(old + rows, key=lambda r: r["cells"])
 
 
 def entrants(case: Case, args: argparse.Namespace) -> list[str]:
