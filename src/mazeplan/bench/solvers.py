@@ -66,16 +66,20 @@ def run(args: argparse.Namespace) -> int:
 
 
 def merged(path: Path, rows: list[dict[str, Any]], command: str) -> list[dict[str, Any]]:
-    """The rows of an earlier run at ``path`` whose cases this run did not redo, then this run's
-    (each row keeps the command that produced it), sorted by cells."""
+    """This run's rows, and those of an earlier run at ``path`` for (case, entrant) pairs this run did
+    not redo; each row keeps the command that produced it. Sorted by cells, then case, then entrant
+    as listed."""
     for r in rows:
         r["command"] = command
-    done = {r["case"] for r in rows}
+    done = {(r["case"], r["entrant"]) for r in rows}
     old: list[dict[str, Any]] = []
     if path.exists():
         earlier = json.loads(path.read_text())
-        old = [{"command": earlier.get("command", ""), **r} for r in earlier["rows"] if r["case"] not in done]
-    return sorted(old + rows, key=lambda r: r["cells"])
+        old = [{"command": earlier.get("command", ""), **r} for r in earlier["rows"]
+               if (r["case"], r["entrant"]) not in done]
+    rank = {name: i for i, name in enumerate(list(OURS) + list(PEERS))}
+    cases = list(dict.fromkeys(r["case"] for r in old + rows))
+    return sorted(old + rows, key=lambda r: (r["cells"], cases.index(r["case"]), rank.get(r["entrant"], 99)))
 
 
 def entrants(case: Case, args: argparse.Namespace) -> list[str]:

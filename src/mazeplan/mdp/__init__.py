@@ -2,6 +2,7 @@
 
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
+from mazeplan.mdp.protocol import MDPLike
 from mazeplan.mdp.tabular import TabularMDP
 
-__all__ = ["CompactMDP", "GridMDP", "TabularMDP"]
+__all__ = ["CompactMDP", "GridMDP", "MDPLike", "TabularMDP"]

@@ -18,8 +18,8 @@ class CompactMDP:
     """A finite MDP as flat arrays (no S x S matrix).
 
     Attributes:
-        indptr: Row starts; outcomes of (s, a) are ``indptr[s*A+a] : indptr[s*A+a+1]``.  # [S*A + 1] int64
-        succ: Successor state of each outcome.  # [nnz] int64
+        indptr: Row starts; outcomes of (s, a) are ``indptr[s*A+a] : indptr[s*A+a+1]``.  # [S*A + 1] int32 or int64
+        succ: Successor state of each outcome.  # [nnz] int32 or int64
         prob: Probability of each outcome; each row sums to 1.  # [nnz] float64
         reward: Expected immediate reward of (s, a).  # [S, A] float64
         terminal: States whose value is 0 and after which nothing is earned.  # [S] bool
@@ -42,6 +42,10 @@ class CompactMDP:
     def n_actions(self) -> int:
         """Number of actions A."""
         return int(self.reward.shape[1])
+
+    def compact(self) -> CompactMDP:
+        """Itself (a CompactMDP is :class:`~mazeplan.mdp.protocol.MDPLike`)."""
+        return self
 
     def with_rewards(self, reward: np.ndarray, discount: float | None = None) -> CompactMDP:
         """The same transitions with other expected rewards (and discount)."""

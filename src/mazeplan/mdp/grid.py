@@ -141,9 +141,9 @@ class GridMDP:
 
     @cached_property
     def landing_terrain(self) -> np.ndarray:
-        """Terrain code of the cell each move enters, -1 for a blocked move.  # [S, A] intp"""
+        """Terrain code of the cell each move enters, -1 for a blocked move.  # [S, A] int16"""
         moves = self.moves
-        codes = self.maze.terrain[self.maze.passable].astype(np.intp)[moves.target]
+        codes = self.maze.terrain[self.maze.passable].astype(np.int16)[moves.target]
         codes[moves.blocked] = -1
         return codes
 
@@ -196,7 +196,8 @@ class GridMDP:
         """The compact form for the solvers (optionally under another reward policy or gamma).
 
         Built per direction from the move targets: a deterministic cell has one outcome per
-        action, a slippery one the intended move plus its deflections. Successors are int32.
+        action, a slippery one the intended move plus its deflections. Successors and row starts
+        are int32 (int64 past 2**31).
         """
         s_count, a_count = self.n_states, self.n_actions
         terminal = np.zeros(s_count, dtype=bool)
@@ -210,6 +211,8 @@ class GridMDP:
             indptr = np.arange(s_count * a_count + 1, dtype=np.int64)
             succ_flat = target.astype(succ_dtype).ravel()
             prob_flat = np.ones(s_count * a_count)
+        if indptr[-1] < 2**31 - 1:  # int32 row starts: 200 MB less at 4096 x 4096
+            indptr = indptr.astype(np.int32)
         return CompactMDP(indptr, succ_flat, prob_flat, self.expected_rewards(rewards), terminal,
                           self.gamma if gamma is None else check_discount(gamma))
 

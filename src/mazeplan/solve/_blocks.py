@@ -27,9 +27,14 @@ def strong_components(indptr, succ, row_ok, inside, roots, n_actions):  # type: 
     -1 off ``inside``, numbered so that a component only has edges into itself and into smaller ids."""
     none = np.zeros((1, 1))
     comp, _, _ = tarjan(indptr, succ, none[0], none[:, :, None], none[0], none, np.zeros((1, 1), dtype=np.int64),
-                        -1, row_ok, inside, roots, n_actions, 0, np.zeros(1, dtype=np.int64), none, none[0],
+                        -1, row_ok, inside, roots, n_actions, 0, state_ids(inside.shape[0], 1), none, none[0],
                         np.zeros((2, 1), dtype=np.int64))
     return comp
+
+
+def state_ids(n_states: int, size: int) -> np.ndarray:
+    """[size] scratch of -1 in the dtype that holds a state index: int32 below 2**31 states."""
+    return np.full(size, -1, dtype=np.int32 if n_states < 2**31 - 1 else np.int64)
 
 
 @njit(cache=True)
@@ -47,17 +52,19 @@ def tarjan(indptr, succ, prob, reward, gamma, values, policy, k, row_ok, inside,
     smaller ids; the number of components; the id of the first block left unevaluated, the
     number of components if none).
 
-    ``local`` is [S] int64 scratch filled with -1 (left so); ``matrix`` [dense_max, dense_max],
+    ``local`` is [S] int32 (int64 past 2**31 states) scratch filled with -1 (left so); the
+    component ids have its dtype. ``matrix`` [dense_max, dense_max],
     ``rhs`` [dense_max] and ``profile`` [2, dense_max] int64 are scratch. A block with no way
     out at gamma = 1 (no outcome leaves it) gets -inf, as does a state that surely stays put.
     """
     n_states = inside.shape[0]
-    index = np.full(n_states, -1, dtype=np.int64)
-    low = np.zeros(n_states, dtype=np.int64)
+    ids = local.dtype  # int32 below 2**31 states: a third less memory at 16 M cells
+    index = np.full(n_states, -1, dtype=ids)
+    low = np.zeros(n_states, dtype=ids)
     onstack = np.zeros(n_states, dtype=np.bool_)
-    stack = np.empty(roots.shape[0], dtype=np.int64)
-    comp = np.full(n_states, -1, dtype=np.int64)
-    f_node = np.empty(roots.shape[0], dtype=np.int64)
+    stack = np.empty(roots.shape[0], dtype=ids)
+    comp = np.full(n_states, -1, dtype=ids)
+    f_node = np.empty(roots.shape[0], dtype=ids)
     f_edge = np.empty(roots.shape[0], dtype=np.int64)
     f_row = np.empty(roots.shape[0], dtype=np.int64)
     by_policy = k >= 0

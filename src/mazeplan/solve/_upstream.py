@@ -14,23 +14,21 @@ from mazeplan.jitcache import njit
 
 
 @njit(cache=True)
-def incoming(indptr, succ, n_states, rows):  # type: ignore[no-untyped-def]
+def incoming(indptr, succ, rows, ptr):  # type: ignore[no-untyped-def]
     """Reverse adjacency: for each state t, the rows ``s * A + a`` with t among their outcomes
-    (a row listing t twice appears twice), written to ``rows`` [nnz]. Returns ptr [S + 1]: the
-    rows of t are ``rows[ptr[t]:ptr[t + 1]]``."""
-    n_rows = indptr.shape[0] - 1
-    ptr = np.zeros(n_states + 1, dtype=np.int64)
+    (a row listing t twice appears twice), written to ``rows`` [nnz]; ``ptr`` [S + 1] (zeros
+    on entry) gets the starts: the rows of t are ``rows[ptr[t]:ptr[t + 1]]``."""
+    n_states = ptr.shape[0] - 1
     for e in range(succ.shape[0]):
         ptr[succ[e] + 1] += 1
     for s in range(n_states):
         ptr[s + 1] += ptr[s]
     fill = ptr[:-1].copy()
-    for r in range(n_rows):
+    for r in range(indptr.shape[0] - 1):
         for e in range(indptr[r], indptr[r + 1]):
             t = succ[e]
             rows[fill[t]] = r
             fill[t] += 1
-    return ptr
 
 
 @njit(cache=True)

@@ -18,9 +18,11 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP, check_discount
+from mazeplan.mdp.protocol import MDPLike
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import columns as cl
 from mazeplan.solve.problem import Prepared, as_compact, prepare
+from mazeplan.solve.protocol import Solver
 from mazeplan.solve.reachability import analyse
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
@@ -30,8 +32,8 @@ from mazeplan.solve.value_iteration import ValueIteration
 TILE = 8
 
 
-def solve_batch(mdp: Any, rewards: Sequence[RewardPolicy | np.ndarray] | None = None,
-                gammas: float | Sequence[float] | None = None, solver: Any = None,
+def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | None = None,
+                gammas: float | Sequence[float] | None = None, solver: Solver | None = None,
                 initial_policy: np.ndarray | None = None, initial_values: np.ndarray | None = None) -> list[Solution]:
     """Solve K design points (reward policy, gamma) of one MDP together.
 
@@ -77,14 +79,13 @@ def solve_batch(mdp: Any, rewards: Sequence[RewardPolicy | np.ndarray] | None = 
         g0 = float(discounts[group[0]])
         first = CompactMDP(base.indptr, base.succ, base.prob, arrays[group[0]], base.terminal, g0)
         prep = prepare(first, chosen.order)
-        kwargs = {} if isinstance(chosen, _no_seed()) else {"seed": val is None}
         for tile in np.array_split(group, -(-group.size // TILE)):
             reward = np.stack([arrays[j] for j in tile], axis=2)
             start = pol[tile] if pol is not None else _own_starts(prep, [arrays[j] for j in tile])
             cols = cl.make_columns(prep, reward, np.array([discounts[j] for j in tile]),
                                    None if start is None else np.ascontiguousarray(start.T),
                                    None if val is None else np.ascontiguousarray(val[tile].T))
-            for j, sol in zip(tile, chosen.run(prep, cols, t0, **kwargs)):
+            for j, sol in zip(tile, chosen.run(prep, cols, t0, seed=val is None)):
                 out[int(j)] = sol
     seconds = time.perf_counter() - t0
     return [replace(s, seconds=seconds) for s in out if s is not None]
@@ -98,12 +99,6 @@ def _own_starts(prep: Prepared, rewards: list[np.ndarray]) -> np.ndarray | None:
     if prep.deterministic:
         return None
     return np.array([prep.reach.policy if r is prep.mdp.reward else analyse(prep.mdp, r).policy for r in rewards])
-
-
-def _no_seed() -> type:
-    from mazeplan.solve.policy_iteration import PolicyIteration
-
-    return PolicyIteration
 
 
 def _reward_arrays(mdp: Any, base: CompactMDP, rewards: Sequence[Any] | None) -> list[np.ndarray]:

@@ -9,13 +9,19 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
 
+from mazeplan.errors import MazeplanError
+from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve import _kernels, structured
-from mazeplan.solve.problem import Prepared
+from mazeplan.solve.problem import Prepared, prepare
 from mazeplan.solve.solution import Solution
+
+if TYPE_CHECKING:
+    from mazeplan.solve.protocol import Solver
 
 #: Rows kept of the per-sweep residual history (later sweeps fold into the last row).
 HISTORY = 100_000
@@ -171,3 +177,25 @@ def solutions(prep: Prepared, cols: Columns, iterations: np.ndarray, backups: np
     return [Solution(cols.values[:, k].copy(), prep.finish_policy(cols.policy[:, k]), int(iterations[k]),
                      int(round(backups[k] / n)), np.asarray(residuals[k], dtype=np.float64), bool(converged[k]),
                      seconds, prep.unreachable, algorithm) for k in range(cols.k)]
+
+
+def solve_one(solver: Solver, mdp: MDPLike, initial_policy: np.ndarray | None,
+              initial_values: np.ndarray | None) -> Solution:
+    """One MDP through a :class:`~mazeplan.solve.protocol.Solver`'s ``run``: prepare it, one reward
+    column, the warm start (start values given: no seed values)."""
+    t0 = time.perf_counter()
+    prep = prepare(mdp, solver.order)
+    cols = make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
+                        as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
+                        as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
+    return solver.run(prep, cols, t0, seed=initial_values is None)[0]
+
+
+def as_column(x: np.ndarray | None, n_states: int, what: str, dtype: type) -> np.ndarray | None:
+    """``x`` [S] as a [S, 1] array, or a clear error."""
+    if x is None:
+        return None
+    arr: np.ndarray = np.asarray(x, dtype=dtype)
+    if arr.shape != (n_states,):
+        raise MazeplanError(f"{what} must have shape [S] = ({n_states},), got {arr.shape}")
+    return arr[:, None].copy()

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan.solve import _upstream, structured
-from mazeplan.solve.problem import as_compact
+from mazeplan.solve.problem import as_compact, incoming
 from mazeplan.solve.solution import Solution
 
 #: A cell heads for the goal if its policy gets there in at most this many times the fewest moves
@@ -76,8 +76,7 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
     empty = np.zeros(0, dtype=np.int64)
     if c.discount >= 1.0:
         return HiddenGoal(empty, empty, c.discount, None)
-    rows = np.empty(c.succ.shape[0], dtype=np.int32 if c.indptr.shape[0] < 2**31 else np.int64)
-    in_ptr = _upstream.incoming(c.indptr, c.succ, c.n_states, rows)
+    in_ptr, rows = incoming(c)
     terminal = np.flatnonzero(c.terminal)
     steps = _upstream.moves_to(in_ptr, rows, terminal, c.n_actions)
     policy = np.where(solution.policy < 0, 0, solution.policy)[:, None]

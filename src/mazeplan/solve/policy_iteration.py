@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve import _upstream
 from mazeplan.solve import columns as cl
-from mazeplan.solve.problem import Prepared, check_order, check_positive, prepare, warn_not_converged
+from mazeplan.solve.problem import Prepared, check_order, check_positive, warn_not_converged
 from mazeplan.solve.solution import Solution
 
 #: Policy iteration re-evaluates only upstream of the changed actions when fewer than 1 / FEW of
@@ -87,13 +86,14 @@ class PolicyIteration:
         """Short label for tables: ``pi-iterative``, ``pi-exact``, with ``-goal`` in goal order."""
         return f"pi-{self.evaluation}" + ("-goal" if self.order == "goal" else "")
 
-    def solve(self, mdp: Any, initial_policy: np.ndarray | None = None,
+    def solve(self, mdp: MDPLike, initial_policy: np.ndarray | None = None,
               initial_values: np.ndarray | None = None) -> Solution:
         """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
-        return solve_one(self, mdp, initial_policy, initial_values)
+        return cl.solve_one(self, mdp, initial_policy, initial_values)
 
-    def run(self, prep: Prepared, cols: cl.Columns, t0: float) -> list[Solution]:
-        """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`)."""
+    def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
+        """Run on prepared columns (the :class:`~mazeplan.solve.protocol.Solver` contract; ``seed``
+        is unused: policy iteration starts from its policy)."""
         k = cols.k
         cl.solve_closed(prep, cols, self.tie_tol, int(self.max_iter))
         converged = np.zeros(k, dtype=bool)
@@ -156,23 +156,3 @@ class PolicyIteration:
             dirty = everything if changed.size * FEW > everything.size else _upstream.upstream(
                 in_ptr, in_rows, cols.policy, k, inside, changed, m.n_actions, mark)
         return int(self.max_iter), backups, False
-
-def solve_one(solver: Any, mdp: Any, initial_policy: np.ndarray | None, initial_values: np.ndarray | None,
-              **run_options: Any) -> Solution:
-    """One MDP through a column solver's ``run``: prepare it, one reward column, the warm start."""
-    t0 = time.perf_counter()
-    prep = prepare(mdp, solver.order)
-    cols = cl.make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
-                          as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
-                          as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
-    return solver.run(prep, cols, t0, **run_options)[0]  # type: ignore[no-any-return]
-
-
-def as_column(x: np.ndarray | None, n_states: int, what: str, dtype: type) -> np.ndarray | None:
-    """``x`` [S] as a [S, 1] array, or a clear error."""
-    if x is None:
-        return None
-    arr: np.ndarray = np.asarray(x, dtype=dtype)
-    if arr.shape != (n_states,):
-        raise MazeplanError(f"{what} must have shape [S] = ({n_states},), got {arr.shape}")
-    return arr[:, None].copy()

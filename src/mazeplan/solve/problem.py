@@ -5,12 +5,12 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
 
 import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP
+from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve import _blocks, _graph
 from mazeplan.solve.reachability import Reach, analyse
 from mazeplan.solve.wellposed import check_well_posed
@@ -26,13 +26,14 @@ class ConvergenceWarning(UserWarning):
     """A solver stopped at its iteration limit before its stopping rule was met."""
 
 
-def as_compact(mdp: Any) -> CompactMDP:
-    """The compact form of a GridMDP, TabularMDP or CompactMDP."""
-    if isinstance(mdp, CompactMDP):
-        return mdp
-    if hasattr(mdp, "compact"):
-        return mdp.compact()  # type: ignore[no-any-return]
-    raise MazeplanError(f"expected a GridMDP, TabularMDP or CompactMDP, got {type(mdp).__name__}")
+def as_compact(mdp: MDPLike) -> CompactMDP:
+    """The compact form of an :class:`~mazeplan.mdp.protocol.MDPLike` (GridMDP, TabularMDP, CompactMDP)."""
+    if not isinstance(mdp, MDPLike):
+        raise MazeplanError(f"expected a GridMDP, TabularMDP or CompactMDP (an MDPLike), got {type(mdp).__name__}")
+    compact = mdp.compact()
+    if not isinstance(compact, CompactMDP):
+        raise MazeplanError(f"{type(mdp).__name__}.compact() must return a CompactMDP, got {type(compact).__name__}")
+    return compact
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,13 +79,8 @@ class Prepared:
 
     @cached_property
     def incoming(self) -> tuple[np.ndarray, np.ndarray]:
-        """(ptr, rows): for each state, the rows ``s * A + a`` that may lead to it (see
-        :func:`mazeplan.solve._upstream.incoming`). Built on first use.  # [S + 1], [nnz]"""
-        from mazeplan.solve import _upstream
-
-        m = self.mdp
-        rows = np.empty(m.succ.shape[0], dtype=np.int32 if m.indptr.shape[0] < 2**31 else np.int64)
-        return _upstream.incoming(m.indptr, m.succ, m.n_states, rows), rows
+        """:func:`incoming` of the MDP, built on first use.  # [S + 1], [nnz]"""
+        return incoming(self.mdp)
 
     def initial_values(self, n_cols: int = 1) -> np.ndarray:
         """0 everywhere, -inf on unreachable states when gamma = 1.  # [S, K]"""
@@ -102,7 +98,18 @@ class Prepared:
         return out
 
 
-def prepare(mdp: Any, order: str = "index", row_reward: np.ndarray | None = None) -> Prepared:
+def incoming(m: CompactMDP) -> tuple[np.ndarray, np.ndarray]:
+    """(ptr, rows): for each state t, the rows ``s * A + a`` that may lead to it are
+    ``rows[ptr[t]:ptr[t + 1]]`` (int32 where that fits).  # [S + 1], [nnz]"""
+    from mazeplan.solve import _upstream
+
+    rows = np.empty(m.succ.shape[0], dtype=np.int32 if m.indptr.shape[0] < 2**31 else np.int64)
+    ptr = np.zeros(m.n_states + 1, dtype=np.int32 if m.succ.shape[0] < 2**31 else np.int64)
+    _upstream.incoming(m.indptr, m.succ, rows, ptr)
+    return ptr, rows
+
+
+def prepare(mdp: MDPLike, order: str = "index", row_reward: np.ndarray | None = None) -> Prepared:
     """Analyse an MDP before solving it (``order``: one of :data:`ORDERS`)."""
     if order not in ORDERS:
         raise MazeplanError(f"order must be one of {', '.join(map(repr, ORDERS))}, got {order!r}")

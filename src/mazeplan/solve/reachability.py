@@ -29,14 +29,12 @@ class Reach:
             0 elsewhere.  # [S] int64
         reaches: States that reach a terminal state with positive probability under some policy;
             the others form a closed set.  # [S] bool
-        ranked: The states of ``reaches``, nearest a terminal state first (terminals included).  # [n] int64
     """
 
     proper: np.ndarray  # [S]
     distance: np.ndarray  # [S]
     policy: np.ndarray  # [S]
     reaches: np.ndarray  # [S]
-    ranked: np.ndarray  # [n]
 
 
 def analyse(mdp: CompactMDP, row_reward: np.ndarray | None = None) -> Reach:
@@ -51,7 +49,7 @@ def analyse(mdp: CompactMDP, row_reward: np.ndarray | None = None) -> Reach:
     reward = (mdp.reward if row_reward is None else row_reward).reshape(-1)
     safe_row = np.repeat(~mdp.terminal, n_actions)
     scratch = np.empty(mdp.succ.shape[0], dtype=np.int32 if n_states * n_actions < 2**31 - 1 else np.int64)
-    distance, ranked = _graph.dijkstra_to_terminal(mdp.indptr, mdp.succ, reward, safe_row, mdp.terminal,
+    distance, _ = _graph.dijkstra_to_terminal(mdp.indptr, mdp.succ, reward, safe_row, mdp.terminal,
                                                    n_actions, scratch)
     reaches = np.isfinite(distance)
     proper = reaches
@@ -62,4 +60,4 @@ def analyse(mdp: CompactMDP, row_reward: np.ndarray | None = None) -> Reach:
     del scratch
     policy = _graph.descending_policy(mdp.indptr, mdp.succ, mdp.prob, reward, safe_row, distance, mdp.terminal,
                                       n_actions)
-    return Reach(proper, distance, policy, reaches, ranked)
+    return Reach(proper, distance, policy, reaches)

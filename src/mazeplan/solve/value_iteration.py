@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve import columns as cl
 from mazeplan.solve import structured
-from mazeplan.solve.policy_iteration import solve_one
 from mazeplan.solve.problem import Prepared, check_order, check_positive, warn_not_converged
 from mazeplan.solve.solution import Solution
 
@@ -48,10 +47,10 @@ class ValueIteration:
         """Short label for tables."""
         return "vi" + ("-index" if self.order == "index" else "")
 
-    def solve(self, mdp: Any, initial_policy: np.ndarray | None = None,
+    def solve(self, mdp: MDPLike, initial_policy: np.ndarray | None = None,
               initial_values: np.ndarray | None = None) -> Solution:
         """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
-        return solve_one(self, mdp, initial_policy, initial_values, seed=initial_values is None)
+        return cl.solve_one(self, mdp, initial_policy, initial_values)
 
     def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
         """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`); ``seed``: start
@@ -144,10 +143,10 @@ class ModifiedPolicyIteration:
         """Short label for tables."""
         return "mpi" + ("-index" if self.order == "index" else "")
 
-    def solve(self, mdp: Any, initial_policy: np.ndarray | None = None,
+    def solve(self, mdp: MDPLike, initial_policy: np.ndarray | None = None,
               initial_values: np.ndarray | None = None) -> Solution:
         """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
-        return solve_one(self, mdp, initial_policy, initial_values, seed=initial_values is None)
+        return cl.solve_one(self, mdp, initial_policy, initial_values)
 
     def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
         """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`); ``seed``: start
