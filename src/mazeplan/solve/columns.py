@@ -9,10 +9,9 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import scipy.sparse as sp
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.protocol import MDPLike
@@ -85,7 +84,8 @@ def proper_start(prep: Prepared, policy: np.ndarray) -> np.ndarray:
     return out
 
 
-def _backward_closure(p: sp.csr_matrix, seed: np.ndarray) -> np.ndarray:
+def _backward_closure(p: Any, seed: np.ndarray) -> np.ndarray:
+    import scipy.sparse as sp
     from scipy.sparse.csgraph import breadth_first_order
 
     n = p.shape[0]

@@ -133,7 +133,6 @@ class PolicyIteration:
         keep their values and Q-values). The tie margin is capped at ``theta / 2``, so a stable
         policy has a Bellman residual below ``theta``. Returns (iterations, backups, converged)."""
         m = prep.mdp
-        in_ptr, in_rows = prep.incoming
         inside = np.zeros(m.n_states, dtype=bool)
         inside[prep.active] = True
         mark = np.zeros(m.n_states, dtype=bool)
@@ -143,7 +142,7 @@ class PolicyIteration:
         backups = 0
         for it in range(1, int(self.max_iter) + 1):
             cl.evaluate_exact(prep, cols, dirty, only)
-            recheck = everything if dirty is everything else _upstream.touching(in_ptr, in_rows, inside, dirty,
+            recheck = everything if dirty is everything else _upstream.touching(*prep.incoming, inside, dirty,
                                                                                m.n_actions, mark)
             before = cols.policy[recheck, k].copy()
             _, residual = cl.improve(prep, cols, recheck, self.tie_tol, only, tie_cap=0.5 * self.theta)
@@ -154,5 +153,5 @@ class PolicyIteration:
                 return it, backups, True
             # a search upstream costs about as much as evaluating everything: only when few changed
             dirty = everything if changed.size * FEW > everything.size else _upstream.upstream(
-                in_ptr, in_rows, cols.policy, k, inside, changed, m.n_actions, mark)
+                *prep.incoming, cols.policy, k, inside, changed, m.n_actions, mark)
         return int(self.max_iter), backups, False
