@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from mazeplan.plot.convergence import ResidualCurve, plot_against_gamma, plot_residuals, series_style
+from mazeplan.plot.convergence import ResidualCurve, plot_against_gamma, plot_residuals
+from mazeplan.plot.style import series_style
 
 
 def test_sweeps_axis_is_logarithmic_and_iterations_linear():
@@ -13,6 +14,8 @@ def test_sweeps_axis_is_logarithmic_and_iterations_linear():
     assert plot_residuals(curves, by="sweeps").get_xscale() == "log"
     ax = plot_residuals(curves, by="iterations")
     assert (ax.get_xscale(), ax.get_yscale()) == ("linear", "log")
+    long = ResidualCurve("vi", np.arange(1, 2001), np.arange(1, 2001.0), np.geomspace(1.0, 1e-8, 2000))
+    assert plot_residuals([*curves, long], by="iterations").get_xscale() == "log"  # 3 to 2000: decades
 
 
 def test_series_that_coincide_stay_visible():

@@ -10,6 +10,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.ticker import NullLocator
 
+from mazeplan.plot.style import series_style
 from mazeplan.solve import Solution
 
 
@@ -38,25 +39,13 @@ def residual_curve(label: str, solution: Solution) -> ResidualCurve:
                          np.asarray(solution.residuals, dtype=float))
 
 
-#: One (marker, line style) per series, so that no series hides another where they coincide.
-SERIES_STYLES = (("o", "-"), ("s", "--"), ("^", "-."), ("D", ":"), ("v", (0, (5, 1, 1, 1))), ("x", (0, (1, 1))))
-
-
-def series_style(i: int) -> dict[str, object]:
-    """Matplotlib keywords of series ``i``: its marker, line style, and a marker size that shrinks
-    with ``i`` so that a later series shows inside an earlier one at the same point.
-
-    Example:
-        >>> series_style(0)["marker"], series_style(1)["linestyle"]
-        ('o', '--')
-    """
-    marker, line = SERIES_STYLES[i % len(SERIES_STYLES)]
-    return {"marker": marker, "linestyle": line, "markersize": max(9.0 - 1.2 * i, 3.0), "markerfacecolor": "none",
-            "markeredgewidth": 1.3}
+#: An iteration axis reaching this far (two decades) is drawn on a log scale.
+LOG_FROM = 100
 
 
 def plot_residuals(curves: Sequence[ResidualCurve], ax: Axes | None = None, by: str = "iterations") -> Axes:
-    """Residual (log scale) against iterations or sweeps (both log scale), one line per solver."""
+    """Residual (log scale) against iterations or sweeps, one line per solver; the sweeps axis is
+    logarithmic, the iterations axis too once it reaches :data:`LOG_FROM`."""
     ax = ax or Figure(figsize=(7, 4.5), layout="constrained").add_subplot()
     for i, curve in enumerate(curves):
         x = curve.iterations if by == "iterations" else curve.sweeps
@@ -65,9 +54,12 @@ def plot_residuals(curves: Sequence[ResidualCurve], ax: Axes | None = None, by: 
             style["markevery"] = max(len(x) // 20, 1)
         ax.plot(x, np.maximum(curve.residuals, 1e-16), label=curve.label, **style)  # type: ignore[arg-type]
     ax.set_yscale("log")
-    if by != "iterations":
-        ax.set_xscale("log")  # from a handful of sweeps (exact evaluation) to thousands (index-order VI)
-    ax.set_xlabel("iteration" if by == "iterations" else "Bellman sweeps (log scale)")
+    longest = max((float(np.max(c.iterations if by == "iterations" else c.sweeps, initial=1)) for c in curves),
+                  default=1.0)
+    log_x = by != "iterations" or longest >= LOG_FROM
+    if log_x:  # e.g. from a handful of sweeps (exact evaluation) to thousands (index-order VI)
+        ax.set_xscale("log")
+    ax.set_xlabel(("iteration" if by == "iterations" else "Bellman sweeps") + (" (log scale)" if log_x else ""))
     ax.set_ylabel("residual (max change)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()

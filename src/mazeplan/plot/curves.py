@@ -12,6 +12,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from mazeplan.plot.style import series_style
+
 STRATEGY_COLORS = {"random": "#7f7f7f", "grid": "#bcbd22", "tpe": "#1f77b4", "ordinal": "#d62728"}
 
 
@@ -54,12 +56,14 @@ def regret_curve(runs: Sequence[Sequence[float]], times: Sequence[Sequence[float
 
 def plot_regret_curves(curves: Mapping[str, RegretCurve], ax: Axes | None = None, xlabel: str = "evaluations",
                        title: str = "") -> Axes:
-    """Draw one median line and quartile band per strategy (log x)."""
+    """Draw one median line (a marker and line style per strategy, so none hides another) and
+    quartile band per strategy (log x)."""
     if ax is None:
         ax = Figure(figsize=(5, 3.5)).add_subplot()
-    for name, c in curves.items():
+    for i, (name, c) in enumerate(curves.items()):
         color = STRATEGY_COLORS.get(name)
-        ax.plot(c.x, c.median, label=name, color=color, lw=1.5)
+        style = {**series_style(i), "markevery": max(len(c.x) // 8, 1), "markersize": 6.0 - i}  # regret 0 shows
+        ax.plot(c.x, c.median, label=name, color=color, lw=1.5, zorder=3 + i, **style)  # type: ignore[arg-type]
         ax.fill_between(c.x, c.low, c.high, color=color, alpha=0.2, lw=0)
     ax.set_xscale("log")
     ax.set_xlabel(xlabel)

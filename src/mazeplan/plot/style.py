@@ -104,3 +104,20 @@ def figure_size(shape: tuple[int, int], side: float = 7.0, extra_width: float = 
     width = max(side * w / longest, 2.0)
     height = max(side * h / longest, 2.0)
     return (round(width + extra_width, 3), round(height + extra_height, 3))
+
+
+#: One (marker, line style) per series, so that no series hides another where they coincide.
+SERIES_STYLES = (("o", "-"), ("s", "--"), ("^", "-."), ("D", ":"), ("v", (0, (5, 1, 1, 1))), ("x", (0, (1, 1))))
+
+
+def series_style(i: int) -> dict[str, object]:
+    """Matplotlib keywords of series ``i``: its marker, line style, and a marker size that shrinks
+    with ``i`` so that a later series shows inside an earlier one at the same point.
+
+    Example:
+        >>> series_style(0)["marker"], series_style(1)["linestyle"]
+        ('o', '--')
+    """
+    marker, line = SERIES_STYLES[i % len(SERIES_STYLES)]
+    return {"marker": marker, "linestyle": line, "markersize": max(9.0 - 1.2 * i, 3.0), "markerfacecolor": "none",
+            "markeredgewidth": 1.3}
