@@ -13,6 +13,10 @@ from mazeplan.experiments.report import Section, Table
 from mazeplan.tune.model import DEFAULT_MODEL_FILE, default_model
 from mazeplan.tune.strategies.ordinal import OrdinalSearch
 
+#: What each feature map of :func:`mazeplan.tune.features.joint_features` holds.
+MAPS = {"relative": "t, t squared, the products t_a t_b, and t x q (each design term times each maze feature)",
+        "joint": "t, t squared, t_a t_b, t x q and t squared x q", "concat": "[q, t] side by side"}
+
 
 def _defaults(cls: type) -> dict[str, Any]:
     return {k: p.default for k, p in inspect.signature(cls).parameters.items()
@@ -42,7 +46,7 @@ def autotuner(config: PaperConfig) -> Section:
         ["features q of a maze", f"{len(model.q_mean)}: " + ", ".join(model.to_dict()["features"])],
         ["design encoding t", f"each knob of the design space on its own scale ({len(model.space.knobs)} knobs)"
          + (f", and {len(context)} terms relative to the true world: " + ", ".join(context) if context else "")],
-        ["feature map Phi(q, t)", f"'{model.kind}' (products of maze features and design terms)"],
+        ["feature map Phi(q, t)", f"'{model.kind}': {MAPS.get(model.kind, '')}; {len(model.coef)} weights w"],
         ["training mazes", f"{len(info.get('mazes', []))}: {_kinds(list(info.get('mazes', [])))}; "
                            f"{info.get('points', '?')} evaluated design points"],
         ["partial rankings", f"per training maze: {ranking}; points of one level are incomparable, pairs only "
