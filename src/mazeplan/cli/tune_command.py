@@ -197,10 +197,11 @@ def tune_train(args: argparse.Namespace) -> int:
 def study_show(args: argparse.Namespace) -> int:
     """Print each study's top design points as a table."""
     from mazeplan.tune.store import Store
+    from mazeplan.tune.store_file import describe_scenario
     from mazeplan.tune.study import Trial, top_trials
 
     _check_positive("--top", args.top)
-    with Store(args.store, create=False) as store:
+    with Store(args.store, create=False, read_only=True) as store:
         studies = store.studies()
         if not studies:
             raise MazeplanError(f"{args.store}: the store holds no studies")
@@ -210,14 +211,16 @@ def study_show(args: argparse.Namespace) -> int:
             top = top_trials(trials, args.top)
             reports.append((info, trials, top))
     if args.json:
-        print(json.dumps([{"maze": i.maze, "strategy": i.strategy, "seed": i.seed, "trials": len(tr),
+        print(json.dumps([{"maze": i.maze, "maze_hash": i.maze_hash, "scenario": i.scenario, "strategy": i.strategy,
+                           "seed": i.seed, "trials": len(tr),
                            "top": [{"rank": f"R{k}", "design": t.point, "outcome": _outcome_json(t.outcome)}
                                    for k, t in enumerate(top)]} for i, tr, top in reports]))
         return 0
     for info, trials, top in reports:
         real = sum(not t.cache_hit for t in trials)
-        print(f"{info.maze}  strategy {info.strategy}, seed {info.seed}: {len(trials)} trials "
-              f"({real} evaluations, {len(trials) - real} cache hits)")
+        print(f"{info.maze} (maze {info.maze_hash or 'hash not stored'})  strategy {info.strategy}, seed {info.seed}: "
+              f"{len(trials)} trials ({real} evaluations, {len(trials) - real} cache hits)")
+        print(f"  scenario: {describe_scenario(info.scenario)}")
         if not top:
             continue
         knobs = list(top[0].point)

@@ -1,11 +1,13 @@
 """The SQLite study store: one row per study, one row (one transaction) per finished trial.
 
 WAL journal, so a ``kill -9`` loses at most the trials in flight; the file can be read while a
-study writes to it.
+study writes to it. The file carries a schema marker and version; :mod:`mazeplan.tune.store_file`
+opens it and refuses anything else untouched (``read_only=True`` never writes).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sqlite3
 import time
@@ -14,18 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mazeplan.errors import MazeplanError
 from mazeplan.scenario import Outcome
-
-_SCHEMA = """
-CREATE TABLE IF NOT EXISTS studies (
-    id INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, maze TEXT NOT NULL, strategy TEXT NOT NULL,
-    seed INTEGER NOT NULL, space TEXT NOT NULL, scenario TEXT NOT NULL, created REAL NOT NULL);
-CREATE TABLE IF NOT EXISTS trials (
-    study INTEGER NOT NULL REFERENCES studies(id), number INTEGER NOT NULL, design TEXT NOT NULL,
-    outcome TEXT NOT NULL, cache_hit INTEGER NOT NULL, strategy TEXT NOT NULL, seed INTEGER NOT NULL,
-    seconds REAL NOT NULL, finished REAL NOT NULL, PRIMARY KEY (study, number));
-"""
+from mazeplan.tune.store_file import StoreError, open_store, unwritable
 
 
 @dataclass(frozen=True)
@@ -50,6 +42,7 @@ class StudyInfo:
     seed: int
     space: dict[str, Any]
     scenario: dict[str, Any]
+    maze_hash: str = ""  # see store_file.maze_digest; empty in stores from before it was kept
 
 
 class Store:
@@ -64,32 +57,9 @@ class Store:
         'random'
     """
 
-    def __init__(self, path: str | Path, create: bool = True):
+    def __init__(self, path: str | Path, create: bool = True, read_only: bool = False):
         self.path = str(path)
-        if not create and not Path(self.path).is_file():
-            raise MazeplanError(f"{self.path}: no such study store")
-        if create and not Path(self.path).parent.is_dir():
-            raise MazeplanError(f"{self.path}: the folder {Path(self.path).parent} does not exist")
-        try:
-            self._db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
-            self._set_up()
-        except sqlite3.DatabaseError as err:
-            raise MazeplanError(f"{self.path}: not a mazeplan study store ({err})") from None
-
-    def _set_up(self, patience: float = 30.0) -> None:
-        """WAL mode and the schema; switching a new file to WAL does not wait for a busy lock, so
-        processes opening one new store at the same moment retry here."""
-        deadline = time.monotonic() + patience
-        while True:
-            try:
-                self._db.execute("PRAGMA journal_mode=WAL")
-                self._db.execute("PRAGMA synchronous=NORMAL")
-                self._db.executescript(_SCHEMA)
-                return
-            except sqlite3.OperationalError as err:
-                if "locked" not in str(err) or time.monotonic() > deadline:
-                    raise
-                time.sleep(0.05)
+        self._db = open_store(self.path, create=create, read_only=read_only)  # checked: see store_file
 
     def __enter__(self) -> Store:
         return self
@@ -102,20 +72,22 @@ class Store:
         self._db.close()
 
     def study_id(self, key: str, maze: str, strategy: str, seed: int, space: dict[str, Any],
-                 scenario: dict[str, Any]) -> int:
+                 scenario: dict[str, Any], maze_hash: str = "") -> int:
         """The id of the study with ``key``, created if new (safe when processes race to create it)."""
         with self._transaction():
             self._db.execute(
-                "INSERT OR IGNORE INTO studies (key, maze, strategy, seed, space, scenario, created) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?)",
-                (key, maze, strategy, seed, json.dumps(space), json.dumps(scenario), time.time()))
+                "INSERT OR IGNORE INTO studies (key, maze, strategy, seed, space, scenario, created, maze_hash) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                (key, maze, strategy, seed, json.dumps(space), json.dumps(scenario), time.time(), maze_hash))
             row = self._db.execute("SELECT id FROM studies WHERE key = ?", (key,)).fetchone()
         return int(row[0])
 
     def studies(self) -> list[StudyInfo]:
         """Every study, oldest first."""
-        rows = self._db.execute("SELECT id, key, maze, strategy, seed, space, scenario FROM studies ORDER BY id")
-        return [StudyInfo(r[0], r[1], r[2], r[3], r[4], json.loads(r[5]), json.loads(r[6])) for r in rows]
+        columns = "id, key, maze, strategy, seed, space, scenario, " + ("maze_hash" if self._has_hash else "''")
+        with self._reading():
+            rows = self._db.execute(f"SELECT {columns} FROM studies ORDER BY id").fetchall()
+            return [StudyInfo(r[0], r[1], r[2], r[3], r[4], json.loads(r[5]), json.loads(r[6]), r[7]) for r in rows]
 
     def add_trial(self, study: int, number: int, design: dict[str, float], outcome: Outcome, cache_hit: bool,
                   strategy: str, seed: int, seconds: float) -> None:
@@ -129,7 +101,21 @@ class Store:
 
     def trials(self, study: int) -> list[StoredTrial]:
         """The study's finished trials by number."""
-        return list(self._iter_trials(study))
+        with self._reading():
+            return list(self._iter_trials(study))
+
+    @property
+    def _has_hash(self) -> bool:
+        """Whether the studies table keeps maze hashes (a legacy store opened to read does not)."""
+        return any(r[1] == "maze_hash" for r in self._db.execute("PRAGMA table_info(studies)"))
+
+    @contextlib.contextmanager
+    def _reading(self) -> Iterator[None]:
+        """Rows that do not parse (a damaged store) as one clear error."""
+        try:
+            yield
+        except (sqlite3.DatabaseError, ValueError) as err:  # ValueError: also bad JSON, a bad outcome record
+            raise StoreError(f"{self.path}: a damaged study store ({err})") from None
 
     def _iter_trials(self, study: int) -> Iterator[StoredTrial]:
         rows = self._db.execute("SELECT number, design, outcome, cache_hit, seconds FROM trials WHERE study = ? "
@@ -139,14 +125,23 @@ class Store:
                               float(seconds))
 
     class _Tx:
-        def __init__(self, db: sqlite3.Connection):
-            self.db = db
+        """``BEGIN IMMEDIATE`` ... ``COMMIT``; a store that cannot be written is one clear error."""
+
+        def __init__(self, db: sqlite3.Connection, path: str):
+            self.db, self.path = db, path
 
         def __enter__(self) -> None:
-            self.db.execute("BEGIN IMMEDIATE")
+            try:
+                self.db.execute("BEGIN IMMEDIATE")
+            except sqlite3.OperationalError as err:
+                raise unwritable(self.path, err) from None
 
         def __exit__(self, exc_type: object, *rest: object) -> None:
-            self.db.execute("ROLLBACK" if exc_type else "COMMIT")
+            try:
+                self.db.execute("ROLLBACK" if exc_type else "COMMIT")
+            except sqlite3.OperationalError as err:
+                if not exc_type:
+                    raise unwritable(self.path, err) from None
 
     def _transaction(self) -> Store._Tx:
-        return Store._Tx(self._db)
+        return Store._Tx(self._db, self.path)

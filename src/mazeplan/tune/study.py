@@ -28,6 +28,7 @@ from mazeplan.scenario import Outcome, Scenario, best_outcome, sort_key
 from mazeplan.tune.engines import InlineEngine
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.store import Store
+from mazeplan.tune.store_file import maze_digest
 from mazeplan.tune.strategies.base import Strategy
 
 _POLICY_CACHE: OrderedDict[tuple[str, bytes], tuple[float, float, float, dict[str, float]]] = OrderedDict()
@@ -161,7 +162,8 @@ class Study:
         self.key = hashlib.sha1(json.dumps([scenario_key(scenario), space.to_dict(), strategy.name, self.seed,
                                             strategy_id, batch]).encode()).hexdigest()
         self.study_id = (self.store.study_id(self.key, scenario.maze.name, strategy.name, self.seed,
-                                             space.to_dict(), scenario.to_dict()) if self.store else 0)
+                                             space.to_dict(), scenario.to_dict(), maze_digest(scenario.maze))
+                         if self.store else 0)
 
     def close(self) -> None:
         """Close the store."""
