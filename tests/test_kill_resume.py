@@ -157,3 +157,56 @@ def test_processes_opening_a_new_study_at_the_same_moment(tmp_path: Path) -> Non
             child.start()
         failures += sum(_join(child, 30) != 0 for child in children)
     assert failures == 0, f"{failures} of 30 processes failed to open the study"
+
+
+TUNE_MAZE = "S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG\n"
+
+
+def _session(sid: int) -> list[int]:
+    """Processes of session ``sid`` still alive (zombies count as gone)."""
+    alive = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        with contextlib.suppress(OSError, ValueError, IndexError):
+            fields = stat.read_text().rpartition(")")[2].split()
+            if int(fields[3]) == sid and fields[0] != "Z":
+                alive.append(int(stat.parent.name))
+    return alive
+
+
+def _stored(store: Path) -> int:
+    with contextlib.suppress(sqlite3.Error), contextlib.closing(sqlite3.connect(f"{store.as_uri()}?mode=ro",
+                                                                               uri=True)) as db:
+        return int(db.execute("SELECT count(*) FROM trials").fetchone()[0])
+    return 0
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads the process table from /proc")
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+def test_killed_tune_leaves_no_child_and_closes_its_pipe(tmp_path: Path, sig: signal.Signals) -> None:
+    """The workers and the resource tracker go with the parent; SIGTERM stops like Ctrl-C, exit 143."""
+    import subprocess
+    import sys
+
+    maze, store = tmp_path / "m.txt", tmp_path / "s.db"
+    maze.write_text(TUNE_MAZE)
+    proc = subprocess.Popen([sys.executable, "-m", "mazeplan.cli", "tune", str(maze), "--strategy", "random",
+                             "--budget", "5000", "--workers", "2", "--store", str(store), "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while _stored(store) < 4 and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.2)  # until the workers are evaluating
+        assert _stored(store) >= 4, "the workers never stored a trial"
+        os.kill(proc.pid, sig)
+        out, err = proc.communicate(timeout=60)  # returns only once every holder of the pipes is gone
+        deadline = time.monotonic() + 30
+        while _session(proc.pid) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert _session(proc.pid) == [], "a child of the killed tune survived"
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+    if sig == signal.SIGTERM:
+        assert proc.returncode == 143 and err.decode().strip() == "mazeplan: terminated" and out == b""
+    numbers = [n for _, n, _, _ in _rows(str(store))]
+    assert numbers == list(range(len(numbers))) and len(numbers) >= 4

@@ -80,7 +80,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     with _command_line():
         try:
             args = build_parser().parse_args(argv)
-            return int(args.handler(args))
+            code = int(args.handler(args))
+            sys.stdout.flush()  # here, where a closed pipe is caught, not at exit
+            return code
         except MazeplanError as err:
             print(f"mazeplan: error: {err}", file=sys.stderr)
             return 2
