@@ -220,3 +220,40 @@ def test_the_cli_refuses_gamma_zero(tmp_path, capsys: pytest.CaptureFixture[str]
 def test_solver_and_dynamics_parameters_are_checked(make, message: str) -> None:  # type: ignore[no-untyped-def]
     with pytest.raises(MazeplanError, match=message):
         make()
+
+
+@pytest.mark.parametrize(("kind", "options"), [
+    ("multi_lane", {}),
+    ("multi_modal", {"wall_fraction": 0.6}),  # walls cut the goal off: the repair, the generator's worst case
+    ("perfect", {}),
+    ("rooms", {"room_size": 3}),
+])
+def test_the_generator_estimate_bounds_its_measured_peak(kind: str, options: dict[str, float]) -> None:
+    from mazeplan.generate import BYTES_PER_CELL, multi_lane, multi_modal, perfect, rooms
+
+    make = {"multi_lane": multi_lane, "multi_modal": multi_modal, "perfect": perfect, "rooms": rooms}[kind]
+    make(rows=20, cols=21, **options)  # imports and first-call allocations outside the measurement
+    rows, cols = 240, 250
+    tracemalloc.start()
+    try:
+        make(rows=rows, cols=cols, **options)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    estimate = BYTES_PER_CELL[kind] * rows * cols
+    assert peak <= estimate <= 3 * peak, (kind, peak / (rows * cols))
+
+
+def test_generate_refuses_a_maze_too_large_before_allocating(monkeypatch: pytest.MonkeyPatch, tmp_path,  # type: ignore[no-untyped-def]
+                                                            capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "big.txt"
+    monkeypatch.setenv(MEMORY_LIMIT_ENV, "64M")
+    tracemalloc.start()
+    try:
+        code = main(["generate", "perfect", "--rows", "100000", "--cols", "100000", "-o", str(out)])
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "100000 x 100000 maze needs about 428.4 GiB to generate" in err
+    assert "the memory budget is 64.0 MiB" in err and peak < 2**20 and not out.exists()

@@ -15,6 +15,7 @@ from collections.abc import Callable, Iterable, Sequence
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.limits import check_bytes
 from mazeplan.maze import Cell, Maze
 from mazeplan.terrain import Legend
 
@@ -27,6 +28,31 @@ def _int(name: str, value: object, minimum: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
         raise MazeplanError(f"{name} must be an integer >= {minimum}, got {value!r}")
     return int(value)
+
+
+#: Peak bytes per grid cell of each generator, measured with tracemalloc at 200-800 cells a side
+#: (multi_modal with the wall repair, its worst case) and rounded up by about 20 %; the tests check
+#: that the estimate stays above the measured peak.
+BYTES_PER_CELL = {"multi_lane": 8, "multi_modal": 330, "perfect": 46, "rooms": 20}
+
+
+def check_grid_memory(kind: str, rows: int, cols: int, per_cell: float, budget: int | None = None) -> int:
+    """Refuse, before allocating anything, a grid whose generation needs more than the memory budget.
+
+    Example:
+        >>> check_grid_memory("perfect", 100_000, 100_000, BYTES_PER_CELL["perfect"], budget=2**34)
+        Traceback (most recent call last):
+        ...
+        mazeplan.limits.ResourceLimitError: perfect: a 100000 x 100000 maze needs about 428.4 GiB to generate; ...
+    """
+    return check_bytes(f"{kind}: a {rows} x {cols} maze", "generate", per_cell * rows * cols, budget)
+
+
+def _size(kind: str, rows: object, cols: object, minimum: int) -> tuple[int, int]:
+    """Validated rows and cols, after the memory check."""
+    r, c = _int("rows", rows, minimum), _int("cols", cols, minimum)
+    check_grid_memory(kind, r, c, BYTES_PER_CELL[kind])
+    return r, c
 
 
 def _fractions(**fractions: float) -> None:
@@ -150,7 +176,7 @@ def multi_lane(rows: int = 11, cols: int = 21, lanes: int = 3, seed: int = 0, bu
         >>> m.name, m.start, m.goal, m.counts()["speed_bump"]
         ('multi_lane-11x21-s1', (1, 1), (1, 19), 9)
     """
-    rows, cols = _int("rows", rows, 5), _int("cols", cols, 5)
+    rows, cols = _size("multi_lane", rows, cols, 5)
     lanes, width = _int("lanes", lanes, 2), _int("lane_width", lane_width, 1)
     seed, rng = _rng(seed)
     need = 2 + lanes * width + lanes - 1
@@ -202,7 +228,7 @@ def multi_modal(rows: int = 20, cols: int = 20, seed: int = 0, wall_fraction: fl
         >>> m.name, m.start, m.goal, m.counts()["speed_bump"], m.counts()["oil"]
         ('multi_modal-20x20-s3', (1, 1), (18, 18), 19, 19)
     """
-    rows, cols = _int("rows", rows, 4), _int("cols", cols, 4)
+    rows, cols = _size("multi_modal", rows, cols, 4)
     _fractions(wall_fraction=wall_fraction, bump_fraction=bump_fraction, oil_fraction=oil_fraction)
     seed, rng = _rng(seed)
     grid = np.full((rows, cols), _WALL, dtype=np.int8)
@@ -286,7 +312,7 @@ def perfect(rows: int = 21, cols: int = 21, corridor_width: int = 1, seed: int =
         >>> m.name, m.start, m.goal, int(m.passable.sum())  # 16 cells and the 15 openings between them
         ('perfect-9x9-s0', (1, 1), (7, 7), 31)
     """
-    rows, cols = _int("rows", rows, 3), _int("cols", cols, 3)
+    rows, cols = _size("perfect", rows, cols, 3)
     width = _int("corridor_width", corridor_width, 1)
     _fractions(bump_fraction=bump_fraction, oil_fraction=oil_fraction)
     seed, rng = _rng(seed)
@@ -321,7 +347,7 @@ def rooms(rows: int = 33, cols: int = 33, room_size: int = 7, seed: int = 0, bum
         >>> m.name, m.start, m.goal, int(m.passable.sum())  # 16 rooms of 49 cells and 15 doors
         ('rooms-33x33-s2', (1, 1), (31, 31), 799)
     """
-    rows, cols = _int("rows", rows, 3), _int("cols", cols, 3)
+    rows, cols = _size("rooms", rows, cols, 3)
     size = _int("room_size", room_size, 1)
     _fractions(bump_fraction=bump_fraction, oil_fraction=oil_fraction)
     if isinstance(extra_doors, bool) or not isinstance(extra_doors, _REAL) or not 0.0 <= extra_doors <= 1.0:

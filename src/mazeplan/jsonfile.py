@@ -16,13 +16,20 @@ def read_json(path: str | Path, what: str) -> Any:
         >>> read_json("/nonexistent.json", "the model")
         Traceback (most recent call last):
         ...
-        mazeplan.errors.MazeplanError: /nonexistent.json: cannot read the model (No such file or directory)
+        mazeplan.errors.MazeplanError: cannot read the model: /nonexistent.json: no such file
     """
+    from mazeplan.formats._io import read_text
+
+    p = Path(path)
+    if p.is_dir():
+        raise MazeplanError(f"{path}: cannot read {what} (is a folder)")
     try:
-        text = Path(path).read_text()
-    except OSError as err:
-        raise MazeplanError(f"{path}: cannot read {what} ({err.strerror})") from None
+        text = read_text(p)
+    except MazeplanError as err:
+        raise MazeplanError(f"cannot read {what}: {err}") from None
     try:
         return json.loads(text)
     except json.JSONDecodeError as err:
         raise MazeplanError(f"{path}, line {err.lineno}: not JSON ({err.msg})") from None
+    except (ValueError, RecursionError) as err:  # an integer too long to convert, nesting too deep
+        raise MazeplanError(f"{path}: not JSON mazeplan can read ({type(err).__name__}: {err})") from None

@@ -180,12 +180,24 @@ def check_memory(maze: Any, dynamics: Any, budget: int | None = None) -> int:
 
 def check_file_size(path: str | Path, size: int, budget: int | None = None) -> None:
     """Refuse a map file whose parse (about 8 bytes per character) would not fit the budget."""
-    need = 8 * size
+    check_bytes(f"{path}: a {format_bytes(size)} map", "read", 8 * size, budget)
+
+
+def check_bytes(what: str, doing: str, need: float, budget: int | None = None) -> int:
+    """Refuse, naming both numbers, work that needs ``need`` bytes over the budget; returns ``need``.
+
+    Example:
+        >>> check_bytes("a 9 x 9 maze", "generate", 3 * 1024**2, budget=1024**2)
+        Traceback (most recent call last):
+        ...
+        mazeplan.limits.ResourceLimitError: a 9 x 9 maze needs about 3.0 MiB to generate; the memory budget is \
+1.0 MiB (given); set MAZEPLAN_MEMORY_LIMIT to change it
+    """
     limit, origin = (budget, "given") if budget is not None else memory_budget()
     if need > limit:
-        raise ResourceLimitError(f"{path}: a {format_bytes(size)} map needs about {format_bytes(need)} to read; "
-                                 f"the memory budget is {format_bytes(limit)} ({origin}); "
-                                 f"set {MEMORY_LIMIT_ENV} to change it")
+        raise ResourceLimitError(f"{what} needs about {format_bytes(need)} to {doing}; the memory budget is "
+                                 f"{format_bytes(limit)} ({origin}); set {MEMORY_LIMIT_ENV} to change it")
+    return int(need)
 
 
 def check_count(name: str, value: Any) -> int:
@@ -205,6 +217,6 @@ def check_count(name: str, value: Any) -> int:
     return int(value)
 
 
-__all__ = ["FALLBACK_BUDGET", "MEMORY_LIMIT_ENV", "ResourceLimitError", "available_memory", "check_count",
-           "check_file_size", "check_memory", "estimate_bytes", "estimate_for", "format_bytes", "memory_budget",
-           "outcomes_per_move", "parse_bytes"]
+__all__ = ["FALLBACK_BUDGET", "MEMORY_LIMIT_ENV", "ResourceLimitError", "available_memory", "check_bytes",
+           "check_count", "check_file_size", "check_memory", "estimate_bytes", "estimate_for", "format_bytes",
+           "memory_budget", "outcomes_per_move", "parse_bytes"]

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import argparse
 
-from mazeplan.cli.options import add_model_options, add_problem_options, dynamics_from, load_problem, rewards_from
+from mazeplan.cli.options import (
+    add_model_options,
+    add_problem_options,
+    dynamics_from,
+    load_problem,
+    rewards_from,
+    whole,
+)
 from mazeplan.cli.parser import defer
 
 KIND_OPTIONS = ("lanes", "lane_width", "corridor_width", "room_size", "wall_fraction", "bump_fraction", "oil_fraction")
@@ -25,16 +32,25 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def _generate_options(g: argparse.ArgumentParser) -> None:
+    import inspect
+
     from mazeplan.generate import GENERATORS
 
     g.add_argument("kind", choices=sorted(GENERATORS))
-    g.add_argument("--rows", type=int)
-    g.add_argument("--cols", type=int)
-    g.add_argument("--seed", type=int, default=0)
+    defaults = {k: {n: p.default for n, p in inspect.signature(f).parameters.items()} for k, f in GENERATORS.items()}
+
+    def shown(option: str) -> str:
+        return ", ".join(f"{k} {d[option]}" for k, d in sorted(defaults.items()) if option in d)
+
+    g.add_argument("--rows", type=whole(1), help=f"grid rows (default: {shown('rows')})")
+    g.add_argument("--cols", type=whole(1), help=f"grid columns (default: {shown('cols')})")
+    g.add_argument("--seed", type=whole(0), default=0, help="seed of the layout (default 0)")
     for name in KIND_OPTIONS:
-        g.add_argument("--" + name.replace("_", "-"), type=float if "fraction" in name else int,
-                       help=f"{name.replace('_', ' ')} (kinds that take it)")
-    g.add_argument("-o", "--output", required=True, help="file to write (.txt or .json)")
+        g.add_argument("--" + name.replace("_", "-"), type=float if "fraction" in name else whole(1),
+                       help=f"{name.replace('_', ' ')} (default: {shown(name)})")
+    g.add_argument("-o", "--output", required=True, help="file to write; its suffix picks the format: .txt (or "
+                   "any other) mazeplan text, .json, .map Moving AI (no start or goal kept), .yaml a ROS map")
+    g.add_argument("--force", action="store_true", help="overwrite an existing file that is not a maze")
 
 
 def generate(args: argparse.Namespace) -> int:
@@ -42,9 +58,13 @@ def generate(args: argparse.Namespace) -> int:
     import inspect
 
     from mazeplan.errors import MazeplanError
-    from mazeplan.formats import save_maze
+    from mazeplan.formats import is_maze_file, save_maze
+    from mazeplan.formats._io import check_writable
     from mazeplan.generate import GENERATORS
 
+    out = check_writable(args.output, "-o")
+    if out.exists() and not args.force and not is_maze_file(out):
+        raise MazeplanError(f"-o {out}: the file exists and is not a maze; --force overwrites it")
     make = GENERATORS[args.kind]
     accepted = inspect.signature(make).parameters
     kwargs = {k: getattr(args, k) for k in ("rows", "cols", "seed", *KIND_OPTIONS) if getattr(args, k) is not None}
@@ -52,13 +72,21 @@ def generate(args: argparse.Namespace) -> int:
     if unknown:
         raise MazeplanError(f"{args.kind} does not take --{unknown[0].replace('_', '-')}")
     maze = make(**kwargs)
-    save_maze(maze, args.output)
-    print(f"wrote {args.output} ({maze.shape[0]} x {maze.shape[1]}, start {maze.start}, goal {maze.goal})")
+    save_maze(maze, out)
+    note = f"; a .map keeps no start or goal: solve it with --start {_rc(maze.start)} --goal {_rc(maze.goal)}" \
+        if out.suffix == ".map" else ""
+    print(f"wrote {out} ({maze.shape[0]} x {maze.shape[1]}, start {maze.start}, goal {maze.goal}{note})")
     return 0
+
+
+def _rc(cell: tuple[int, int]) -> str:
+    return f"{cell[0]},{cell[1]}"
 
 
 def show(args: argparse.Namespace) -> int:
     """Print a maze in the terminal."""
+    import numpy as np
+
     from mazeplan.formats import format_text
 
     maze = load_problem(args)
@@ -67,7 +95,12 @@ def show(args: argparse.Namespace) -> int:
         from mazeplan.planning import plan
 
         path = plan(maze, rewards_from(args), dynamics_from(args), args.gamma).path.cells
-    print(format_text(maze, path), end="")
+    print(format_text(maze, path, header=False), end="")
+    names = maze.legend.names
+    custom = [maze.legend.terrains[c] for c in sorted(set(np.unique(maze.terrain).tolist()))
+              if names[c] not in ("free", "wall", "speed_bump", "oil")]
+    if custom:
+        print("legend: " + ", ".join(f"{t.symbol} {t.name}" for t in custom))
     return 0
 
 

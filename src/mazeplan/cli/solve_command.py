@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+from collections.abc import Iterator
 from typing import Any
 
 from mazeplan.cli.map_options import add_map_options, load_for_solve, write_path_out
@@ -62,23 +64,58 @@ def solver_from(args: argparse.Namespace) -> Any:
     return PolicyIteration(evaluation="iterative", theta=args.theta)
 
 
+def describe(args: argparse.Namespace) -> str:
+    """The solver in words, for the summary.
+
+    Example:
+        >>> describe(argparse.Namespace(algorithm="pi", evaluation="exact", theta=1e-6))
+        'policy iteration, exact evaluation, theta 1e-06'
+    """
+    if args.algorithm == "pi":
+        return f"policy iteration, {args.evaluation} evaluation, theta {args.theta:g}"
+    return f"{'value' if args.algorithm == 'vi' else 'modified policy'} iteration, tolerance {args.theta:g}"
+
+
+def number(x: float) -> str:
+    """A count or a reward as people write it: whole numbers in full, others to 6 significant digits.
+
+    Example:
+        >>> number(10_000_000.0), number(-7.41421356), number(float("-inf"))
+        ('10000000', '-7.41421', '-inf')
+    """
+    if math.isfinite(x) and float(x).is_integer() and abs(x) < 1e16:
+        return f"{int(x)}"
+    return f"{x:.6g}" if not math.isfinite(x) or abs(x) < 1e6 else f"{x:.1f}"
+
+
+#: Why a greedy path stops short of the goal, in words.
+STOPS = {"loop": "it comes back to a cell it visited (a loop)", "dead_end": "it runs into a wall (a dead end)",
+         "max_steps": "it ran past the step limit"}
+
+
 def solve(args: argparse.Namespace) -> int:
-    """Solve, print the summary or JSON, draw the plot."""
+    """Solve, print the summary or JSON, draw the plot; exit code 1 if the path does not reach the goal."""
     import numpy as np
 
+    from mazeplan.formats._io import check_writable
     from mazeplan.planning import plan
     from mazeplan.solve.hidden import hidden_goal
 
     check_gamma(args.gamma)
+    if args.plot:
+        check_writable(args.plot, "--plot", suffixes=(".png", ".svg"))
     maze, frame = load_for_solve(args)
     check_terrain_options(args, maze)
-    result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
+    connectivity, why = connectivity_of(args)
+    with elapsed(f"solving {maze.shape[0]} x {maze.shape[1]}", enabled=not args.json):
+        result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
     sol, path = result.solution, result.path
     report = {
         "maze": args.maze,
         "algorithm": args.algorithm,
         "evaluation": args.evaluation if args.algorithm == "pi" else None,
         "gamma": args.gamma,
+        "connectivity": connectivity,
         "converged": bool(sol.converged),
         "iterations": sol.iterations,
         "sweeps": sol.sweeps,
@@ -107,18 +144,50 @@ def solve(args: argparse.Namespace) -> int:
         print(json.dumps(report))
     else:
         hits = ", ".join(f"{k} {v}" for k, v in path.terrain_hits.items()) or "none"
-        connectivity, why = connectivity_of(args)
         print(f"{maze.name}: {maze.shape[0]} x {maze.shape[1]}, start {maze.start}, goal {maze.goal}, "
               f"{connectivity}-connected ({why})")
-        print(f"{solver_from(args)!r}")
-        print(f"converged {sol.converged} after {sol.iterations} iterations, {sol.sweeps} sweeps, {sol.seconds:.3f} s")
-        print(f"value at start {result.value_at_start:.6g}")
+        print(f"{describe(args)}, gamma {args.gamma:g}: {'converged' if sol.converged else 'NOT converged'} after "
+              f"{sol.iterations} iterations, {sol.sweeps} sweeps, {sol.seconds:.3f} s")
+        print(f"value at start {number(result.value_at_start)}")
         print(f"path: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}, "
-              f"{path.steps} steps, length {path.length:.6g}, terrain entered: {hits}")
-        print(f"accumulated reward {report['accumulated_reward']:.6g} (discounted {report['discounted_reward']:.6g})")
+              f"{path.steps} steps, length {number(path.length)}, terrain entered: {hits}")
+        print(f"accumulated reward {number(report['accumulated_reward'])} "
+              f"(discounted {number(report['discounted_reward'])})")
         if hidden.count:
             print(hidden.summary())
         for out in (args.plot, args.path_out):
             if out:
                 print(f"wrote {out}")
-    return 0 if path.reached and not math.isinf(result.value_at_start) else 1
+    if not path.reached:
+        import sys
+
+        last = path.cells[-1]
+        print(f"mazeplan: the greedy path from the start does not reach the goal: after {path.steps} steps at "
+              f"{last} {STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
+        return 1
+    return 0
+
+
+@contextlib.contextmanager
+def elapsed(what: str, enabled: bool) -> Iterator[None]:
+    """A line on a terminal's stderr with the seconds spent, shown once ``what`` takes over a second."""
+    import sys
+    import threading
+
+    from tqdm import tqdm
+
+    with tqdm(desc=what, bar_format="{desc}: {elapsed}", delay=1.0, leave=False,
+              disable=not (enabled and sys.stderr.isatty())) as bar:
+        done = threading.Event()
+
+        def tick() -> None:
+            while not done.wait(0.5):
+                bar.refresh()
+
+        ticker = threading.Thread(target=tick, daemon=True)
+        ticker.start()
+        try:
+            yield
+        finally:
+            done.set()
+            ticker.join()

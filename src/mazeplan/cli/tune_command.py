@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from mazeplan.cli.options import whole
 from mazeplan.errors import MazeplanError
 from mazeplan.jsonfile import read_json
 
@@ -28,7 +29,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--address", help="Ray cluster address (with --engine ray)")
     p.add_argument("--workers", type=int, help="worker processes (default: all cores)")
     p.add_argument("--batch", type=int, default=4, help="points proposed per round (default 4)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the strategy (default 0)")
+    p.add_argument("--seed", type=whole(0), default=0, help="seed of the strategy (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object per maze")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(handler=tune)
@@ -38,8 +39,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     t.add_argument("-o", "--output", required=True, help="model file to write (.json)")
     t.add_argument("--points", type=int, default=600, help="random design points evaluated per maze (default 600)")
     t.add_argument("--scenario", help="true-world JSON (default: the documented default)")
-    t.add_argument("--seed", type=int, default=0, help="seed of the point sample and the pair sample")
+    t.add_argument("--seed", type=whole(0), default=0, help="seed of the point sample and the pair sample")
     t.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    t.add_argument("--no-progress", action="store_true", help="no progress bar")
     t.set_defaults(handler=tune_train)
 
     s = sub.add_parser("study", help="inspect a study store")
@@ -112,6 +114,9 @@ def tune(args: argparse.Namespace) -> int:
     mazes = [load_maze(m) for m in args.mazes]
     scenarios = [_scenario(m, scenario_data, args.scenario) for m in mazes]
     budget = args.budget if args.budget is not None else (None if args.strategy == "grid" else 50)
+    if budget is not None and space.discrete and budget > space.size:
+        print(f"mazeplan: note: --budget {budget} is more than the {space.size} points of the design space; each "
+              f"study stops after at most {space.size} evaluations", file=sys.stderr)
     engine = make_engine(args.engine, args.workers, args.address)
     try:
         for path, sc in zip(args.mazes, scenarios):
@@ -165,23 +170,30 @@ def tune_train(args: argparse.Namespace) -> int:
     _check_positive("--workers", args.workers)
     if len(args.mazes) < 2:
         raise MazeplanError("tune-train needs at least 2 training mazes (C is chosen by cross-validation across them)")
-    out = Path(args.output)
-    if not out.resolve().parent.is_dir():
-        raise MazeplanError(f"-o {args.output}: the folder does not exist")
+    from tqdm import tqdm
+
+    from mazeplan.formats._io import check_writable
+
+    out = check_writable(args.output, "-o", suffixes=(".json",))  # before the training work, not after
     space = default_space()
     scenario_data = _load_scenario_data(args.scenario)
+    mazes = [load_maze(path) for path in args.mazes]
+    scenarios = [_scenario(maze, scenario_data, args.scenario) for maze in mazes]
+    for maze in mazes:
+        space.check_legend(maze.legend)
     t0 = time.perf_counter()
     data = []
-    with LocalEngine(args.workers) as engine:
-        for i, path in enumerate(args.mazes):
-            maze = load_maze(path)
-            sc = _scenario(maze, scenario_data, args.scenario)
-            space.check_legend(maze.legend)
+    count = min(args.points, space.size)
+    with LocalEngine(args.workers) as engine, tqdm(total=count * len(mazes), unit="eval", desc="tune-train",
+                                                   disable=args.no_progress or not sys.stderr.isatty()) as bar:
+        for i, (maze, sc) in enumerate(zip(mazes, scenarios)):
             rng = np.random.default_rng([args.seed, i])
-            idx = rng.permutation(space.size)[:min(args.points, space.size)]
-            points = [space.point_at(int(j)) for j in idx]
+            points = [space.point_at(int(j)) for j in rng.permutation(space.size)[:count]]
             ev = PointEvaluator(sc, space)
-            outcomes = [o for o, _ in engine.map(_call, [(ev, p) for p in points])]
+            outcomes = []
+            for k in range(0, count, 64):  # in chunks, for the progress bar
+                outcomes += [o for o, _ in engine.map(_call, [(ev, p) for p in points[k:k + 64]])]
+                bar.update(len(points[k:k + 64]))
             data.append(TrainingMaze(maze, points, outcomes, sc))
     eval_seconds = time.perf_counter() - t0
     model = train_model(data, space, seed=args.seed)

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
 import re
+import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 
 from mazeplan.errors import FormatError, MazeplanError
@@ -40,3 +44,48 @@ def read_text(path: str | Path) -> str:
         raise FormatError(f"not a UTF-8 text file (byte {err.start})", str(p)) from None
     except OSError as err:
         raise MazeplanError(f"{p}: cannot read ({err.strerror or err})") from None
+
+
+def check_writable(path: str | Path, what: str, suffixes: Sequence[str] | None = None) -> Path:
+    """``path`` if a file can be written there (checked before any work), else a clear error.
+
+    Args:
+        path: The file to write.
+        what: How the user named it, for the message (``"-o"``, ``"--plot"``).
+        suffixes: The suffixes accepted (lower case), or None for any.
+
+    Example:
+        >>> check_writable("/no/such/folder/x.txt", "-o")
+        Traceback (most recent call last):
+        ...
+        mazeplan.errors.MazeplanError: -o /no/such/folder/x.txt: the folder /no/such/folder does not exist
+    """
+    p = Path(path)
+    if suffixes is not None and p.suffix.lower() not in suffixes:
+        raise MazeplanError(f"{what} {p}: expected a {' or '.join(suffixes)} file name, got "
+                            f"{repr(p.suffix) if p.suffix else 'no suffix'}")
+    if p.is_dir():
+        raise MazeplanError(f"{what} {p}: is a folder; give a file name")
+    if not p.parent.is_dir():
+        raise MazeplanError(f"{what} {p}: the folder {p.parent} does not exist")
+    if not os.access(p.parent, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise MazeplanError(f"{what} {p}: cannot be written (permission denied)")
+    return p
+
+
+def write_atomic(path: str | Path, data: str | bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file beside it, renamed over it: an error (a full
+    disk, a read-only folder, a kill) leaves the old file, or none, never half a file."""
+    p = Path(path)
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".part")
+        with os.fdopen(fd, "wb") as f:
+            f.write(data.encode() if isinstance(data, str) else data)
+        os.chmod(tmp, p.stat().st_mode & 0o7777 if p.exists() else 0o644)
+        os.replace(tmp, p)
+    except OSError as err:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+        raise MazeplanError(f"{p}: cannot write ({err.strerror or err})") from None

@@ -8,7 +8,8 @@ from pathlib import Path
 from mazeplan.errors import FormatError, MazeplanError
 from mazeplan.formats import json as json_format
 from mazeplan.formats import movingai, ros, text
-from mazeplan.formats._io import read_text
+from mazeplan.formats._io import read_text, write_atomic
+from mazeplan.limits import check_file_size, memory_budget
 from mazeplan.maze import Cell, Maze
 
 
@@ -23,6 +24,8 @@ def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None 
         >>> load_maze(p).goal
         (0, 2)
     """
+    if str(path) == "-":
+        return _from_stdin(start, goal)
     p = Path(path)
     if scen is not None and p.suffix != ".map":
         raise MazeplanError(f"{scen}: a scenario file gives start and goal for a Moving AI .map, and {p} is not "
@@ -50,6 +53,21 @@ def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None 
     return maze
 
 
+def _from_stdin(start: Cell | None, goal: Cell | None) -> Maze:
+    """A maze read from standard input: JSON if it starts with ``{``, else mazeplan text."""
+    import sys
+
+    limit = memory_budget()[0] // 8
+    body = sys.stdin.read(limit + 1)
+    if len(body) > limit:
+        check_file_size("<stdin>", len(body))
+    if body.lstrip().startswith("type "):
+        raise MazeplanError("<stdin>: a Moving AI .map has no start or goal; give it as a file with --scen")
+    maze = json_format.parse_json(body, "<stdin>") if body.lstrip().startswith("{") \
+        else text.parse_text(body, "<stdin>", "stdin")
+    return _with_file(Path("<stdin>"), lambda: maze.with_endpoints(start, goal)) if start or goal else maze
+
+
 def _with_file(path: Path, make: Callable[[], Maze]) -> Maze:
     """``make()``, with the file named in any error (a start or goal given for it may not fit it)."""
     try:
@@ -61,9 +79,36 @@ def _with_file(path: Path, make: Callable[[], Maze]) -> Maze:
 
 
 def save_maze(maze: Maze, path: str | Path) -> None:
-    """Save a maze as JSON (``.json``), a ROS map (``.yaml``, with its image) or mazeplan text (anything else)."""
+    """Save a maze in the format its suffix names: JSON (``.json``), Moving AI (``.map``: no start, goal
+    or terrain beyond its own), a ROS map (``.yaml``, with its image), else mazeplan text.
+
+    The file is formatted first and written whole (see :func:`~mazeplan.formats._io.write_atomic`).
+    """
     p = Path(path)
     if p.suffix in ros.SUFFIXES:
         ros.write_ros_map(maze, p)
-    else:
-        p.write_text(json_format.format_json(maze) if p.suffix == ".json" else text.format_text(maze))
+        return
+    formats = {".json": json_format.format_json, ".map": movingai.format_map}
+    write_atomic(p, formats.get(p.suffix, text.format_text)(maze))
+
+
+def is_maze_file(path: str | Path) -> bool:
+    """Whether ``path`` holds a maze in the format of its suffix (start and goal not needed).
+
+    Example:
+        >>> import tempfile, pathlib
+        >>> p = pathlib.Path(tempfile.mkdtemp()) / "m.txt"; _ = p.write_text("S.G\\n")
+        >>> is_maze_file(p), is_maze_file(p.with_name("none.txt"))
+        (True, False)
+    """
+    p = Path(path)
+    try:
+        if p.suffix in ros.SUFFIXES:
+            ros.read_ros_map(p)
+        elif p.suffix == ".map":
+            movingai.parse_map(read_text(p), str(p))
+        else:
+            load_maze(p)
+    except MazeplanError:
+        return False
+    return True

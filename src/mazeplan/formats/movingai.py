@@ -122,4 +122,33 @@ def maze_from_map(grid: np.ndarray, start: Cell, goal: Cell, name: str) -> Maze:
     return Maze(grid, start, goal, MOVINGAI_LEGEND, name=name)
 
 
-__all__ = ["MOVINGAI_LEGEND", "Scenario", "maze_from_map", "parse_map", "parse_scen", "read_scen", "WALL"]
+#: The character written for each terrain a .map can hold.
+_SYMBOLS = {"free": ".", "wall": "@", "swamp": "S", "tree": "T", "water": "W"}
+
+
+def format_map(maze: Maze) -> str:
+    """A maze as a Moving AI .map (``type octile``); a .map keeps no start or goal, nor other terrain.
+
+    Example:
+        >>> from mazeplan.formats.text import parse_text
+        >>> print(format_map(parse_text("S.#\\n..G")), end="")
+        type octile
+        height 2
+        width 3
+        map
+        ..@
+        ...
+    """
+    names = maze.legend.names
+    present = np.unique(maze.terrain)
+    other = [names[c] for c in present if names[c] not in _SYMBOLS]
+    if other:
+        raise FormatError(f"a Moving AI .map holds only {', '.join(_SYMBOLS)}; this maze has {', '.join(other)} "
+                          "(write .txt or .json to keep it)", maze.name)
+    symbols = np.array([_SYMBOLS.get(n, "?") for n in names])
+    rows = ["".join(row) for row in symbols[maze.terrain]]
+    return f"type octile\nheight {maze.shape[0]}\nwidth {maze.shape[1]}\nmap\n" + "".join(r + "\n" for r in rows)
+
+
+__all__ = ["MOVINGAI_LEGEND", "Scenario", "format_map", "maze_from_map", "parse_map", "parse_scen", "read_scen",
+           "WALL"]

@@ -116,19 +116,20 @@ def _format_terrain(t: Terrain) -> str:
             f"penalty={_number(t.penalty)} slip={_number(t.slip)}")
 
 
-def format_text(maze: Maze, path: list[tuple[int, int]] | None = None) -> str:
-    """Write a maze in mazeplan's text format (``path`` cells drawn as ``*`` for display only).
+def format_text(maze: Maze, path: list[tuple[int, int]] | None = None, header: bool = True) -> str:
+    """Write a maze in mazeplan's text format (``path`` cells drawn as ``*`` for display only;
+    ``header=False`` leaves out the ``%terrain`` lines, for display).
 
     Example:
         >>> format_text(parse_text("S.#\\n..G"))
         'S.#\\n..G\\n'
     """
     default = Legend.default()
-    header = [_format_terrain(t) for t in maze.legend.terrains if t not in default.terrains]
+    lines = [_format_terrain(t) for t in maze.legend.terrains if t not in default.terrains] if header else []
     symbols = np.array([t.symbol for t in maze.legend.terrains])
     chars = symbols[maze.terrain]
     for cell in path or []:
         chars[cell] = "*"
     chars[maze.start] = "S"
     chars[maze.goal] = "G"
-    return "".join(line + "\n" for line in header + ["".join(row) for row in chars])
+    return "".join(line + "\n" for line in lines + ["".join(row) for row in chars])
