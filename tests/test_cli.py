@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import io
 import json
+import subprocess
+import sys
 
 import pytest
 
@@ -100,4 +103,124 @@ def test_unknown_option_is_refused(capsys, lanes):
     with pytest.raises(SystemExit) as exit_info:
         main(["solve", str(lanes), "--bogus"])
     assert exit_info.value.code == 2
-    assert "unrecognized arguments: --bogus" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "unrecognized arguments: --bogus" in err and err.count("\n") == 1
+
+
+# The second round of abuse (issue 13): every command that went wrong, as a test.
+
+JUNK = bytes(range(256)) * 4
+
+
+def call(capsys, *argv):
+    """``main(argv)`` -> (exit code, stdout, stderr); argparse's exit is an exit code too."""
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as stop:
+        code = int(stop.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["solve", "{lanes}", "--gamma", "1", "--reward-step", "1"], "can repeat forever"),
+    (["solve", "{lanes}", "--gamma", "1", "--reward-step", "1", "--evaluation", "exact"], "can repeat forever"),
+    (["solve", "{lanes}", "--gamma", "1", "--reward-wall", "5"], "stays at (1, 1) (into a wall) earns 4"),
+    (["solve", "{lanes}", "--gamma", "1", "--reward-step", "0", "--reward-wall", "0.001"], "can repeat forever"),
+    (["solve", "{lanes}", "--gamma", "1", "--penalty", "speed_bump=3"], "(1, 2) -> (1, 3) -> (1, 2) earn 1 a round"),
+    (["solve", "{lanes}", "--reward-step=-1e308"], "can sum past the largest float"),
+    (["solve", "{lanes}", "--gamma", "1", "--reward-goal", "1e300"], "can sum past the largest float"),
+    (["solve", "{lanes}", "--penalty", "wall=-1000"], "wall is impassable, so it is never entered"),
+    (["solve", "{lanes}", "--slip", "wall=1"], "wall is impassable"),
+    (["solve", "{lanes}", "--scen", "{lanes}"], "gives start and goal for a Moving AI .map"),
+    (["solve", "{lanes}", "--start", "-1,1"], "start (-1, 1) is outside the 5 x 7 grid"),
+    (["solve", "{lanes}", "--reward-wall", "-inf"], "reward wall_bump must be a finite number, got -inf"),
+    (["solve", "{lanes}", "--gamma", "nan"], "--gamma must be in (0, 1], got nan"),
+    (["solve", "{lanes}", "--plot", "{tmp}/none/v.png"], "the folder {tmp}/none does not exist"),
+    (["solve", "{lanes}", "--plot", "{tmp}/v.jpg"], "expected a .png or .svg file name"),
+    (["generate", "perfect", "-o", "{tmp}"], "is a folder; give a file name"),
+    (["generate", "perfect", "-o", "{tmp}/none/x.txt"], "the folder {tmp}/none does not exist"),
+    (["generate", "perfect", "-o", "{tmp}/store.db"], "the file exists and is not a maze; --force overwrites it"),
+    (["generate", "multi-modal", "-o", "{tmp}/m.map"], "a Moving AI .map holds only free, wall, swamp, tree, water"),
+    (["generate", "perfect", "--rows=-3", "-o", "{tmp}/x.txt"], "argument --rows: must be >= 1, got -3"),
+    (["tune", "{lanes}", "--seed=-1"], "argument --seed: must be >= 0, got -1"),
+    (["tune-train", "{lanes}", "{lanes}", "--seed=-1", "-o", "{tmp}/m.json"], "argument --seed: must be >= 0"),
+    (["tune", "{lanes}", "--model", "{tmp}/junk.bin"], "not a UTF-8 text file"),
+    (["tune", "{lanes}", "--scenario", "{tmp}/junk.bin"], "not a UTF-8 text file"),
+    (["tune-train", "{lanes}", "{lanes}", "-o", "{tmp}"], "is a folder; give a file name"),
+    (["tune-train", "{lanes}", "{lanes}", "-o", "{tmp}/none/m.json"], "the folder {tmp}/none does not exist"),
+    (["show", "{lanes}", "--path", "--goal", "1,1"], "start and goal are the same cell"),
+    (["bogus-command"], "invalid choice: 'bogus-command'"),
+])
+def test_bad_input_is_one_line_exit_2_and_writes_nothing(capsys, tmp_path, lanes, argv, message):
+    (tmp_path / "junk.bin").write_bytes(JUNK)
+    (tmp_path / "store.db").write_bytes(b"SQLite format 3\x00" + bytes(100))
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()}
+    code, out, err = call(capsys, *[a.format(lanes=lanes, tmp=tmp_path) for a in argv])
+    assert code == 2, (out, err)
+    assert err.startswith("mazeplan: error: ") and err.count("\n") == 1, err
+    assert message.format(tmp=tmp_path) in err, err
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()} == before
+    assert not any(p.is_dir() for p in tmp_path.iterdir())
+
+
+def test_a_moving_ai_map_is_solved_8_connected_unless_told(capsys, tmp_path):
+    """An open 3 x 6 map: the octile distance from (0, 0) to (2, 5) is 2 sqrt 2 + 3, the 4-connected one 7."""
+    path = tmp_path / "open.map"
+    path.write_text("type octile\nheight 3\nwidth 6\nmap\n......\n......\n......\n")
+    recipe = ["solve", path, "--start", "0,0", "--goal", "2,5", "--reward-step", "-1", "--reward-goal", "0",
+              "--gamma", "1"]
+    code, out, _ = call(capsys, *recipe)
+    assert code == 0 and "8-connected (the default for Moving AI maps" in out
+    assert f"value at start {-(2 * 2 ** 0.5 + 3):.6g}" in out
+    code, out, _ = call(capsys, *recipe, "--json", "--connectivity", "4")
+    assert code == 0 and json.loads(out)["value_at_start"] == -7.0 and json.loads(out)["connectivity"] == 4
+
+
+def test_generate_writes_the_format_its_suffix_names(capsys, tmp_path):
+    for name in ("p.map", "p.json", "p.txt"):
+        code, out, _ = call(capsys, "generate", "perfect", "--rows", "9", "--cols", "11", "-o", tmp_path / name)
+        assert code == 0, out
+    assert (tmp_path / "p.map").read_text().startswith("type octile\nheight 9\nwidth 11\nmap\n")
+    assert json.loads((tmp_path / "p.json").read_text())["start"] == [1, 1]
+    assert "--start 1,1 --goal 7,9" in out or (tmp_path / "p.txt").read_text().startswith("#")
+    code, out, _ = call(capsys, "solve", tmp_path / "p.map", "--start", "1,1", "--goal", "7,9", "--json")
+    assert code == 0 and json.loads(out)["reached_goal"]
+    (tmp_path / "notes.db").write_text("a study store, say")
+    assert call(capsys, "generate", "perfect", "-o", tmp_path / "notes.db")[0] == 2
+    assert call(capsys, "generate", "perfect", "-o", tmp_path / "notes.db", "--force")[0] == 0
+    assert (tmp_path / "notes.db").read_text().startswith("#####")
+    assert call(capsys, "generate", "rooms", "-o", tmp_path / "p.txt")[0] == 0  # a maze file may be replaced
+
+
+def test_a_path_that_misses_the_goal_says_why(capsys, lanes):
+    code, out, err = call(capsys, "solve", lanes, "--reward-step", "1", "--reward-goal", "0", "--gamma", "0.9", "--json")
+    assert code == 1 and json.loads(out)["reached_goal"] is False
+    assert err.startswith("mazeplan: the greedy path from the start does not reach the goal") and "exit code 1" in err
+
+
+def test_the_summary_is_short_and_counts_are_whole(capsys, tmp_path):
+    corridor = tmp_path / "long.txt"
+    corridor.write_text("S" + "." * 2000 + "G\n")
+    code, out, _ = call(capsys, "solve", corridor, "--gamma", "1", "--reward-goal", "0", "--reward-step", "-5000")
+    assert code == 0 and "PolicyIteration(" not in out and "policy iteration, iterative evaluation" in out
+    assert "value at start -10005000" in out and "e+" not in out
+
+
+def test_show_takes_start_and_goal_and_reads_stdin(capsys, monkeypatch, movingai_dir, lanes):
+    code, out, _ = call(capsys, "show", movingai_dir / "maps/dao/arena.map", "--start", "11,1", "--goal", "12,1")
+    assert code == 0 and "%terrain" not in out and out.endswith("legend: T tree\n")
+    monkeypatch.setattr("sys.stdin", io.StringIO(LANES))
+    code, out, _ = call(capsys, "solve", "-", "--json", "--deterministic")
+    assert code == 0 and json.loads(out)["path_steps"] == 4
+
+
+def test_a_closed_pipe_ends_quietly(lanes):
+    """``mazeplan show maze | head -0`` (the reader gone before the first line): exit 141, no traceback."""
+    proc = subprocess.Popen([sys.executable, "-m", "mazeplan.cli", "show", str(lanes)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()
+    with proc.stderr:
+        err = proc.stderr.read()
+    assert proc.wait(timeout=60) == 141 and err == b""

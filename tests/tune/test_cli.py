@@ -1,4 +1,6 @@
+import contextlib
 import json
+import sqlite3
 
 import pytest
 
@@ -59,3 +61,14 @@ def test_bad_input_is_one_line(tmp_path, mazes, capsys, args, message):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("mazeplan: error:") and message in err and "\n" not in err
+
+
+def test_a_budget_beyond_the_design_space_is_noted(tmp_path, mazes, capsys):
+    foreign = tmp_path / "theirs.db"
+    with contextlib.closing(sqlite3.connect(foreign)) as db:  # refused after the note, so nothing runs
+        db.execute("CREATE TABLE notes (x)")
+    assert main(["tune", mazes[0], "--budget", "100000", "--store", str(foreign), "--workers", "1"]) == 2
+    note, error = capsys.readouterr().err.splitlines()
+    assert note == ("mazeplan: note: --budget 100000 is more than the 5600 points of the design space; each study "
+                    "stops after at most 5600 evaluations")
+    assert error.startswith("mazeplan: error: ") and "not a mazeplan study store" in error

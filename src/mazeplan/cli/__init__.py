@@ -22,7 +22,7 @@ from contextlib import contextmanager
 from types import FrameType
 
 from mazeplan.cli import bench_command, maze_commands, paper_command, solve_command, tune_command
-from mazeplan.cli.parser import Parser
+from mazeplan.cli.parser import Parser, one_line
 from mazeplan.errors import MazeplanError
 
 COMMAND_MODULES = [maze_commands, solve_command, paper_command, tune_command, bench_command]
@@ -84,7 +84,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             sys.stdout.flush()  # here, where a closed pipe is caught, not at exit
             return code
         except MazeplanError as err:
-            print(f"mazeplan: error: {err}", file=sys.stderr)
+            print(f"mazeplan: error: {one_line(str(err))}", file=sys.stderr)
             return 2
         except BrokenPipeError:
             _quiet_stdout()

@@ -3,6 +3,7 @@
 :class:`Parser` differs from :class:`argparse.ArgumentParser` in three ways:
 
 - a bad argument prints one line, ``mazeplan: error: ...``, and exits with code 2 (no usage block);
+- ``--opt=--`` gives ``--opt`` the value ``--`` (Python 3.11 would give it an empty list);
 - a value that starts with a minus sign and reads as a number or a cell (``-1``, ``-1e308``,
   ``-inf``, ``-1,1``) is taken as a value after a space too, not as an unknown option;
 - a subcommand can :func:`defer` adding its options until it is used or its help shown,
@@ -20,6 +21,17 @@ from typing import Any, NoReturn
 
 #: Arguments read as values even after a space: numbers (with exponents, inf, nan) and ``R,C`` cells.
 NEGATIVE_VALUE = re.compile(r"^-(?:\d|\.\d|inf|infinity|nan)[\w.,+-]*$", re.IGNORECASE)
+
+
+def one_line(text: str) -> str:
+    """``text`` with every character that could break or hide a line (newlines, ``\\r``, other control
+    and separator characters) escaped, so that a message stays one visible line.
+
+    Example:
+        >>> one_line("bad\\rname\\nhere")
+        'bad\\\\rname\\\\nhere'
+    """
+    return "".join(c if c.isprintable() or c == " " else c.encode("unicode_escape").decode("ascii") for c in text)
 
 
 class Parser(argparse.ArgumentParser):
@@ -55,10 +67,17 @@ class Parser(argparse.ArgumentParser):
         self._complete()
         return super().format_help()
 
+    def _get_values(self, action: argparse.Action, arg_strings: list[str]) -> Any:
+        # Python 3.11's argparse drops the value of ``--opt=--`` and hands the option an empty list
+        # (a float option then fails deep inside the program): take "--" as the value it is.
+        if action.nargs is None and arg_strings == ["--"]:
+            return self._get_value(action, "--")
+        return super()._get_values(action, arg_strings)
+
     def error(self, message: str) -> NoReturn:
         """Print ``mazeplan: error: PROG: MESSAGE (see PROG --help)`` and exit with code 2."""
         where = self.prog.removeprefix("mazeplan").strip()
-        line = " ".join(f"mazeplan: error: {where + ': ' if where else ''}{message}".split())
+        line = one_line(f"mazeplan: error: {where + ': ' if where else ''}{message}")
         self.exit(2, f"{line} (see '{self.prog} --help')\n")
 
     def exit(self, status: int = 0, message: str | None = None) -> NoReturn:

@@ -61,11 +61,11 @@ def check_writable(path: str | Path, what: str, suffixes: Sequence[str] | None =
         mazeplan.errors.MazeplanError: -o /no/such/folder/x.txt: the folder /no/such/folder does not exist
     """
     p = Path(path)
+    if p.is_dir():
+        raise MazeplanError(f"{what} {p}: is a folder; give a file name")
     if suffixes is not None and p.suffix.lower() not in suffixes:
         raise MazeplanError(f"{what} {p}: expected a {' or '.join(suffixes)} file name, got "
                             f"{repr(p.suffix) if p.suffix else 'no suffix'}")
-    if p.is_dir():
-        raise MazeplanError(f"{what} {p}: is a folder; give a file name")
     if not p.parent.is_dir():
         raise MazeplanError(f"{what} {p}: the folder {p.parent} does not exist")
     if not os.access(p.parent, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
