@@ -194,7 +194,8 @@ def test_generate_writes_the_format_its_suffix_names(capsys, tmp_path):
 
 
 def test_a_path_that_misses_the_goal_says_why(capsys, lanes):
-    code, out, err = call(capsys, "solve", lanes, "--reward-step", "1", "--reward-goal", "0", "--gamma", "0.9", "--json")
+    code, out, err = call(capsys, "solve", lanes, "--reward-step", "1", "--reward-goal", "0", "--gamma", "0.9",
+                          "--json")
     assert code == 1 and json.loads(out)["reached_goal"] is False
     assert err.startswith("mazeplan: the greedy path from the start does not reach the goal") and "exit code 1" in err
 
