@@ -204,7 +204,7 @@ def test_the_summary_is_short_and_counts_are_whole(capsys, tmp_path):
     corridor = tmp_path / "long.txt"
     corridor.write_text("S" + "." * 2000 + "G\n")
     code, out, _ = call(capsys, "solve", corridor, "--gamma", "1", "--reward-goal", "0", "--reward-step", "-5000")
-    assert code == 0 and "PolicyIteration(" not in out and "policy iteration, iterative evaluation" in out
+    assert code == 0 and "PolicyIteration(" not in out and "policy iteration, exact evaluation" in out
     assert "value at start -10005000" in out and "e+" not in out
 
 
