@@ -142,7 +142,7 @@ def _section(sec: Any, source: str) -> MazeplanSection:
     if image is not None and not (isinstance(image, str) and image):
         raise FormatError(f"mazeplan.terrain_image must be a file name, got {image!r}", source)
     unknown = sec.get("unknown", "wall")
-    if not isinstance(unknown, str):
+    if not (isinstance(unknown, str) and unknown):
         raise FormatError(f"mazeplan.unknown must be a terrain name, got {unknown!r}", source)
     return MazeplanSection(unknown, None if image is None else Path(image), colors, tuple(terrains),
                            *(None if sec.get(k) is None else _xy(sec[k], k, source) for k in ("start_xy", "goal_xy")))
