@@ -126,8 +126,9 @@ class RankSVM(BaseEstimator):  # type: ignore[misc]
         if self.loss not in ("hinge", "squared_hinge"):
             raise MazeplanError(f"RankSVM: loss must be 'hinge' or 'squared_hinge', got {self.loss!r}")
         pairs = ranking_pairs(y, groups, self.max_pairs_per_group, self.random_state)
-        if len(pairs) == 0:
-            raise MazeplanError("RankSVM.fit: no comparable pairs (every row ties or fails)")
+        if len(pairs) < 2:  # LinearSVC needs both signs: at least two pairs
+            raise MazeplanError(f"RankSVM.fit: {'only 1 comparable pair' if len(pairs) else 'no comparable pairs'} "
+                                "(every row ties or fails), at least 2 needed: evaluate more design points")
         scale = X.std(axis=0)
         self.scale_ = np.where(scale > 1e-12, scale, 1.0)
         diff = (X[pairs[:, 0]] - X[pairs[:, 1]]) / self.scale_
