@@ -15,10 +15,8 @@ import argparse
 import contextlib
 import io
 import os
-import signal
 import tempfile
 import warnings
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 from unittest import mock
@@ -26,6 +24,7 @@ from unittest import mock
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
+from hangs import alarm
 from mazeplan.cli import build_parser, main
 from mazeplan.cli.parser import Parser
 
@@ -51,24 +50,6 @@ junk = st.sampled_from(["", "x", "-", "--", "1,", ",", "1,2,3", "0x10", "1e999",
                         "10" * 30, "é", "\x00", "=", "a=b=c", " 1", "-0"]) | st.text(max_size=8)
 floats = st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from([0.0, 1.0, 0.5, 0.999, -1.0, 1e-300, 2.0])
 names = st.sampled_from(["free", "wall", "speed_bump", "oil", "swamp", "lava", "", "tree"])
-
-
-class HangError(Exception):
-    """A run went past the alarm."""
-
-
-@contextlib.contextmanager
-def alarm(seconds: int = SECONDS) -> Iterator[None]:
-    def on_alarm(signum: int, frame: Any) -> None:
-        raise HangError(f"no answer within {seconds} s")
-
-    previous = signal.signal(signal.SIGALRM, on_alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
 
 
 def subparser(command: str) -> Parser:
@@ -181,7 +162,7 @@ def check_run(argv: list[str], folder: Path) -> None:
             mock.patch("sys.stdin", io.StringIO(MAZE)):
         warnings.simplefilter("ignore")  # the command line prints warnings as lines; here they are not the point
         try:
-            with alarm():
+            with alarm(SECONDS):
                 code = main(argv)
         except SystemExit as stop:  # argparse: --help, or a bad argument
             code = int(stop.code or 0)

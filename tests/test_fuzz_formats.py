@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import json
 import os
-import signal
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +17,7 @@ import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
+from hangs import alarm
 from mazeplan import FormatError, MazeplanError, format_text, load_maze, parse_text
 from mazeplan.formats.json import format_json, parse_json
 from mazeplan.formats.movingai import parse_map, parse_scen, read_scen
@@ -52,25 +51,6 @@ SPECIAL = "SG.#bo%@OTWm \t\n\r=-+.0123456789eEinf nan{}[]\":,terrain passable pe
           "type octile height width map version\x00\x0b\x0c\x1c\x85\u2028\ufeff\u00e9\U0001f600"
 
 
-class HangError(Exception):
-    """A parser ran past the alarm."""
-
-
-@contextmanager
-def alarm(seconds: int = SECONDS) -> Iterator[None]:
-    """Raise :class:`HangError` if the block runs longer than ``seconds``."""
-    def on_alarm(signum: int, frame: Any) -> None:
-        raise HangError(f"no answer within {seconds} s")
-
-    previous = signal.signal(signal.SIGALRM, on_alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
-
-
 def editor_lines(text: str) -> int:
     """Lines an editor shows: split at \\n, \\r\\n and \\r only."""
     return text.replace("\r\n", "\n").replace("\r", "\n").count("\n") + 1
@@ -81,7 +61,7 @@ def attempt(parse: Callable[..., Any], text: str, *args: Any, source: str = SOUR
     (``lines``: how many lines the input has, when ``text`` is not the input itself)."""
     lines = editor_lines(text) if lines is None else lines
     try:
-        with alarm():
+        with alarm(SECONDS):
             result = parse(text, *args)
         event("parsed")
         return result
@@ -269,7 +249,7 @@ def test_overlong_numbers_are_format_errors() -> None:
 
 
 def test_a_huge_declared_width_allocates_nothing() -> None:
-    with alarm(), pytest.raises(FormatError, match="line 5: row has 1 cells, expected 1000000000000"):
+    with alarm(SECONDS), pytest.raises(FormatError, match="line 5: row has 1 cells, expected 1000000000000"):
         parse_map("type octile\nheight 1\nwidth 1000000000000\nmap\n.\n", SOURCE)
 
 

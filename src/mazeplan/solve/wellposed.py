@@ -121,8 +121,10 @@ def _witness(mdp: CompactMDP, stays: np.ndarray, reward: np.ndarray,
     0 or more and can repeat forever, or None. ``suspects`` are the outcomes (indices into
     ``succ``) whose move and best next move earn 0 or more together."""
     n_actions = mdp.n_actions
+    from mazeplan.solve.problem import incoming  # here: problem imports this module
+
     alive = stays & (reward >= 0)
-    _prune(mdp.indptr, mdp.succ, alive, n_actions, mdp.n_states)
+    _prune(*incoming(mdp), alive, n_actions, mdp.n_states)
     if alive.any():
         return _follow(mdp.indptr, mdp.succ, alive, reward, n_actions, int(np.flatnonzero(alive)[0]) // n_actions)
     single = stays & (np.diff(mdp.indptr) == 1)  # deterministic moves x -> y and back y -> x, >= 0 together
@@ -137,27 +139,14 @@ def _witness(mdp: CompactMDP, stays: np.ndarray, reward: np.ndarray,
 
 
 @njit(cache=True)
-def _prune(indptr, succ, alive, n_actions, n_states):  # type: ignore[no-untyped-def]
+def _prune(in_ptr, in_rows, alive, n_actions, n_states):  # type: ignore[no-untyped-def]
     """Keep (in place) the largest set of ``alive`` rows whose states each keep a row and whose
-    outcomes all lie in those states: the rows a policy can follow forever. Worklist, O(nnz)."""
+    outcomes all lie in those states: the rows a policy can follow forever. Worklist over the
+    reverse adjacency (``in_ptr``, ``in_rows``: see :func:`mazeplan.solve.problem.incoming`), O(nnz)."""
     kept = np.zeros(n_states, dtype=np.int64)  # alive rows per state
     for r in range(alive.shape[0]):
         if alive[r]:
             kept[r // n_actions] += 1
-    ptr = np.zeros(n_states + 1, dtype=np.int64)  # reverse index: state -> alive rows with it as an outcome
-    for r in range(alive.shape[0]):
-        if alive[r]:
-            for e in range(indptr[r], indptr[r + 1]):
-                ptr[succ[e] + 1] += 1
-    for s in range(n_states):
-        ptr[s + 1] += ptr[s]
-    fill = ptr[:-1].copy()
-    into = np.empty(ptr[n_states], dtype=np.int64)
-    for r in range(alive.shape[0]):
-        if alive[r]:
-            for e in range(indptr[r], indptr[r + 1]):
-                into[fill[succ[e]]] = r
-                fill[succ[e]] += 1
     queue = np.empty(n_states, dtype=np.int64)
     gone = np.zeros(n_states, dtype=np.bool_)
     size = 0
@@ -170,8 +159,8 @@ def _prune(indptr, succ, alive, n_actions, n_states):  # type: ignore[no-untyped
     while head < size:
         s = queue[head]
         head += 1
-        for k in range(ptr[s], ptr[s + 1]):
-            r = into[k]
+        for k in range(in_ptr[s], in_ptr[s + 1]):
+            r = in_rows[k]
             if alive[r]:
                 alive[r] = False
                 p = r // n_actions
