@@ -6,6 +6,8 @@ goal) earns 0 or more; Floyd-Warshall with max-plus finds the best closed walk t
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -45,7 +47,7 @@ def grid_problems(draw):  # type: ignore[no-untyped-def]
     return parse_text(text), rewards, draw(st.sampled_from([4, 8]))
 
 
-@settings(max_examples=150, deadline=None, database=None)
+@settings(max_examples=int(os.environ.get("MAZEPLAN_FUZZ_EXAMPLES", "150")), deadline=None, database=None)
 @given(grid_problems())
 def test_agrees_with_floyd_warshall_on_deterministic_grids(problem):
     maze, rewards, connectivity = problem
@@ -98,3 +100,14 @@ def test_rewards_that_can_overflow_are_refused(step, gamma, message):
     mdp = GridMDP(Maze(np.zeros((2, 3), dtype=np.int8), (0, 0), (1, 2)), RewardPolicy(step=step), gamma=gamma)
     with pytest.raises(IllPosedError, match=message):
         check_well_posed(mdp.compact())
+
+
+def test_a_move_into_a_wall_does_not_pair_with_the_move_that_entered():
+    """Found by the test above: entering oil earns +0.5, bumping there -0.5, so the pair bound is 0,
+    but no cycle earns 0 (a bump cannot follow the entering move twice): well posed."""
+    maze = parse_text("S.\noG")
+    mdp = GridMDP(maze, RewardPolicy(step=-1.0, wall_bump=0.5, penalty={"oil": 1.5}), Dynamics.deterministic(),
+                  gamma=1.0)
+    check_well_posed(mdp.compact(), mdp.cell_of)
+    assert best_closed_walk(mdp) < 0
+    assert PolicyIteration().solve(mdp).values[mdp.start_state] == pytest.approx(0.5 + 199.0)  # via the oil

@@ -9,13 +9,15 @@ Two checks, both O(nnz) (no S x S matrix):
   from the terminal states forever without losing reward every round. A policy that stays away
   forever has a closed class (a set of states whose chosen actions only lead within it); if the
   class earns 0 or more per round on average, the values are +inf, or the optimum is a policy that
-  never arrives. Certificate: for every action that may stay away (no terminal outcome), its reward
-  plus the best such reward of each state it may lead to is negative; then every closed class loses
-  on average (a class's mean reward is a mean over its transitions of that pair's half-sum). When
-  the certificate fails, a witness is sought: a closed class of actions earning 0 or more each
-  (exact when no reward is positive), or two deterministic moves there and back earning 0 or
-  more together (exact on 4-connected deterministic grids, whose cycle mean is a mean of such pairs).
-  When neither is found the problem is refused too, as unproven.
+  never arrives. Certificate: every action that surely stays put loses reward, and for every other
+  action that may stay away (no terminal outcome), its reward plus the best such reward of each
+  state it may lead to is negative; then every closed class loses on average (a class of one state
+  uses an action that stays put; a larger one none, and its mean reward is a mean over its
+  transitions of that pair's half-sum). When the certificate fails, a witness is sought: a closed
+  class of actions earning 0 or more each (exact when no reward is positive), or two deterministic
+  moves there and back earning 0 or more together (exact on 4-connected deterministic grids, whose
+  cycles' means are means of such pairs). When neither is found the problem is refused too, as
+  unproven.
 
 The error names the cells (or states) of the cycle in one line.
 """
@@ -72,12 +74,17 @@ def check_well_posed(mdp: CompactMDP, label: Callable[[int], object] | None = No
     stays = _rows_without(mdp.indptr, mdp.succ, mdp.terminal, may_stay.copy())
     if not stays[candidates].any():
         return
+    # A class of two or more states never uses an action that surely stays put (its state would be a
+    # class alone): such actions are checked on their own, and left out of the pairs.
+    first = mdp.succ[np.minimum(mdp.indptr[:-1], max(mdp.succ.size - 1, 0))]
+    loop = stays & (counts == 1) & (first == row_state)
+    moves = stays & ~loop
     best = np.full(mdp.n_states, -np.inf)
-    np.maximum.at(best, row_state[stays], reward[stays])
-    pair = np.repeat(np.where(stays, reward, -np.inf), counts) + best[mdp.succ]
-    if pair.max() < 0:
+    np.maximum.at(best, row_state[moves], reward[moves])
+    pair = np.repeat(np.where(moves, reward, -np.inf), counts) + best[mdp.succ]
+    if pair.max(initial=-np.inf) < 0 and not (reward[loop] >= 0).any():
         return
-    found = _witness(mdp, stays, reward, np.flatnonzero(pair >= 0))
+    found = _witness(mdp, stays, reward, first, moves & (counts == 1))
     if found is not None:
         cycle, earned = found
         if len(cycle) == 2:
@@ -115,26 +122,32 @@ def _rows_without(indptr: np.ndarray, succ: np.ndarray, banned: np.ndarray, rows
     return rows & ~hit
 
 
-def _witness(mdp: CompactMDP, stays: np.ndarray, reward: np.ndarray,
-             suspects: np.ndarray) -> tuple[list[int], float] | None:
+def _witness(mdp: CompactMDP, stays: np.ndarray, reward: np.ndarray, first: np.ndarray,
+             sure: np.ndarray) -> tuple[list[int], float] | None:
     """(states of a cycle, first repeated at the end; its expected reward a round) whose moves earn
-    0 or more and can repeat forever, or None. ``suspects`` are the outcomes (indices into
-    ``succ``) whose move and best next move earn 0 or more together."""
-    n_actions = mdp.n_actions
+    0 or more and can repeat forever, or None: a closed class of actions earning 0 or more each,
+    else two deterministic moves there and back (``sure``: the rows with one outcome, ``first``,
+    that is not their own state)."""
+    n_actions, n_states = mdp.n_actions, mdp.n_states
     from mazeplan.solve.problem import incoming  # here: problem imports this module
 
     alive = stays & (reward >= 0)
-    _prune(*incoming(mdp), alive, n_actions, mdp.n_states)
+    _prune(*incoming(mdp), alive, n_actions, n_states)
     if alive.any():
         return _follow(mdp.indptr, mdp.succ, alive, reward, n_actions, int(np.flatnonzero(alive)[0]) // n_actions)
-    single = stays & (np.diff(mdp.indptr) == 1)  # deterministic moves x -> y and back y -> x, >= 0 together
-    rows = np.searchsorted(mdp.indptr, suspects, side="right") - 1
-    for r in rows[single[rows]]:
-        x, y = int(r) // n_actions, int(mdp.succ[mdp.indptr[r]])
-        back = y * n_actions + np.arange(n_actions)
-        back = back[single[back] & (mdp.succ[mdp.indptr[back]] == x)]
-        if back.size and reward[r] + reward[back].max() >= 0:
-            return ([x, x], float(reward[r])) if x == y else ([x, y, x], float(reward[r] + reward[back].max()))
+    rows = np.flatnonzero(sure)
+    u, v = rows // n_actions, first[rows].astype(np.int64)
+    key = u * n_states + v
+    order = np.argsort(key, kind="stable")
+    keys, starts = np.unique(key[order], return_index=True)
+    top = np.maximum.reduceat(reward[rows][order], starts) if starts.size else np.zeros(0)  # best move u -> v
+    back = np.searchsorted(keys, v * n_states + u)
+    found = back < keys.size
+    found[found] = keys[back[found]] == (v * n_states + u)[found]
+    total = np.where(found, reward[rows] + top[np.minimum(back, max(keys.size - 1, 0))], -np.inf)
+    if total.size and total.max() >= 0:
+        i = int(np.argmax(total))
+        return [int(u[i]), int(v[i]), int(u[i])], float(total[i])
     return None
 
 
