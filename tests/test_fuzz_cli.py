@@ -159,7 +159,7 @@ def check_run(argv: list[str], folder: Path) -> None:
     before = snapshot(folder)
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), warnings.catch_warnings(), \
-            mock.patch("sys.stdin", io.StringIO(MAZE)):
+            mock.patch("sys.stdin", io.StringIO(MAZE)), contextlib.chdir(folder):  # relative names land there
         warnings.simplefilter("ignore")  # the command line prints warnings as lines; here they are not the point
         try:
             with alarm(SECONDS):
