@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import io
 import json
+import os
+import stat
 import subprocess
 import sys
 
@@ -225,3 +227,19 @@ def test_a_closed_pipe_ends_quietly(lanes):
     with proc.stderr:
         err = proc.stderr.read()
     assert proc.wait(timeout=60) == 141 and err == b""
+
+
+def test_generate_writes_into_a_pipe_without_replacing_it(capsys, tmp_path):
+    """``-o /dev/stdout`` or a named pipe: written to as it is (as root, replacing it would replace the device)."""
+    import threading
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    received: list[bytes] = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_bytes()))
+    reader.start()
+    code, out, err = call(capsys, "generate", "perfect", "--rows", "7", "--cols", "9", "-o", fifo)
+    reader.join(timeout=30)
+    assert code == 0, err
+    assert received and received[0].decode().splitlines()[1].startswith("#S")
+    assert stat.S_ISFIFO(fifo.stat().st_mode) and sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]

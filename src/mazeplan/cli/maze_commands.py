@@ -63,7 +63,7 @@ def generate(args: argparse.Namespace) -> int:
     from mazeplan.generate import GENERATORS
 
     out = check_writable(args.output, "-o")
-    if out.exists() and not args.force and not is_maze_file(out):
+    if out.is_file() and not args.force and not is_maze_file(out):  # a pipe or device is written to, not replaced
         raise MazeplanError(f"-o {out}: the file exists and is not a maze; --force overwrites it")
     make = GENERATORS[args.kind]
     accepted = inspect.signature(make).parameters

@@ -75,8 +75,18 @@ def check_writable(path: str | Path, what: str, suffixes: Sequence[str] | None =
 
 def write_atomic(path: str | Path, data: str | bytes) -> None:
     """Write ``data`` to ``path`` through a temporary file beside it, renamed over it: an error (a full
-    disk, a read-only folder, a kill) leaves the old file, or none, never half a file."""
+    disk, a read-only folder, a kill) leaves the old file, or none, never half a file. A path that is
+    not a regular file (``/dev/stdout``, a pipe, a device) is written to as it is, never replaced;
+    a symbolic link is followed."""
     p = Path(path)
+    if p.exists() and not p.is_file():
+        try:
+            with p.open("wb") as f:
+                f.write(data.encode() if isinstance(data, str) else data)
+        except OSError as err:
+            raise MazeplanError(f"{p}: cannot write ({err.strerror or err})") from None
+        return
+    p = p.resolve() if p.is_symlink() else p
     tmp = None
     try:
         fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".part")
