@@ -32,16 +32,17 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
 
 
 def goal_ratios(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Per case: each of mazeplan's entrants against the fastest peer and the BFS bound."""
+    """Per case: each of mazeplan's entrants against the fastest peer and the BFS bound measured in
+    the same run (rows kept from an earlier run are compared only with rows of that run)."""
     out = []
     for case in dict.fromkeys(r["case"] for r in rows):
-        ok = [r for r in rows if r["case"] == case and r["status"] == "ok"]
-        peers = [r for r in ok if r["entrant"].split("-")[0] in _PEER_FAMILIES]
-        fastest = min(peers, key=lambda r: r["total_s"], default=None)
-        bfs = next((r for r in ok if r["entrant"] == "bfs-bound"), None)
-        for r in ok:
-            if r["entrant"] not in OURS:
+        for r in rows:
+            if r["case"] != case or r["status"] != "ok" or r["entrant"] not in OURS:
                 continue
+            ok = [p for p in rows if p["case"] == case and p["status"] == "ok" and p.get("command") == r.get("command")]
+            peers = [p for p in ok if p["entrant"].split("-")[0] in _PEER_FAMILIES]
+            fastest = min(peers, key=lambda p: p["total_s"], default=None)
+            bfs = next((p for p in ok if p["entrant"] == "bfs-bound"), None)
             out.append({"case": case, "entrant": r["entrant"], "total_s": r["total_s"],
                         "fastest_peer": fastest["entrant"] if fastest else None,
                         "speedup_vs_fastest_peer": fastest["total_s"] / r["total_s"] if fastest else None,
