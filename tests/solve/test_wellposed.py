@@ -111,3 +111,13 @@ def test_a_move_into_a_wall_does_not_pair_with_the_move_that_entered():
     check_well_posed(mdp.compact(), mdp.cell_of)
     assert best_closed_walk(mdp) < 0
     assert PolicyIteration().solve(mdp).values[mdp.start_state] == pytest.approx(0.5 + 199.0)  # via the oil
+
+
+def test_solve_batch_checks_every_column():
+    from mazeplan.solve import solve_batch
+
+    mdp = GridMDP(parse_text("S..\n..G"), gamma=1.0)
+    with pytest.raises(IllPosedError, match="can repeat forever"):
+        solve_batch(mdp, [RewardPolicy(), RewardPolicy(step=0.5)], [1.0, 1.0])
+    with pytest.raises(IllPosedError, match="about 1e\\+03 steps at gamma 0.999"):
+        solve_batch(mdp, [RewardPolicy(), RewardPolicy(step=-1e299)], [0.5, 0.999])

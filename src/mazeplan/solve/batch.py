@@ -26,6 +26,7 @@ from mazeplan.solve.protocol import Solver
 from mazeplan.solve.reachability import analyse
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
+from mazeplan.solve.wellposed import check_well_posed
 
 #: Columns swept together: measured on 256 x 256 mazes with K = 64, 8 beats 4, 16 and all 64
 #: (64 columns of values and rewards, 100 MB, no longer fit in cache).
@@ -79,6 +80,9 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
         g0 = float(discounts[group[0]])
         first = CompactMDP(base.indptr, base.succ, base.prob, arrays[group[0]], base.terminal, g0)
         prep = prepare(first, chosen.order)
+        for j in group[1:]:  # prepare checked the first column's rewards and gamma: the others too
+            check_well_posed(replace(first, reward=arrays[j], discount=float(discounts[j])),
+                             getattr(mdp, "cell_of", None))
         for tile in np.array_split(group, -(-group.size // TILE)):
             reward = np.stack([arrays[j] for j in tile], axis=2)
             start = pol[tile] if pol is not None else _own_starts(prep, [arrays[j] for j in tile])
