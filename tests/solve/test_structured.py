@@ -1,12 +1,10 @@
-"""Exact evaluation by the policy's own blocks equals one sparse LU solve of the whole system."""
+"""Exact evaluation by the policy's own blocks equals the exact (rational) solution of the whole system."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from mazeplan import Dynamics, GridMDP, Maze, PolicyIteration, RewardPolicy
@@ -15,19 +13,8 @@ from mazeplan.solve import structured
 from mazeplan.solve._reference import q_values
 from mazeplan.solve.problem import prepare
 
+from .exact import policy_values
 from .strategies import grid_mdps
-
-
-def _superlu(mdp: GridMDP, policy: np.ndarray, states: np.ndarray) -> np.ndarray:
-    """(I - gamma P_pi) v = r_pi on ``states`` (the rest 0), by SuperLU on the whole system."""
-    c = mdp.compact()
-    inside = np.zeros(c.n_states, dtype=bool)
-    inside[states] = True
-    p = c.policy_matrix(np.where(inside, policy, -1)).tocsr()[states][:, states]
-    system = (sp.identity(states.size, format="csc") - c.discount * p).tocsc()
-    out = np.zeros(c.n_states)
-    out[states] = spla.splu(system).solve(c.reward[states, policy[states]])
-    return out
 
 
 def _policy(mdp: GridMDP, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -40,11 +27,30 @@ def _policy(mdp: GridMDP, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return cl.proper_start(prep, policy), prep.active
 
 
+def _slow_maze() -> GridMDP:
+    """A maze on which a random policy at gamma = 1 takes up to 1.8e9 steps (condition number 1e10)."""
+    terrain = np.array([[0, 3, 0, 2, 3, 0, 0, 0], [0, 0, 0, 0, 0, 0, 2, 0], [0, 1, 1, 1, 3, 0, 0, 0],
+                        [0, 0, 0, 0, 1, 0, 1, 0], [0, 0, 0, 0, 0, 1, 3, 0], [3, 1, 3, 0, 0, 0, 1, 0],
+                        [0, 0, 0, 0, 1, 1, 0, 1], [0, 1, 0, 0, 0, 0, 0, 0]], dtype=np.int8)
+    return GridMDP(Maze(terrain, (0, 0), (7, 7)), RewardPolicy(goal=0.0, penalty={"speed_bump": 0, "oil": 0}),
+                   Dynamics(connectivity=8, slip={"free": 0.1, "oil": 0.3}, slip_model="uniform",
+                            deterministic_all=True), 1.0)
+
+
 @settings(max_examples=60, deadline=None)
 @given(grid_mdps(max_side=9, gammas=(0.5, 0.95, 1.0)), st.sampled_from([1, 2, 3, 8, 512]), st.integers(0, 999))
-def test_blocks_equal_superlu(mdp: GridMDP, dense_max: int, seed: int) -> None:
+@example(_slow_maze(), 512, 0)
+@example(_slow_maze(), 1, 0)
+def test_blocks_equal_exact_values(mdp: GridMDP, dense_max: int, seed: int) -> None:
     """Blocks of every size: dense_max 1 sends every block of two or more states (with everything
-    upstream of it) to the sparse solve, 512 solves every block of these mazes densely."""
+    upstream of it) to the sparse solve, 512 solves every block of these mazes densely.
+
+    Against the exact (rational) solution. The dense blocks and single states are accurate entry by
+    entry, relative to the values of the same policy with every reward made negative (``magnitude``),
+    however ill-conditioned the system (at gamma = 1 a random policy can take 1e9 steps, condition
+    number 1e10); SuperLU's error is bounded by the condition number, at most twice the largest
+    number of steps, itself at most the largest magnitude (every step costs at least 1).
+    """
     policy, states = _policy(mdp, seed)
     c = mdp.compact()
     values = np.zeros((c.n_states, 1))
@@ -52,8 +58,14 @@ def test_blocks_equal_superlu(mdp: GridMDP, dense_max: int, seed: int) -> None:
         mp.setattr(structured, "DENSE_MAX", dense_max)
         structured.evaluate(c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.discount]), values,
                             policy[:, None].copy(), states, np.ones(1, dtype=bool))
-    expect = _superlu(mdp, policy, states)
-    np.testing.assert_allclose(values[:, 0], expect, rtol=1e-9, atol=1e-9)
+    expect = policy_values(mdp, policy, states)
+    magnitude = -policy_values(mdp, policy, states, -np.abs(c.reward))
+    inside = np.zeros(c.n_states, dtype=bool)
+    inside[states] = True
+    _, block_ptr = structured.policy_blocks(c.indptr, c.succ, policy[:, None], 0, inside, states, c.n_actions)
+    dense = np.diff(block_ptr).max(initial=0) <= dense_max
+    bound = 1e-12 * magnitude + (0.0 if dense else 1e-15 * magnitude.max() ** 2)
+    assert np.all(np.abs(values[:, 0] - expect) <= bound)
 
 
 def test_one_large_block_and_its_upstream() -> None:
@@ -70,20 +82,20 @@ def test_one_large_block_and_its_upstream() -> None:
             c = mdp.compact()
             structured.evaluate(c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.discount]), values,
                                 policy[:, None].copy(), states, np.ones(1, dtype=bool))
-        np.testing.assert_allclose(values[:, 0], _superlu(mdp, policy, states), rtol=1e-10, atol=1e-10)
+        np.testing.assert_allclose(values[:, 0], policy_values(mdp, policy, states), rtol=1e-10, atol=1e-10)
 
 
 @settings(max_examples=40, deadline=None)
 @given(grid_mdps(max_side=8, gammas=(0.9, 0.99, 1.0)))
 def test_policy_iteration_is_exact_and_greedy(mdp: GridMDP) -> None:
-    """Exact PI's values are its policy's SuperLU values, and the policy is greedy within theta."""
+    """Exact PI's values are its policy's exact values, and the policy is greedy within theta."""
     sol = PolicyIteration(evaluation="exact", order="goal", theta=1e-9).solve(mdp)
     assert sol.converged
     live = sol.policy >= 0
     states = np.flatnonzero(live)
     if states.size == 0:
         return
-    expect = _superlu(mdp, np.where(live, sol.policy, 0), states)
+    expect = policy_values(mdp, np.where(live, sol.policy, 0), states)
     np.testing.assert_allclose(sol.values[states], expect[states], rtol=1e-9, atol=1e-9)
     q = q_values(mdp.compact(), np.where(np.isfinite(sol.values), sol.values, -1e30))  # -inf: never chosen
     assert np.max(q[states].max(axis=1) - sol.values[states]) < 1e-9

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from mazeplan import GridMDP, ModifiedPolicyIteration, PolicyIteration, ValueIteration
+from mazeplan import Dynamics, GridMDP, Maze, ModifiedPolicyIteration, PolicyIteration, RewardPolicy, ValueIteration
 
 from .strategies import grid_mdps
 
@@ -19,8 +19,18 @@ def _bound(mdp: GridMDP, tol: float) -> float:
     return 1e-6 if mdp.gamma == 1.0 else max(1e-6, 50 * tol / (1 - mdp.gamma))
 
 
+def _oil_maze() -> GridMDP:
+    """A maze on which modified PI from noisy start values once met a policy that bumps into a wall
+    for ever (gamma = 1): its solved self-loop gave -inf, which spread to every state."""
+    terrain = np.array([[0, 0, 0, 0, 2, 3, 1], [1, 0, 3, 2, 0, 3, 0], [1, 0, 3, 0, 0, 0, 0], [0, 1, 1, 1, 0, 3, 3],
+                        [1, 1, 1, 0, 0, 1, 0], [0, 0, 3, 3, 0, 1, 0]], dtype=np.int8)
+    return GridMDP(Maze(terrain, (0, 0), (5, 6)), RewardPolicy(penalty={"speed_bump": 0, "oil": 0}, goal=0.0),
+                   Dynamics(slip={"free": 0.0, "oil": 0.3}, deterministic_all=True), 1.0)
+
+
 @settings(max_examples=30, deadline=None)
 @given(grid_mdps(gammas=(0.9, 0.99, 1.0)), st.sampled_from(range(len(SOLVERS))), st.integers(0, 999))
+@example(_oil_maze(), 4, 1)
 def test_warm_start_gives_the_same_values(mdp: GridMDP, which: int, seed: int) -> None:
     solver = SOLVERS[which]
     cold = PolicyIteration(evaluation="exact", order="goal").solve(mdp)

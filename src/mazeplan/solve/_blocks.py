@@ -27,7 +27,7 @@ def strong_components(indptr, succ, row_ok, inside, roots, n_actions):  # type: 
     -1 off ``inside``, numbered so that a component only has edges into itself and into smaller ids."""
     none = np.zeros((1, 1))
     comp, _, _ = tarjan(indptr, succ, none[0], none[:, :, None], none[0], none, np.zeros((1, 1), dtype=np.int64),
-                        -1, row_ok, inside, roots, n_actions, 0, state_ids(inside.shape[0], 1), none, none[0],
+                        -1, row_ok, inside, roots, n_actions, 0, state_ids(inside.shape[0], 1), none, none,
                         np.zeros((2, 1), dtype=np.int64))
     return comp
 
@@ -54,7 +54,7 @@ def tarjan(indptr, succ, prob, reward, gamma, values, policy, k, row_ok, inside,
 
     ``local`` is [S] int32 (int64 past 2**31 states) scratch filled with -1 (left so); the
     component ids have its dtype. ``matrix`` [dense_max, dense_max],
-    ``rhs`` [dense_max] and ``profile`` [2, dense_max] int64 are scratch. A block with no way
+    ``rhs`` [2, dense_max] and ``profile`` [2, dense_max] int64 are scratch. A block with no way
     out at gamma = 1 (no outcome leaves it) gets -inf, as does a state that surely stays put.
     """
     n_states = inside.shape[0]
@@ -148,14 +148,13 @@ def _single(indptr, succ, prob, reward, g, values, policy, k, s, n_actions):  # 
     a = policy[s, k]
     row = s * n_actions + a
     acc = 0.0
-    own = 0.0
+    leave = 0.0
     for e in range(indptr[row], indptr[row + 1]):
         t = succ[e]
-        if t == s:
-            own += prob[e]
-        else:
+        if t != s:
             acc += prob[e] * values[t, k]
-    denom = 1.0 - g * own
+            leave += prob[e]
+    denom = (1.0 - g) + g * leave  # 1 - g p(self) without the cancellation
     return -np.inf if denom <= _SURE_LOOP else (reward[s, a, k] + g * acc) / denom
 
 
@@ -174,6 +173,8 @@ def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, l
     exit_mass = 0.0
     last = profile[0]  # last nonzero column of each row
     lowest = profile[1]  # last nonzero row of each column
+    b = rhs[0]
+    leak = rhs[1]  # row sums of (I - g P_BB): (1 - g) + g * (mass leaving the block)
     for i in range(n):
         last[i] = i
         lowest[i] = i
@@ -183,19 +184,23 @@ def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, l
         row = s * n_actions + a
         for j in range(n):
             matrix[i, j] = 0.0
-        matrix[i, i] = 1.0
         acc = reward[s, a, k]
+        out = 0.0
         for e in range(indptr[row], indptr[row + 1]):
             t = succ[e]
             j = local[t]
+            if j == i:
+                continue  # the self-loop is in the row sum: the diagonal is rebuilt from it
             if j >= 0:
                 matrix[i, j] -= g * prob[e]
                 last[i] = max(last[i], j)
                 lowest[j] = max(lowest[j], i)
             else:
                 acc += g * prob[e] * values[t, k]
-                exit_mass += prob[e]
-        rhs[i] = acc
+                out += prob[e]
+        b[i] = acc
+        leak[i] = (1.0 - g) + g * out
+        exit_mass += out
     for i in range(n):
         local[members[lo + i]] = -1
     if g >= 1.0 and exit_mass <= _SURE_LOOP:
@@ -204,37 +209,53 @@ def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, l
         return
     _skyline_solve(matrix, rhs, n, profile)
     for i in range(n):
-        values[members[lo + i], k] = rhs[i]
+        values[members[lo + i], k] = b[i]
 
 
 @njit(cache=True, inline="always")
 def _skyline_solve(matrix, rhs, n, profile):  # type: ignore[no-untyped-def]
-    """Solve ``matrix[:n, :n] x = rhs[:n]`` in place (x in ``rhs``) by Gaussian elimination without
-    pivoting (an M-matrix needs none), skipping the zeros outside each row's and column's
-    profile: a block in memory order is nearly banded, so this costs about n * band^2.
-    ``profile`` holds each row's last nonzero column and each column's last nonzero row."""
+    """Solve ``(I - g P_BB) x = rhs[0, :n]`` in place (x in ``rhs[0]``) by Gaussian elimination without
+    pivoting, skipping the zeros outside each row's and column's profile: a block in memory order
+    is nearly banded, so this costs about n * band^2. ``matrix[:n, :n]`` holds the off-diagonal
+    entries (<= 0), ``rhs[1, :n]`` the row sums (>= 0; overwritten); ``profile`` each row's last
+    nonzero column and each column's last nonzero row.
+
+    The diagonal is never updated by subtraction: each pivot is rebuilt as its row's sum minus its
+    off-diagonal entries, and the row sums are updated instead (sums of nonnegative terms; Grassmann,
+    Taksar and Heyman 1985, Alfa, Xue and Ye 2002). So the factors are accurate entry by entry however
+    close to singular the block is (gamma = 1, a block left with tiny probability), and with rewards
+    of one sign so are the values: plain elimination loses about the condition number times the
+    machine epsilon there (a 51-state block with condition 1e10: 2.6e-7 relative).
+    """
     last = profile[0]
     lowest = profile[1]
+    b = rhs[0]
+    leak = rhs[1]
     for c in range(n):  # forward elimination
-        piv = matrix[c, c]
         end = last[c]
+        piv = leak[c]
+        for j in range(c + 1, end + 1):
+            piv -= matrix[c, j]
+        matrix[c, c] = piv
         for i in range(c + 1, lowest[c] + 1):
             f = matrix[i, c] / piv
             if f == 0.0:
                 continue
             for j in range(c + 1, end + 1):
-                matrix[i, j] -= f * matrix[c, j]
-            rhs[i] -= f * rhs[c]
+                if j != i:
+                    matrix[i, j] -= f * matrix[c, j]
+            b[i] -= f * b[c]
+            leak[i] -= f * leak[c]
             if end > last[i]:
                 last[i] = end
             for j in range(c + 1, end + 1):
                 if i > lowest[j]:
                     lowest[j] = i
     for i in range(n - 1, -1, -1):  # back substitution
-        acc = rhs[i]
+        acc = b[i]
         for j in range(i + 1, last[i] + 1):
-            acc -= matrix[i, j] * rhs[j]
-        rhs[i] = acc / matrix[i, i]
+            acc -= matrix[i, j] * b[j]
+        b[i] = acc / matrix[i, i]
 
 
 @njit(cache=True)
@@ -266,13 +287,14 @@ def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, l
         a = policy[s, k]
         row = s * n_actions + a
         acc = reward[s, a, k]
-        diag = 1.0
+        leave = 0.0
         for e in range(indptr[row], indptr[row + 1]):
             t = succ[e]
             j = local[t]
             if j == i:
-                diag -= g * prob[e]
-            elif j >= 0:
+                continue
+            leave += prob[e]
+            if j >= 0:
                 idx[pos] = j
                 data[pos] = -g * prob[e]
                 pos += 1
@@ -280,7 +302,7 @@ def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, l
                 acc += g * prob[e] * values[t, k]
                 exit_mass += prob[e]
         idx[pos] = i
-        data[pos] = diag
+        data[pos] = (1.0 - g) + g * leave  # 1 - g p(self) without the cancellation
         pos += 1
         ptr[i + 1] = pos
         rhs[i] = acc

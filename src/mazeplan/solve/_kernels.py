@@ -94,7 +94,7 @@ def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, orde
                     for k in range(n_cols):
                         if run[k]:
                             best[k] = _backup(indptr, succ, prob, reward, values, gamma[k], s,
-                                              policy[s, k], n_actions, k, solved)
+                                              policy[s, k], n_actions, k, solved, False)
                 for k in range(n_cols):
                     if run[k]:
                         d = abs(best[k] - values[s, k])
@@ -144,11 +144,11 @@ def _sweep_one(indptr, succ, prob, reward, g, values, policy, greedy, order, blo
                 if greedy:
                     best = -np.inf
                     for a in range(n_actions):
-                        q = _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, 0, solved)
+                        q = _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, 0, solved, True)
                         if q > best:
                             best = q
                 else:
-                    best = _backup(indptr, succ, prob, reward, values, g, s, policy[s, 0], n_actions, 0, solved)
+                    best = _backup(indptr, succ, prob, reward, values, g, s, policy[s, 0], n_actions, 0, solved, False)
                 d = abs(best - values[s, 0])
                 if d > delta:
                     delta = d
@@ -179,7 +179,11 @@ def _finish(r, g, acc, own, solved):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, inline="always")
-def _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, k, solved):  # type: ignore[no-untyped-def]
+def _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, k, solved, greedy):  # type: ignore[no-untyped-def]
+    """One backup of action ``a`` (self-loop solved if ``solved``). An action that surely stays put
+    has no finite fixed point: -inf in a greedy backup (never the best), the plain backup in a
+    policy's (a sweep of modified PI from start values may meet such a policy; -inf would spread
+    and never recover)."""
     row = s * n_actions + a
     acc = 0.0
     own = 0.0
@@ -189,6 +193,8 @@ def _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, k, solved): 
             own += prob[e]
         else:
             acc += prob[e] * values[t, k]
+    if solved and not greedy and 1.0 - g * own <= _SURE_LOOP:
+        return reward[s, a, k] + g * (acc + own * values[s, k])
     return _finish(reward[s, a, k], g, acc, own, solved)
 
 

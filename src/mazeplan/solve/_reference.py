@@ -19,13 +19,13 @@ def q_values(mdp: CompactMDP, values: np.ndarray) -> np.ndarray:
     return mdp.reward + mdp.discount * expect.reshape(mdp.n_states, mdp.n_actions)
 
 
-def _backup(indptr, succ, prob, r, g, values, s, a, n_actions, solved):  # type: ignore[no-untyped-def]
+def _backup(indptr, succ, prob, r, g, values, s, a, n_actions, solved, greedy):  # type: ignore[no-untyped-def]
     row = s * n_actions + a
     t = succ[indptr[row]:indptr[row + 1]]
     p = prob[indptr[row]:indptr[row + 1]]
-    if not solved:
-        return r + g * float(np.dot(p, values[t]))
     own = float(p[t == s].sum())
+    if not solved or (not greedy and 1.0 - g * own <= 1e-12):
+        return r + g * float(np.dot(p, values[t]))
     acc = float(np.dot(p[t != s], values[t[t != s]]))
     denom = 1.0 - g * own
     return -np.inf if denom <= 1e-12 else (r + g * acc) / denom
@@ -48,8 +48,8 @@ def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, orde
                 delta = 0.0
                 for s in (block[::-1] if i % 2 == 1 else block):
                     acts = range(n_actions) if greedy else [policy[s, k]]
-                    best = max(_backup(indptr, succ, prob, reward[s, a, k], gamma[k], v, s, a, n_actions, solved)
-                               for a in acts)
+                    best = max(_backup(indptr, succ, prob, reward[s, a, k], gamma[k], v, s, a, n_actions, solved,
+                                       greedy) for a in acts)
                     delta = max(delta, abs(best - v[s]))
                     v[s] = best
                 backups[k] += block.size

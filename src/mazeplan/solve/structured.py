@@ -36,7 +36,7 @@ def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.
     inside[states] = True
     local = _blocks.state_ids(n_states, n_states)
     matrix = np.empty((DENSE_MAX, DENSE_MAX))
-    rhs = np.empty(DENSE_MAX)
+    rhs = np.empty((2, DENSE_MAX))
     profile = np.empty((2, DENSE_MAX), dtype=np.int64)
     no_rows = np.zeros(1, dtype=bool)  # the policy's rows only
     for k in np.flatnonzero(live):
@@ -75,6 +75,6 @@ def policy_blocks(indptr: np.ndarray, succ: np.ndarray, policy: np.ndarray, k: i
     none = np.zeros((1, 1))
     comp, _, _ = _blocks.tarjan(indptr, succ, none[0], none[:, :, None], none[0], none, policy, k,
                                 np.zeros(1, dtype=bool), inside, states, n_actions, 0,
-                                _blocks.state_ids(inside.shape[0], 1), none, none[0], np.zeros((2, 1), dtype=np.int64))
+                                _blocks.state_ids(inside.shape[0], 1), none, none, np.zeros((2, 1), dtype=np.int64))
     order, block_ptr = _graph.group_by_component(comp, states)
     return order, block_ptr
