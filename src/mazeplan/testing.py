@@ -45,7 +45,7 @@ def generated_mdps(n: int = 12, seed: int = 0) -> Iterator[GridMDP]:
 def check_solver(solver: Solver, n: int = 12, seed: int = 0, atol: float = 1e-5) -> None:
     """Raise AssertionError where ``solver`` breaks the solver contract (see the module docstring).
 
-    ``atol`` bounds |V - V*| relative to max(1, max |V*|) and to the horizon 1 / (1 - gamma).
+    ``atol`` bounds ``|V - V*|`` relative to max(1, max ``|V*|``) and to the horizon 1 / (1 - gamma).
 
     Example:
         >>> from mazeplan import ValueIteration
