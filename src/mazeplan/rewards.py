@@ -54,13 +54,19 @@ class RewardPolicy:
 
     @classmethod
     def low_penalty(cls) -> RewardPolicy:
-        """The paper's low-penalty policy: obstacles cost little, so short paths win."""
+        """Low penalties, the paper's first policy: obstacles cost little, so short paths win.
+
+        The paper gives no weights; these are mazeplan's.
+        """
         return cls(step=-1.0, goal=200.0, wall_bump=-1.0,
                    penalty={"speed_bump": -2.0, "oil": -1.0}, name="low_penalty")
 
     @classmethod
     def high_penalty(cls) -> RewardPolicy:
-        """The paper's high-penalty policy: obstacles cost much, so detours win."""
+        """High penalties, the paper's second policy: obstacles cost much, so detours win.
+
+        The paper gives no weights; these are mazeplan's.
+        """
         return cls(step=-1.0, goal=200.0, wall_bump=-1.0,
                    penalty={"speed_bump": -10.0, "oil": -5.0}, name="high_penalty")
 
