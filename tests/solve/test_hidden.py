@@ -104,3 +104,24 @@ def test_heatmap_overlay_marks_the_hidden_cells() -> None:
     np.testing.assert_array_equal(states, hidden_goal(p.mdp, p.solution).states)
     ax = plot_value_heatmap(heatmap_data(p), hidden=grid)
     assert "goal hidden by discount" in [t.get_text() for t in ax.get_legend().get_texts()]
+
+
+def test_saved_plan_figure_hatches_the_hidden_cells(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """``mazeplan solve --plot`` (save_plan_figure) draws the overlay."""
+    from mazeplan.planning import plan
+    from mazeplan.plot import output
+    from mazeplan.plot.heatmap import hidden_goal_grid
+
+    drawn = []
+
+    def spy(*args, **kwargs):  # type: ignore[no-untyped-def]
+        ax = plot(*args, **kwargs)
+        drawn.append([t.get_text() for t in ax.get_legend().get_texts()])
+        return ax
+
+    plot = output.plot_value_heatmap
+    monkeypatch.setattr(output, "plot_value_heatmap", spy)
+    p = plan(MAZE, RewardPolicy(step=0.0, goal=1.0, wall_bump=-1.0, penalty={"oil": 0.0}), SLIPPERY, 0.9)
+    assert hidden_goal_grid(p).any()
+    assert output.save_plan_figure(p, tmp_path / "plan.png").stat().st_size > 0
+    assert "goal hidden by discount" in drawn[0]

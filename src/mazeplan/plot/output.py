@@ -12,7 +12,7 @@ from matplotlib.figure import Figure, SubFigure
 from mazeplan.errors import MazeplanError
 from mazeplan.planning import Plan
 from mazeplan.plot._draw import root_figure
-from mazeplan.plot.heatmap import heatmap_data, plot_value_heatmap
+from mazeplan.plot.heatmap import heatmap_data, hidden_goal_grid, plot_value_heatmap
 
 #: Suffixes :func:`save_figure` writes, and the format of each.
 FORMATS = {".png": "png", ".svg": "svg"}
@@ -71,7 +71,8 @@ def save_figure(fig: Figure | SubFigure | Axes, path: str | os.PathLike[str]) ->
 
 def save_plan_figure(plan: Plan, path: str | os.PathLike[str], title: str | None = None,
                      arrows: bool | None = None) -> FilePath:
-    """Draw one plan's value heatmap with its path and save it (PNG or SVG by suffix).
+    """Draw one plan's value heatmap with its path and save it (PNG or SVG by suffix), the cells the
+    discount hides the goal from hatched (:func:`~mazeplan.plot.heatmap.hidden_goal_grid`).
 
     Args:
         plan: From :func:`mazeplan.planning.plan`.
@@ -90,5 +91,6 @@ def save_plan_figure(plan: Plan, path: str | os.PathLike[str], title: str | None
         ...     save_plan_figure(plan(parse_text("S.b\\n..G")), pathlib.Path(tmp) / "plan.png").suffix
         '.png'
     """
-    ax = plot_value_heatmap(heatmap_data(plan), path=plan.path, arrows=arrows, title=title)
+    ax = plot_value_heatmap(heatmap_data(plan), path=plan.path, arrows=arrows, title=title,
+                            hidden=hidden_goal_grid(plan))
     return save_figure(ax, path)
