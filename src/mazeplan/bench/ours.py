@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from typing import Any
 
@@ -18,16 +19,21 @@ def solver_for(name: str, case: Case) -> Any:
         "pi-paper": PolicyIteration(evaluation="iterative", theta=tol),
         "pi-iterative-goal": PolicyIteration(evaluation="iterative", theta=tol, order="goal"),
         "pi-exact-goal": PolicyIteration.fast(theta=tol),
+        "pi-exact-scipy": PolicyIteration.fast(theta=tol),
         "vi": ValueIteration(tol=tol),
         "mpi": ModifiedPolicyIteration(tol=tol),
     }[name]
 
 
-OURS = ("pi-paper", "pi-iterative-goal", "pi-exact-goal", "vi", "mpi")
+OURS = ("pi-paper", "pi-iterative-goal", "pi-exact-goal", "pi-exact-scipy", "vi", "mpi")
 
 
 def run_ours(name: str, case: Case) -> dict[str, Any]:
-    """Build the grid MDP and solve it; times include the model build (end to end)."""
+    """Build the grid MDP and solve it; times include the model build (end to end). ``pi-exact-scipy``
+    is ``pi-exact-goal`` with SciPy's SuperLU for the kept factorizations even where the pardiso
+    extra is installed (this process only)."""
+    if name == "pi-exact-scipy":
+        os.environ["MAZEPLAN_FACTORIZATION"] = "superlu"
     solver = solver_for(name, case)
     t0 = time.perf_counter()
     mdp = case.mdp()

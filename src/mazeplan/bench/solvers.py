@@ -38,6 +38,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="largest size pymdptoolbox and mdptoolbox-hiive are run at (they build dense checks)")
     p.add_argument("--paper-max-size", type=int, default=1024, help="largest size the paper's PI is run at")
     p.add_argument("--only", nargs="+", help="run only these entrants")
+    p.add_argument("--cases", nargs="+", help="run only these cases of the sizes (labels, e.g. 512-cost-oil-g1)")
     p.add_argument("--out", default="benchmarks/results", help="folder for solvers.json and solvers.png "
                    "(default benchmarks/results, relative to the current folder)")
 
@@ -47,7 +48,8 @@ def run(args: argparse.Namespace) -> int:
     sizes = QUICK_SIZES if args.quick and not args.sizes else (args.sizes or DEFAULT_SIZES)
     rows: list[dict[str, Any]] = []
     for case in default_cases(sizes):
-        rows.extend(run_case(case, args))
+        if not args.cases or case.label in args.cases:
+            rows.extend(run_case(case, args))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     command = " ".join(["mazeplan", "bench", "solvers", *sys.argv[3:]])

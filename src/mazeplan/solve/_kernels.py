@@ -198,7 +198,7 @@ def _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, k, solved, g
     return _finish(reward[s, a, k], g, acc, own, solved)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, tie_cap, live, changed,  # type: ignore[no-untyped-def]
             residual):
     """Greedy improvement in place; keeps an action unless another beats it by more than the tie margin.
@@ -206,7 +206,7 @@ def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, t
     The margin is tie_tol relative to max(1, |best|), at most tie_cap; a replaced action becomes
     the lowest-index action within that margin of the best. Sets ``changed[k]`` (states whose
     action changed) and ``residual[k]`` (Bellman residual max_s |max_a Q(s, a) - V(s)|) for live
-    columns.
+    columns. Each state's result depends on no other's: ``order`` can be split.
     """
     n_actions = reward.shape[1]
     n_cols = values.shape[1]

@@ -1,7 +1,8 @@
 """Solve one maze under many reward policies and discounts in one call, sharing the model.
 
 The transitions, the reachability analysis and the sweep order are built once; the kernels
-then sweep :data:`TILE` value columns at a time, so each successor lookup serves every column
+then sweep :data:`TILE` value columns at a time (the tiles on the threads of
+:func:`mazeplan.solve._threads.count`, one each), so each successor lookup serves every column
 of the tile while the tile's values and rewards stay in cache. Each column keeps its own
 stopping rule (and, on stochastic MDPs, its own goal-directed start policy), so column k equals a
 separate solve of that design point (the same arithmetic; the tests check it).
@@ -12,6 +13,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import replace
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -20,6 +22,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP, check_discount
 from mazeplan.mdp.protocol import MDPLike
 from mazeplan.rewards import RewardPolicy
+from mazeplan.solve import _threads
 from mazeplan.solve import columns as cl
 from mazeplan.solve.problem import Prepared, as_compact, prepare
 from mazeplan.solve.protocol import Solver
@@ -83,13 +86,18 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
         for j in group[1:]:  # prepare checked the first column's rewards and gamma: the others too
             check_well_posed(replace(first, reward=arrays[j], discount=float(discounts[j])),
                              getattr(mdp, "cell_of", None))
-        for tile in np.array_split(group, -(-group.size // TILE)):
+        def run_tile(tile: np.ndarray, prep: Prepared = prep) -> list[Solution]:
             reward = np.stack([arrays[j] for j in tile], axis=2)
             start = pol[tile] if pol is not None else _own_starts(prep, [arrays[j] for j in tile])
             cols = cl.make_columns(prep, reward, np.array([discounts[j] for j in tile]),
                                    None if start is None else np.ascontiguousarray(start.T),
                                    None if val is None else np.ascontiguousarray(val[tile].T))
-            for j, sol in zip(tile, chosen.run(prep, cols, t0, seed=val is None)):
+            return chosen.run(prep, cols, t0, seed=val is None)
+
+        tiles = np.array_split(group, -(-group.size // TILE))
+        # tiles are independent: one per thread (a tile's own work then stays on its thread)
+        for tile, sols in zip(tiles, _threads.run([partial(run_tile, tile) for tile in tiles])):
+            for j, sol in zip(tile, sols):
                 out[int(j)] = sol
     seconds = time.perf_counter() - t0
     return [replace(s, seconds=seconds) for s in out if s is not None]

@@ -9,21 +9,27 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import partial
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.protocol import MDPLike
-from mazeplan.solve import _kernels, structured
+from mazeplan.solve import _kernels, _threads, structured
 from mazeplan.solve.problem import Prepared, prepare
 from mazeplan.solve.solution import Solution
 
 if TYPE_CHECKING:
+    from mazeplan.solve.factored import FactoredPolicies
     from mazeplan.solve.protocol import Solver
 
 #: Rows kept of the per-sweep residual history (later sweeps fold into the last row).
 HISTORY = 100_000
+
+#: Improvements of at least this many states are split over the threads (below it, starting a
+#: thread costs more than it saves: an improvement costs about 70 ns per state).
+SPLIT_MIN = 20_000
 
 
 @dataclass(eq=False)
@@ -119,26 +125,34 @@ def sweep(prep: Prepared, cols: Columns, greedy: bool, tol: float, max_sweeps: i
 def improve(prep: Prepared, cols: Columns, states: np.ndarray, tie_tol: float, live: np.ndarray,
             tie_cap: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
     """Greedy improvement on ``states`` (tie margin: ``tie_tol`` relative, at most ``tie_cap``);
-    returns (changed [K], residual [K])."""
+    returns (changed [K], residual [K]). The states are split over the threads when there are at
+    least :data:`SPLIT_MIN` of them (the same result)."""
     m = prep.mdp
-    changed = np.zeros(cols.k, dtype=np.int64)
-    residual = np.zeros(cols.k)
-    _kernels.improve(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, states,
-                     float(tie_tol), float(tie_cap), live, changed, residual)
-    return changed, residual
+    parts = 1 if states.size < SPLIT_MIN else _threads.count()
+    outs = [(np.zeros(cols.k, dtype=np.int64), np.zeros(cols.k)) for _ in range(parts)]
+
+    def part(i: int, lo: int, hi: int) -> None:
+        _kernels.improve(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, states[lo:hi],
+                         float(tie_tol), float(tie_cap), live, outs[i][0], outs[i][1])
+
+    _threads.run([partial(part, i, lo, hi) for i, (lo, hi) in enumerate(_threads.pieces(states.size, parts))])
+    return np.sum([c for c, _ in outs], axis=0), np.max([r for _, r in outs], axis=0)
 
 
-def evaluate_exact(prep: Prepared, cols: Columns, states: np.ndarray, live: np.ndarray) -> None:
+def evaluate_exact(prep: Prepared, cols: Columns, states: np.ndarray, live: np.ndarray,
+                   factored: FactoredPolicies | None = None) -> None:
     """Exact values of each live column's policy on ``states`` (others held fixed), in place:
     one pass over the policy graph on deterministic dynamics, else block by block in the policy
-    graph's topological order (:mod:`mazeplan.solve.structured`)."""
+    graph's topological order (:mod:`mazeplan.solve.structured`; ``factored``: successive
+    policies of one column, see :func:`~mazeplan.solve.structured.evaluate`)."""
     m = prep.mdp
     if states.size == 0:
         return
     if prep.deterministic:
         _kernels.evaluate_chain(m.indptr, m.succ, cols.reward, cols.gamma, cols.policy, cols.values, states, live)
         return
-    structured.evaluate(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, states, live)
+    structured.evaluate(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, states, live,
+                        factored)
 
 
 def seed_values(prep: Prepared, cols: Columns, tol: float, max_sweeps: int) -> int:

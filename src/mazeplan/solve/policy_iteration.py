@@ -10,6 +10,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve import _upstream
 from mazeplan.solve import columns as cl
+from mazeplan.solve.factored import FactoredPolicies
 from mazeplan.solve.problem import Prepared, check_order, check_positive, warn_not_converged
 from mazeplan.solve.solution import Solution
 
@@ -128,9 +129,18 @@ class PolicyIteration:
                 break
 
     def _exact_column(self, prep: Prepared, cols: cl.Columns, k: int, residuals: list[float]) -> tuple[int, int, bool]:
-        """Exact PI on column ``k``: after the first step, only the states upstream of a changed
-        action are re-evaluated and only those with an outcome among them re-improved (the others
-        keep their values and Q-values). The tie margin is capped at ``theta / 2``, so a stable
+        """Exact PI on column ``k``. While many actions change (stochastic dynamics), each
+        evaluation is followed by two greedy Gauss-Seidel sweeps in memory order, forward and
+        backward, before the improvement: better values travel across the maze in one step
+        instead of a few states per step (measured on 512 x 512: 29 improvements become 7 with slip
+        on oil at gamma 1, 15 become 8 with slip everywhere, 19 become 12 where cells loiter, a
+        sweep costing about half an improvement; sweeping in the policy graph's topological order
+        instead saves fewer steps and costs 4 times as much, a cache miss per state); the next
+        evaluation makes the values exact again. Once few actions change, and the states upstream
+        of them are not most of the maze, only those are re-evaluated and only the states with an
+        outcome among them re-improved (the others keep their values and Q-values). A large block
+        of the policy graph (cells that loiter) is solved with a factorization kept across steps
+        (:mod:`mazeplan.solve.factored`). The tie margin is capped at ``theta / 2``, so a stable
         policy has a Bellman residual below ``theta``. Returns (iterations, backups, converged)."""
         m = prep.mdp
         inside = np.zeros(m.n_states, dtype=bool)
@@ -139,19 +149,35 @@ class PolicyIteration:
         only = np.zeros(cols.k, dtype=bool)
         only[k] = True
         dirty = recheck = everything = prep.active
+        whole = (everything, np.array([0, everything.size], dtype=np.int64))
+        factored = None if prep.deterministic else FactoredPolicies(m.indptr, m.succ, m.prob, everything,
+                                                                    m.n_actions)
         backups = 0
-        for it in range(1, int(self.max_iter) + 1):
-            cl.evaluate_exact(prep, cols, dirty, only)
-            recheck = everything if dirty is everything else _upstream.touching(*prep.incoming, inside, dirty,
-                                                                               m.n_actions, mark)
-            before = cols.policy[recheck, k].copy()
-            _, residual = cl.improve(prep, cols, recheck, self.tie_tol, only, tie_cap=0.5 * self.theta)
-            backups += recheck.size
-            residuals.append(float(residual[k]))
-            changed = recheck[cols.policy[recheck, k] != before]
-            if changed.size == 0:
-                return it, backups, True
-            # a search upstream costs about as much as evaluating everything: only when few changed
-            dirty = everything if changed.size * FEW > everything.size else _upstream.upstream(
-                *prep.incoming, cols.policy, k, inside, changed, m.n_actions, mark)
-        return int(self.max_iter), backups, False
+        sweeping = not prep.deterministic  # deterministic PI takes one or two improvements anyway
+        try:
+            for it in range(1, int(self.max_iter) + 1):
+                cl.evaluate_exact(prep, cols, dirty, only, factored)
+                recheck = everything if dirty is everything else _upstream.touching(*prep.incoming, inside, dirty,
+                                                                                   m.n_actions, mark)
+                before = cols.policy[recheck, k].copy()
+                _, residual = cl.improve(prep, cols, recheck, self.tie_tol, only, tie_cap=0.5 * self.theta)
+                backups += recheck.size
+                changed = recheck[cols.policy[recheck, k] != before]
+                many = changed.size * FEW > everything.size
+                if sweeping and many:  # sweep from the improved policy's start, then improve again
+                    backups += int(cl.sweep(prep, cols, True, 0.0, 2, only, whole)[2][k])
+                    cl.improve(prep, cols, everything, self.tie_tol, only, tie_cap=0.5 * self.theta)
+                    backups += everything.size
+                    residuals.append(float(residual[k]))
+                    continue
+                sweeping = False
+                residuals.append(float(residual[k]))
+                if changed.size == 0:
+                    return it, backups, True
+                # a search upstream costs about as much as evaluating everything: only when few changed
+                dirty = everything if many else _upstream.upstream(*prep.incoming, cols.policy, k, inside, changed,
+                                                                   m.n_actions, mark)
+            return int(self.max_iter), backups, False
+        finally:
+            if factored is not None:
+                factored.close()

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import functools
+import threading
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cached_property
+from typing import Any, TypeVar, cast
 
 import numpy as np
 
@@ -14,6 +17,8 @@ from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve import _blocks, _graph
 from mazeplan.solve.reachability import Reach, analyse
 from mazeplan.solve.wellposed import check_well_posed
+
+T = TypeVar("T")
 
 #: Sweep orders: ``"index"`` sweeps all states in index order (the paper's Algorithm 1);
 #: ``"goal"`` solves strongly connected blocks downstream first (each in memory order), starts
@@ -34,6 +39,23 @@ def as_compact(mdp: MDPLike) -> CompactMDP:
     if not isinstance(compact, CompactMDP):
         raise MazeplanError(f"{type(mdp).__name__}.compact() must return a CompactMDP, got {type(compact).__name__}")
     return compact
+
+
+def _once(method: Callable[[Any], T]) -> Any:
+    """A property computed on first use, once, even when tiles of a batch ask for it at the same time
+    from several threads (:func:`functools.cached_property` has no lock since Python 3.12)."""
+    lock = threading.Lock()
+
+    @functools.wraps(method)
+    def get(self: Any) -> T:
+        key = "_" + method.__name__
+        if key not in self.__dict__:
+            with lock:
+                if key not in self.__dict__:
+                    self.__dict__[key] = method(self)
+        return cast(T, self.__dict__[key])
+
+    return property(get)
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,7 +82,7 @@ class Prepared:
     closed: np.ndarray  # [m]
     deterministic: bool
 
-    @cached_property
+    @_once
     def blocks(self) -> tuple[np.ndarray, np.ndarray]:
         """(order, block_ptr): ``active`` in sweep order, grouped into blocks; block b is
         ``order[block_ptr[b]:block_ptr[b + 1]]``. In ``"goal"`` order the blocks are the strongly
@@ -77,7 +99,7 @@ class Prepared:
         order, block_ptr = _graph.group_by_component(comp, self.active)
         return order, block_ptr
 
-    @cached_property
+    @_once
     def incoming(self) -> tuple[np.ndarray, np.ndarray]:
         """:func:`incoming` of the MDP, built on first use.  # [S + 1], [nnz]"""
         return incoming(self.mdp)

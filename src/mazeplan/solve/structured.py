@@ -10,9 +10,14 @@ get here: their policy graph is a forest with cycles, evaluated in one pass
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from mazeplan.solve import _blocks
+
+if TYPE_CHECKING:
+    from mazeplan.solve.factored import FactoredPolicies
 
 #: Largest block solved densely. Its states in memory order make a nearly banded matrix, so
 #: the elimination costs about n * band^2; on 512 x 512 slippery mazes at gamma = 1 the largest
@@ -22,7 +27,8 @@ DENSE_MAX = 512
 
 
 def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.ndarray, gamma: np.ndarray,
-             values: np.ndarray, policy: np.ndarray, states: np.ndarray, live: np.ndarray) -> None:
+             values: np.ndarray, policy: np.ndarray, states: np.ndarray, live: np.ndarray,
+             factored: FactoredPolicies | None = None) -> None:
     """Exact values of each live column's policy on ``states`` (others held fixed), in place.
 
     Args:
@@ -30,6 +36,9 @@ def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.
         reward: [S, A, K] expected rewards; ``gamma`` [K]; ``values``, ``policy`` [S, K].
         states: The states to evaluate.  # [n] int64
         live: Columns to evaluate.  # [K] bool
+        factored: Successive policies of one column on a superset of ``states``: a large block is
+            solved with everything else by its kept factorization (:mod:`mazeplan.solve.factored`),
+            and so is every later call once it was (the large block stays, as where cells loiter).
     """
     n_states, n_actions = reward.shape[0], reward.shape[1]
     inside = np.zeros(n_states, dtype=bool)
@@ -40,9 +49,14 @@ def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.
     profile = np.empty((2, DENSE_MAX), dtype=np.int64)
     no_rows = np.zeros(1, dtype=bool)  # the policy's rows only
     for k in np.flatnonzero(live):
+        if factored is not None and factored.engaged:
+            values[factored.states, k] = factored.solve(reward, float(gamma[k]), values, policy, int(k))
+            continue
         comp, n_comp, first = _blocks.tarjan(indptr, succ, prob, reward, gamma, values, policy, int(k), no_rows,
                                              inside, states, n_actions, DENSE_MAX, local, matrix, rhs, profile)
-        if first < n_comp:  # a large block: it and the blocks upstream of it in one sparse solve
+        if first < n_comp and factored is not None:
+            values[factored.states, k] = factored.solve(reward, float(gamma[k]), values, policy, int(k))
+        elif first < n_comp:  # a large block: it and the blocks upstream of it in one sparse solve
             rest = states[comp[states] >= first]
             values[rest, k] = _solve_sparse(indptr, succ, prob, reward, gamma, values, policy, int(k), rest, local)
 
