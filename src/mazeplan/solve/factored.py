@@ -100,22 +100,23 @@ class FactoredPolicies:
         pattern.sum_duplicates()
         self.pattern = pattern
         self.kind = self.chosen or backend(n)
-        self.slot, self.diag = _pattern.pattern_slots(indptr, succ, states, local, n_actions, pattern.indptr,
-                                                      pattern.indices)
+        local[states] = -1
+        self.local = local  # scratch of -1 for _blocks.block_system
         # a Woodbury update holds k + 1 columns of n values: at most 64 MB of them
         self.woodbury_max = min(WOODBURY_MAX[self.kind], 2**23 // max(n, 1) - 2)
         self.engaged = True
 
-    def solve(self, reward: np.ndarray, gamma: float, values: np.ndarray, policy: np.ndarray, k: int) -> np.ndarray:
-        """Exact values on ``states`` of column ``k`` (``reward`` [S, A, K], ``values`` and
-        ``policy`` [S, K]; values off ``states`` are the boundary)."""
+    def solve(self, reward: np.ndarray, gamma: np.ndarray, values: np.ndarray, policy: np.ndarray,
+              k: int) -> np.ndarray:
+        """Exact values on ``states`` of column ``k`` (``reward`` [S, A, K], ``gamma`` [K], ``values``
+        and ``policy`` [S, K]; values off ``states`` are the boundary)."""
         if not self.engaged:
             self._setup()
+        ptr, idx, vals, rhs, exit_mass = _blocks.block_system(self.indptr, self.succ, self.prob, reward, gamma,
+                                                              values, policy, k, self.states, self.local)
         data = np.zeros_like(self.pattern.data)
-        rhs = np.empty(self.states.size)
-        exit_mass = _pattern.fill_system(self.indptr, self.succ, self.prob, reward, gamma, values, policy, k,
-                                         self.states, self.slot, self.diag, data, rhs)
-        if gamma >= 1.0 and exit_mass <= 1e-12:
+        _pattern.scatter(ptr, idx, vals, self.pattern.indptr, self.pattern.indices, data)
+        if gamma[k] >= 1.0 and exit_mass <= 1e-12:
             return np.full(self.states.size, -np.inf)
         if self.factored is not None:
             changed = np.flatnonzero(np.add.reduceat(data != self.factored, self.pattern.indptr[:-1]))

@@ -50,12 +50,12 @@ def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.
     no_rows = np.zeros(1, dtype=bool)  # the policy's rows only
     for k in np.flatnonzero(live):
         if factored is not None and factored.engaged:
-            values[factored.states, k] = factored.solve(reward, float(gamma[k]), values, policy, int(k))
+            values[factored.states, k] = factored.solve(reward, gamma, values, policy, int(k))
             continue
         comp, n_comp, first = _blocks.tarjan(indptr, succ, prob, reward, gamma, values, policy, int(k), no_rows,
                                              inside, states, n_actions, DENSE_MAX, local, matrix, rhs, profile)
         if first < n_comp and factored is not None:
-            values[factored.states, k] = factored.solve(reward, float(gamma[k]), values, policy, int(k))
+            values[factored.states, k] = factored.solve(reward, gamma, values, policy, int(k))
         elif first < n_comp:  # a large block: it and the blocks upstream of it in one sparse solve
             rest = states[comp[states] >= first]
             values[rest, k] = _solve_sparse(indptr, succ, prob, reward, gamma, values, policy, int(k), rest, local)
