@@ -9,9 +9,9 @@ The same seed gives the same proposals on Ray as in one process, which the scrip
 import os
 
 from mazeplan import multi_modal
-from mazeplan.scenario import Scenario
 from mazeplan.tune import Study, default_space
 from mazeplan.tune.engines import InlineEngine, RayEngine
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
 
 

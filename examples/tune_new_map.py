@@ -8,8 +8,8 @@ import tempfile
 from pathlib import Path
 
 from mazeplan import parse_text
-from mazeplan.scenario import Scenario
 from mazeplan.tune import DesignSpace, Knob, Study
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
 
 MAZE = parse_text("S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG\n", name="new_map")

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from mazeplan import parse_text
-from mazeplan.scenario import Scenario
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import Study, StudyResult

@@ -11,7 +11,8 @@ from pathlib import Path
 import pytest
 
 from mazeplan import parse_text
-from mazeplan.scenario import Outcome, Scenario
+from mazeplan.tune.outcome import Outcome
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob, Point
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import PointEvaluator, Study

@@ -83,3 +83,24 @@ def test_unreachable_goal_is_a_clear_error():
         plan(parse_text("S.#G"), gamma=1.0)
     with pytest.raises(MazeplanError, match="cannot be reached"):
         plan(parse_text("S.#G"), gamma=0.9, solver=PolicyIteration(evaluation="exact"))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_propagation_kernel_matches_its_numpy_twin(seed):
+    from mazeplan.generate import multi_modal
+    from mazeplan.horizon import propagate, propagate_reference
+    from mazeplan.rollout import policy_chain
+
+    maze = multi_modal(12, 14, seed=seed, bump_fraction=0.15, oil_fraction=0.2)
+    world = GridMDP(maze, RewardPolicy(goal=3.0, wall_bump=-2.0, penalty={"speed_bump": -5.0}),
+                    Dynamics(slip={"oil": 0.1 + 0.1 * seed, "speed_bump": 0.05}, slip_model="uniform"), gamma=1.0)
+    rng = np.random.default_rng(seed)
+    policy = rng.integers(0, 4, size=world.n_states)
+    policy[rng.random(world.n_states) < 0.1] = -1  # some states without an action keep their mass
+    target, weights, step_reward, hit_rate = policy_chain(world, policy)
+    rates = np.stack(list(hit_rate.values()), axis=1)
+    args = (target.astype(np.int64), weights, step_reward, rates, policy >= 0, world.start_state, world.goal_state)
+    for horizon, gamma in ((1, 1.0), (7, 0.9), (200, 1.0)):
+        got, want = propagate(*args, horizon, gamma), propagate_reference(*args, horizon, gamma)
+        np.testing.assert_allclose(got[:3], want[:3], rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(got[3], want[3], rtol=1e-10, atol=1e-12)

@@ -5,17 +5,9 @@ import pickle
 import pytest
 
 from mazeplan import MazeplanError, RewardPolicy, parse_text
-from mazeplan.scenario import (
-    Design,
-    Outcome,
-    Scenario,
-    best_outcome,
-    compare,
-    scenario_from_dict,
-    shortest_steps,
-    sort_key,
-    within,
-)
+from mazeplan.distances import shortest_steps
+from mazeplan.tune.outcome import Outcome, best_outcome, compare, sort_key, within
+from mazeplan.tune.scenario import Design, Scenario, scenario_from_dict
 
 MAZE = parse_text("S.b.\n....\n...G")
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
@@ -114,16 +113,22 @@ class PolicyOutcome:
     horizon: int
 
 
-def _policy_chain(world: GridMDP, policy: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
-    """P_pi [S, S], the expected step reward [S] and the direction weights [S, B] of a policy in ``world``."""
+def policy_chain(world: GridMDP,
+                 policy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """The Markov chain of ``policy`` in ``world``: landing states [S, B], their probabilities
+    [S, B] (zero rows where there is no action and at the goal), the expected reward of one move
+    [S] and the expected entries per move into each terrain (free not counted) [S] by name."""
     live = np.flatnonzero(policy >= 0)
     weights = np.zeros((world.n_states, world.n_actions))
     weights[live] = world.outcome_probs[live, policy[live]]
     weights[world.goal_state] = 0.0
-    rows = np.repeat(np.arange(world.n_states), world.n_actions)
-    matrix = sp.csr_matrix((weights.ravel(), (rows, world.moves.target.ravel())),
-                           shape=(world.n_states, world.n_states))
-    return matrix, weights, rows
+    step_reward = (weights * world.move_rewards()).sum(axis=1)
+    entered = weights * ~world.moves.blocked
+    terrain_of_target = world.maze.terrain[tuple(world.cells[world.moves.target].transpose(2, 0, 1))]
+    names = world.maze.legend.names
+    hit_rate = {names[t]: (entered * (terrain_of_target == t)).sum(axis=1)
+                for t in np.unique(terrain_of_target) if names[t] != "free"}
+    return world.moves.target, weights, step_reward, hit_rate
 
 
 def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: float = 1.0,
@@ -132,7 +137,9 @@ def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: floa
 
     ``world`` is the true model: its dynamics and reward policy may differ from the planner's,
     but its maze and connectivity must match the MDP the policy was planned on. Moves from a
-    state with no action (-1) never happen: that probability mass stays put.
+    state with no action (-1) never happen: that probability mass stays put. The distribution
+    is propagated exactly, move by move, over the states that hold mass
+    (:func:`mazeplan.horizon.propagate`).
 
     Example:
         >>> from mazeplan import GridMDP, PolicyIteration, parse_text
@@ -140,39 +147,19 @@ def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: floa
         >>> policy_outcome(mdp, PolicyIteration().solve(mdp).policy, horizon=10).success_probability
         1.0
     """
+    from mazeplan.horizon import propagate
+
     horizon = check_count("horizon", horizon)
     if policy.shape != (world.n_states,):
         raise MazeplanError(f"policy has {policy.shape[0]} states, the world has {world.n_states}")
-    matrix, weights, _ = _policy_chain(world, policy)
-    step_reward = (weights * world.move_rewards()).sum(axis=1)
-    entered = weights * ~world.moves.blocked
-    terrain_of_target = world.maze.terrain[tuple(world.cells[world.moves.target].transpose(2, 0, 1))]
-    names = world.maze.legend.names
-    hit_rate = {names[t]: (entered * (terrain_of_target == t)).sum(axis=1)
-                for t in np.unique(terrain_of_target) if names[t] != "free"}
-    dist = np.zeros(world.n_states)
-    dist[world.state_of(start or world.maze.start)] = 1.0
-    goal = world.goal_state
-    success = float(dist[goal])
-    dist[goal] = 0.0
-    ret = steps = 0.0
-    hits = dict.fromkeys(hit_rate, 0.0)
-    transposed = matrix.T.tocsr()
-    discount = 1.0
-    for _ in range(int(horizon)):
-        moving = dist.sum() - dist[policy < 0].sum()
-        if moving <= 1e-15:
-            break
-        ret += discount * float(dist @ step_reward)
-        steps += moving
-        for name, rate in hit_rate.items():
-            hits[name] += float(dist @ rate)
-        stay = np.where(policy < 0, dist, 0.0)
-        dist = transposed @ dist + stay
-        success += float(dist[goal])
-        dist[goal] = 0.0
-        discount *= gamma
-    return PolicyOutcome(min(success, 1.0), ret, steps, hits, int(horizon))
+    target, weights, step_reward, hit_rate = policy_chain(world, policy)
+    names = list(hit_rate)
+    rates = np.stack([hit_rate[n] for n in names], axis=1) if names else np.zeros((world.n_states, 0))
+    s0 = world.state_of(start or world.maze.start)
+    success, ret, steps, hits = propagate(target.astype(np.int64), weights, step_reward, np.ascontiguousarray(rates),
+                                          policy >= 0, s0, world.goal_state, int(horizon), float(gamma))
+    return PolicyOutcome(float(success), float(ret), float(steps), {n: float(h) for n, h in zip(names, hits)},
+                         int(horizon))
 
 
 @dataclass(frozen=True)

@@ -6,8 +6,8 @@ import optuna
 import pytest
 
 from mazeplan.generate import multi_modal
-from mazeplan.scenario import Scenario
 from mazeplan.tune.optuna_sampler import OUTCOME_ATTR, OrdinalSampler, design_objective
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import default_space
 from mazeplan.tune.strategies.ordinal import OrdinalSearch
 

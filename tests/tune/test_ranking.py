@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 from mazeplan import MazeplanError
-from mazeplan.scenario import Outcome
 from mazeplan.tune.features import joint_features
+from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.ranking import RankSVM, mean_kendall_tau, ranking_levels, ranking_pairs, select_c
 
 

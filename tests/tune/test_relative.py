@@ -5,11 +5,13 @@ import pytest
 
 from mazeplan import MazeplanError, parse_text
 from mazeplan.rewards import RewardPolicy
-from mazeplan.scenario import Design, Outcome, Scenario
 from mazeplan.tune.engines import InlineEngine, LocalEngine
 from mazeplan.tune.features import CONTEXT_NAMES, context_features
 from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
+from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.ranking import ranking_pairs, regret_levels
+from mazeplan.tune.scenario import Scenario
+from mazeplan.tune.space import DesignSpace, Knob
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.strategies.base import Strategy
 from mazeplan.tune.study import PointEvaluator, Study
@@ -24,15 +26,19 @@ def out(sp, cost):
 def test_context_features_are_zero_at_the_true_world(maze):
     sc = Scenario.default(maze)
     ref = sc.reference
-    mirror = Design(RewardPolicy(step=ref.step, goal=5.0, wall_bump=ref.wall_bump, penalty=dict(ref.penalty)),
-                    gamma=0.999, dynamics=sc.true_dynamics)
-    r = dict(zip(CONTEXT_NAMES, context_features([mirror], sc)[0]))
+    space = DesignSpace([Knob("penalty.speed_bump", (ref.penalty["speed_bump"], -50.0)),
+                         Knob("penalty.oil", (ref.penalty["oil"], -5.0)), Knob("wall_bump", (ref.wall_bump,)),
+                         Knob("goal", (5.0,)), Knob("gamma", (0.999, 0.5)),
+                         Knob("slip.oil", (sc.true_dynamics.slip["oil"], 0.0))])
+    values = space.grid_values()
+    rows = context_features(space, values, sc)
+    mirror = dict(zip(CONTEXT_NAMES, rows[0]))
     for name in ("bump_cost_log_ratio_abs", "oil_cost_log_ratio_abs", "wall_cost_log_ratio_abs", "oil_slip_diff_abs"):
-        assert r[name] == pytest.approx(0.0, abs=1e-12)
-    far = Design(RewardPolicy(penalty={"speed_bump": -50.0}), gamma=0.5)
-    r2 = dict(zip(CONTEXT_NAMES, context_features([far], sc)[0]))
-    assert r2["bump_cost_log_ratio"] > 0 and r2["oil_slip_diff"] == pytest.approx(-0.3)
-    assert r2["short_horizon"] < 0 == r["short_horizon"]
+        assert mirror[name] == pytest.approx(0.0, abs=1e-12)
+    far = dict(zip(CONTEXT_NAMES, rows[-1]))  # bump -50, oil -5, gamma 0.5, no assumed slip
+    assert far["bump_cost_log_ratio"] > 0 and far["oil_slip_diff"] == pytest.approx(-0.3)
+    assert far["log_horizon_per_deadline"] == pytest.approx(np.log(2.0 / sc.horizon))
+    assert far["log_horizon_per_shortest"] < 0 < mirror["log_horizon_per_shortest"]
 
 
 def test_regret_levels_only_compare_what_matters():
@@ -106,12 +112,10 @@ def test_study_gives_the_strategy_its_scenario(maze, small_space):
     assert seen["horizon"] == 33
 
 
-def test_fast_encodings_match_the_reference_ones(maze):
+def test_fast_encodings_match_the_reference_ones():
     from mazeplan.tune.space import default_space
 
     space = default_space()
     points = [space.point_at(i) for i in range(0, space.size, 7)]
     assert np.allclose(space.encode_many(points), np.array([space.encode(p) for p in points]), rtol=0, atol=1e-12)
-    sc = Scenario.default(maze)
-    assert np.array_equal(context_features([space.design_values(p) for p in points], sc),
-                          context_features([space.to_design(p) for p in points], sc))
+    assert np.array_equal(space.grid_values()[::7], space.values(points))

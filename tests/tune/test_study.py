@@ -9,8 +9,9 @@ import textwrap
 import pytest
 
 from mazeplan import MazeplanError
-from mazeplan.scenario import Scenario
+from mazeplan.rollout import policy_outcome
 from mazeplan.tune.engines import InlineEngine, LocalEngine, RayEngine
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import PointEvaluator, Study
 
@@ -26,7 +27,7 @@ def test_resume_after_kill_loses_nothing(tmp_path, maze, small_space, name):
     script = textwrap.dedent(f"""
         import os, signal
         from mazeplan import parse_text
-        from mazeplan.scenario import Scenario
+        from mazeplan.tune.scenario import Scenario
         from mazeplan.tune.space import DesignSpace
         from mazeplan.tune.strategies import make_strategy
         from mazeplan.tune.study import Study
@@ -74,11 +75,14 @@ def test_same_seed_same_proposals_across_engines(maze, small_space, ray_local):
 
 def test_cache_never_changes_an_outcome(maze, small_space):
     sc = Scenario.default(maze)
-    cached, fresh = PointEvaluator(sc, small_space), PointEvaluator(sc, small_space, cache_policies=False)
+    ev = PointEvaluator(sc, small_space)
+    world = sc.world()
     for p in list(small_space.points())[:12] * 2:
-        a, b = cached(p), fresh(p)
-        assert (a.success_probability, a.expected_true_return, a.path_steps, a.sweeps) == \
-               (b.success_probability, b.expected_true_return, b.path_steps, b.sweeps)
+        a = ev(p)
+        (solution, _), = sc.plan([small_space.to_design(p)])
+        b = policy_outcome(world, solution.policy, sc.horizon)
+        assert (a.success_probability, a.expected_true_return, a.expected_steps) == \
+               (b.success_probability, b.expected_return, b.expected_steps)
     # TPE re-proposes points in a small space: served from the study's cache, counted apart
     result = Study(sc, small_space, make_strategy("tpe"), seed=0, batch=1).run(budget=20)
     assert result.cache_hits > 0 and result.evaluations == 20
@@ -122,3 +126,41 @@ def test_grid_without_budget_evaluates_everything(maze, small_space):
 def test_bad_study_inputs_error_clearly(tmp_path, maze, small_space, call, message):
     with pytest.raises(MazeplanError, match=message):
         call(Scenario.default(maze), small_space, tmp_path)
+
+
+class OneByOne:
+    """Evaluates one point per call (no ``evaluate_many``): the study then plans each point alone."""
+
+    def __init__(self, inner):
+        self.inner = inner
+
+    def __call__(self, point):
+        return self.inner(point)
+
+
+@pytest.mark.parametrize("planner", ["fast", "paper"])
+def test_batched_study_equals_unbatched(maze, small_space, planner):
+    sc = Scenario(maze, planner=planner)
+    ev = PointEvaluator(sc, small_space)
+    runs = [Study(sc, small_space, make_strategy("random"), seed=4, batch=8, evaluator=e).run(budget=20)
+            for e in (ev, OneByOne(ev))]
+    assert designs(runs[0]) == designs(runs[1])
+    fields = [[(o.success_probability, o.expected_true_return, o.expected_steps, o.path_steps, o.terrain_hits,
+                o.iterations, o.sweeps)
+               for o in (t.outcome for t in r.trials)] for r in runs]
+    assert fields[0] == fields[1]
+    points = designs(runs[0])
+    batch = ev.evaluate_many(points)
+    assert [o.expected_true_return for o in batch] == [ev(p).expected_true_return for p in points]
+
+
+def test_ask_and_tell_by_hand_is_what_run_does(maze, small_space):
+    sc = Scenario.default(maze)
+    ran = Study(sc, small_space, make_strategy("random"), seed=1, batch=4).run(budget=12)
+    study = Study(sc, small_space, make_strategy("random"), seed=1, batch=4)
+    for _ in range(3):
+        points = study.ask()
+        assert len(points) == 4
+        for p, o in zip(points, study.evaluate(points)):
+            study.tell(p, o)
+    assert designs(study.result) == designs(ran) and study.result.evaluations == 12

@@ -18,8 +18,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Add the tuner's subcommands."""
     p = sub.add_parser("tune", help="auto-tune the planner's reward design and discount on mazes")
     p.add_argument("mazes", nargs="+", metavar="MAZE", help="maze files (text, .json or Moving AI .map)")
-    p.add_argument("--strategy", choices=("ordinal", "random", "grid", "tpe"), default="ordinal",
-                   help="search strategy (default ordinal: the shipped ranking model)")
+    p.add_argument("--strategy", default="ordinal", help="search strategy: ordinal (default, the shipped "
+                   "ranking model), random, grid, tpe or qmc")
     p.add_argument("--budget", type=int, help="real evaluations per maze (default: grid the whole space; "
                    "others 50)")
     p.add_argument("--model", help="trained model (.json from tune-train; default: the shipped one)")
@@ -28,7 +28,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--engine", choices=("local", "ray"), default="local", help="process pool (default) or Ray")
     p.add_argument("--address", help="Ray cluster address (with --engine ray)")
     p.add_argument("--workers", type=int, help="worker processes (default: all cores)")
-    p.add_argument("--batch", type=int, default=4, help="points proposed per round (default 4)")
+    p.add_argument("--batch", type=int, default=8, help="points proposed and solved together (default 8)")
+    p.add_argument("--planner", choices=("fast", "paper"), default="fast",
+                   help="fast: exact policy iteration, a batch in one solve (default); paper: the paper's PI")
     p.add_argument("--seed", type=whole(0), default=0, help="seed of the strategy (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object per maze")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -79,10 +81,10 @@ def _load_scenario_data(path: str | None) -> dict[str, Any] | None:
     return data
 
 
-def _scenario(maze: Any, data: dict[str, Any] | None, source: str | None) -> Any:
-    from mazeplan.scenario import Scenario, scenario_from_dict
+def _scenario(maze: Any, data: dict[str, Any] | None, source: str | None, planner: str = "fast") -> Any:
+    from mazeplan.tune.scenario import scenario_from_dict
 
-    return Scenario.default(maze) if data is None else scenario_from_dict(data, maze, source or "<scenario>")
+    return scenario_from_dict(data or {}, maze, source or "<scenario>", planner)
 
 
 def _check_positive(name: str, value: int | None) -> None:
@@ -112,7 +114,7 @@ def tune(args: argparse.Namespace) -> int:
         raise MazeplanError("--model is only used by --strategy ordinal")
     scenario_data = _load_scenario_data(args.scenario)
     mazes = [load_maze(m) for m in args.mazes]
-    scenarios = [_scenario(m, scenario_data, args.scenario) for m in mazes]
+    scenarios = [_scenario(m, scenario_data, args.scenario, args.planner) for m in mazes]
     budget = args.budget if args.budget is not None else (None if args.strategy == "grid" else 50)
     if budget is not None and space.discrete and budget > space.size:
         print(f"mazeplan: note: --budget {budget} is more than the {space.size} points of the design space; each "
@@ -120,8 +122,7 @@ def tune(args: argparse.Namespace) -> int:
     engine = make_engine(args.engine, args.workers, args.address)
     try:
         for path, sc in zip(args.mazes, scenarios):
-            strategy = make_strategy(args.strategy, model=model) if args.strategy == "ordinal" \
-                else make_strategy(args.strategy)
+            strategy = make_strategy(args.strategy, **({"model": model} if args.strategy == "ordinal" else {}))
             study = Study(sc, space, strategy, seed=args.seed, store=args.store, engine=engine, batch=args.batch,
                           strategy_id=args.model or "")
             t0 = time.perf_counter()
@@ -164,7 +165,7 @@ def tune_train(args: argparse.Namespace) -> int:
     from mazeplan.tune.engines import LocalEngine
     from mazeplan.tune.model import TrainingMaze, train_model
     from mazeplan.tune.space import default_space
-    from mazeplan.tune.study import PointEvaluator, _call
+    from mazeplan.tune.study import PointEvaluator, evaluate_points
 
     _check_positive("--points", args.points)
     _check_positive("--workers", args.workers)
@@ -192,7 +193,7 @@ def tune_train(args: argparse.Namespace) -> int:
             ev = PointEvaluator(sc, space)
             outcomes = []
             for k in range(0, count, 64):  # in chunks, for the progress bar
-                outcomes += [o for o, _ in engine.map(_call, [(ev, p) for p in points[k:k + 64]])]
+                outcomes += [o for o, _ in evaluate_points(ev, points[k:k + 64], engine)]
                 bar.update(len(points[k:k + 64]))
             data.append(TrainingMaze(maze, points, outcomes, sc))
     eval_seconds = time.perf_counter() - t0

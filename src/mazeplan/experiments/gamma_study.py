@@ -14,8 +14,9 @@ from mazeplan.experiments.report import Section, Table
 from mazeplan.generate import multi_lane, multi_modal
 from mazeplan.maze import Maze
 from mazeplan.plot.radar import plot_radar, radar_data
-from mazeplan.scenario import Scenario, sort_key
 from mazeplan.tune import Study, default_space
+from mazeplan.tune.outcome import sort_key
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
 
 

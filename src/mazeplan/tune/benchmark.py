@@ -28,10 +28,11 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
-from mazeplan.scenario import Scenario, best_outcome, within
 from mazeplan.tune.groundtruth import LookupEvaluator, Table, evaluate_table
 from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
+from mazeplan.tune.outcome import best_outcome, within
 from mazeplan.tune.ranking import mean_kendall_tau, ranking_levels, regret_levels
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, default_space
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import Study, Trial

@@ -13,9 +13,11 @@ import math
 
 import numpy as np
 
+from mazeplan.distances import bfs_distances, shortest_steps
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
-from mazeplan.scenario import bfs_distances
+from mazeplan.tune.scenario import Scenario
+from mazeplan.tune.space import DesignSpace
 
 #: Names of :func:`maze_features`, in order.
 FEATURE_NAMES: tuple[str, ...] = (
@@ -99,19 +101,21 @@ def maze_features(maze: Maze) -> np.ndarray:
     ])
 
 
-def _design_terms(t: np.ndarray) -> np.ndarray:
-    """[t, t**2, t_a t_b for a < b] of each row.  # [N, 2K + K(K-1)/2]"""
-    k = t.shape[1]
-    a, b = np.triu_indices(k, 1)
+def design_terms(t: np.ndarray, pairs: int | None = None) -> np.ndarray:
+    """[t, t**2, t_a t_b for a < b < ``pairs``] of each row (``pairs``: how many leading columns
+    form pairwise products; default all).  # [N, 2T + P(P-1)/2]"""
+    p = t.shape[1] if pairs is None else pairs
+    a, b = np.triu_indices(p, 1)
     return np.hstack([t, t**2, t[:, a] * t[:, b]])
 
 
-def joint_features(q: np.ndarray, t: np.ndarray, kind: str = "joint") -> np.ndarray:
-    """Phi(q, t) for one maze's features ``q`` [Q] and design encodings ``t`` [N, K].  # [N, F]
+def joint_features(q: np.ndarray, t: np.ndarray, kind: str = "joint", pairs: int | None = None) -> np.ndarray:
+    """Phi(q, t) for one maze's features ``q`` [Q] and design encodings ``t`` [N, T].  # [N, F]
 
     ``kind="joint"`` is the map described in the module docstring; ``kind="relative"`` is meant
-    for ``t`` = [knob encodings, :func:`context_features`] and keeps ``t``, ``t**2``, ``t_a t_b``
-    and ``t (x) q``; ``kind="concat"`` is the plain ``[q, t]`` that provably ranks every maze the same.
+    for ``t`` = [knob encodings, :func:`context_features`] and keeps ``t``, ``t**2``, the products
+    of the first ``pairs`` columns (the knobs) and ``t (x) q``; ``kind="concat"`` is the plain
+    ``[q, t]`` that provably ranks every maze the same.
 
     Example:
         >>> joint_features(np.ones(2), np.zeros((3, 2))).shape
@@ -123,77 +127,84 @@ def joint_features(q: np.ndarray, t: np.ndarray, kind: str = "joint") -> np.ndar
     if kind == "concat":
         return np.hstack([np.broadcast_to(q, (n, q.size)), t])
     if kind == "relative":
-        return np.hstack([_design_terms(t), (t[:, :, None] * q[None, None, :]).reshape(n, -1)])
+        return np.hstack([design_terms(t, pairs), (t[:, :, None] * q[None, None, :]).reshape(n, -1)])
     if kind != "joint":
         raise MazeplanError(f"feature map must be 'joint', 'relative' or 'concat', got {kind!r}")
     cross = (t[:, :, None] * q[None, None, :]).reshape(n, -1)
     cross2 = ((t**2)[:, :, None] * q[None, None, :]).reshape(n, -1)
-    return np.hstack([_design_terms(t), cross, cross2])
+    return np.hstack([design_terms(t), cross, cross2])
+
+
+def fold_weights(coef: np.ndarray, q: np.ndarray, n_design: int, n_t: int) -> np.ndarray:
+    """The weights over :func:`design_terms` that score one maze as the ``relative`` map does:
+    ``design_terms(t) @ fold_weights(w, q) == joint_features(q, t, "relative") @ w``, since the
+    ``t (x) q`` block only adds ``t @ (W q)`` (``W`` [T, Q]) and ``t`` is the first block of the
+    design terms. So scoring every candidate of a maze is one matrix-vector product.  # [n_design]
+
+    Example:
+        >>> t, q, w = np.random.default_rng(0).random((5, 3)), np.ones(2), np.arange(15.0)
+        >>> bool(np.allclose(design_terms(t) @ fold_weights(w, q, 9, 3), joint_features(q, t, "relative") @ w))
+        True
+    """
+    folded = np.array(coef[:n_design], dtype=np.float64)
+    folded[:n_t] += coef[n_design:].reshape(n_t, q.size) @ q
+    return folded
 
 
 #: Names of :func:`context_features`, in order: each design point relative to the scenario's true world.
 CONTEXT_NAMES: tuple[str, ...] = (
     "bump_cost_log_ratio", "bump_cost_log_ratio_abs", "oil_cost_log_ratio", "oil_cost_log_ratio_abs",
-    "wall_cost_log_ratio", "wall_cost_log_ratio_abs", "bump_slip_diff", "bump_slip_diff_abs",
-    "oil_slip_diff", "oil_slip_diff_abs", "log_horizon_per_shortest", "short_horizon",
-    "goal_signal_log10", "theta_per_signal_log10", "log_goal_per_path_cost",
+    "wall_cost_log_ratio", "wall_cost_log_ratio_abs", "oil_slip_diff", "oil_slip_diff_abs",
+    "log_horizon_per_shortest", "log_horizon_per_deadline", "goal_signal_log10", "log_goal_per_path_cost",
 )
-_CONTEXT_TERRAINS = ("speed_bump", "oil")
 
 
-def _cost_log_ratio(step_p: float, extra_p: float, step_t: float, extra_t: float) -> float:
+def _cost_log_ratio(step_p: np.ndarray, extra_p: np.ndarray, step_t: float, extra_t: float) -> np.ndarray:
     """log of (planner cost of a move with ``extra`` / its step cost) over the same for the true world."""
-    sp, st = max(-step_p, 1e-6), max(-step_t, 1e-6)
-    cp = max((sp - extra_p) / sp, 1e-3)
+    sp, st = np.maximum(-step_p, 1e-6), max(-step_t, 1e-6)
+    cp = np.maximum((sp - extra_p) / sp, 1e-3)
     ct = max((st - extra_t) / st, 1e-3)
-    return math.log(cp / ct)
+    return np.log(cp / ct)
 
 
-def context_features(designs: list, scenario: object) -> np.ndarray:  # type: ignore[type-arg]
-    """Each design relative to the scenario's true world, in :data:`CONTEXT_NAMES` order.  # [N, R]
+def context_features(space: DesignSpace, values: np.ndarray, scenario: Scenario) -> np.ndarray:
+    """Each design point (knob-value rows of ``space``, see :meth:`DesignSpace.values`) relative to
+    the scenario's true world, in :data:`CONTEXT_NAMES` order.  # [N, R]
 
-    ``designs`` are :class:`~mazeplan.scenario.Design` objects and ``scenario`` a
-    :class:`~mazeplan.scenario.Scenario`: the tuner knows the world it is judged in (reference
-    rewards, true slip, horizon), so how far the planner's costs and assumed slips are from the
-    true ones, and how the planner's horizon ``1 / (1 - gamma)`` compares with the shortest path,
-    are fair features of a design point. They make "the best designs resemble the true world"
-    learnable across mazes (the ``q`` interactions then say how much each part matters where).
+    The tuner knows the world it is judged in (reference rewards, true slip, horizon), so how far
+    the planner's costs and assumed slip are from the true ones, and how the planner's horizon
+    ``1 / (1 - gamma)`` compares with the shortest path and with the true deadline, are fair
+    features of a design point. They make "the best designs resemble the true world" learnable
+    across mazes (the ``q`` interactions then say how much each part matters where).
 
     Example:
         >>> from mazeplan import parse_text
-        >>> from mazeplan.rewards import RewardPolicy
-        >>> from mazeplan.scenario import Design, Scenario
+        >>> from mazeplan.tune.space import Knob
         >>> sc = Scenario.default(parse_text("S.b.\\n....\\n...G"))
-        >>> d = Design(RewardPolicy(penalty={"speed_bump": -5.0}, wall_bump=-2.0), gamma=0.99)
-        >>> r = context_features([d], sc)[0]
+        >>> space = DesignSpace([Knob("penalty.speed_bump", (-5.0,)), Knob("wall_bump", (-2.0,)),
+        ...                      Knob("gamma", (0.99,))])
+        >>> r = context_features(space, space.grid_values(), sc)[0]
         >>> float(r[CONTEXT_NAMES.index("bump_cost_log_ratio_abs")]), float(r[CONTEXT_NAMES.index("oil_slip_diff")])
         (0.0, -0.3)
     """
-    from mazeplan.scenario import Scenario, shortest_steps
-
-    assert isinstance(scenario, Scenario)
     ref = scenario.reference
     true_slip = dict(scenario.true_dynamics.slip)
     d = max(1, shortest_steps(scenario.maze))
-    rows = []
-    for des in designs:
-        rw = des.rewards
-        out: list[float] = []
-        for name in _CONTEXT_TERRAINS:
-            f = _cost_log_ratio(rw.step, float(rw.penalty.get(name, 0.0)), ref.step, float(ref.penalty.get(name, 0.0)))
-            out += [f, abs(f)]
-        f = _cost_log_ratio(rw.step, rw.wall_bump, ref.step, ref.wall_bump)
-        out += [f, abs(f)]
-        slip = dict(des.dynamics.slip)
-        for name in _CONTEXT_TERRAINS:
-            s = float(slip.get(name, 0.0)) - float(true_slip.get(name, 0.0))
-            out += [s, abs(s)]
-        g = float(des.gamma)
-        horizon = 1e6 if g >= 1.0 else min(1e6, 1.0 / (1.0 - g))
-        lh = math.log(horizon / d)
-        signal = max(-30.0, d * math.log10(g)) if g < 1.0 else 0.0
-        path_cost = max(-rw.step, 1e-6) * d
-        out += [lh, min(lh, 0.0), signal, math.log10(des.theta) - signal,
-                math.copysign(math.log1p(abs(rw.goal) / path_cost), rw.goal)]
-        rows.append(out)
-    return np.asarray(rows, dtype=np.float64).reshape(len(designs), len(CONTEXT_NAMES))
+    step = space.knob_column(values, "step", -1.0)
+    cols: list[np.ndarray] = []
+    for name in ("speed_bump", "oil"):
+        f = _cost_log_ratio(step, space.knob_column(values, f"penalty.{name}", 0.0), ref.step,
+                            float(ref.penalty.get(name, 0.0)))
+        cols += [f, np.abs(f)]
+    f = _cost_log_ratio(step, space.knob_column(values, "wall_bump", -1.0), ref.step, ref.wall_bump)
+    cols += [f, np.abs(f)]
+    slip = space.knob_column(values, "slip.oil", 0.0) - float(true_slip.get("oil", 0.0))
+    cols += [slip, np.abs(slip)]
+    g = space.knob_column(values, "gamma", 0.95)
+    horizon = np.minimum(1e6, 1.0 / np.maximum(1.0 - g, 1e-6))
+    signal = np.where(g < 1.0, np.maximum(-30.0, d * np.log10(np.minimum(g, 1.0))), 0.0)
+    goal = space.knob_column(values, "goal", 200.0)
+    path_cost = np.maximum(-step, 1e-6) * d
+    cols += [np.log(horizon / d), np.log(horizon / scenario.horizon), signal,
+             np.copysign(np.log1p(np.abs(goal) / path_cost), goal)]
+    return np.stack(cols, axis=1)

@@ -18,7 +18,8 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome, Scenario
+from mazeplan.tune.outcome import Outcome
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.study import PointEvaluator
 

@@ -20,12 +20,21 @@ import numpy as np
 from mazeplan.errors import MazeplanError
 from mazeplan.jsonfile import read_json
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome, Scenario
-from mazeplan.tune.features import CONTEXT_NAMES, FEATURE_NAMES, context_features, joint_features, maze_features
+from mazeplan.tune.features import (
+    CONTEXT_NAMES,
+    FEATURE_NAMES,
+    context_features,
+    design_terms,
+    fold_weights,
+    joint_features,
+    maze_features,
+)
+from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.ranking import REGRET_BOUNDS, RankSVM, ranking_levels, regret_levels, select_c
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 
-FORMAT = "mazeplan-tuner-model/2"
+FORMAT = "mazeplan-tuner-model/3"
 DEFAULT_MODEL_FILE = "tuner_model.json"
 
 
@@ -55,24 +64,44 @@ class TunerModel:
         """Standardised maze features.  # [Q]"""
         return (maze_features(maze) - self.q_mean) / self.q_scale
 
-    def encode(self, points: Sequence[Mapping[str, float]], scenario: Scenario | None = None) -> np.ndarray:
-        """Design encodings t of ``points`` on this model's knob scales, followed (``kind="relative"``)
-        by their :func:`~mazeplan.tune.features.context_features` in ``scenario``.  # [N, K (+ R)]"""
-        missing = set(self.space.names) - set(points[0]) if points else set()
+    @property
+    def pairs(self) -> int | None:
+        """Leading columns of t whose pairwise products the ``relative`` map keeps (the knobs)."""
+        return len(self.space.knobs) if self.kind == "relative" else None
+
+    def encode_values(self, space: DesignSpace, values: np.ndarray, scenario: Scenario | None = None) -> np.ndarray:
+        """Design encodings t of knob-value rows of ``space`` (:meth:`DesignSpace.values`) on this model's
+        knob scales, followed (``kind="relative"``) by their
+        :func:`~mazeplan.tune.features.context_features` in ``scenario``.  # [N, K (+ R)]"""
+        missing = set(self.space.names) - set(space.names)
         if missing:
             raise MazeplanError(f"the model was trained on knobs {list(self.space.names)}; "
                                 f"the points lack {sorted(missing)}")
-        t = self.space.encode_many(points)
+        own = values[:, [space.names.index(n) for n in self.space.names]]
+        t = self.space.encode_values(own)
         if self.kind != "relative":
             return t
         if scenario is None:
             raise MazeplanError("a 'relative' tuner model needs the scenario to encode design points")
-        r = context_features([self.space.design_values(p) for p in points], scenario)
-        return np.hstack([t, r])
+        return np.hstack([t, context_features(self.space, own, scenario)])
+
+    def encode(self, points: Sequence[Mapping[str, float]], scenario: Scenario | None = None) -> np.ndarray:
+        """:meth:`encode_values` of points of this model's space.  # [N, K (+ R)]"""
+        return self.encode_values(self.space, self.space.values(points) if points else
+                                  np.zeros((0, len(self.space.names))), scenario)
 
     def phi(self, q: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Phi(q, t).  # [N, F]"""
-        return joint_features(q, t, self.kind)
+        return joint_features(q, t, self.kind, self.pairs)
+
+    def design_weights(self, maze: Maze) -> np.ndarray:
+        """Weights over ``design_terms(t)`` that score ``maze``'s candidates in one product
+        (:func:`~mazeplan.tune.features.fold_weights`; a ``relative`` model only).  # [D]"""
+        if self.kind != "relative":
+            raise MazeplanError(f"only a 'relative' model scores by design terms alone, this one is {self.kind!r}")
+        n_t = len(self.space.knobs) + len(CONTEXT_NAMES)
+        n_design = design_terms(np.zeros((1, n_t)), self.pairs).shape[1]
+        return fold_weights(self.coef, self.maze_q(maze), n_design, n_t)
 
     def scores(self, maze: Maze, points: Sequence[Mapping[str, float]], scenario: Scenario | None = None
                ) -> np.ndarray:
@@ -108,7 +137,7 @@ class TunerModel:
         if model.kind == "relative" and list(data.get("context", [])) != list(CONTEXT_NAMES):
             raise MazeplanError(f"{source}: the model's design-context features differ from this version's; retrain it")
         k, q = len(model.space.knobs) + (len(CONTEXT_NAMES) if model.kind == "relative" else 0), len(FEATURE_NAMES)
-        expected = joint_features(np.zeros(q), np.zeros((1, k)), model.kind).shape[1]
+        expected = joint_features(np.zeros(q), np.zeros((1, k)), model.kind, model.pairs).shape[1]
         if model.coef.shape != (expected,):
             raise MazeplanError(f"{source}: the model has {model.coef.size} weights, expected {expected}")
         return model
@@ -144,10 +173,11 @@ def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np
     for g, d in enumerate(data):
         q = (maze_features(d.maze) - q_mean) / q_scale
         sc = d.scenario if d.scenario is not None else Scenario.default(d.maze)
-        t = space.encode_many(d.points)
+        values = space.values(d.points)
+        t = space.encode_values(values)
         if kind == "relative":
-            t = np.hstack([t, context_features([space.design_values(p) for p in d.points], sc)])
-        xs.append(joint_features(q, t, kind))
+            t = np.hstack([t, context_features(space, values, sc)])
+        xs.append(joint_features(q, t, kind, len(space.knobs) if kind == "relative" else None))
         ys.append(ranking_levels(d.outcomes))
         gs.append(np.full(len(d.points), g))
     return np.vstack(xs), np.concatenate(ys), np.concatenate(gs)

@@ -3,7 +3,7 @@
 Example:
     >>> import optuna
     >>> from mazeplan import parse_text
-    >>> from mazeplan.scenario import Scenario
+    >>> from mazeplan.tune.scenario import Scenario
     >>> from mazeplan.tune.space import DesignSpace, Knob
     >>> maze = parse_text("S.b.\\n.o..\\n...G")
     >>> space = DesignSpace([Knob("penalty.speed_bump", (0.0, -5.0)), Knob("penalty.oil", (0.0, -5.0)),
@@ -26,7 +26,8 @@ from optuna.trial import FrozenTrial, TrialState
 
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome, Scenario
+from mazeplan.tune.outcome import Outcome
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, default_space
 from mazeplan.tune.strategies.ordinal import OrdinalSearch
 from mazeplan.tune.strategies.simple import RandomSearch

@@ -18,7 +18,7 @@ from sklearn.exceptions import ConvergenceWarning
 from sklearn.svm import LinearSVC
 
 from mazeplan.errors import MazeplanError
-from mazeplan.scenario import SUCCESS_TOL, Outcome
+from mazeplan.tune.outcome import SUCCESS_TOL, Outcome
 
 
 def ranking_levels(outcomes: Sequence[Outcome]) -> np.ndarray:
@@ -211,7 +211,7 @@ def regret_levels(outcomes: Sequence[Outcome], bounds: Sequence[float] = REGRET_
         >>> regret_levels([best, near, far, fail]).tolist()
         [7, 6, 2, 0]
     """
-    from mazeplan.scenario import best_outcome, within
+    from mazeplan.tune.outcome import best_outcome, within
 
     n = len(outcomes)
     levels = np.zeros(n, dtype=np.int64)

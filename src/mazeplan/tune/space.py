@@ -5,12 +5,12 @@ Knob names: ``step``, ``goal``, ``wall_bump`` (the planner's rewards), ``penalty
 ``slip.<terrain>`` (the slip the planner *assumes* on that terrain; the planner is otherwise
 deterministic). A knob left out of the space keeps its default value (:data:`KNOB_DEFAULTS`).
 
-The default space (:func:`default_space`) has 5600 points: speed-bump penalty in
-{0, -1, -2, -3, -4, -5, -7, -10, -20, -50}, oil penalty in {0, -1, -3, -8, -20}, goal reward in
-{10, 1000}, wall bump in {-1, -10}, gamma in {0.5, 0.8, 0.9, 0.95, 0.99, 0.995, 0.999}, theta in
-{1e-2, 1e-4}, assumed oil slip in {0, 0.3}, step -1. A user who does not know the true costs
-searches a wide range of each knob, so only a few per cent of the points are within 1 % of the
-best on a maze where terrain forces trade-offs.
+The default space (:func:`default_space`) has 10,800 points: goal reward in {10, 100, 1000},
+wall bump in {-1, -5, -20}, speed-bump penalty in {0, -1, -2, -3, -5, -8, -12, -20, -35, -60},
+oil penalty in {0, -2, -5, -10, -25}, gamma in {0.5, 0.8, 0.9, 0.95, 0.98, 0.99, 0.995, 0.999},
+assumed oil slip in {0, 0.2, 0.4}, step -1 (theta keeps its default: the fast planner evaluates
+policies exactly). A user who does not know the true costs searches a wide range of each knob, so
+on a maze where terrain forces trade-offs only a few points in a thousand are within 1 % of the best.
 """
 
 from __future__ import annotations
@@ -26,8 +26,8 @@ import numpy as np
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
 from mazeplan.rewards import RewardPolicy
-from mazeplan.scenario import Design
 from mazeplan.terrain import Legend
+from mazeplan.tune.scenario import Design
 
 #: Value of a knob that the space leaves out.
 KNOB_DEFAULTS: dict[str, float] = {"step": -1.0, "goal": 200.0, "wall_bump": -1.0, "gamma": 0.95, "theta": 1e-4}
@@ -242,25 +242,39 @@ class DesignSpace:
 
     def encode_many(self, points: Sequence[Mapping[str, float]]) -> np.ndarray:
         """:meth:`encode` of many points at once.  # [N, K]"""
-        out = np.empty((len(points), len(self.knobs)))
+        return self.encode_values(self.values(points))
+
+    def values(self, points: Sequence[Mapping[str, float]]) -> np.ndarray:
+        """The knob values of ``points`` as columns in :attr:`names` order.  # [N, K]"""
+        rows = [[float(p[n]) for n in self.names] for p in points]
+        return np.array(rows, dtype=np.float64).reshape(-1, len(self.names))
+
+    def grid_values(self) -> np.ndarray:
+        """The knob values of every point, in :meth:`point_at` order (a discrete space).  # [N, K]
+
+        Example:
+            >>> DesignSpace([Knob("gamma", (0.9, 0.99)), Knob("goal", (1.0, 2.0))]).grid_values().tolist()
+            [[0.9, 1.0], [0.9, 2.0], [0.99, 1.0], [0.99, 2.0]]
+        """
+        shape = tuple(len(k.levels) for k in self.knobs)
+        if not self.discrete:
+            raise MazeplanError("a space with continuous knobs has no grid of points")
+        index = np.indices(shape).reshape(len(shape), -1)
+        return np.stack([np.asarray(k.levels)[i] for k, i in zip(self.knobs, index)], axis=1)
+
+    def encode_values(self, values: np.ndarray) -> np.ndarray:
+        """:meth:`encode` of knob-value rows (:meth:`values`).  # [N, K]"""
+        out = np.empty(values.shape)
         for i, k in enumerate(self.knobs):
             lo, hi = k.bounds()
-            v = _transform_array(k.name, np.array([float(p[k.name]) for p in points], dtype=np.float64))
-            out[:, i] = 0.5 if hi == lo else (v - lo) / (hi - lo)
+            out[:, i] = 0.5 if hi == lo else (_transform_array(k.name, values[:, i]) - lo) / (hi - lo)
         return out
 
-    def design_values(self, point: Mapping[str, float]) -> Any:
-        """The planner inputs of a valid point as a light namespace shaped like :class:`Design`
-        (``rewards.step/goal/wall_bump/penalty``, ``gamma``, ``theta``, ``dynamics.slip``), without
-        building and validating a :class:`RewardPolicy`: for featurising many candidates fast."""
-        from types import SimpleNamespace
-
-        plain = {**KNOB_DEFAULTS, **{n: float(point[n]) for n in self.names if n in _PLAIN}}
-        penalty = {n.split(".", 1)[1]: float(point[n]) for n in self.names if n.startswith("penalty.")}
-        slip = {n.split(".", 1)[1]: float(point[n]) for n in self.names if n.startswith("slip.")}
-        rewards = SimpleNamespace(step=plain["step"], goal=plain["goal"], wall_bump=plain["wall_bump"], penalty=penalty)
-        return SimpleNamespace(rewards=rewards, gamma=plain["gamma"], theta=plain["theta"],
-                               dynamics=SimpleNamespace(slip=slip))
+    def knob_column(self, values: np.ndarray, name: str, default: float) -> np.ndarray:
+        """The column of knob ``name`` in ``values`` rows, or ``default`` where the space leaves it out.  # [N]"""
+        if name in self.names:
+            return values[:, self.names.index(name)]
+        return np.full(values.shape[0], KNOB_DEFAULTS.get(name, default))
 
     def to_design(self, point: Mapping[str, float]) -> Design:
         """The planner inputs of a point; knobs not in the space keep :data:`KNOB_DEFAULTS`."""
@@ -286,14 +300,12 @@ class DesignSpace:
 
 
 def default_space() -> DesignSpace:
-    """The default discrete space (5600 points; see the module docstring)."""
+    """The default discrete space (10,800 points; see the module docstring)."""
     return DesignSpace([
-        Knob("step", (-1.0,)),
-        Knob("goal", (10.0, 1000.0)),
-        Knob("wall_bump", (-1.0, -10.0)),
-        Knob("penalty.speed_bump", (0.0, -1.0, -2.0, -3.0, -4.0, -5.0, -7.0, -10.0, -20.0, -50.0)),
-        Knob("penalty.oil", (0.0, -1.0, -3.0, -8.0, -20.0)),
-        Knob("gamma", (0.5, 0.8, 0.9, 0.95, 0.99, 0.995, 0.999)),
-        Knob("theta", (1e-2, 1e-4)),
-        Knob("slip.oil", (0.0, 0.3)),
+        Knob("goal", (10.0, 100.0, 1000.0)),
+        Knob("wall_bump", (-1.0, -5.0, -20.0)),
+        Knob("penalty.speed_bump", (0.0, -1.0, -2.0, -3.0, -5.0, -8.0, -12.0, -20.0, -35.0, -60.0)),
+        Knob("penalty.oil", (0.0, -2.0, -5.0, -10.0, -25.0)),
+        Knob("gamma", (0.5, 0.8, 0.9, 0.95, 0.98, 0.99, 0.995, 0.999)),
+        Knob("slip.oil", (0.0, 0.2, 0.4)),
     ])

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mazeplan.scenario import Outcome
+from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.store_file import StoreError, open_store, unwritable
 
 

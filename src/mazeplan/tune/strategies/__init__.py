@@ -1,30 +1,49 @@
-"""Search strategies behind one ask/tell interface: ``grid``, ``random``, ``tpe``, ``ordinal``."""
+"""Search strategies behind one ask/tell interface, from a registry: ``grid``, ``random``, ``tpe``,
+``qmc`` and ``ordinal`` (and any a user registers)."""
 
 from __future__ import annotations
 
+import importlib
+from collections.abc import Callable
 from typing import Any
 
 from mazeplan.errors import MazeplanError
 from mazeplan.tune.strategies.base import Strategy
 from mazeplan.tune.strategies.simple import GridSearch, RandomSearch
-from mazeplan.tune.strategies.tpe import TPESearch
+from mazeplan.tune.strategies.tpe import QMCSearch, TPESearch
 
-STRATEGY_NAMES = ("grid", "random", "tpe", "ordinal")
+#: Strategy name -> "module:Class" (imported when first made) or a factory taking the options.
+REGISTRY: dict[str, str | Callable[..., Strategy]] = {
+    "grid": "mazeplan.tune.strategies.simple:GridSearch",
+    "random": "mazeplan.tune.strategies.simple:RandomSearch",
+    "tpe": "mazeplan.tune.strategies.tpe:TPESearch",
+    "qmc": "mazeplan.tune.strategies.tpe:QMCSearch",
+    "ordinal": "mazeplan.tune.strategies.ordinal:OrdinalSearch",
+}
+#: The built-in strategies' names.
+STRATEGY_NAMES = tuple(REGISTRY)
+
+
+def register(name: str, factory: Callable[..., Strategy]) -> None:
+    """Add a strategy under ``name`` (``factory(**options)`` makes one)."""
+    REGISTRY[name] = factory
 
 
 def make_strategy(name: str, **options: Any) -> Strategy:
-    """A strategy by name; ``ordinal`` takes ``model=`` (default: the shipped model)."""
-    if name == "grid":
-        return GridSearch()
-    if name == "random":
-        return RandomSearch()
-    if name == "tpe":
-        return TPESearch()
-    if name == "ordinal":
-        from mazeplan.tune.strategies.ordinal import OrdinalSearch
+    """A strategy by name, made with ``options`` (``ordinal`` takes ``model=``, default the shipped model).
 
-        return OrdinalSearch(**options)
-    raise MazeplanError(f"unknown strategy {name!r}; expected one of {', '.join(STRATEGY_NAMES)}")
+    Example:
+        >>> make_strategy("random").name
+        'random'
+    """
+    entry = REGISTRY.get(name)
+    if entry is None:
+        raise MazeplanError(f"unknown strategy {name!r}; expected one of {', '.join(REGISTRY)}")
+    if isinstance(entry, str):
+        module, _, cls = entry.partition(":")
+        entry = getattr(importlib.import_module(module), cls)
+    return entry(**options)  # type: ignore[operator]
 
 
-__all__ = ["STRATEGY_NAMES", "GridSearch", "RandomSearch", "Strategy", "TPESearch", "make_strategy"]
+__all__ = ["REGISTRY", "STRATEGY_NAMES", "GridSearch", "QMCSearch", "RandomSearch", "Strategy", "TPESearch",
+           "make_strategy", "register"]

@@ -5,12 +5,13 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome, Scenario
+from mazeplan.tune.outcome import Outcome
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 
 
 class Strategy(ABC):
-    """Proposes design points (``ask``) and learns from their outcomes (``tell``).
+    """Proposes design points (``ask``, or ``ask_batch`` for q at once) and learns from their outcomes (``tell``).
 
     ``start`` is called once before the first ``ask``. A strategy may be asked several times
     before it is told (a batch in flight); proposals depend only on the seed and on what it was
@@ -29,6 +30,16 @@ class Strategy(ABC):
     @abstractmethod
     def ask(self) -> Point | None:
         """The next design point, or None when the strategy has nothing left to propose."""
+
+    def ask_batch(self, n: int) -> list[Point]:
+        """The next ``n`` design points (fewer when the strategy runs out); by default ``ask`` n times."""
+        out: list[Point] = []
+        while len(out) < n:
+            p = self.ask()
+            if p is None:
+                break
+            out.append(p)
+        return out
 
     def tell(self, point: Point, outcome: Outcome) -> None:  # noqa: B027
         """Learn the outcome of a proposed point (default: nothing to learn)."""

@@ -1,16 +1,18 @@
 """The paper's strategy: rank every candidate with the trained ordinal model, evaluate in order.
 
-On a new maze: score every candidate point (all points of a discrete space, else a seeded pool)
-with the trained model, in the study's scenario (a ``relative`` model sees each point relative
-to the true world). The first proposal is the model's top pick. After that, a share ``explore``
-of the proposals (a seeded coin per proposal number) is the next point of a seeded random
-permutation of the candidates, the others the best-scored unproposed point, with a bonus
-(``diversity``) for differing in more knobs from every point evaluated so far. Once ``refit_after``
-results are in, a small ranking SVM is refitted on this maze's own partial ranking over
-[global score, design terms] and its scores (standardised) are added to the global ones, with a
-weight that grows with the number of results. The model is checked against the maze's own
-ranking (in-maze Kendall tau of the global scores): below ``unlike_tau`` the exploration share
-rises to ``explore_unlike``, so a maze unlike the training ones is searched nearly at random.
+On a new maze: every candidate point (all points of a discrete space, else a seeded pool) gets
+its design terms once (:mod:`mazeplan.tune.candidates`), in the study's scenario (a ``relative``
+model sees each point relative to the true world); from then on, scoring every candidate is one
+matrix-vector product. The first proposal is the model's top pick. After that, a share
+``explore`` of the proposals (a seeded coin per proposal number) is the next point of a seeded
+random permutation of the candidates, the others the best-scored unproposed point, with a bonus
+(``diversity``) for differing in more knobs from every point evaluated so far. Once
+``refit_after`` results are in, a small ranking SVM is refitted on this maze's own partial
+ranking over [global score, design terms]; its scores (standardised) are blended with the global
+ones, with a weight that grows with the number of results. The model is checked against the
+maze's own ranking (in-maze Kendall tau of the global scores): below ``unlike_tau`` the
+exploration share rises to ``explore_unlike``, so a maze unlike the training ones is searched
+nearly at random. A batch (``ask_batch``) is the next q proposals of that same rule.
 """
 
 from __future__ import annotations
@@ -19,10 +21,11 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome, Scenario
-from mazeplan.tune.features import _design_terms
+from mazeplan.tune.candidates import Candidates, build_candidates
 from mazeplan.tune.model import TunerModel, default_model
+from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.ranking import RankSVM, mean_kendall_tau, ranking_levels
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.strategies.base import Strategy
 
@@ -31,7 +34,7 @@ class OrdinalSearch(Strategy):
     """Model-ranked search with per-maze refitting and exploration.
 
     Args:
-        model: A trained :class:`TunerModel` (default: the shipped one).
+        model: A trained ``relative`` :class:`TunerModel` (default: the shipped one).
         explore: Share of random proposals while the model ranks this maze well.
         explore_unlike: Share once it ranks it badly.
         refit: Whether to refit on this maze's own results.
@@ -65,23 +68,16 @@ class OrdinalSearch(Strategy):
         if set(model.space.names) != set(space.names):
             raise MazeplanError(f"the model was trained on knobs {list(model.space.names)}, "
                                 f"the space has {list(space.names)}")
-        self._model = model
-        if space.discrete:
-            self._cands = list(space.points())
-        else:
-            rng = np.random.default_rng([seed, 7])
-            self._cands = [space.sample(rng) for _ in range(self.pool)]
-        self._index = {space.key(p): i for i, p in enumerate(self._cands)}
-        u = model.encode(self._cands, self.scenario)
-        glob = model.phi(model.maze_q(maze), u) @ model.coef
-        self._global = (glob - glob.mean()) / (glob.std() or 1.0)
-        self._local_x = np.hstack([self._global[:, None], _design_terms(u[:, : len(space.knobs)])])
-        self._scores = self._global.copy()
-        self._levels = u[:, : len(space.knobs)]
-        # per candidate: knobs in which it differs from the closest evaluated point
-        self._near = np.full(len(self._cands), len(space.knobs), dtype=np.int64)
-        self._open = np.ones(len(self._cands), dtype=bool)
-        self._random_order = np.random.default_rng([seed, 13]).permutation(len(self._cands))
+        self.candidates: Candidates = build_candidates(space, model, self.scenario, self.pool, seed)
+        self._index = {space.key(self.candidates.point(i)): i for i in range(self.candidates.size)}
+        w = model.design_weights(maze)
+        self._w_global = w / (self.candidates.spread(w)[1] or 1.0)  # standardised global score
+        self._scores = self.candidates.scores(self._w_global)
+        n = self.candidates.size
+        self._bonus = np.full(n, self.diversity * min(3, len(space.knobs)), dtype=np.float32)
+        self._near = np.full(n, len(space.knobs), dtype=np.int64)  # knobs differing from the closest evaluated point
+        self._open = np.ones(n, dtype=bool)
+        self._random_order = np.random.default_rng([seed, 13]).permutation(n)
         self._random_next = 0
         self._seen: list[int] = []
         self._outcomes: list[Outcome] = []
@@ -90,23 +86,29 @@ class OrdinalSearch(Strategy):
         self._unlike = False
 
     def ask(self) -> Point | None:
-        if not self._open.any():
-            return None
+        batch = self.ask_batch(1)
+        return batch[0] if batch else None
+
+    def ask_batch(self, n: int) -> list[Point]:
+        """The next ``n`` proposals: one scoring of every candidate (after a refit, if one is due)."""
         self._update()
-        coin = np.random.default_rng([self.seed, self._asked, 11])
-        share = self.explore_unlike if self._unlike else self.explore
-        explore = self._asked > 0 and coin.random() < share
-        self._asked += 1
-        if explore:
-            while not self._open[self._random_order[self._random_next]]:
-                self._random_next += 1
-            i = int(self._random_order[self._random_next])
-        else:
-            open_idx = np.flatnonzero(self._open)
-            bonus = self.diversity * np.minimum(self._near[open_idx], 3) if self.diversity else 0.0
-            i = int(open_idx[np.argmax(self._scores[open_idx] + bonus)])
-        self._open[i] = False
-        return dict(self._cands[i])
+        ranked = np.where(self._open, self._scores + self._bonus, -np.inf)
+        out: list[Point] = []
+        while len(out) < n and self._open.any():
+            coin = np.random.default_rng([self.seed, self._asked, 11])
+            share = self.explore_unlike if self._unlike else self.explore
+            explore = self._asked > 0 and coin.random() < share
+            self._asked += 1
+            if explore:
+                while not self._open[self._random_order[self._random_next]]:
+                    self._random_next += 1
+                i = int(self._random_order[self._random_next])
+            else:
+                i = int(np.argmax(ranked))
+            self._open[i] = False
+            ranked[i] = -np.inf
+            out.append(self.candidates.point(i))
+        return out
 
     def tell(self, point: Point, outcome: Outcome) -> None:
         i = self._index.get(self.space.key(point))
@@ -114,12 +116,15 @@ class OrdinalSearch(Strategy):
             return
         self._open[i] = False
         if self.diversity:
-            differ = (~np.isclose(self._levels, self._levels[i][None, :])).sum(axis=1)
-            self._near = np.minimum(self._near, differ)
+            levels = self.candidates.levels
+            differ = (levels != levels[i][None, :]).sum(axis=1)
+            np.minimum(self._near, differ, out=self._near)
+            self._bonus = (self.diversity * np.minimum(self._near, 3)).astype(np.float32)
         self._seen.append(i)
         self._outcomes.append(outcome)
 
     def _update(self) -> None:
+        """Refit on this maze's results when due, and fold the blend into one weight vector."""
         n = len(self._seen)
         if not self.refit or n < self.refit_after or n == self._fitted_at:
             return
@@ -130,10 +135,12 @@ class OrdinalSearch(Strategy):
         if np.unique(y).size < 2:
             return
         rows = np.array(self._seen)
-        self._unlike = mean_kendall_tau(self._global[rows], y) < self.unlike_tau
+        terms = self.candidates.terms[rows].astype(np.float64)
+        glob = terms @ self._w_global
+        self._unlike = mean_kendall_tau(glob, y) < self.unlike_tau
         local = RankSVM(C=self.local_c, max_pairs_per_group=2000, random_state=self.seed, loss="squared_hinge")
-        local.fit(self._local_x[rows], y)
-        s = self._local_x @ local.coef_
-        s = (s - s.mean()) / (s.std() or 1.0)
+        local.fit(np.hstack([glob[:, None], terms]), y)
+        w_local = local.coef_[0] * self._w_global + local.coef_[1:]  # its score as one product with D
+        w_local = w_local / (self.candidates.spread(w_local)[1] or 1.0)
         weight = n / (n + 2.0 * self.refit_after)
-        self._scores = (1.0 - weight) * self._global + weight * s
+        self._scores = self.candidates.scores((1.0 - weight) * self._w_global + weight * w_local)

@@ -1,33 +1,33 @@
-"""Optuna's TPE through its ask-and-tell interface."""
+"""Optuna's samplers through its ask-and-tell interface: TPE and quasi-Monte Carlo (Sobol)."""
 
 from __future__ import annotations
 
 from typing import Any
 
 from mazeplan.maze import Maze
-from mazeplan.scenario import Outcome, Scenario
+from mazeplan.tune.outcome import Outcome
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.strategies.base import Strategy
 
 
-class TPESearch(Strategy):
-    """Tree-structured Parzen estimator (``optuna.samplers.TPESampler(seed=seed)``), minimising
-    :meth:`Outcome.loss`. A discrete knob is offered to TPE as the integer index of its level
-    (its levels are ordered), a continuous one as a float range (log where the knob says so).
-    Optuna's log messages are turned down to warnings."""
+class OptunaSearch(Strategy):
+    """An Optuna sampler minimising :meth:`Outcome.loss`. A discrete knob is offered to the
+    sampler as the integer index of its level (its levels are ordered), a continuous one as a
+    float range (log where the knob says so). Optuna's log messages are turned down to warnings."""
 
-    name = "tpe"
+    name = "optuna"
 
-    def __init__(self, n_startup_trials: int = 10):
-        self.n_startup_trials = n_startup_trials
+    def sampler(self, seed: int) -> Any:
+        """The Optuna sampler (subclasses)."""
+        raise NotImplementedError
 
     def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
         import optuna
 
         super().start(space, maze, seed, scenario)
         optuna.logging.set_verbosity(optuna.logging.WARNING)
-        sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=self.n_startup_trials)
-        self._study = optuna.create_study(direction="minimize", sampler=sampler)
+        self._study = optuna.create_study(direction="minimize", sampler=self.sampler(seed))
         self._pending: dict[str, list[Any]] = {}
 
     def ask(self) -> Point | None:
@@ -49,3 +49,29 @@ class TPESearch(Strategy):
         waiting = self._pending.get(self.space.key(point))
         if waiting:
             self._study.tell(waiting.pop(0), outcome.loss())
+
+
+class TPESearch(OptunaSearch):
+    """Tree-structured Parzen estimator (``optuna.samplers.TPESampler(seed=seed)``)."""
+
+    name = "tpe"
+
+    def __init__(self, n_startup_trials: int = 10):
+        self.n_startup_trials = n_startup_trials
+
+    def sampler(self, seed: int) -> Any:
+        import optuna
+
+        return optuna.samplers.TPESampler(seed=seed, n_startup_trials=self.n_startup_trials)
+
+
+class QMCSearch(OptunaSearch):
+    """Scrambled Sobol points (``optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=seed)``):
+    a space-filling sequence over the knobs' level indices, for discrete spaces a stratified random search."""
+
+    name = "qmc"
+
+    def sampler(self, seed: int) -> Any:
+        import optuna
+
+        return optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=seed, warn_independent_sampling=False)

@@ -1,0 +1,241 @@
+"""Scenario: the true world a design point is judged in, and the one way design points are evaluated.
+
+A *design point* is the planner's knobs (its reward policy, gamma, theta, and the dynamics it
+assumes). The planner solves its own MDP; the resulting policy is then evaluated exactly in the
+scenario's true world: the true dynamics (for example slip 0.3 on oil, which the planner may not
+know), the reference reward policy that says what a trip really costs, and a step horizon.
+
+The default true world (:data:`DEFAULT_TRUE_DYNAMICS`, :data:`DEFAULT_REFERENCE`):
+
+* 4-connected moves; a move started on oil goes sideways with probability 0.3 (half to each
+  side); every other terrain is deterministic;
+* each unit of move length costs 1 (time), entering a speed bump costs 5 more (it slows the
+  robot), bumping into a wall costs 2 more, reaching the goal earns nothing;
+* horizon: ``4 * shortest + rows + cols`` moves, ``shortest`` the obstacle-free shortest path.
+
+The planner (``Scenario.planner``): ``"fast"`` (default) is exact policy iteration in goal order,
+the design points of one batch that assume the same dynamics solved together
+(:func:`~mazeplan.solve.batch.solve_batch`, one shared model); ``"paper"`` is the paper's policy
+iteration (Gauss-Seidel evaluation to the design's ``theta`` in index order), one solve per point.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+import warnings
+from collections import OrderedDict
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from mazeplan.distances import shortest_steps
+from mazeplan.dynamics import Dynamics
+from mazeplan.errors import MazeplanError
+from mazeplan.maze import Maze
+from mazeplan.mdp.grid import GridMDP
+from mazeplan.rewards import RewardPolicy
+from mazeplan.rollout import greedy_path, policy_outcome
+from mazeplan.solve import ConvergenceWarning, PolicyIteration
+from mazeplan.solve.batch import solve_batch
+from mazeplan.solve.reachability import analyse
+from mazeplan.solve.solution import Solution
+from mazeplan.tune.outcome import Outcome
+
+DEFAULT_TRUE_DYNAMICS = Dynamics(connectivity=4, slip={"oil": 0.3}, slip_model="sideways", deterministic_all=True)
+DEFAULT_REFERENCE = RewardPolicy(step=-1.0, goal=0.0, wall_bump=-2.0, penalty={"speed_bump": -5.0, "oil": 0.0},
+                                 name="reference")
+#: The planners a scenario can use (see the module docstring).
+PLANNERS = ("fast", "paper")
+#: Judgements (success, return, steps, hits) of policies this process has judged, by (world, policy) digest.
+_JUDGED: OrderedDict[tuple[str, bytes], tuple[float, float, float, dict[str, float]]] = OrderedDict()
+_JUDGED_SIZE = 4096
+
+
+@dataclass(frozen=True)
+class Design:
+    """What the planner is given: one design point turned into planner inputs.
+
+    Attributes:
+        rewards: The planner's own reward policy.
+        gamma: The planner's discount in (0, 1].
+        theta: The policy-evaluation threshold (used by the ``"paper"`` planner).
+        dynamics: The dynamics the planner assumes (deterministic by default).
+    """
+
+    rewards: RewardPolicy
+    gamma: float
+    theta: float = 1e-4
+    dynamics: Dynamics = field(default_factory=Dynamics.deterministic)
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    """A maze and the true world the robot will drive in.
+
+    Attributes:
+        maze: The maze.
+        true_dynamics: How moves really behave.
+        reference: What a trip really costs (its ``step`` per unit length, terrain penalties...).
+        horizon: Step horizon of the exact evaluation (0: ``4 * shortest + rows + cols``).
+        planner: ``"fast"`` or ``"paper"`` (see the module docstring).
+
+    Example:
+        >>> from mazeplan import parse_text
+        >>> sc = Scenario.default(parse_text("S.b.\\n....\\n...G"))
+        >>> d = Design(RewardPolicy(penalty={"speed_bump": -10.0}), gamma=0.99)
+        >>> o = sc.evaluate(d)
+        >>> o.success_probability, o.expected_true_cost, o.terrain_hits["speed_bump"]
+        (1.0, 5.0, 0.0)
+    """
+
+    maze: Maze
+    true_dynamics: Dynamics = DEFAULT_TRUE_DYNAMICS
+    reference: RewardPolicy = DEFAULT_REFERENCE
+    horizon: int = 0
+    planner: str = "fast"
+
+    def __post_init__(self) -> None:
+        if self.horizon == 0:
+            h, w = self.maze.shape
+            object.__setattr__(self, "horizon", 4 * shortest_steps(self.maze) + h + w)
+        if not (isinstance(self.horizon, (int, np.integer)) and self.horizon > 0):
+            raise MazeplanError(f"scenario horizon must be a positive number of steps, got {self.horizon!r}")
+        if self.planner not in PLANNERS:
+            raise MazeplanError(f"planner must be one of {', '.join(PLANNERS)}, got {self.planner!r}")
+        self.reference.entry_rewards(self.maze.legend)
+        self.true_dynamics.slip_by_code(self.maze.legend)
+
+    @classmethod
+    def default(cls, maze: Maze) -> Scenario:
+        """The documented default true world on ``maze``."""
+        return cls(maze)
+
+    def world(self) -> GridMDP:
+        """The true world as an MDP (gamma 1: the true return is undiscounted)."""
+        return GridMDP(self.maze, self.reference, self.true_dynamics, 1.0)
+
+    @cached_property
+    def key(self) -> str:
+        """A digest of the maze and the true world."""
+        h = hashlib.sha1()
+        m = self.maze
+        h.update(m.terrain.tobytes())
+        h.update(json.dumps([m.terrain.shape, m.start, m.goal, m.legend.names, self.to_dict()],
+                            sort_keys=True, default=str).encode())
+        return h.hexdigest()
+
+    def plan(self, designs: Sequence[Design]) -> list[tuple[Solution, GridMDP]]:
+        """Solve the planner's own MDP of each design: (Solution, planner MDP) in input order."""
+        for d in designs:
+            if d.dynamics.connectivity != self.true_dynamics.connectivity:
+                raise MazeplanError("the planner's connectivity must match the true world's")
+        out: list[tuple[Solution, GridMDP] | None] = [None] * len(designs)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            if self.planner == "paper":
+                for i, d in enumerate(designs):
+                    mdp = GridMDP(self.maze, d.rewards, d.dynamics, d.gamma)
+                    out[i] = (PolicyIteration(theta=d.theta, max_iter=1000).solve(mdp), mdp)
+            else:
+                groups: dict[Dynamics, list[int]] = {}
+                for i, d in enumerate(designs):
+                    groups.setdefault(d.dynamics, []).append(i)
+                solver = PolicyIteration(evaluation="exact", order="goal", max_iter=1000)
+                for dynamics, rows in groups.items():
+                    first = designs[rows[0]]
+                    mdp = GridMDP(self.maze, first.rewards, dynamics, first.gamma)
+                    rewards = [mdp.expected_rewards(designs[i].rewards) for i in rows]
+                    # each point starts from its own goal-directed policy, as its separate solve would (on
+                    # deterministic dynamics solve_batch would start all from the first's, and where the
+                    # planner sees ties the policy it ends with, and so its true outcome, would then
+                    # depend on the batch it was solved in)
+                    base = mdp.compact()
+                    starts = np.array([analyse(base, r.reshape(-1)).policy for r in rewards])
+                    sols = solve_batch(mdp, rewards, [designs[i].gamma for i in rows], solver=solver,
+                                       initial_policy=starts)
+                    for i, sol in zip(rows, sols):
+                        out[i] = (sol, mdp)
+        return [o for o in out if o is not None]
+
+    def judge(self, policy: np.ndarray) -> tuple[float, float, float, dict[str, float]]:
+        """(success probability, expected true return, expected steps, terrain hits) of a policy;
+        a policy this process already judged in this world is answered from memory."""
+        key = (self.key, hashlib.sha1(np.ascontiguousarray(policy).tobytes()).digest())
+        judged = _JUDGED.get(key)
+        if judged is None:
+            po = policy_outcome(self.world(), policy, self.horizon, gamma=1.0)
+            judged = (po.success_probability, po.expected_return, po.expected_steps, dict(po.expected_hits))
+            _JUDGED[key] = judged
+            if len(_JUDGED) > _JUDGED_SIZE:
+                _JUDGED.popitem(last=False)
+        return judged
+
+    def evaluate_many(self, designs: Sequence[Design]) -> list[Outcome]:
+        """Plan with each design and judge its policy exactly in the true world (one batched solve
+        per assumed dynamics with the fast planner); outcomes in input order."""
+        if not designs:
+            return []
+        t0 = time.perf_counter()
+        planned = self.plan(designs)
+        share = (time.perf_counter() - t0) / len(designs)
+        out = []
+        for solution, mdp in planned:
+            path = greedy_path(mdp, solution.policy)
+            sp, ret, steps, hits = self.judge(solution.policy)
+            seconds = solution.seconds if self.planner == "paper" else share
+            out.append(Outcome(sp, ret, steps, dict(hits), path.steps, path.reached, int(solution.iterations),
+                               int(solution.sweeps), seconds, bool(solution.converged)))
+        return out
+
+    def evaluate(self, design: Design) -> Outcome:
+        """:meth:`evaluate_many` of one design."""
+        return self.evaluate_many([design])[0]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The true world (not the maze) as JSON-ready data, the ``--scenario FILE`` format."""
+        return world_to_dict(self.true_dynamics, self.reference, self.horizon)
+
+
+def world_to_dict(dynamics: Dynamics, reference: RewardPolicy, horizon: int | None) -> dict[str, Any]:
+    """The ``--scenario`` JSON of a true world."""
+    return {
+        "true_dynamics": {"connectivity": dynamics.connectivity, "slip": dict(dynamics.slip),
+                          "slip_model": dynamics.slip_model, "deterministic_all": dynamics.deterministic_all},
+        "reference": {"step": reference.step, "goal": reference.goal, "wall_bump": reference.wall_bump,
+                      "penalty": dict(reference.penalty)},
+        "horizon": horizon,
+    }
+
+
+def scenario_from_dict(data: Mapping[str, Any], maze: Maze, source: str = "<scenario>",
+                       planner: str = "fast") -> Scenario:
+    """A Scenario on ``maze`` from ``--scenario`` JSON; missing parts take the defaults.
+
+    Example:
+        >>> from mazeplan import parse_text
+        >>> scenario_from_dict({"horizon": 12}, parse_text("S..G")).horizon
+        12
+    """
+    if not isinstance(data, Mapping):
+        raise MazeplanError(f"{source}: a scenario must be a JSON object")
+    unknown = set(data) - {"true_dynamics", "reference", "horizon"}
+    if unknown:
+        raise MazeplanError(f"{source}: unknown scenario keys {sorted(unknown)}; "
+                            "expected true_dynamics, reference, horizon")
+    try:
+        dyn = data.get("true_dynamics")
+        dynamics = DEFAULT_TRUE_DYNAMICS if dyn is None else Dynamics(**dyn)
+        ref = data.get("reference")
+        reference = DEFAULT_REFERENCE if ref is None else RewardPolicy(**{**ref, "name": "reference"})
+    except TypeError as err:
+        raise MazeplanError(f"{source}: {err}") from None
+    horizon = data.get("horizon") or 0
+    try:
+        return Scenario(maze, dynamics, reference, horizon, planner)
+    except MazeplanError as err:
+        raise MazeplanError(f"{source}: {err}") from None
