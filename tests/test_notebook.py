@@ -11,7 +11,7 @@ from nbclient import NotebookClient
 from PIL import Image
 
 from mazeplan import GridMDP, PolicyIteration, RewardPolicy, parse_text, plan
-from mazeplan.scenario import Scenario
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob
 from mazeplan.tune.strategies import GridSearch
 from mazeplan.tune.study import Study

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
+from mazeplan.bench.tuner_report import RECORD_FORMAT, load_record, record
 from mazeplan.errors import MazeplanError
-from mazeplan.tune.benchmark import RECORD_FORMAT, load_record, record
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import contextlib
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -125,10 +125,11 @@ def geo(ratios: Sequence[float]) -> dict[str, Any]:
             "worst": round(min(ratios), 3), "per_maze": [round(r, 3) for r in ratios]}
 
 
-def summarise(per_maze: list[dict[str, Any]], groups: dict[str, Sequence[str]]) -> dict[str, Any]:
-    """Medians per maze and strategy; speedups (evaluations and seconds) of each strategy over random
-    and TPE and of the oracle over random, per group of mazes, with geometric means and peaks."""
-    summary: dict[str, Any] = {"mazes": {}, "speedup": {}}
+def summarise(per_maze: list[dict[str, Any]], groups: Mapping[str, Sequence[str]]) -> dict[str, Any]:
+    """Medians per maze and strategy; speedups of each strategy over random and TPE and of the oracle
+    over random, per group of mazes, with geometric means and peaks: ``speedup`` in evaluations,
+    ``speedup_seconds`` in wall-clock seconds (group -> comparison -> eps -> figures)."""
+    summary: dict[str, Any] = {"mazes": {}, "speedup": {}, "speedup_seconds": {}}
     for m in per_maze:
         row: dict[str, Any] = {"targets": m["oracle"]["targets"]}
         for s, runs in m["runs"].items():
@@ -141,19 +142,16 @@ def summarise(per_maze: list[dict[str, Any]], groups: dict[str, Sequence[str]]) 
         row["oracle"] = {e: {"median_evals": 1.0, "censored": False, "median_seconds": m["oracle"]["seconds"][e]}
                          for e in map(str, EPSILONS)}
         summary["mazes"][m["maze"]] = row
+    strategies = [*per_maze[0]["runs"], "oracle"]
+    pairs = [(s, b) for s in strategies for b in ("random", "tpe")
+             if s != b and b in per_maze[0]["runs"] and not (s == "oracle" and b != "random")]
     for group, names in groups.items():
-        out: dict[str, Any] = {}
-        strategies = [*per_maze[0]["runs"], "oracle"]
-        for s in strategies:
-            for base in ("random", "tpe"):
-                if s == base or (s == "oracle" and base != "random") or base not in per_maze[0]["runs"]:
-                    continue
+        rows = [summary["mazes"][n] for n in names]
+        for out_key, key in (("speedup", "median_evals"), ("speedup_seconds", "median_seconds")):
+            out: dict[str, Any] = {}
+            for s, base in pairs:
                 for e in map(str, EPSILONS):
-                    for what, key in (("evals", "median_evals"), ("seconds", "median_seconds")):
-                        rows = [summary["mazes"][n] for n in names]
-                        if any(r[base][e][key] is None or r[s][e][key] is None for r in rows):
-                            continue
-                        ratios = [r[base][e][key] / r[s][e][key] for r in rows]
-                        out.setdefault(f"{s}_vs_{base}", {}).setdefault(what, {})[e] = geo(ratios)
-        summary["speedup"][group] = out
+                    if rows and all(r[base][e][key] is not None and r[s][e][key] is not None for r in rows):
+                        out.setdefault(f"{s}_vs_{base}", {})[e] = geo([r[base][e][key] / r[s][e][key] for r in rows])
+            summary[out_key][group] = out
     return summary

@@ -10,8 +10,9 @@ decisions written to ``suites.json`` there.
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -19,15 +20,36 @@ import numpy as np
 
 from mazeplan.bench.tuner_suites import SUITES, Site, candidate
 from mazeplan.bench.tuner_truth import Table, evaluate_table
+from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
 from mazeplan.tune.outcome import best_outcome, within
 from mazeplan.tune.space import DesignSpace, default_space
 
-#: Difficulty criteria (RULES.md): most share within 1 % of the best, fewest distinct outcomes,
-#: lowest best success probability, and the looser share of the screen.
-MAX_SHARE, MIN_DISTINCT, MIN_BEST_SUCCESS, SCREEN_SHARE = 0.02, 30, 0.5, 0.03
 #: Most test mazes on which one design point may be within 1 % of the best.
 MAX_SHARED_WINS = 3
+#: Candidates considered at most per suite (a suite that cannot be filled is an error, not a hang).
+MAX_CANDIDATES = 200
+
+
+@dataclass(frozen=True)
+class Criteria:
+    """The difficulty criteria of RULES.md: most share within 1 % of the best, the looser share of
+    the screen, fewest distinct outcomes, lowest success probability of the best."""
+
+    max_share: float = 0.02
+    screen_share: float = 0.03
+    min_distinct: int = 30
+    min_best_success: float = 0.5
+
+    def fails(self, fig: dict[str, Any], share: float) -> str:
+        """'' if the figures meet the criteria (with ``share`` as the most share within 1 %), else why not."""
+        if fig["share_1pct"] > share:
+            return f"share within 1 % {fig['share_1pct']:.4f} > {share}"
+        if fig["distinct"] < self.min_distinct:
+            return f"{fig['distinct']} distinct outcomes < {self.min_distinct}"
+        if fig["best_success"] < self.min_best_success:
+            return f"best success {fig['best_success']:.3f} < {self.min_best_success}"
+        return ""
 
 
 def screen_indices(space: DesignSpace) -> np.ndarray:
@@ -57,11 +79,10 @@ def wins(table: Table, eps: float = 0.01) -> np.ndarray:
     return np.array([within(o, best, eps) for o in outcomes])
 
 
-def _table_job(job: tuple[str, Maze, Site, str, str]) -> str:
-    suite, maze, site, which, cache = job
+def _table_job(job: tuple[str, Maze, Site, str, str, DesignSpace]) -> str:
+    suite, maze, site, which, cache, space = job
     path = table_path(Path(cache), suite, maze, which)
     if not path.is_file():
-        space = default_space()
         idx = screen_indices(space) if which == "screen" else None
         evaluate_table(site.scenario(maze), space, None if idx is None else idx.tolist()).save(path)
     return str(path)
@@ -73,21 +94,15 @@ def table_path(cache: Path, suite: str, maze: Maze | str, which: str) -> Path:
     return cache / suite / f"{name}.{which}.json.gz"
 
 
-def _passes(fig: dict[str, Any], share: float) -> str:
-    """'' if the figures meet the criteria (with ``share`` as the most share within 1 %), else why not."""
-    if fig["share_1pct"] > share:
-        return f"share within 1 % {fig['share_1pct']:.4f} > {share}"
-    if fig["distinct"] < MIN_DISTINCT:
-        return f"{fig['distinct']} distinct outcomes < {MIN_DISTINCT}"
-    if fig["best_success"] < MIN_BEST_SUCCESS:
-        return f"best success {fig['best_success']:.3f} < {MIN_BEST_SUCCESS}"
-    return ""
-
-
-def select_suite(suite: str, cache: Path, workers: int = 2, say: Any = print) -> list[dict[str, Any]]:
-    """Apply the rules to ``suite``'s candidates in seed order until it is full: one record per
-    candidate considered (name, site, figures, taken or the reason it was dropped)."""
-    kinds, first, wanted = SUITES[suite]
+def select_suite(suite: str, cache: Path, workers: int = 2, say: Any = print,
+                 make: Callable[[str, int], tuple[Maze, Site]] = candidate, space: DesignSpace | None = None,
+                 wanted: int | None = None, criteria: Criteria = Criteria()) -> list[dict[str, Any]]:
+    """Apply the rules to ``suite``'s candidates (``make(kind, seed)``, default :func:`candidate`) in
+    seed order until it holds ``wanted`` (default the suite's number): one record per candidate
+    considered (name, site, figures, taken or the reason it was dropped)."""
+    kinds, first, default_wanted = SUITES[suite]
+    wanted = default_wanted if wanted is None else wanted
+    space = space or default_space()
     exhaustive = suite != "training"
     records: list[dict[str, Any]] = []
     taken_wins: list[np.ndarray] = []
@@ -95,16 +110,18 @@ def select_suite(suite: str, cache: Path, workers: int = 2, say: Any = print) ->
     start = 0
     with ProcessPoolExecutor(workers) as pool:
         while taken < wanted:
-            batch = [candidate(kinds[(start + i) % len(kinds)], first + start + i) for i in range(workers)]
+            if start >= MAX_CANDIDATES:
+                raise MazeplanError(f"suite {suite!r}: {start} candidates considered, only {taken} of {wanted} taken")
+            batch = [make(kinds[(start + i) % len(kinds)], first + start + i) for i in range(workers)]
             start += workers
-            list(pool.map(_table_job, [(suite, m, s, "screen", str(cache)) for m, s in batch]))
+            list(pool.map(_table_job, [(suite, m, s, "screen", str(cache), space) for m, s in batch]))
             screened = []
             for maze, site in batch:
                 fig = difficulty(Table.load(table_path(cache, suite, maze, "screen")))
-                why = _passes(fig, SCREEN_SHARE if exhaustive else MAX_SHARE)
+                why = criteria.fails(fig, criteria.screen_share if exhaustive else criteria.max_share)
                 screened.append((maze, site, fig, why))
             if exhaustive:
-                list(pool.map(_table_job, [(suite, m, s, "full", str(cache)) for m, s, _, why in screened
+                list(pool.map(_table_job, [(suite, m, s, "full", str(cache), space) for m, s, _, why in screened
                                            if not why]))
             for maze, site, fig, why in screened:
                 if taken >= wanted:
@@ -115,7 +132,7 @@ def select_suite(suite: str, cache: Path, workers: int = 2, say: Any = print) ->
                 elif exhaustive:
                     full = Table.load(table_path(cache, suite, maze, "full"))
                     rec["exhaustive"] = figs = difficulty(full)
-                    why = _passes(figs, MAX_SHARE)
+                    why = criteria.fails(figs, criteria.max_share)
                     if why:
                         rec["dropped"] = f"exhaustive: {why}"
                     elif suite == "test":
@@ -141,13 +158,14 @@ def select_all(cache: Path, workers: int = 2, suites: Sequence[str] = tuple(SUIT
     return out
 
 
-def chosen(cache: Path, suite: str) -> list[tuple[Maze, Site]]:
-    """The mazes (and sites) of ``suite`` that ``suites.json`` records as taken."""
+def taken(cache: Path, suite: str) -> list[dict[str, Any]]:
+    """The records of the candidates ``suites.json`` lists as taken into ``suite``, with their kind and seed."""
     records = json.loads((cache / "suites.json").read_text())[suite]
     kinds, first, _ = SUITES[suite]
-    out = []
-    for i, rec in enumerate(records):
-        if rec.get("taken"):
-            maze, site = candidate(kinds[i % len(kinds)], first + i)
-            out.append((maze, site))
-    return out
+    return [{**rec, "kind": kinds[i % len(kinds)], "seed": first + i} for i, rec in enumerate(records)
+            if rec.get("taken")]
+
+
+def chosen(cache: Path, suite: str) -> list[tuple[Maze, Site]]:
+    """The mazes (and sites) of ``suite``, in the order they were taken."""
+    return [candidate(rec["kind"], rec["seed"]) for rec in taken(cache, suite)]

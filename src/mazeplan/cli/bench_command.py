@@ -16,7 +16,8 @@ from mazeplan.cli.parser import defer
 SUITES: dict[str, str] = {
     "solvers": "mazeplan.bench.solvers",
     "batch": "mazeplan.bench.batching",
-    "tuner": "mazeplan.tune.bench_suite",
+    "tuner": "mazeplan.bench.tuner",
+    "tuner-ask": "mazeplan.bench.tuner_ask",
 }
 
 

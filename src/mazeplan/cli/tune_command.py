@@ -1,4 +1,4 @@
-"""``mazeplan tune``, ``mazeplan tune-train``, ``mazeplan study show`` and ``mazeplan bench-tuner``."""
+"""``mazeplan tune``, ``mazeplan tune-train`` and ``mazeplan study show``."""
 
 from __future__ import annotations
 
@@ -54,22 +54,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     show.add_argument("--json", action="store_true", help="print JSON")
     show.set_defaults(handler=study_show)
 
-    b = sub.add_parser("bench-tuner", help="the tuner benchmark: speedup of each strategy over random search")
-    add_bench_arguments(b)
-    b.set_defaults(handler=bench_tuner)
-
-
-def add_bench_arguments(b: argparse.ArgumentParser) -> None:
-    """The tuner benchmark's options (``bench-tuner`` and ``bench tuner``)."""
-    b.add_argument("--seeds", type=int, default=20, help="seeds per strategy and maze (default 20)")
-    b.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
-    b.add_argument("--cache", default="benchmarks/tuner", help="ground-truth cache folder, read and "
-                   "written (default benchmarks/tuner, relative to the current folder)")
-    b.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON, PNG curves beside it "
-                   "(default benchmarks/results/tuner.json, relative to the current folder)")
-    b.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
-    b.add_argument("--write-record", metavar="PATH", help="also save the compact record (summary and curves, "
-                   "what 'mazeplan paper --quick' shows) there")
 
 
 def _load_scenario_data(path: str | None) -> dict[str, Any] | None:
@@ -244,18 +228,4 @@ def study_show(args: argparse.Namespace) -> int:
         widths = [max(len(r[c]) for r in [header, *rows]) for c in range(len(header))]
         for r in [header, *rows]:
             print("  " + "  ".join(x.rjust(w) for x, w in zip(r, widths)))
-    return 0
-
-
-def bench_tuner(args: argparse.Namespace) -> int:
-    """Run the tuner benchmark and print its table."""
-    from mazeplan.tune.benchmark import markdown_table, run_benchmark
-
-    _check_positive("--seeds", args.seeds)
-    _check_positive("--workers", args.workers)
-    result = run_benchmark(Path(args.cache), Path(args.out), seeds=args.seeds, workers=args.workers,
-                           model_out=Path(args.write_model) if args.write_model else None,
-                           record_out=Path(args.write_record) if args.write_record else None)
-    print(markdown_table(result))
-    print(f"wrote {args.out} in {result['seconds']} s")
     return 0

@@ -11,8 +11,9 @@ from mazeplan.experiments.numbers import fmt
 from mazeplan.experiments.policies import TABLE_GAMMAS
 from mazeplan.experiments.report import Section, Table
 from mazeplan.rewards import RewardPolicy
-from mazeplan.scenario import SUCCESS_TOL, Scenario
 from mazeplan.tune import default_space
+from mazeplan.tune.outcome import SUCCESS_TOL
+from mazeplan.tune.scenario import Scenario
 
 #: The one rule for "best" in this report (Figure 9's winners, the agreement section).
 BEST_RULE = (f"highest success probability (in steps of {SUCCESS_TOL:g}), then lowest expected true cost, then "

@@ -18,7 +18,8 @@ CACHE = Path("benchmarks/tuner")
 
 
 def _benchmark(config: PaperConfig) -> tuple[dict[str, Any], str]:
-    from mazeplan.tune.benchmark import RECORD_FILE, load_record, record, run_benchmark
+    from mazeplan.bench.tuner import run_benchmark
+    from mazeplan.bench.tuner_report import RECORD_FILE, load_record, record
 
     if config.rerun_tuner_benchmark:
         with tempfile.TemporaryDirectory() as tmp:
@@ -41,7 +42,7 @@ def speedup(config: PaperConfig) -> Section:
     """The speedup table with the paper's figures beside ours, and the anytime curves."""
     result, source = _benchmark(config)
     s_all = result["summary"]["speedup"]
-    n_test = len(s_all["test"]["ordinal_vs_random"]["0.01"]["per_maze"])
+    n_test = len(result["test"])
     for group in s_all.values():
         if "grid_vs_random" in group:
             group["ordinal_vs_grid"] = _ratio(group["ordinal_vs_random"], group["grid_vs_random"])
@@ -52,15 +53,18 @@ def speedup(config: PaperConfig) -> Section:
                 f"an exhaustive ground truth ({result['space_points']} design points per maze). Source: {source}. "
                 f"The paper reports {PAPER_MEAN}x on average and {PAPER_PEAK}x at peak over heuristics; the oracle "
                 "row is a strategy whose first evaluation always hits the target, the most any strategy can get here.")
-    table = Table(["mazes", "comparison", "eps", "geometric mean", "peak", "worst", "paper mean", "paper peak"], [],
-                  "Speedup at each target")
+    table = Table(["mazes", "comparison", "eps", "geometric mean", "peak", "worst", "wall-clock geometric mean",
+                   "wall-clock peak", "paper mean", "paper peak"], [], "Speedup at each target (evaluations, and "
+                  "wall-clock seconds with everything the tuner does included)")
+    seconds = result["summary"].get("speedup_seconds", {})
     for group in ("test", "ood"):
         for name, by_eps in s_all[group].items():
             if not any(k in name for k in ("ordinal", "oracle")):
                 continue
             for eps, v in by_eps.items():
+                w = seconds.get(group, {}).get(name, {}).get(eps)
                 table.rows.append([group, name.replace("_", " "), float(eps), v["geomean"], v["peak"], v["worst"],
-                                   PAPER_MEAN, PAPER_PEAK])
+                                   w["geomean"] if w else "", w["peak"] if w else "", PAPER_MEAN, PAPER_PEAK])
     s.tables.append(table)
     test, ood = result["test"], result["ood"]
     for what, caption in (("evals", "Best-so-far regret against evaluations (median and quartiles over seeds)"),

@@ -94,7 +94,7 @@ def study_html(result: Any, n: int = 12) -> str:
 
     Example:
         >>> from mazeplan import parse_text
-        >>> from mazeplan.scenario import Scenario
+        >>> from mazeplan.tune.scenario import Scenario
         >>> from mazeplan.tune.space import DesignSpace, Knob
         >>> from mazeplan.tune.strategies import GridSearch
         >>> from mazeplan.tune.study import Study

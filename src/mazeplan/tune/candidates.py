@@ -14,7 +14,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
+from mazeplan.errors import MazeplanError
 from mazeplan.tune.features import design_terms
 from mazeplan.tune.model import TunerModel
 from mazeplan.tune.scenario import Scenario
@@ -28,7 +30,7 @@ class Candidates:
     Attributes:
         space: The space the points belong to.
         values: Knob values per point, in ``space.names`` order.  # [N, K]
-        levels: Knob encodings on [0, 1] (which knobs two points share).  # [N, K] float32
+        levels: Codes of the knob values (which knobs two points share).  # [N, K] int16
         terms: Design terms ``D`` of the model's encoding.  # [N, F] float32
         mean: Column means of ``D``.  # [F]
         cov: Covariance of ``D``'s columns.  # [F, F]
@@ -49,6 +51,16 @@ class Candidates:
     def point(self, i: int) -> Point:
         """Candidate ``i`` as a point."""
         return dict(zip(self.space.names, (float(v) for v in self.values[i])))
+
+    def index(self, point: Point) -> int | None:
+        """The candidate equal to ``point``, or None (a point of a discrete space is its own index)."""
+        if self.space.discrete:
+            try:
+                return self.space.index_of(point)
+            except MazeplanError:
+                return None
+        hit = np.flatnonzero((self.values == self.space.values([point])).all(axis=1))
+        return int(hit[0]) if hit.size else None
 
     def scores(self, weights: np.ndarray) -> np.ndarray:
         """``D @ weights`` for every candidate.  # [N] float32"""
@@ -80,10 +92,11 @@ def build_candidates(space: DesignSpace, model: TunerModel, scenario: Scenario, 
     else:
         rng = np.random.default_rng([seed, 7])
         values = space.values([space.sample(rng) for _ in range(pool)])
-    u = model.encode_values(space, values, scenario)
-    terms = design_terms(u, model.pairs)
-    mean = terms.mean(axis=0)
-    centred = terms - mean
-    cov = centred.T @ centred / max(1, len(terms))
-    return Candidates(space, values, space.encode_values(values).astype(np.float32),
-                      np.ascontiguousarray(terms, dtype=np.float32), mean, cov)
+    with threadpool_limits(1):  # one core: on a busy machine threaded BLAS made this 200x slower
+        u = model.encode_values(space, values, scenario)
+        terms = design_terms(u, model.pairs)
+        mean = terms.mean(axis=0)
+        centred = terms - mean
+        cov = centred.T @ centred / max(1, len(terms))
+    codes = np.stack([np.unique(values[:, k], return_inverse=True)[1] for k in range(values.shape[1])], axis=1)
+    return Candidates(space, values, codes.astype(np.int16), np.ascontiguousarray(terms, dtype=np.float32), mean, cov)

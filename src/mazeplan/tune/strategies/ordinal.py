@@ -69,10 +69,9 @@ class OrdinalSearch(Strategy):
             raise MazeplanError(f"the model was trained on knobs {list(model.space.names)}, "
                                 f"the space has {list(space.names)}")
         self.candidates: Candidates = build_candidates(space, model, self.scenario, self.pool, seed)
-        self._index = {space.key(self.candidates.point(i)): i for i in range(self.candidates.size)}
         w = model.design_weights(maze)
         self._w_global = w / (self.candidates.spread(w)[1] or 1.0)  # standardised global score
-        self._scores = self.candidates.scores(self._w_global)
+        self._weights = self._w_global  # the blend of global and per-maze scores, as one weight vector
         n = self.candidates.size
         self._bonus = np.full(n, self.diversity * min(3, len(space.knobs)), dtype=np.float32)
         self._near = np.full(n, len(space.knobs), dtype=np.int64)  # knobs differing from the closest evaluated point
@@ -90,9 +89,9 @@ class OrdinalSearch(Strategy):
         return batch[0] if batch else None
 
     def ask_batch(self, n: int) -> list[Point]:
-        """The next ``n`` proposals: one scoring of every candidate (after a refit, if one is due)."""
+        """The next ``n`` proposals: every candidate scored by one product (after a refit, if one is due)."""
         self._update()
-        ranked = np.where(self._open, self._scores + self._bonus, -np.inf)
+        ranked = np.where(self._open, self.candidates.scores(self._weights) + self._bonus, -np.inf)
         out: list[Point] = []
         while len(out) < n and self._open.any():
             coin = np.random.default_rng([self.seed, self._asked, 11])
@@ -111,15 +110,16 @@ class OrdinalSearch(Strategy):
         return out
 
     def tell(self, point: Point, outcome: Outcome) -> None:
-        i = self._index.get(self.space.key(point))
+        i = self.candidates.index(point)
         if i is None:
             return
         self._open[i] = False
         if self.diversity:
             levels = self.candidates.levels
             differ = (levels != levels[i][None, :]).sum(axis=1)
-            np.minimum(self._near, differ, out=self._near)
-            self._bonus = (self.diversity * np.minimum(self._near, 3)).astype(np.float32)
+            closer = np.flatnonzero(differ < self._near)
+            self._near[closer] = differ[closer]
+            self._bonus[closer] = self.diversity * np.minimum(differ[closer], 3)
         self._seen.append(i)
         self._outcomes.append(outcome)
 
@@ -143,4 +143,4 @@ class OrdinalSearch(Strategy):
         w_local = local.coef_[0] * self._w_global + local.coef_[1:]  # its score as one product with D
         w_local = w_local / (self.candidates.spread(w_local)[1] or 1.0)
         weight = n / (n + 2.0 * self.refit_after)
-        self._scores = self.candidates.scores((1.0 - weight) * self._w_global + weight * w_local)
+        self._weights = (1.0 - weight) * self._w_global + weight * w_local

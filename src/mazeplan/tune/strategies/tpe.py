@@ -52,7 +52,8 @@ class OptunaSearch(Strategy):
 
 
 class TPESearch(OptunaSearch):
-    """Tree-structured Parzen estimator (``optuna.samplers.TPESampler(seed=seed)``)."""
+    """Tree-structured Parzen estimator (``optuna.samplers.TPESampler(seed=seed, constant_liar=True)``: the
+    points of a batch asked before any is told are kept apart)."""
 
     name = "tpe"
 
@@ -60,9 +61,13 @@ class TPESearch(OptunaSearch):
         self.n_startup_trials = n_startup_trials
 
     def sampler(self, seed: int) -> Any:
+        import warnings
+
         import optuna
 
-        return optuna.samplers.TPESampler(seed=seed, n_startup_trials=self.n_startup_trials)
+        with warnings.catch_warnings():  # constant_liar is marked experimental
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            return optuna.samplers.TPESampler(seed=seed, n_startup_trials=self.n_startup_trials, constant_liar=True)
 
 
 class QMCSearch(OptunaSearch):
@@ -72,6 +77,11 @@ class QMCSearch(OptunaSearch):
     name = "qmc"
 
     def sampler(self, seed: int) -> Any:
+        import warnings
+
         import optuna
 
-        return optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=seed, warn_independent_sampling=False)
+        with warnings.catch_warnings():  # "QMCSampler is experimental": stable since Optuna 3.0 in what is used here
+            warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+            return optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=seed,
+                                              warn_independent_sampling=False)
