@@ -32,10 +32,10 @@ class PaperConfig:
     simple_shape: tuple[int, int] = (21, 41)
     complex_shape: tuple[int, int] = (40, 40)
     gammas: tuple[float, ...] = (0.5, 0.7, 0.9, 0.95, 0.99, 0.995, 0.999)
-    low_gamma: float = 0.55
-    high_gamma: float = 0.95
+    low_gamma: float = 0.95
+    high_gamma: float = 0.995
     study_mazes: int = 8
-    study_shape: tuple[int, int] = (31, 31)
+    study_shape: tuple[int, int] = (48, 48)
     top_policies: int = 12
     tuner_seeds: int = 20
     tuner_budget: int = 120
@@ -48,5 +48,5 @@ class PaperConfig:
     def quick(cls, seed: int = 0) -> PaperConfig:
         """Small mazes and budgets: minutes on 2 cores."""
         return cls(seed=seed, simple_shape=(11, 21), complex_shape=(20, 20), gammas=(0.5, 0.9, 0.95, 0.99, 0.999),
-                   study_shape=(21, 21), tuner_seeds=5, tuner_budget=40,
+                   tuner_seeds=5, tuner_budget=40,
                    rerun_tuner_benchmark=False, seeds=5, repeats=5, quick_mode=True)

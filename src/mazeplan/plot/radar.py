@@ -43,20 +43,36 @@ def radar_data(labels: Sequence[str], series: Mapping[str, Sequence[float]]) -> 
     return RadarData(tuple(labels), np.r_[angles, angles[:1]], closed)
 
 
-def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "") -> Axes:
-    """Draw the polygons on polar axes (created if ``ax`` is None)."""
+#: Line style and marker of each series in turn: apart by shape as well as colour, so that a
+#: polygon lying on another still shows.
+SERIES_STYLES: tuple[tuple[str, str, str], ...] = (("#1f77b4", "--", "o"), ("#d62728", "-", "s"),
+                                                  ("#2ca02c", ":", "^"), ("#9467bd", "-.", "D"))
+
+
+def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "",
+               limits: tuple[float, float] | None = None, legend: bool = True) -> Axes:
+    """Draw the polygons on polar axes (created if ``ax`` is None), the radius spanning ``limits``
+    (default: the data's range with a margin, so negative values plot too)."""
     if ax is None:
         ax = Figure(figsize=(4.5, 4.5)).add_subplot(projection="polar")
     ax.set_theta_offset(np.pi / 2)  # type: ignore[attr-defined]
     ax.set_theta_direction(-1)  # type: ignore[attr-defined]
-    for name, values in data.series.items():
-        ax.plot(data.angles, values, lw=1.2, label=name)
-        ax.fill(data.angles, values, alpha=0.1)
+    if limits is None and data.series:
+        lo = min(float(v.min()) for v in data.series.values())
+        hi = max(float(v.max()) for v in data.series.values())
+        pad = 0.1 * (hi - lo) or 1.0
+        limits = (lo - pad, hi + pad)
+    for k, (name, values) in enumerate(data.series.items()):
+        color, style, marker = SERIES_STYLES[k % len(SERIES_STYLES)]
+        ax.plot(data.angles, values, lw=1.6, ls=style, marker=marker, ms=4, color=color, label=name)
+        ax.fill(data.angles, values, alpha=0.04, color=color)
+    if limits is not None:
+        ax.set_ylim(*limits)
     ax.set_xticks(data.angles[:-1])
-    ax.set_xticklabels(data.labels, fontsize=7)
-    ax.tick_params(axis="y", labelsize=6)
+    ax.set_xticklabels(data.labels, fontsize=8)
+    ax.tick_params(axis="y", labelsize=7)
     if title:
-        ax.set_title(title, fontsize=9)
-    if data.series:
-        ax.legend(fontsize=6, loc="upper right", bbox_to_anchor=(1.3, 1.1))
+        ax.set_title(title, fontsize=10)
+    if legend and data.series:
+        ax.legend(fontsize=7, loc="upper right", bbox_to_anchor=(1.3, 1.1))
     return ax
