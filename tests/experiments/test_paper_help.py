@@ -8,7 +8,8 @@ import sys
 import pytest
 
 
-@pytest.mark.parametrize("command", [["paper"], ["bench", "solvers"], ["bench", "batch"], ["bench", "tuner"]])
+@pytest.mark.parametrize("command", [["paper"], ["bench", "solvers"], ["bench", "batch"], ["bench", "tuner"],
+                                     ["bench", "tuner-ask"]])
 def test_default_output_folders_are_named_in_help(command, tmp_path):
     run = subprocess.run([sys.executable, "-m", "mazeplan.cli", *command, "--help"], cwd=tmp_path,
                          capture_output=True, text=True, timeout=120)

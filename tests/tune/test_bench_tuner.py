@@ -8,7 +8,7 @@ import pytest
 from mazeplan import MazeplanError
 from mazeplan.bench.tuner_report import markdown_table, per_maze_table
 from mazeplan.bench.tuner_runs import oracle, run_one, summarise
-from mazeplan.bench.tuner_select import Criteria, difficulty, select_suite, table_path
+from mazeplan.bench.tuner_select import Criteria, difficulty, select_suite, table_path, wins
 from mazeplan.bench.tuner_suites import SITE_BUMP, SITE_SLACK, SITE_SLIP, Site, candidate
 from mazeplan.bench.tuner_truth import CHUNK, LookupEvaluator, Table, evaluate_table
 from mazeplan.distances import bfs_distances, shortest_steps
@@ -54,9 +54,11 @@ def test_candidates_are_seeded_with_a_site_and_a_deadline():
     sc = site.scenario(maze)
     assert sc.horizon == int(np.ceil(site.slack * shortest_steps(maze)))
     assert sc.true_dynamics.slip_model == "uniform" and sc.reference.penalty["speed_bump"] == -site.bump
-    for kind in ("rooms", "multi_modal"):
-        m, _ = candidate(kind, 3000)
-        assert m.shape == (48, 48) and m.name.startswith(kind)
+    for kind, seed in (("braided", 2002), ("rooms", 3000), ("multi_modal", 3001)):
+        m, s = candidate(kind, seed)
+        again, _ = candidate(kind, seed)
+        assert m.shape == (48, 48) and m.name.startswith(kind) and np.array_equal(m.terrain, again.terrain)
+        assert bfs_distances(m, m.start)[m.goal] > 0 and s.scenario(m).horizon >= shortest_steps(m)  # solvable
 
 
 def outcome(sp, cost):
@@ -74,6 +76,22 @@ def test_difficulty_figures_of_a_known_table():
     # within 1 % of the best (cost 100, success 1): 100, 100.5, 100.8 (success within 1e-3), 100 again
     assert fig["share_1pct"] == 4 / 8 and fig["share_0"] == 2 / 8
     assert fig["distinct"] == 6 and fig["best_success"] == 1.0 and fig["failed"] == 2 / 8
+
+
+def test_difficulty_figures_of_a_small_maze_are_what_its_outcomes_give():
+    maze, site = tiny("braided", 5)
+    table = evaluate_table(site.scenario(maze), SPACE)
+    ev = PointEvaluator(site.scenario(maze), SPACE)
+    outs = [ev(p) for p in SPACE.points()]  # evaluated one by one, not from the table
+    top = max(o.success_probability for o in outs)  # the best: within 1e-3 of the top success, then cheapest
+    best = min((o for o in outs if o.success_probability >= top - 1e-3), key=lambda o: o.expected_true_cost)
+    near = [o.success_probability >= best.success_probability - 1e-3
+            and o.expected_true_cost <= 1.01 * best.expected_true_cost for o in outs]
+    fig = difficulty(table)
+    assert fig["share_1pct"] == round(sum(near) / len(outs), 5) and 0 < sum(near) < len(outs)
+    assert fig["distinct"] == len({(f"{o.success_probability:.6g}", f"{o.expected_true_cost:.6g}") for o in outs})
+    assert fig["best_success"] == pytest.approx(best.success_probability, abs=1e-3)
+    assert wins(table).tolist() == near
 
 
 def test_ground_truth_table_is_what_evaluating_each_point_gives(maze):

@@ -5,6 +5,7 @@ import sqlite3
 import pytest
 
 from mazeplan.cli import main
+from mazeplan.tune.space import default_space
 
 SMALL = "S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG\n"
 OTHER = "S..b.....\n.#.#.##o.\n.o..b....\n.#.##.#b.\n..o.....G\n"
@@ -69,6 +70,7 @@ def test_a_budget_beyond_the_design_space_is_noted(tmp_path, mazes, capsys):
         db.execute("CREATE TABLE notes (x)")
     assert main(["tune", mazes[0], "--budget", "100000", "--store", str(foreign), "--workers", "1"]) == 2
     note, error = capsys.readouterr().err.splitlines()
-    assert note == ("mazeplan: note: --budget 100000 is more than the 5600 points of the design space; each study "
-                    "stops after at most 5600 evaluations")
+    size = default_space().size
+    assert note == (f"mazeplan: note: --budget 100000 is more than the {size} points of the design space; each study "
+                    f"stops after at most {size} evaluations")
     assert error.startswith("mazeplan: error: ") and "not a mazeplan study store" in error

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from mazeplan.bench.tuner_report import RECORD_FORMAT, load_record, record
+from mazeplan.bench.tuner_report import RECORD_FORMAT, load_record, record, slim
 from mazeplan.errors import MazeplanError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -60,3 +60,22 @@ def test_paper_quick_runs_outside_the_repository(tmp_path):
     speedup = json.loads((tmp_path / "report" / "data" / "speedup.json").read_text())
     assert "package" in speedup["source"]
     assert (tmp_path / "report" / "report.html").is_file()
+
+
+def test_a_slim_result_keeps_what_the_record_and_the_plots_read():
+    runs = [{"evals": {"0.01": 3}, "seconds": {"0.01": 0.03}, "regret": [1.0, 0.5, 0.0], "times": [0.01, 0.02, 0.03]}]
+    result = {"command": "x", "summary": {"s": 1}, "test": ["m"], "ood": [], "per_maze": [{"maze": "m", "runs": {
+        "random": [dict(r) for r in runs]}}]}
+    full = record(json.loads(json.dumps(result)))
+    slim(result)
+    assert result["per_maze"][0]["runs"]["random"] == [{"evals": {"0.01": 3}, "seconds": {"0.01": 0.03}}]
+    assert record(result) == full and slim(result) == result  # slimming twice changes nothing
+
+
+def test_ask_speed_suite_times_every_step():
+    from mazeplan.bench.tuner_ask import space_of, time_space
+
+    assert space_of("5600").size == 5600 and space_of("100000").size == 100000
+    row = time_space("5600", repeat=2)
+    assert row["candidates"] == 5600
+    assert all(row[k]["median_ms"] > 0 for k in ("start", "ask_batch_8", "ask_with_refit", "tell"))

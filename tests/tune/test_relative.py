@@ -3,20 +3,18 @@
 import numpy as np
 import pytest
 
-from mazeplan import MazeplanError, parse_text
+from mazeplan import MazeplanError
 from mazeplan.rewards import RewardPolicy
 from mazeplan.tune.engines import InlineEngine, LocalEngine
 from mazeplan.tune.features import CONTEXT_NAMES, context_features
-from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
+from mazeplan.tune.model import TunerModel
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.ranking import ranking_pairs, regret_levels
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.strategies.base import Strategy
-from mazeplan.tune.study import PointEvaluator, Study
-
-OTHER = "S..b....\n.#.#.##.\n.o..b...\n.#o#.#b.\n...b..oG"
+from mazeplan.tune.study import Study
 
 
 def out(sp, cost):
@@ -49,23 +47,6 @@ def test_regret_levels_only_compare_what_matters():
     pairs = {tuple(p) for p in ranking_pairs(y, np.zeros(len(y), int))}
     assert (3, 4) not in pairs and (4, 3) not in pairs and (5, 6) not in pairs and (0, 2) in pairs
     assert regret_levels([out(0.0, 1.0)]).tolist() == [0]
-
-
-@pytest.fixture(scope="module")
-def relative_model():
-    from tests.tune.conftest import MAZE_TEXT
-
-    from mazeplan.tune.space import DesignSpace, Knob
-
-    space = DesignSpace([Knob("penalty.speed_bump", (0.0, -2.0, -8.0)), Knob("penalty.oil", (0.0, -4.0)),
-                         Knob("gamma", (0.5, 0.9, 0.99)), Knob("slip.oil", (0.0, 0.3))])
-    data = []
-    for text in (MAZE_TEXT, OTHER):
-        m = parse_text(text)
-        sc = Scenario.default(m)
-        points = list(space.points())
-        data.append(TrainingMaze(m, points, [PointEvaluator(sc, space)(p) for p in points], sc))
-    return train_model(data, space, cs=(1.0,))
 
 
 def test_relative_model_round_trips_and_needs_the_scenario(tmp_path, relative_model, maze):

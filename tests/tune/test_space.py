@@ -6,8 +6,8 @@ from mazeplan.tune.space import DesignSpace, Knob, default_space
 
 def test_default_space_covers_the_papers_knobs():
     space = default_space()
-    assert space.size == 5600
-    assert {"penalty.speed_bump", "penalty.oil", "step", "goal", "gamma", "theta"} <= set(space.names)
+    assert space.size == 3 * 3 * 10 * 5 * 8 * 3 == 10800
+    assert set(space.names) == {"goal", "wall_bump", "penalty.speed_bump", "penalty.oil", "gamma", "slip.oil"}
     gammas = dict(zip(space.names, space.knobs))["gamma"].levels
     assert min(gammas) == 0.5 and max(gammas) == 0.999
 

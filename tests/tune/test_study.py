@@ -20,10 +20,11 @@ def designs(result):
     return [t.point for t in result.trials]
 
 
-@pytest.mark.parametrize("name", ["random", "tpe", "grid"])
-def test_resume_after_kill_loses_nothing(tmp_path, maze, small_space, name):
+@pytest.mark.parametrize("name, batch", [("random", 2), ("tpe", 2), ("grid", 2), ("random", 8), ("tpe", 8)])
+def test_resume_after_kill_loses_nothing(tmp_path, maze, small_space, name, batch):
+    # killed at trial 6, inside a batch (its 7th point of 8, or the 1st of the 4th batch of 2): 0-6 are stored
     store = str(tmp_path / "s.db")
-    full = Study(Scenario.default(maze), small_space, make_strategy(name), seed=3, batch=2).run(budget=14)
+    full = Study(Scenario.default(maze), small_space, make_strategy(name), seed=3, batch=batch).run(budget=14)
     script = textwrap.dedent(f"""
         import os, signal
         from mazeplan import parse_text
@@ -37,14 +38,14 @@ def test_resume_after_kill_loses_nothing(tmp_path, maze, small_space, name):
             if trial.number == 6:
                 os.kill(os.getpid(), signal.SIGKILL)
         Study(Scenario.default(parse_text({maze_text()!r})), space, make_strategy({name!r}), seed=3,
-              store={store!r}, batch=2).run(budget=14, on_trial=crash)
+              store={store!r}, batch={batch}).run(budget=14, on_trial=crash)
     """)
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
     assert proc.returncode == -signal.SIGKILL, proc.stderr
     with sqlite3.connect(store) as db:
         kept = db.execute("SELECT COUNT(*) FROM trials").fetchone()[0]
     assert kept == 7  # trials 0..6 each committed before the kill; the rest never ran
-    resumed = Study(Scenario.default(maze), small_space, make_strategy(name), seed=3, store=store, batch=2)
+    resumed = Study(Scenario.default(maze), small_space, make_strategy(name), seed=3, store=store, batch=batch)
     result = resumed.run(budget=14)
     resumed.close()
     assert result.resumed == 7

@@ -47,8 +47,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seeds", type=int, default=20, help="seeds per strategy and maze (default 20)")
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
     p.add_argument("--strategies", nargs="+", default=list(STRATEGIES), help=f"default: {' '.join(STRATEGIES)}")
-    p.add_argument("--cache", default="benchmarks/tuner", help="ground-truth cache folder")
-    p.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON (tables and curves beside it)")
+    p.add_argument("--cache", default="benchmarks/tuner", help="ground-truth cache folder, read and written "
+                   "(default benchmarks/tuner, relative to the current folder)")
+    p.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON, tables and curves beside it "
+                   "(default benchmarks/results/tuner.json, relative to the current folder)")
     p.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
     p.add_argument("--write-record", metavar="PATH", help="also save the compact record (summary and curves, "
                    "what 'mazeplan paper --quick' shows) there")

@@ -39,7 +39,8 @@ def space_of(name: str) -> DesignSpace:
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The suite's options."""
     p.add_argument("--repeat", type=int, default=30, help="timed calls of each step (default 30)")
-    p.add_argument("--out", default="benchmarks/results/tuner_ask.json", help="result JSON (a .md table beside it)")
+    p.add_argument("--out", default="benchmarks/results/tuner_ask.json", help="result JSON, a .md table beside it "
+                   "(default benchmarks/results/tuner_ask.json, relative to the current folder)")
 
 
 def _stats(xs: list[float]) -> dict[str, float]:
@@ -96,8 +97,10 @@ def run(args: argparse.Namespace) -> int:
                      f"{r['ask_batch_8']['max_ms']} | {r['ask_with_refit']['median_ms']} | {r['tell']['median_ms']} |")
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps({"command": f"mazeplan bench tuner-ask --repeat {args.repeat}", "rows": rows},
-                              indent=1) + "\n")
+    from mazeplan.provenance import source_commit
+
+    out.write_text(json.dumps({"command": f"mazeplan bench tuner-ask --repeat {args.repeat}",
+                               "commit": source_commit(), "rows": rows}, indent=1) + "\n")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
