@@ -37,7 +37,7 @@ def state_ids(n_states: int, size: int) -> np.ndarray:
     return np.full(size, -1, dtype=np.int32 if n_states < 2**31 - 1 else np.int64)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def tarjan(indptr, succ, prob, reward, gamma, values, policy, k, row_ok, inside, roots, n_actions,  # type: ignore[no-untyped-def]
            dense_max, local, matrix, rhs, profile):
     """Tarjan's strongly connected components (iterative, roots tried in ``roots`` order) of a graph on
@@ -158,7 +158,7 @@ def _single(indptr, succ, prob, reward, g, values, policy, k, s, n_actions):  # 
     return -np.inf if denom <= _SURE_LOOP else (reward[s, a, k] + g * acc) / denom
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, lo, hi, local, matrix,  # type: ignore[no-untyped-def]
                     rhs, profile):
     """Exact values of one block whose successors outside it are known: closed form for one
@@ -258,7 +258,7 @@ def _skyline_solve(matrix, rhs, n, profile):  # type: ignore[no-untyped-def]
         b[i] = acc / matrix[i, i]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, local):  # type: ignore[no-untyped-def]
     """The linear system (I - gamma P_BB) v_B = r_B + gamma P_B,out v_out of column ``k``'s policy
     on the block ``states`` (local numbering = position in ``states``), as CSR arrays.

@@ -22,7 +22,7 @@ from mazeplan.jitcache import njit
 _SURE_LOOP = 1e-12
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, order, block_ptr, tol,  # type: ignore[no-untyped-def]
                  max_sweeps, solved, live, residuals, backups, sweeps):
     """Gauss-Seidel sweeps, block by block, alternating forward and backward within a block.
@@ -122,7 +122,7 @@ def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, orde
     return ok
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _sweep_one(indptr, succ, prob, reward, g, values, policy, greedy, order, block_ptr, tol, max_sweeps,  # type: ignore[no-untyped-def]
                solved, residuals, backups, sweeps):
     """:func:`sweep_blocks` for one column."""
@@ -250,7 +250,7 @@ def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, t
                         break
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  # type: ignore[no-untyped-def]
     """Exact values of a deterministic policy on deterministic dynamics: one pass over its graph.
 

@@ -12,7 +12,7 @@ import numpy as np
 from mazeplan.jitcache import njit
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def union_pattern(indptr, succ, states, local, n_actions):  # type: ignore[no-untyped-def]
     """(rows, cols) of the union pattern, duplicates included (local numbering).  # [m], [m]"""
     m = states.shape[0]
@@ -36,7 +36,7 @@ def union_pattern(indptr, succ, states, local, n_actions):  # type: ignore[no-un
     return rows[:pos], cols[:pos]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def scatter(ptr, idx, vals, pattern_ptr, pattern_idx, data):  # type: ignore[no-untyped-def]
     """Add the CSR entries (``ptr``, ``idx``, ``vals``: a policy's rows, duplicates allowed) into
     ``data`` on the pattern (``pattern_ptr``, sorted ``pattern_idx``) that holds them."""

@@ -13,7 +13,7 @@ import numpy as np
 from mazeplan.jitcache import njit
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def incoming(indptr, succ, rows, ptr):  # type: ignore[no-untyped-def]
     """Reverse adjacency: for each state t, the rows ``s * A + a`` with t among their outcomes
     (a row listing t twice appears twice), written to ``rows`` [nnz]; ``ptr`` [S + 1] (zeros
@@ -31,7 +31,7 @@ def incoming(indptr, succ, rows, ptr):  # type: ignore[no-untyped-def]
             fill[t] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def upstream(in_ptr, in_rows, policy, k, inside, changed, n_actions, mark):  # type: ignore[no-untyped-def]
     """The ``inside`` states whose policy graph (column ``k``) leads to a state of ``changed``,
     those included, in ascending order. ``mark`` is [S] bool scratch, all False (left so)."""
@@ -51,7 +51,7 @@ def upstream(in_ptr, in_rows, policy, k, inside, changed, n_actions, mark):  # t
     return _collect(mark, n)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def touching(in_ptr, in_rows, inside, states, n_actions, mark):  # type: ignore[no-untyped-def]
     """The ``inside`` states that are in ``states`` or have an outcome (of any action) in it, in
     ascending order: those whose Q-values change when the values of ``states`` do. ``mark`` as
@@ -76,7 +76,7 @@ def _add(s, inside, mark, found, n):  # type: ignore[no-untyped-def]
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _collect(mark, n):  # type: ignore[no-untyped-def]
     """The ``n`` marked states in ascending order, unmarked (a scan: cheaper than sorting)."""
     out = np.empty(n, dtype=np.int64)
@@ -89,7 +89,7 @@ def _collect(mark, n):  # type: ignore[no-untyped-def]
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def moves_to(in_ptr, in_rows, targets, n_actions):  # type: ignore[no-untyped-def]
     """Fewest moves from each state to one of ``targets`` along outcomes of any action (a
     breadth-first search backwards), -1 where there is none.  # [S] int64"""

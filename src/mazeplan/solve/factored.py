@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.solve import _blocks, _pattern, _threads
+from mazeplan.solve import _blocks, _pattern
 
 #: Below this many states SuperLU is used even where Pardiso is installed (its analysis costs
 #: about 3 microseconds per state, once; a factorization by either is milliseconds here).
@@ -186,12 +186,13 @@ class FactoredPolicies:
 
 
 def _pardiso_solver(matrix: Any) -> Any:
-    """A Pardiso solver (real nonsymmetric) with ``matrix``'s pattern analysed, on the threads of
-    :func:`~mazeplan.solve._threads.count`."""
+    """A Pardiso solver (real nonsymmetric) with ``matrix``'s pattern analysed, on one thread:
+    measured on ``512-slip-g0.99`` (2 cores), a whole solve took 3.3 s with one MKL thread and
+    4.1-4.5 s with two (its factorizations of 195,421 states do not split well)."""
     import ctypes
 
     solver = _import_pardiso().PyPardisoSolver(mtype=11)
-    solver.libmkl.MKL_Set_Num_Threads(ctypes.c_int(_threads.count()))
+    solver.libmkl.MKL_Set_Num_Threads(ctypes.c_int(1))
     solver._check_A(matrix)
     solver.set_phase(11)
     solver._call_pardiso(matrix, np.zeros((matrix.shape[0], 1)))
