@@ -199,6 +199,7 @@ class GridMDP:
         action, a slippery one the intended move plus its deflections. Successors and row starts
         are int32 (int64 past 2**31).
         """
+        kept = set(self.__dict__)
         s_count, a_count = self.n_states, self.n_actions
         terminal = np.zeros(s_count, dtype=bool)
         terminal[self.goal_state] = True
@@ -213,8 +214,12 @@ class GridMDP:
             prob_flat = np.ones(s_count * a_count)
         if indptr[-1] < 2**31 - 1:  # int32 row starts: 200 MB less at 4096 x 4096
             indptr = indptr.astype(np.int32)
-        return CompactMDP(indptr, succ_flat, prob_flat, self.expected_rewards(rewards), terminal,
-                          self.gamma if gamma is None else check_discount(gamma))
+        compact = CompactMDP(indptr, succ_flat, prob_flat, self.expected_rewards(rewards), terminal,
+                             self.gamma if gamma is None else check_discount(gamma))
+        for name in ("moves", "landing_terrain", "state_slip", "_into_goal"):
+            if name not in kept:  # the move tables built for it go with it (450 MB at 4096 x 4096)
+                self.__dict__.pop(name, None)
+        return compact
 
     def to_tabular(self):  # type: ignore[no-untyped-def]
         """This MDP as a :class:`~mazeplan.mdp.tabular.TabularMDP` (sparse transitions)."""

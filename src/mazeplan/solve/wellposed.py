@@ -65,8 +65,6 @@ def check_well_posed(mdp: CompactMDP, label: Callable[[int], object] | None = No
         return
     n_actions = mdp.n_actions
     reward = mdp.reward.reshape(-1)
-    counts = np.diff(mdp.indptr)
-    row_state = np.arange(reward.size) // n_actions
     may_stay = ~np.repeat(mdp.terminal, n_actions)
     candidates = np.flatnonzero(may_stay & (reward >= 0))
     if candidates.size == 0:
@@ -74,6 +72,9 @@ def check_well_posed(mdp: CompactMDP, label: Callable[[int], object] | None = No
     stays = _rows_without(mdp.indptr, mdp.succ, mdp.terminal, may_stay.copy())
     if not stays[candidates].any():
         return
+    # only now the O(S * A) integer arrays (1.2 GB at 4096 x 4096, the peak of a solve there)
+    counts = np.diff(mdp.indptr)
+    row_state = np.arange(reward.size) // n_actions
     # A class of two or more states never uses an action that surely stays put (its state would be a
     # class alone): such actions are checked on their own, and left out of the pairs.
     first = mdp.succ[np.minimum(mdp.indptr[:-1], max(mdp.succ.size - 1, 0))]
