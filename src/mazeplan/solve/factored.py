@@ -6,7 +6,7 @@ closed block of most of the states at every step, and factors it again each time
 
 - the sparsity pattern: every policy's rows lie inside the union over actions (zeros where the
   policy does not go), so a solver that separates analysis from factorization analyses it once
-  (Intel MKL Pardiso, the optional ``mazeplan[pardiso]`` extra: one analysis, then about 0.16 s
+  (Intel MKL Pardiso, the optional ``mazeplan[pardiso]`` extra: one analysis, then about 0.12-0.16 s
   per factorization of 195,421 states against 0.33 s for SuperLU, measured on ``512-slip-g0.99``);
 - most rows: late steps change the actions of a few states, k rows, and the Woodbury identity
   solves the new system with the last factorization and one solve with k + 1 right-hand sides,
@@ -34,8 +34,8 @@ PARDISO_MIN = 20_000
 
 #: The largest number of changed rows solved by a Woodbury update of the last factorization
 #: instead of a new one, per solver (measured on 195,421 states, one thread: a SuperLU
-#: factorization 0.33 s, a solve 16 ms; Pardiso 0.16-0.22 s and 35 ms; an update takes k + 2 solves).
-WOODBURY_MAX = {"superlu": 12, "pardiso": 4}
+#: factorization 0.33 s, a solve 16 ms; Pardiso 0.12-0.14 s and 9-20 ms; an update takes k + 2 solves).
+WOODBURY_MAX = {"superlu": 12, "pardiso": 6}
 
 
 def backend(n: int) -> str:
@@ -185,13 +185,23 @@ class FactoredPolicies:
         return x + correct(self._solve((rhs - matrix @ x)[:, None])[:, 0])
 
 
+#: Pardiso's settings (1-based, as its documentation numbers them; the others 0): our own values
+#: (1), nested dissection (METIS, 2), pivots perturbed below 1e-13 (13), and no scaling (11) or
+#: weighted matching (13), which an M-matrix with its dominant diagonal does not need. Measured on
+#: the 195,421 states of ``512-slip-g0.99``: the same fill and accuracy as the defaults, a solve
+#: 9-20 ms instead of 36 ms.
+PARDISO_IPARM = {1: 1, 2: 2, 10: 13, 11: 0, 13: 0}
+
+
 def _pardiso_solver(matrix: Any) -> Any:
-    """A Pardiso solver (real nonsymmetric) with ``matrix``'s pattern analysed, on one thread:
-    measured on ``512-slip-g0.99`` (2 cores), a whole solve took 3.3 s with one MKL thread and
-    4.1-4.5 s with two (its factorizations of 195,421 states do not split well)."""
+    """A Pardiso solver (real nonsymmetric, :data:`PARDISO_IPARM`) with ``matrix``'s pattern
+    analysed, on one thread: measured on ``512-slip-g0.99`` (2 cores), a whole solve took 3.3 s
+    with one MKL thread and 4.1-4.5 s with two (its factorizations do not split well)."""
     import ctypes
 
     solver = _import_pardiso().PyPardisoSolver(mtype=11)
+    for i, value in PARDISO_IPARM.items():
+        solver.set_iparm(i, value)
     solver.libmkl.MKL_Set_Num_Threads(ctypes.c_int(1))
     solver._check_A(matrix)
     solver.set_phase(11)
