@@ -9,6 +9,7 @@ from typing import Any
 
 from mazeplan.experiments.numbers import fmt
 from mazeplan.experiments.report import Section, Table
+from mazeplan.tune.outcome import SUCCESS_TOL
 
 PAPER_MEAN, PAPER_PEAK = 1.48, 1.82
 #: Verdicts; a measured factor within this relative distance of the paper's counts as agreeing.
@@ -131,16 +132,20 @@ def _gamma_claims(d: dict[str, Any]) -> list[Row]:
         scores = _scores(v)
         lo, hi = scores.values()
         best = v.get("best") or {g: f"R{xs.index(max(xs))}" for g, xs in scores.items()}  # ties: the lower R
+        # a reward difference below what a success probability of 1e-3 is worth (the outcome order's
+        # tolerance) is no difference; without a goal reward, a relative 1e-9
+        tol = SUCCESS_TOL * float(v["goal_reward"]) if "goal_reward" in v else 1e-9 * max(
+            1.0, *(abs(x) for xs in scores.values() for x in xs))
         for g, xs in scores.items():
             w = best[g]
             winners.setdefault(g, []).append(w)
-            if xs.count(max(xs)) == 1:
+            if sum(x >= max(xs) - tol for x in xs) == 1:
                 untied_winners.setdefault(g, set()).add(w)
-        flat += all(max(xs) - min(xs) <= 1e-9 * max(1.0, abs(max(xs))) for xs in scores.values())
-        low_all += all(a > b + 1e-9 for a, b in zip(lo, hi))
-        low_better += max(lo) > max(hi) + 1e-9
-        high_better += max(hi) > max(lo) + 1e-9
-        changed += sum(abs(a - b) > 1e-9 * max(1.0, abs(a)) for a, b in zip(lo, hi))
+        flat += all(max(xs) - min(xs) <= tol for xs in scores.values())
+        low_all += all(a > b + tol for a, b in zip(lo, hi))
+        low_better += max(lo) > max(hi) + tol
+        high_better += max(hi) > max(lo) + tol
+        changed += sum(abs(a - b) > tol for a, b in zip(lo, hi))
         pairs += len(lo)
     distinct = {g: len(set(w)) for g, w in winners.items()}
     untied = {g: len(untied_winners.get(g, set())) for g in winners}
@@ -151,7 +156,8 @@ def _gamma_claims(d: dict[str, Any]) -> list[Row]:
          "mazes; reward policies per maze", "8; 12", f"{n}; {', '.join(map(str, sorted(n_policies)))}",
          "agrees" if n == 8 and n_policies == {12} else "partly"],
         ["Section V: the reward policy with the highest accumulated reward differs from maze to maze",
-         "distinct winners over the mazes at each gamma, and how many of them win without a tie", "yes",
+         "distinct winners (the largest reference reward, Figure 9's table) over the mazes at each gamma, and how "
+         "many of them win without a tie", "yes",
          "; ".join(f"{g}: {distinct[g]} distinct, {untied[g]} untied, the most frequent {top[g][0]} on {top[g][1]} "
                    f"of {n}" for g in distinct),
          "agrees" if all(u > 1 for u in untied.values()) else "partly: some winners are decided by ties"
@@ -160,9 +166,10 @@ def _gamma_claims(d: dict[str, Any]) -> list[Row]:
          "panels of Figure 9 in which all 12 policies score the same at both gammas", "none",
          f"{flat} of {n} flat", "agrees" if flat == 0 else "partly" if flat < n else "disagrees"],
         ["Section V: better at low gamma on some mazes, at high gamma on others", "mazes where the best policy "
-         "scores higher at low / at high gamma", "both occur", f"low {low_better}, high {high_better}, tied "
-         f"{n - low_better - high_better} of {n}", "agrees" if low_better and high_better else "partly: one discount "
-         "never wins" if low_better or high_better else "disagrees"],
+         "scores higher at low / at high gamma (by more than 1e-3 of the goal reward)", "both occur",
+         f"low {low_better}, high {high_better}, tied {n - low_better - high_better} of {n}",
+         "agrees" if low_better and high_better else "partly: one discount never wins" if low_better or high_better
+         else "disagrees"],
         ["Section V: certain mazes score higher across all policies at low gamma (which the paper reads as "
          "far-sighted policies winning, though a low gamma is near-sighted)", "mazes where every policy scores "
          "higher at low gamma", "some", f"{low_all} of {n}", "agrees" if low_all else "disagrees"],

@@ -7,14 +7,18 @@ site: oil slip, bump cost, deadline), regenerated from the seeds the shipped ben
 lists. Per tuner seed: the ordinal tuner searches each maze (``tuner_budget`` evaluations); the
 three best distinct reward policies (the design point without gamma) of each maze form a pool;
 every pool policy is judged on every maze at both discounts; R0..R11 are the 12 with the best
-mean rank over those 16 (maze, discount) cells. The figure and the per-maze winners are the
-first seed's; the table gives the spread of each maze's best accumulated reward over the seeds.
+mean rank over those 16 (maze, discount) cells. Every ranking here (the pool, R0..R11, each maze's
+best, the figure) is by one value, the maze's reference reward: its true costs plus a goal reward
+for arriving within the deadline that dominates them (:func:`goal_reward`). The figure and the
+per-maze winners are the first seed's; the table gives the spread of each maze's best reward over
+the seeds.
 """
 
 from __future__ import annotations
 
 import json
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -24,7 +28,7 @@ from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.numbers import Spread, fmt
 from mazeplan.experiments.report import Section, Table
 from mazeplan.plot.radar import plot_radar, radar_data
-from mazeplan.tune.outcome import Outcome, sort_key
+from mazeplan.tune.outcome import FAILURE_LEVEL, Outcome, sort_key
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point, default_space
 from mazeplan.tune.strategies import make_strategy
@@ -52,16 +56,59 @@ def study_mazes(config: PaperConfig) -> list[tuple[str, Scenario]]:
     return out
 
 
+def goal_reward(scenario: Scenario) -> float:
+    """The reference reward's goal reward of a maze: its deadline (moves) times the largest cost one move can
+    have (a move's length cost plus the dearest of a wall bump and a terrain entry), the most any trip can cost
+    before the deadline. So every trip that arrives in time earns at least 0 and every trip that misses the
+    deadline at most minus the deadline: arriving dominates.
+
+    Example:
+        >>> from mazeplan import parse_text
+        >>> goal_reward(Scenario(parse_text("S.b.\\n....\\n...G"), horizon=10))  # 10 moves x (1 + 5 for a bump)
+        60.0
+    """
+    ref, legend = scenario.reference, scenario.maze.legend
+    entry = [r for r, t in zip(ref.entry_rewards(legend), legend.terrains) if t.passable]
+    move = abs(ref.step) * (np.sqrt(2.0) if scenario.true_dynamics.connectivity == 8 else 1.0)
+    return float(scenario.horizon * (move + max(0.0, -ref.wall_bump, *(-r for r in entry))))
+
+
+def reference_reward(o: Outcome, goal: float) -> float:
+    """Expected reference reward of a trip: ``goal`` times the probability of arriving within the deadline,
+    minus the expected true cost within it (exactly the expected return of the true world with that goal
+    reward, the return being linear in the reward).
+
+    Example:
+        >>> never = Outcome(0.0, -110.0, 110.0, {}, 0, False, 1, 1, 0.0)  # pays until the deadline, 110
+        >>> arrives = Outcome(1.0, -153.0, 153.0, {}, 90, True, 1, 1, 0.0)
+        >>> reference_reward(never, 1430.0), reference_reward(arrives, 1430.0)
+        (-110.0, 1277.0)
+    """
+    return goal * o.success_probability + o.expected_true_return
+
+
+def best_index(scores: Sequence[float]) -> int:
+    """The section's one rule for "best": the largest reference reward, ties to the lower index (R0 first).
+
+    Example:
+        >>> best_index([3.0, 5.0, 5.0, 1.0])
+        1
+    """
+    return max(range(len(scores)), key=lambda i: (scores[i], -i))
+
+
 def _reward_key(point: Point) -> str:
     return json.dumps({k: v for k, v in point.items() if k != "gamma"}, sort_keys=True)
 
 
 def _pool(scenarios: Sequence[Scenario], space: DesignSpace, budget: int, seed: int) -> list[Point]:
-    """The best ``PER_MAZE`` distinct reward policies of the ordinal tuner's search on each maze."""
+    """The best ``PER_MAZE`` distinct reward policies (by reference reward) of the ordinal tuner's search on
+    each maze."""
     pool: dict[str, Point] = {}
     for sc in scenarios:
+        goal = goal_reward(sc)
         trials = sorted(Study(sc, space, make_strategy("ordinal"), seed=seed).run(budget=budget).trials,
-                        key=lambda t: sort_key(t.outcome))
+                        key=lambda t: -reference_reward(t.outcome, goal))
         mine: dict[str, Point] = {}
         for t in trials:
             mine.setdefault(_reward_key(t.point), {k: v for k, v in t.point.items() if k != "gamma"})
@@ -83,79 +130,118 @@ def judge_pool(scenarios: Sequence[Scenario], space: DesignSpace, pool: Sequence
     return out
 
 
-def top_over_suite(outcomes: list[list[list[Outcome]]], n: int) -> list[int]:
-    """Pool indices of the ``n`` policies with the best mean rank over the (maze, gamma) cells
-    (rank by :func:`sort_key`, ties sharing the lower rank), best first.
+def top_over_suite(rewards: list[list[list[float]]], n: int) -> list[int]:
+    """Indices of the ``n`` policies with the best mean rank over the (maze, gamma) cells of ``rewards``
+    [maze][gamma][policy] (rank by reference reward, larger first, ties sharing the lower rank), best first.
 
     Example:
-        >>> o = lambda c: Outcome(1.0, -c, c, {}, 1, True, 1, 1, 0.0)
-        >>> top_over_suite([[[o(3), o(1), o(2)]], [[o(1), o(2), o(3)]]], 2)
-        [1, 0]
+        >>> top_over_suite([[[3.0, 1.0, 2.0]], [[1.0, 2.0, 3.0]]], 2)
+        [2, 0]
     """
-    n_pool = len(outcomes[0][0])
+    n_pool = len(rewards[0][0])
     ranks = np.zeros(n_pool)
-    for maze in outcomes:
+    for maze in rewards:
         for cell in maze:
-            keys = [sort_key(o) for o in cell]
-            ranks += [sum(k2 < k for k2 in keys) for k in keys]
+            ranks += [sum(x2 > x for x2 in cell) for x in cell]
     return sorted(range(n_pool), key=lambda i: (ranks[i], i))[:n]
 
 
+def panel(labels: Sequence[str], gammas: Sequence[float], cells: Sequence[Sequence[Outcome]],
+          goal: float) -> dict[str, Any]:
+    """One maze's data: reference reward, expected true cost and success of each policy at each gamma, the
+    best by :func:`best_index`, and (``outcome_order_best``) the best by the tuner's outcome order.
+
+    Example:
+        >>> o = lambda p, c: Outcome(p, -c, c, {}, 1, p > 0, 1, 1, 0.0)
+        >>> d = panel(["R0", "R1"], [0.9], [[o(1.0, 153.0), o(0.0, 110.0)]], goal=1430.0)
+        >>> d["reward"], d["best"]
+        ({'gamma 0.9': [1277.0, -110.0]}, {'gamma 0.9': 'R0'})
+    """
+    keys = [f"gamma {g}" for g in gammas]
+    return {"goal_reward": goal,
+            "reward": {k: [reference_reward(o, goal) for o in cell] for k, cell in zip(keys, cells)},
+            "cost": {k: [o.expected_true_cost for o in cell] for k, cell in zip(keys, cells)},
+            "success": {k: [o.success_probability for o in cell] for k, cell in zip(keys, cells)},
+            "best": {k: labels[best_index([reference_reward(o, goal) for o in cell])] for k, cell in zip(keys, cells)},
+            "outcome_order_best": {k: labels[min(range(len(cell)), key=lambda q: sort_key(cell[q]))]
+                                   for k, cell in zip(keys, cells)}}
+
+
 def gamma_study(config: PaperConfig) -> Section:
-    """Spider plots of the accumulated true reward of one set R0..R11 on every maze at low and high gamma."""
+    """Spider plots of the reference reward of one set R0..R11 on every maze at low and high gamma."""
     low, high = config.low_gamma, config.high_gamma
     gammas = (low, high)
     space = default_space()
     mazes = study_mazes(config)
     names, scenarios = [n for n, _ in mazes], [s for _, s in mazes]
+    goals = [goal_reward(sc) for sc in scenarios]
     seeds = [config.seed + k for k in range(3 if config.quick_mode else 5)]
     per_seed = []
     for seed in seeds:
         pool = _pool(scenarios, space, config.tuner_budget, seed)
         judged = judge_pool(scenarios, space, pool, gammas)
-        top = top_over_suite(judged, config.top_policies)
+        top = top_over_suite([[[reference_reward(o, g) for o in cell] for cell in maze]
+                              for maze, g in zip(judged, goals)], config.top_policies)
         per_seed.append(([pool[i] for i in top], [[[cell[i] for i in top] for cell in maze] for maze in judged]))
     policies, outcomes = per_seed[0]
     labels = [f"R{k}" for k in range(len(policies))]
-    s = Section("gamma_study", f"Near-sighted (gamma {low}) against far-sighted (gamma {high}) planning (Figure 9)",
-                f"{len(mazes)} mazes of 48 x 48 cells, the tuner benchmark's held-out test suite, each in its own "
-                "true world (how slippery its oil is, what a speed bump costs, its deadline). One set of reward "
-                f"policies R0..R{len(policies) - 1} for every panel: the ordinal auto-tuner searches each maze "
-                f"({config.tuner_budget} evaluations), the {PER_MAZE} best distinct reward policies of each maze "
-                "form a pool, every pool policy is judged on every maze at both discounts, and R0..R11 are the 12 "
-                "with the best mean rank over the mazes and discounts (R0 best). Plotted: the accumulated reward "
-                "under the maze's true costs (minus the expected true cost within the deadline; larger is "
-                "better, as in the paper). The table gives each maze's winners with their cost and success "
-                f"probability, and the spread of the best accumulated reward over {len(seeds)} tuner seeds "
-                f"({', '.join(map(str, seeds))}: each seed picks its own R0..R11).")
-    fig = Figure(figsize=(11, 21), layout="constrained")
-    table = Table(["maze", f"best at gamma {low}", "its reward", "its cost", "its success",
+    fig = Figure(figsize=(12, 24), layout="constrained")
+    table = Table(["maze", "goal reward", f"best at gamma {low}", "its reward", "its cost", "its success",
                    f"best at gamma {high}", "its reward", "its cost", "its success",
                    f"best reward at gamma {low} over seeds", f"best reward at gamma {high} over seeds"], [],
-                  "Which reward policy wins where (first seed), and how much the best moves with the tuner's seed")
+                  "Which reward policy wins where (first seed; the largest reference reward), and how much the best "
+                  "moves with the tuner's seed")
+    section = Section("gamma_study", f"Near-sighted (gamma {low}) against far-sighted (gamma {high}) planning "
+                      "(Figure 9)", _text(len(mazes), len(policies), config.tuner_budget, seeds))
+    same = 0
     for i, name in enumerate(names):
-        reward = {f"gamma {g}": [o.expected_true_return for o in outcomes[i][j]] for j, g in enumerate(gammas)}
-        best, row = {}, [name]
-        for j, g in enumerate(gammas):
-            k = min(range(len(policies)), key=lambda q: sort_key(outcomes[i][j][q]))
-            o = outcomes[i][j][k]
-            best[f"gamma {g}"] = labels[k]
-            row += [labels[k], fmt(o.expected_true_return), fmt(o.expected_true_cost), fmt(o.success_probability)]
-        spreads = [Spread.of([min((o for o in outs[i][j]), key=sort_key).expected_true_return
-                              for _, outs in per_seed]) for j in range(len(gammas))]
+        d = panel(labels, gammas, outcomes[i], goals[i])
+        row = [name, fmt(goals[i])]
+        for key in d["best"]:
+            k = labels.index(d["best"][key])
+            row += [d["best"][key], fmt(d["reward"][key][k]), fmt(d["cost"][key][k]), fmt(d["success"][key][k])]
+            same += d["best"][key] == d["outcome_order_best"][key]
+        spreads = [Spread.of([max(reference_reward(o, goals[i]) for o in outs[i][j]) for _, outs in per_seed])
+                   for j in range(len(gammas))]
         table.rows.append(row + [str(sp) for sp in spreads])
         ax = fig.add_subplot(4, 2, i + 1, projection="polar")
-        plot_radar(radar_data(labels, reward), ax=ax, title=name, legend=i == 0)
-        s.data[name] = {"policies": policies, "reward": reward, "best": best,
-                        "cost": {k: [-v for v in vs] for k, vs in reward.items()},
-                        "success": {f"gamma {g}": [o.success_probability for o in outcomes[i][j]]
-                                    for j, g in enumerate(gammas)},
-                        "best_reward_over_seeds": {f"gamma {g}": sp.to_dict() for g, sp in zip(gammas, spreads)}}
-    s.data["seeds"] = seeds
-    fig.suptitle(f"Accumulated true reward (larger is better) of R0..R{len(policies) - 1} at gamma {low} and {high}")
-    s.figures.append(("fig9_spider_gamma", fig, "Figure 9: spider plots of one set R0..R11 on each maze at low and "
-                                                "high gamma (one panel per maze, two per row)"))
+        failed = {k: [p <= FAILURE_LEVEL for p in ps] for k, ps in d["success"].items()}
+        plot_radar(radar_data(labels, d["reward"]), ax=ax, title=f"{name}\ngoal reward {fmt(goals[i])}",
+                   legend=False, failed=failed)
+        section.data[name] = {"policies": policies, **d, "best_reward_over_seeds": {
+            f"gamma {g}": sp.to_dict() for g, sp in zip(gammas, spreads)}}
+    handles = {lab: h for a in fig.axes for h, lab in zip(*a.get_legend_handles_labels())}
+    fig.legend(handles.values(), handles.keys(), loc="outside upper center", ncol=3, fontsize=12,
+               title=f"Reference reward (larger is better) of R0..R{len(policies) - 1} at gamma {low} and {high}",
+               title_fontsize=14)
+    section.text += (f" In this run the largest reference reward and the tuner's outcome order pick the same best "
+                     f"policy in {same} of {2 * len(names)} (maze, gamma) cells.")
+    section.data["seeds"] = seeds
+    section.figures.append(("fig9_spider_gamma", fig, "Figure 9: spider plots of one set R0..R11 on each maze at low "
+                                                      "and high gamma (one panel per maze, two per row; an X on "
+                                                      "the inner ring: the policy never arrives in time)"))
     policy_table = Table(["policy", *[k for k in policies[0]]], [[labels[k], *p.values()] for k, p in
                                                                   enumerate(policies)], "The reward policies R0..R11")
-    s.tables += [table, policy_table]
-    return s
+    section.tables += [table, policy_table]
+    return section
+
+
+def _text(n_mazes: int, n_policies: int, budget: int, seeds: Sequence[int]) -> str:
+    return (f"{n_mazes} mazes of 48 x 48 cells, the tuner benchmark's held-out test suite, each in its own true world "
+            "(how slippery its oil is, what a speed bump costs, its deadline). One set of reward policies "
+            f"R0..R{n_policies - 1} for every panel: the ordinal auto-tuner searches each maze ({budget} "
+            f"evaluations), the {PER_MAZE} best distinct reward policies of each maze form a pool, every pool policy "
+            "is judged on every maze at both discounts, and R0..R11 are the 12 with the best mean rank over the "
+            "mazes and discounts (R0 best). Plotted: the accumulated reward under the maze's reference reward, its "
+            "true costs (1 a move, the maze's bump cost on entering a speed bump, 2 more for a wall bump) plus a goal "
+            "reward for arriving within the deadline, G = the deadline in moves times the largest cost of one move "
+            "(the most any trip can cost before the deadline; 1,430 for a 110-move deadline and bump cost 12). So "
+            "every trip that arrives in time earns at least 0 and every trip that misses it at most minus the "
+            "deadline: arriving dominates, and a policy that never arrives (drawn as an X on the inner ring) cannot "
+            "score above one that always arrives. The expected reward is G x (probability of arriving in time) - "
+            "expected true cost within the deadline. One rule throughout: 'best' (the table, the figure's largest "
+            "value, the agreement section, the choice of R0..R11) is the largest reference reward, ties to the lower "
+            "R. It differs from the tuner's outcome order (success probability first, then cost) only where a policy "
+            "arrives more often by some dp but costs more than G x dp extra. The table gives each maze's winners with "
+            "their cost and success probability, and the spread of the best reference reward over "
+            f"{len(seeds)} tuner seeds ({', '.join(map(str, seeds))}: each seed picks its own R0..R11).")

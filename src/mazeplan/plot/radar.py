@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 
 @dataclass(frozen=True)
@@ -50,29 +51,57 @@ SERIES_STYLES: tuple[tuple[str, str, str], ...] = (("#1f77b4", "--", "o"), ("#d6
 
 
 def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "",
-               limits: tuple[float, float] | None = None, legend: bool = True) -> Axes:
+               limits: tuple[float, float] | None = None, legend: bool = True,
+               failed: Mapping[str, Sequence[bool]] | None = None) -> Axes:
     """Draw the polygons on polar axes (created if ``ax`` is None), the radius spanning ``limits``
-    (default: the data's range with a margin, so negative values plot too)."""
+    (default: the range of the values not marked ``failed``, with a margin, so negative values plot too).
+
+    A point marked in ``failed`` (series -> one flag per spoke) is drawn as an X on an inner ring
+    (the lower limit), whatever its value, so a failure never sits among the good values. The radius
+    labels stand between the first two spokes, clear of the spoke labels.
+
+    Example:
+        >>> d = radar_data(["R0", "R1", "R2"], {"low": [5, 7, -1]})
+        >>> ax = plot_radar(d, failed={"low": [False, False, True]})
+        >>> [round(float(x), 1) for x in ax.get_ylim()], ax.lines[-1].get_ydata().tolist()
+        ([4.8, 7.2], [4.8])
+    """
     if ax is None:
         ax = Figure(figsize=(4.5, 4.5)).add_subplot(projection="polar")
     ax.set_theta_offset(np.pi / 2)  # type: ignore[attr-defined]
     ax.set_theta_direction(-1)  # type: ignore[attr-defined]
+    n = len(data.labels)
+    flags = {k: np.r_[np.asarray(failed[k], bool), bool(failed[k][0])] if failed and k in failed
+             else np.zeros(n + 1, bool) for k in data.series}
     if limits is None and data.series:
-        lo = min(float(v.min()) for v in data.series.values())
-        hi = max(float(v.max()) for v in data.series.values())
+        good = [v[~flags[k]] for k, v in data.series.items() if (~flags[k]).any()]
+        values = np.concatenate(good or list(data.series.values()))
+        lo, hi = float(values.min()), float(values.max())
         pad = 0.1 * (hi - lo) or 1.0
         limits = (lo - pad, hi + pad)
     for k, (name, values) in enumerate(data.series.items()):
         color, style, marker = SERIES_STYLES[k % len(SERIES_STYLES)]
-        ax.plot(data.angles, values, lw=1.6, ls=style, marker=marker, ms=4, color=color, label=name)
-        ax.fill(data.angles, values, alpha=0.04, color=color)
+        shown = np.where(flags[name], limits[0], values) if limits is not None else values
+        ax.plot(data.angles, shown, lw=1.8, ls=style, marker=marker, ms=5, color=color, label=name)
+        ax.fill(data.angles, shown, alpha=0.04, color=color)
     if limits is not None:
         ax.set_ylim(*limits)
+        if any(f.any() for f in flags.values()):  # an inner ring to put the failures on, apart by spoke
+            ax.set_rorigin(limits[0] - 0.3 * (limits[1] - limits[0]))  # type: ignore[attr-defined]
+        label = "never arrives in time (on the inner ring)"
+        for k, f in enumerate(flags.values()):
+            if f[:-1].any():
+                ax.plot(data.angles[:-1][f[:-1]], np.full(int(f[:-1].sum()), limits[0]), ls="none", marker="X",
+                        ms=11, mec="black", color=SERIES_STYLES[k % len(SERIES_STYLES)][0], label=label,
+                        clip_on=False, zorder=5)
+                label = "_nolegend_"
     ax.set_xticks(data.angles[:-1])
-    ax.set_xticklabels(data.labels, fontsize=8)
-    ax.tick_params(axis="y", labelsize=7)
+    ax.set_xticklabels(data.labels, fontsize=12)
+    ax.yaxis.set_major_locator(MaxNLocator(4))
+    ax.set_rlabel_position(180.0 / max(n, 1))  # type: ignore[attr-defined]
+    ax.tick_params(axis="y", labelsize=9, labelcolor="#555")
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title(title, fontsize=12)
     if legend and data.series:
-        ax.legend(fontsize=7, loc="upper right", bbox_to_anchor=(1.3, 1.1))
+        ax.legend(fontsize=9, loc="upper right", bbox_to_anchor=(1.3, 1.1))
     return ax
