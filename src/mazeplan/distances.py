@@ -1,13 +1,34 @@
-"""Grid distances on a maze: 4-connected breadth-first move counts."""
+"""Grid distances on a maze: 4-connected breadth-first move counts (compiled: the ordinal tuner
+computes six of them per maze before its first proposal)."""
 
 from __future__ import annotations
-
-from collections import deque
 
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.jitcache import njit
 from mazeplan.maze import Cell, Maze
+
+
+@njit(cache=True)
+def _bfs(ok: np.ndarray, r0: int, c0: int) -> np.ndarray:
+    h, w = ok.shape
+    dist = np.full((h, w), -1, dtype=np.int64)
+    queue = np.empty(h * w, dtype=np.int64)
+    dist[r0, c0] = 0
+    queue[0] = r0 * w + c0
+    head, tail = 0, 1
+    while head < tail:
+        r, c = divmod(queue[head], w)
+        head += 1
+        d = dist[r, c] + 1
+        for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+            nr, nc = r + dr, c + dc
+            if 0 <= nr < h and 0 <= nc < w and ok[nr, nc] and dist[nr, nc] < 0:
+                dist[nr, nc] = d
+                queue[tail] = nr * w + nc
+                tail += 1
+    return dist
 
 
 def bfs_distances(maze: Maze, source: Cell, allowed: np.ndarray | None = None) -> np.ndarray:
@@ -21,17 +42,7 @@ def bfs_distances(maze: Maze, source: Cell, allowed: np.ndarray | None = None) -
         [[0, 1, -1], [1, 2, 3]]
     """
     ok = maze.passable if allowed is None else allowed & maze.passable
-    h, w = ok.shape
-    dist = np.full((h, w), -1, dtype=np.int64)
-    dist[source] = 0
-    queue = deque([source])
-    while queue:
-        r, c = queue.popleft()
-        for nr, nc in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
-            if 0 <= nr < h and 0 <= nc < w and ok[nr, nc] and dist[nr, nc] < 0:
-                dist[nr, nc] = dist[r, c] + 1
-                queue.append((nr, nc))
-    return dist
+    return _bfs(np.ascontiguousarray(ok, dtype=np.bool_), int(source[0]), int(source[1]))
 
 
 def shortest_steps(maze: Maze) -> int:

@@ -71,3 +71,21 @@ def test_a_batch_with_duplicates_solves_each_point_once_and_serves_the_rest_from
     assert Counting.batches == [4, 4, 4]  # 8 proposals, 4 distinct points, one batched solve
     for a, b in zip(result.trials[::2], result.trials[1::2]):
         assert a.point == b.point and b.cache_hit and not a.cache_hit and a.outcome == b.outcome
+
+
+def test_an_ordinal_batch_spreads_its_model_picks(maze):
+    from mazeplan.tune.space import default_space
+    from mazeplan.tune.strategies.ordinal import OrdinalSearch
+
+    space = default_space()
+
+    def batch(spread):
+        s = OrdinalSearch(explore=0.0, diversity=100.0, spread_batch=spread)  # the bonus decides
+        s.start(space, maze, 0, Scenario.default(maze))
+        return [space.values([p])[0] for p in s.ask_batch(8)]
+
+    def closest(points):
+        return min(int((a != b).sum()) for i, a in enumerate(points) for b in points[:i])
+
+    assert closest(batch(True)) >= 3  # each pick differs in 3 knobs or more from the earlier ones
+    assert closest(batch(False)) < 3  # without it, the batch is the top 8 of one scoring: near-copies

@@ -79,7 +79,9 @@ def wins(table: Table, eps: float = 0.01) -> np.ndarray:
     return np.array([within(o, best, eps) for o in outcomes])
 
 
-def _table_job(job: tuple[str, Maze, Site, str, str, DesignSpace]) -> str:
+def build_table(job: tuple[str, Maze, Site, str, str, DesignSpace]) -> str:
+    """Compute and cache one table, ``(suite, maze, site, "screen" or "full", cache folder, space)``,
+    unless it is cached already; its path (for a process pool)."""
     suite, maze, site, which, cache, space = job
     path = table_path(Path(cache), suite, maze, which)
     if not path.is_file():
@@ -114,14 +116,14 @@ def select_suite(suite: str, cache: Path, workers: int = 2, say: Any = print,
                 raise MazeplanError(f"suite {suite!r}: {start} candidates considered, only {taken} of {wanted} taken")
             batch = [make(kinds[(start + i) % len(kinds)], first + start + i) for i in range(workers)]
             start += workers
-            list(pool.map(_table_job, [(suite, m, s, "screen", str(cache), space) for m, s in batch]))
+            list(pool.map(build_table, [(suite, m, s, "screen", str(cache), space) for m, s in batch]))
             screened = []
             for maze, site in batch:
                 fig = difficulty(Table.load(table_path(cache, suite, maze, "screen")))
                 why = criteria.fails(fig, criteria.screen_share if exhaustive else criteria.max_share)
                 screened.append((maze, site, fig, why))
             if exhaustive:
-                list(pool.map(_table_job, [(suite, m, s, "full", str(cache), space) for m, s, _, why in screened
+                list(pool.map(build_table, [(suite, m, s, "full", str(cache), space) for m, s, _, why in screened
                                            if not why]))
             for maze, site, fig, why in screened:
                 if taken >= wanted:

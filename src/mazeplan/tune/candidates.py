@@ -89,14 +89,15 @@ def build_candidates(space: DesignSpace, model: TunerModel, scenario: Scenario, 
     """
     if space.discrete:
         values = space.grid_values()
+        codes = np.indices(tuple(len(k.levels) for k in space.knobs)).reshape(len(space.knobs), -1).T  # level numbers
     else:
         rng = np.random.default_rng([seed, 7])
         values = space.values([space.sample(rng) for _ in range(pool)])
+        codes = np.stack([np.unique(values[:, k], return_inverse=True)[1] for k in range(values.shape[1])], axis=1)
     with threadpool_limits(1):  # one core: on a busy machine threaded BLAS made this 200x slower
         u = model.encode_values(space, values, scenario)
         terms = design_terms(u, model.pairs)
         mean = terms.mean(axis=0)
         centred = terms - mean
         cov = centred.T @ centred / max(1, len(terms))
-    codes = np.stack([np.unique(values[:, k], return_inverse=True)[1] for k in range(values.shape[1])], axis=1)
     return Candidates(space, values, codes.astype(np.int16), np.ascontiguousarray(terms, dtype=np.float32), mean, cov)

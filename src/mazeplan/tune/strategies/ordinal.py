@@ -12,7 +12,10 @@ ranking over [global score, design terms]; its scores (standardised) are blended
 ones, with a weight that grows with the number of results. The model is checked against the
 maze's own ranking (in-maze Kendall tau of the global scores): below ``unlike_tau`` the
 exploration share rises to ``explore_unlike``, so a maze unlike the training ones is searched
-nearly at random. A batch (``ask_batch``) is the next q proposals of that same rule.
+nearly at random. A batch (``ask_batch``) is the next q proposals of that same rule, each model
+pick counting at once for the diversity bonus of the batch's later ones (``spread_batch``). The
+defaults (``explore`` 0.2, ``spread_batch``) were chosen on the tuner benchmark's training suite
+alone (``benchmarks/tuner/dev.py``).
 """
 
 from __future__ import annotations
@@ -45,13 +48,16 @@ class OrdinalSearch(Strategy):
         diversity: Bonus (in standardised score units) per knob, up to 3, by which a candidate
             differs from the closest evaluated point: model picks then spread out instead of
             proposing near-copies of a point that already missed.
+        spread_batch: Whether a point proposed in a batch counts at once for the diversity bonus
+            of the batch's later model picks (as if evaluated), so one batch does not hold
+            near-copies of one point.
     """
 
     name = "ordinal"
 
-    def __init__(self, model: TunerModel | None = None, explore: float = 0.5, explore_unlike: float = 0.8,
+    def __init__(self, model: TunerModel | None = None, explore: float = 0.2, explore_unlike: float = 0.8,
                  refit: bool = True, pool: int = 4096, local_c: float = 10.0, refit_after: int = 8,
-                 unlike_tau: float = 0.1, diversity: float = 0.5):
+                 unlike_tau: float = 0.1, diversity: float = 0.5, spread_batch: bool = True):
         for what, v in (("explore", explore), ("explore_unlike", explore_unlike)):
             if not 0.0 <= v <= 1.0:
                 raise MazeplanError(f"{what} must be in [0, 1], got {v}")
@@ -61,6 +67,7 @@ class OrdinalSearch(Strategy):
         self.explore, self.explore_unlike = explore, explore_unlike
         self.refit, self.pool, self.local_c = refit, pool, local_c
         self.refit_after, self.unlike_tau, self.diversity = refit_after, unlike_tau, diversity
+        self.spread_batch = spread_batch
 
     def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
         super().start(space, maze, seed, scenario)
@@ -92,6 +99,7 @@ class OrdinalSearch(Strategy):
         """The next ``n`` proposals: every candidate scored by one product (after a refit, if one is due)."""
         self._update()
         ranked = np.where(self._open, self.candidates.scores(self._weights) + self._bonus, -np.inf)
+        near = self._near.copy()
         out: list[Point] = []
         while len(out) < n and self._open.any():
             coin = np.random.default_rng([self.seed, self._asked, 11])
@@ -106,8 +114,18 @@ class OrdinalSearch(Strategy):
                 i = int(np.argmax(ranked))
             self._open[i] = False
             ranked[i] = -np.inf
+            if self.spread_batch and self.diversity and len(out) + 1 < n:
+                self._spread(ranked, near, i)
             out.append(self.candidates.point(i))
         return out
+
+    def _spread(self, ranked: np.ndarray, near: np.ndarray, i: int) -> None:
+        """Count proposal ``i`` as evaluated for the diversity bonus of the rest of its batch."""
+        levels = self.candidates.levels
+        differ = (levels != levels[i][None, :]).sum(axis=1)
+        closer = np.flatnonzero((differ < near) & np.isfinite(ranked))
+        ranked[closer] -= self.diversity * (np.minimum(near[closer], 3) - np.minimum(differ[closer], 3))
+        near[closer] = differ[closer]
 
     def tell(self, point: Point, outcome: Outcome) -> None:
         i = self.candidates.index(point)

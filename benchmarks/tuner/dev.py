@@ -1,0 +1,84 @@
+"""Tuning the ordinal strategy's settings on the training suite only (RULES.md allows it there alone).
+
+Exhaustive ground truth of the training mazes (computed once, cached beside their screening
+samples as ``training/<maze>.full.json.gz``); 4 folds: a model trained on the screening samples of
+12 training mazes, the ordinal strategy (with the settings given) run on the exhaustive tables of
+the 4 held out, against random search, q = 8 points per ask. Prints the median evaluations to
+eps = 1 % per maze and the geometric-mean speedup over random. The test and out-of-distribution
+suites are never read. How the shipped defaults were chosen:
+
+    nice -n 10 .venv/bin/python benchmarks/tuner/dev.py --seeds 10 --set spread_batch=true explore=0.2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from mazeplan.bench.tuner_runs import run_one
+from mazeplan.bench.tuner_select import build_table, chosen, table_path
+from mazeplan.bench.tuner_truth import Table
+from mazeplan.tune.model import TunerModel, train_model
+from mazeplan.tune.space import default_space
+from mazeplan.tune.strategies import register
+from mazeplan.tune.strategies.ordinal import OrdinalSearch
+
+CACHE = Path("benchmarks/tuner")
+
+
+def _fold(job):  # type: ignore[no-untyped-def]
+    model_dict, held, seeds, options = job
+    from threadpoolctl import threadpool_limits
+
+    space = default_space()
+    model = TunerModel.from_dict(model_dict)
+    register("ordinal_dev", lambda fold=model: OrdinalSearch(model=fold, **options))  # this fold's model
+    out = {}
+    with threadpool_limits(1):
+        for maze, site in held:
+            table = Table.load(table_path(CACHE, "training", maze, "full"))
+            sc = site.scenario(maze)
+            out[maze.name] = {s: [run_one(sc, table, space, s, seed, None, space.size)["evals"]["0.01"]
+                                  for seed in range(seeds)] for s in ("ordinal_dev", "random")}
+    return out
+
+
+def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--seeds", type=int, default=10)
+    p.add_argument("--set", nargs="*", default=[], help="OrdinalSearch options, name=value (value as JSON)")
+    p.add_argument("--model", nargs="*", default=[], help="train_model options, name=value (value as JSON)")
+    args = p.parse_args()
+    options = {k: json.loads(v) for k, v in (s.split("=", 1) for s in args.set)}
+    model_opts = {k: json.loads(v) for k, v in (s.split("=", 1) for s in args.model)}
+    space = default_space()
+    mazes = chosen(CACHE, "training")
+    with ProcessPoolExecutor(2) as pool:
+        list(pool.map(build_table, [("training", m, s, "full", str(CACHE), space) for m, s in mazes]))
+    from mazeplan.bench.tuner import training_data
+
+    data = training_data(CACHE, space)
+    folds = [list(range(i, len(mazes), 4)) for i in range(4)]
+    jobs = []
+    for held in folds:
+        model = train_model([d for i, d in enumerate(data) if i not in held], space, **model_opts)
+        jobs.append((model.to_dict(), [mazes[i] for i in held], args.seeds, options))
+    results = {}
+    with ProcessPoolExecutor(2) as pool:
+        for r in pool.map(_fold, jobs):
+            results.update(r)
+    ratios = []
+    for name, r in results.items():
+        o, rnd = float(np.median(r["ordinal_dev"])), float(np.median(r["random"]))
+        ratios.append(rnd / o)
+        print(f"{name}: ordinal {o:g}, random {rnd:g}, speedup {rnd / o:.2f}")
+    print(f"geometric mean {math.exp(np.mean(np.log(ratios))):.2f}x, options {options}, model {model_opts}")
+
+
+if __name__ == "__main__":
+    main()
