@@ -126,6 +126,7 @@ def run_benchmark(cache: Path, out: Path, seeds: int = 20, workers: int = 2,
             print(msg, flush=True)
 
     t0 = time.perf_counter()
+    commit = source_commit()  # before this run writes its model and record into the checkout
     space = default_space()
     selection = select_all(cache, workers, say=say)
     say(f"suites ready ({time.perf_counter() - t0:.1f} s)")
@@ -157,7 +158,7 @@ def run_benchmark(cache: Path, out: Path, seeds: int = 20, workers: int = 2,
     result = {
         "command": " ".join(["mazeplan", "bench", "tuner", *sys.argv[3:]]) if sys.argv[1:3] == ["bench", "tuner"]
         else "mazeplan bench tuner",
-        "commit": source_commit(),
+        "commit": commit,
         "space_points": space.size, "seeds": seeds, "batch": BATCH, "epsilons": list(EPSILONS), "caps": CAPS,
         "ground_truth": {"mazes": sum(len(t) for t in tables.values()),
                          "one_core_seconds": round(sum(t.seconds for ts in tables.values() for t in ts), 1)},
