@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.ticker import LogLocator, NullLocator
 
 from mazeplan.plot.style import series_style
 
@@ -66,6 +67,8 @@ def plot_regret_curves(curves: Mapping[str, RegretCurve], ax: Axes | None = None
         ax.plot(c.x, c.median, label=name, color=color, lw=1.5, zorder=3 + i, **style)  # type: ignore[arg-type]
         ax.fill_between(c.x, c.low, c.high, color=color, alpha=0.2, lw=0)
     ax.set_xscale("log")
+    ax.xaxis.set_major_locator(LogLocator(numticks=5))  # few ticks, no minor ones: a 12-panel figure
+    ax.xaxis.set_minor_locator(NullLocator())  # saves in about half the time (tight bounding boxes)
     ax.set_xlabel(xlabel)
     ax.set_ylabel("best-so-far regret")
     ax.set_ylim(-0.02, 1.02)
