@@ -42,7 +42,8 @@ suppress_warnings = ["ref.python"]
 def _api_pages() -> None:
     """One page per public module of mazeplan (packages show their overview, modules their members)."""
     api = GENERATED / "api"
-    api.mkdir(parents=True, exist_ok=True)
+    shutil.rmtree(api, ignore_errors=True)  # pages of modules renamed or removed since the last build go
+    api.mkdir(parents=True)
     names = ["mazeplan"] + sorted(m.name for m in pkgutil.walk_packages(mazeplan.__path__, "mazeplan.")
                                   if not any(part.startswith("_") for part in m.name.split(".")))
     toc = []
