@@ -1,7 +1,9 @@
 """Crash tests of the tuning store: SIGKILL at random points, then resume; several processes on one store.
 
-Children are forked from this process (mazeplan already imported, kernels already compiled), so
-each kill costs a fraction of a second. ``MAZEPLAN_KILL_REPEATS`` sets the number of kills (default 20).
+Children come from a fork server (a fresh interpreter with mazeplan imported), not from this process:
+forking the test process itself deadlocks once an earlier test left threads in it (Ray's, a thread
+pool's). Each kill costs a fraction of a second. ``MAZEPLAN_KILL_REPEATS`` sets the number of kills
+(default 20).
 """
 
 from __future__ import annotations
@@ -31,8 +33,10 @@ SPACE = DesignSpace([Knob("penalty.speed_bump", (0.0, -2.0, -8.0)), Knob("penalt
                      Knob("gamma", (0.5, 0.9, 0.99)), Knob("slip.oil", (0.0, 0.3))])
 BUDGET = 30
 REPEATS = int(os.environ.get("MAZEPLAN_KILL_REPEATS", "20"))
-FORK = multiprocessing.get_context("fork") if "fork" in multiprocessing.get_all_start_methods() else None
-pytestmark = pytest.mark.skipif(FORK is None, reason="needs fork()")
+FORK = multiprocessing.get_context("forkserver") if "forkserver" in multiprocessing.get_all_start_methods() else None
+if FORK is not None:
+    FORK.set_forkserver_preload([__name__])
+pytestmark = pytest.mark.skipif(FORK is None, reason="needs a fork server")
 
 
 def _study(seed: int, store: str | None, strategy: str = "random") -> Study:
@@ -70,7 +74,6 @@ def _join(child: multiprocessing.process.BaseProcess, seconds: float = 60.0) -> 
 
 
 def _rows(store: str) -> list[tuple[int, int, str, str]]:
-    # Closed at once: no connection of this process may be open when it forks the next child.
     with contextlib.closing(sqlite3.connect(store)) as db:
         assert db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
         if not db.execute("SELECT 1 FROM sqlite_master WHERE name = 'trials'").fetchone():
