@@ -57,6 +57,9 @@ def autotuner(config: PaperConfig) -> Section:
                                  "random (seeded), the rest the best-scored unevaluated point (a bonus for differing "
                                  f"from evaluated points); after {opts['refit_after']} results a per-maze ranking SVM "
                                  f"(C = {fmt(opts['local_c'])}) is refitted on the maze's own results"],
+        ["batches", "the next q proposals of that rule at once, evaluated in one batched solve"
+                    + ("; each model pick counts at once for the diversity bonus of the batch's later picks (no "
+                       "near-copies in one batch)" if opts.get("spread_batch") else "")],
         ["exploration rate", f"{opts['explore']}; {opts['explore_unlike']} once the model ranks the maze's own results "
                              f"with Kendall tau below {opts['unlike_tau']}"],
         ["model used here", f"the one shipped in the package (mazeplan/data/{DEFAULT_MODEL_FILE}, trained by "
