@@ -15,9 +15,11 @@ from mazeplan.tune import default_space
 from mazeplan.tune.outcome import SUCCESS_TOL
 from mazeplan.tune.scenario import Scenario
 
-#: The one rule for "best" in this report (Figure 9's winners, the agreement section).
-BEST_RULE = (f"highest success probability (in steps of {SUCCESS_TOL:g}), then lowest expected true cost, then "
-             "fewest planning sweeps; a tie left after that goes to the lower R number")
+#: The rules for "best" in this report: Figure 9 (and the agreement rows built on it), and the tuner.
+BEST_RULE = ("Figure 9 and its agreement rows: the largest reference reward (the maze's true costs plus a goal "
+             "reward for arriving within the deadline, G = the deadline in moves x the dearest single move), ties "
+             "to the lower R number; the tuner and the speedup benchmark: the highest success probability within "
+             f"the deadline (in steps of {SUCCESS_TOL:g}), then the lowest expected true cost")
 
 
 def describe_rewards(r: RewardPolicy) -> str:
