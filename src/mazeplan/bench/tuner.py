@@ -74,15 +74,15 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def training_data(cache: Path, space: DesignSpace) -> list[TrainingMaze]:
-    """The training suite's screening tables as training data."""
+def training_data(cache: Path, space: DesignSpace, table: str = "screen") -> list[TrainingMaze]:
+    """The training suite's tables as training data: the screening samples, or (``table="full"``)
+    the exhaustive tables."""
     idx = screen_indices(space)
     out = []
     for maze, site in chosen(cache, "training"):
-        table = Table.load(table_path(cache, "training", maze, "screen"))
-        assert list(table.indices) == list(idx)
-        out.append(TrainingMaze(maze, [space.point_at(int(i)) for i in table.indices], table.outcomes(),
-                                site.scenario(maze)))
+        t = Table.load(table_path(cache, "training", maze, table))
+        assert table != "screen" or list(t.indices) == list(idx)
+        out.append(TrainingMaze(maze, [space.point_at(int(i)) for i in t.indices], t.outcomes(), site.scenario(maze)))
     return out
 
 

@@ -51,8 +51,10 @@ def autotuner(config: PaperConfig) -> Section:
                            f"{info.get('points', '?')} evaluated design points"],
         ["partial rankings", f"per training maze: {ranking}; points of one level are incomparable, pairs only "
                              f"within a maze ({info.get('pairs', '?')} pairs in all)"],
-        ["C", f"{fmt(model.C)}, chosen by cross-validation with whole mazes held out, on Kendall tau: "
-              + ", ".join(f"C = {c}: {t}" for c, t in cv.items())],
+        ["C", f"{fmt(model.C)}, " + ("fixed (chosen by search speed on the training suite; Kendall tau with whole "
+                                     "mazes held out: " if info.get("c_choice") == "fixed" else
+                                     "chosen by cross-validation with whole mazes held out, on Kendall tau: ")
+              + ", ".join(f"C = {c}: {t}" for c, t in cv.items()) + (")" if info.get("c_choice") == "fixed" else "")],
         ["search on a new maze", f"the model's top pick first; then a share {opts['explore']} of proposals at "
                                  "random (seeded), the rest the best-scored unevaluated point (a bonus for differing "
                                  f"from evaluated points); after {opts['refit_after']} results a per-maze ranking SVM "

@@ -1,8 +1,9 @@
 """TunerModel: a trained ranking model over (maze, design point), saved as JSON.
 
 ``train_model`` fits :class:`~mazeplan.tune.ranking.RankSVM` on the joint feature map of
-training mazes' partial rankings, with C chosen by cross-validation across mazes on Kendall
-tau. The package ships one trained on the built-in training suite (:func:`default_model`).
+training mazes' partial rankings, with C = 100 by default (given several, C is chosen by
+cross-validation across mazes on Kendall tau). The package ships one trained on the built-in
+training suite (:func:`default_model`).
 """
 
 from __future__ import annotations
@@ -183,10 +184,15 @@ def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np
     return np.vstack(xs), np.concatenate(ys), np.concatenate(gs)
 
 
-def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[float] = (0.1, 0.3, 1.0, 3.0, 10.0),
+def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[float] = (100.0,),
                 kind: str = "relative", max_pairs_per_group: int = 3000, seed: int = 0, levels: str = "regret",
                 loss: str = "squared_hinge", regret_bounds: Sequence[float] = REGRET_BOUNDS) -> TunerModel:
-    """Fit the ranking model on training mazes, C by cross-validation across mazes on Kendall tau.
+    """Fit the ranking model on training mazes; C from ``cs``, by cross-validation across mazes on
+    Kendall tau when there are several.
+
+    The default C = 100 (weak regularisation) was chosen on the tuner benchmark's training suite
+    by search speed (``benchmarks/tuner/dev.py``: 9.5x over random against 5.9-6.9x with C picked
+    from 0.1-10 by Kendall tau, which prefers C = 10 although its top picks are worse).
 
     ``levels="regret"`` trains on :func:`~mazeplan.tune.ranking.regret_levels` (how close each
     point comes to the maze's best), ``"ranking"`` on the full partial ranking
@@ -212,5 +218,6 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
     info = {"mazes": [d.maze.name for d in data], "points": int(len(y)), "pairs": int(svm.n_pairs_),
             "levels": levels, "regret_bounds": list(regret_bounds), "loss": loss,
             "cv_kendall_tau": {str(c): round(t, 4) for c, t in table.items()},
+            "c_choice": "cross-validation" if len(cs) > 1 else "fixed",
             "train_kendall_tau": round(svm.score(X, y, groups), 4), "fit_seconds": round(time.perf_counter() - t0, 3)}
     return TunerModel(space, q_mean, q_scale, svm.coef_, best_c, kind, info)
