@@ -6,8 +6,10 @@ import math
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from mazeplan import Dynamics, GridMDP, MazeplanError, PolicyIteration, RewardPolicy, parse_text
+from mazeplan.horizon import MOVING_EPS
 from mazeplan.planning import plan
 from mazeplan.rollout import greedy_path, path_reward, policy_outcome, simulate, world_like
 
@@ -85,10 +87,38 @@ def test_unreachable_goal_is_a_clear_error():
         plan(parse_text("S.#G"), gamma=0.9, solver=PolicyIteration(evaluation="exact"))
 
 
+def _propagate_reference(target: np.ndarray, weight: np.ndarray, step_reward: np.ndarray, hit_rate: np.ndarray,
+                        live: np.ndarray, start: int, goal: int, horizon: int,
+                        gamma: float) -> tuple[float, float, float, np.ndarray]:
+    """The propagation as one sparse product over all states per move (the kernel visits only the mass)."""
+    n = target.shape[0]
+    rows = np.repeat(np.arange(n), target.shape[1])
+    moved = sp.csr_matrix((weight.ravel(), (rows, target.ravel())), shape=(n, n)).T.tocsr()
+    hits = np.zeros(hit_rate.shape[1])
+    if start == goal:
+        return 1.0, 0.0, 0.0, hits
+    dist = np.zeros(n)
+    dist[start] = 1.0
+    success = ret = steps = 0.0
+    discount = 1.0
+    for _ in range(int(horizon)):
+        moving = float(dist[live].sum())
+        if moving <= MOVING_EPS:
+            break
+        ret += discount * float(dist[live] @ step_reward[live])
+        steps += moving
+        hits += dist[live] @ hit_rate[live]
+        dist = moved @ np.where(live, dist, 0.0) + np.where(live, 0.0, dist)
+        success += float(dist[goal])
+        dist[goal] = 0.0
+        discount *= gamma
+    return min(success, 1.0), ret, steps, hits
+
+
 @pytest.mark.parametrize("seed", range(6))
 def test_propagation_kernel_matches_its_numpy_twin(seed):
     from mazeplan.generate import multi_modal
-    from mazeplan.horizon import propagate, propagate_reference
+    from mazeplan.horizon import propagate
     from mazeplan.rollout import policy_chain
 
     maze = multi_modal(12, 14, seed=seed, bump_fraction=0.15, oil_fraction=0.2)
@@ -101,6 +131,6 @@ def test_propagation_kernel_matches_its_numpy_twin(seed):
     rates = np.stack(list(hit_rate.values()), axis=1)
     args = (target.astype(np.int64), weights, step_reward, rates, policy >= 0, world.start_state, world.goal_state)
     for horizon, gamma in ((1, 1.0), (7, 0.9), (200, 1.0)):
-        got, want = propagate(*args, horizon, gamma), propagate_reference(*args, horizon, gamma)
+        got, want = propagate(*args, horizon, gamma), _propagate_reference(*args, horizon, gamma)
         np.testing.assert_allclose(got[:3], want[:3], rtol=1e-10, atol=1e-12)
         np.testing.assert_allclose(got[3], want[3], rtol=1e-10, atol=1e-12)

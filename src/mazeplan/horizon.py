@@ -7,8 +7,7 @@ leaves. Only the states that hold mass are visited (the support of the distribut
 along the policy's route), so a step costs the size of that band, not the maze. States without
 an action (``live`` false) keep their mass in place.
 
-:func:`propagate_reference` is the plain-numpy twin (the whole state vector every step), which
-the tests compare against.
+The tests compare it with a plain sparse-matrix propagation of the whole state vector.
 """
 
 from __future__ import annotations
@@ -89,32 +88,3 @@ def propagate(target, weight, step_reward, hit_rate, live, start, goal, horizon,
         discount *= gamma
     return min(success, 1.0), ret, steps, hits
 
-
-def propagate_reference(target: np.ndarray, weight: np.ndarray, step_reward: np.ndarray, hit_rate: np.ndarray,
-                        live: np.ndarray, start: int, goal: int, horizon: int,
-                        gamma: float) -> tuple[float, float, float, np.ndarray]:
-    """Plain-numpy twin of :func:`propagate` (one sparse product over all states per move)."""
-    import scipy.sparse as sp
-
-    n = target.shape[0]
-    rows = np.repeat(np.arange(n), target.shape[1])
-    moved = sp.csr_matrix((weight.ravel(), (rows, target.ravel())), shape=(n, n)).T.tocsr()
-    hits = np.zeros(hit_rate.shape[1])
-    if start == goal:
-        return 1.0, 0.0, 0.0, hits
-    dist = np.zeros(n)
-    dist[start] = 1.0
-    success = ret = steps = 0.0
-    discount = 1.0
-    for _ in range(int(horizon)):
-        moving = float(dist[live].sum())
-        if moving <= MOVING_EPS:
-            break
-        ret += discount * float(dist[live] @ step_reward[live])
-        steps += moving
-        hits += dist[live] @ hit_rate[live]
-        dist = moved @ np.where(live, dist, 0.0) + np.where(live, 0.0, dist)
-        success += float(dist[goal])
-        dist[goal] = 0.0
-        discount *= gamma
-    return min(success, 1.0), ret, steps, hits
