@@ -13,6 +13,18 @@ matplotlib.use("Agg")
 MOVINGAI = Path(__file__).resolve().parent / "data" / "movingai"
 
 
+#: A small maze with walls, speed bumps and oil, for tuner and benchmark tests.
+MAZE_TEXT = "S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG"
+
+
+@pytest.fixture
+def maze():
+    """The small maze of :data:`MAZE_TEXT`."""
+    from mazeplan import parse_text
+
+    return parse_text(MAZE_TEXT)
+
+
 @pytest.fixture(scope="session")
 def movingai_dir() -> Path:
     """The vendored Moving AI data folder."""

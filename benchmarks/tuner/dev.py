@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from mazeplan.bench.tuner_runs import run_one
-from mazeplan.bench.tuner_select import build_table, chosen, table_path
-from mazeplan.bench.tuner_truth import Table
+from mazeplan.bench.tuner.runs import run_one
+from mazeplan.bench.tuner.select import build_table, chosen, table_path
+from mazeplan.bench.tuner.truth import Table
 from mazeplan.tune.model import TunerModel, train_model
 from mazeplan.tune.space import default_space
 from mazeplan.tune.strategies import register
@@ -66,7 +66,7 @@ def main() -> None:
     mazes = chosen(CACHE, "training")
     with ProcessPoolExecutor(2) as pool:
         list(pool.map(build_table, [("training", m, s, "full", str(CACHE), space) for m, s in mazes]))
-    from mazeplan.bench.tuner import training_data
+    from mazeplan.bench.tuner.benchmark import training_data
 
     data = training_data(CACHE, space, args.train)
     folds = [list(range(i, len(mazes), 4)) for i in range(4)]

@@ -1,4 +1,4 @@
-"""The one exception type that mazeplan raises for bad input."""
+"""The exception types that mazeplan raises for bad input (all of them are :class:`MazeplanError`)."""
 
 from __future__ import annotations
 
@@ -25,3 +25,8 @@ class FormatError(MazeplanError):
         self.line = line
         where = source if line is None else f"{source}, line {line}"
         super().__init__(f"{where}: {message}")
+
+
+class IllPosedError(MazeplanError):
+    """Rewards under which the values are infinite, undefined, or too large for a float
+    (:func:`mazeplan.solve.wellposed.check_well_posed`)."""

@@ -18,7 +18,7 @@ def read_json(path: str | Path, what: str) -> Any:
         ...
         mazeplan.errors.MazeplanError: cannot read the model: /nonexistent.json: no such file
     """
-    from mazeplan.formats._io import read_text
+    from mazeplan.files import read_text
 
     p = Path(path)
     if p.is_dir():

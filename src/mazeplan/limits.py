@@ -200,6 +200,18 @@ def check_bytes(what: str, doing: str, need: float, budget: int | None = None) -
     return int(need)
 
 
+def check_grid_memory(kind: str, rows: int, cols: int, per_cell: float, budget: int | None = None) -> int:
+    """Refuse, before allocating anything, a grid whose generation needs more than the memory budget.
+
+    Example:
+        >>> check_grid_memory("perfect", 100_000, 100_000, 46, budget=2**34)
+        Traceback (most recent call last):
+        ...
+        mazeplan.limits.ResourceLimitError: perfect: a 100000 x 100000 maze needs about 428.4 GiB to generate; ...
+    """
+    return check_bytes(f"{kind}: a {rows} x {cols} maze", "generate", per_cell * rows * cols, budget)
+
+
 def check_count(name: str, value: Any) -> int:
     """A positive whole number (a step horizon, a trial budget, a number of rollouts), or a clear error.
 
@@ -218,5 +230,5 @@ def check_count(name: str, value: Any) -> int:
 
 
 __all__ = ["FALLBACK_BUDGET", "MEMORY_LIMIT_ENV", "ResourceLimitError", "available_memory", "check_bytes",
-           "check_count", "check_file_size", "check_memory", "estimate_bytes", "estimate_for", "format_bytes",
-           "memory_budget", "outcomes_per_move", "parse_bytes"]
+           "check_count", "check_file_size", "check_grid_memory", "check_memory", "estimate_bytes", "estimate_for",
+           "format_bytes", "memory_budget", "outcomes_per_move", "parse_bytes"]

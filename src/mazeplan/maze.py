@@ -7,13 +7,14 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.jupyter import NotebookPNG
 from mazeplan.terrain import Legend
 
 Cell = tuple[int, int]
 
 
 @dataclass(frozen=True, eq=False)
-class Maze:
+class Maze(NotebookPNG):
     """A grid map with start and goal. Rows and columns count from 0 at the top left.
 
     Attributes:
@@ -89,11 +90,6 @@ class Maze:
         """A copy with another start and/or goal."""
         return replace(self, start=start or self.start, goal=goal or self.goal)
 
-    def _repr_png_(self) -> bytes:
-        """The maze as a picture in Jupyter (:func:`mazeplan.plot.notebook.maze_png`)."""
-        from mazeplan.plot.notebook import maze_png
-
-        return maze_png(self)
 
     def __eq__(self, other: object) -> bool:
         return (

@@ -7,6 +7,7 @@ from typing import Any
 
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
+from mazeplan.jupyter import NotebookPNG
 from mazeplan.limits import check_memory
 from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
@@ -16,7 +17,7 @@ from mazeplan.solve import PolicyIteration, Solution
 
 
 @dataclass(frozen=True, eq=False)
-class Plan:
+class Plan(NotebookPNG):
     """A solved maze: the MDP, the solver's result and the greedy path from the start."""
 
     mdp: GridMDP
@@ -34,11 +35,6 @@ class Plan:
         plain, disc = path_reward(self.mdp, self.path, rewards)
         return disc if discounted else plain
 
-    def _repr_png_(self) -> bytes:
-        """The value heatmap with the path in Jupyter (:func:`mazeplan.plot.notebook.plan_png`)."""
-        from mazeplan.plot.notebook import plan_png
-
-        return plan_png(self)
 
 
 def plan(maze: Maze, rewards: RewardPolicy | None = None, dynamics: Dynamics | None = None, gamma: float = 0.95,

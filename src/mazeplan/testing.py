@@ -6,7 +6,7 @@ solver owes: values within its tolerance of the optimal ones (exact policy itera
 turn against a SuperLU solve of its own policy), its policy's own values (exact evaluation) close
 to its values, 0 and action -1 at terminal states, -inf and -1 where the goal cannot surely be
 reached at gamma = 1, the same numbers from :func:`~mazeplan.solve.batch.solve_batch`, and a
-:class:`~mazeplan.solve.problem.ConvergenceWarning` with ``converged=False`` at ``max_iter=1``.
+:class:`~mazeplan.solve.ConvergenceWarning` with ``converged=False`` at ``max_iter=1``.
 """
 
 from __future__ import annotations
@@ -21,10 +21,10 @@ from mazeplan.dynamics import Dynamics
 from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
+from mazeplan.solve import ConvergenceWarning
 from mazeplan.solve.batch import solve_batch
 from mazeplan.solve.evaluation import evaluate_policy
 from mazeplan.solve.policy_iteration import PolicyIteration
-from mazeplan.solve.problem import ConvergenceWarning
 from mazeplan.solve.protocol import Solver
 
 

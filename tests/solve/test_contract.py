@@ -6,7 +6,7 @@ import pytest
 
 from mazeplan import ModifiedPolicyIteration, PolicyIteration, ValueIteration
 from mazeplan.mdp.protocol import MDPLike
-from mazeplan.solve.problem import as_compact
+from mazeplan.solve._engine.prepare import as_compact
 from mazeplan.testing import check_solver, generated_mdps
 
 SOLVERS = [PolicyIteration(), PolicyIteration.fast(), PolicyIteration(evaluation="iterative", order="goal"),

@@ -9,9 +9,9 @@ from hypothesis import strategies as st
 from scipy.sparse.csgraph import connected_components, dijkstra
 
 from mazeplan import GridMDP, PolicyIteration, evaluate_policy
-from mazeplan.solve import _blocks, _kernels, _reference
-from mazeplan.solve.problem import prepare
-from mazeplan.solve.reachability import analyse
+from mazeplan.solve._engine.prepare import prepare
+from mazeplan.solve._engine.reachability import analyse
+from mazeplan.solve._kernels import bellman, blocks, reference
 
 from .strategies import grid_mdps
 
@@ -39,7 +39,7 @@ def test_sweeps_match_the_numpy_twin(mdp: GridMDP, k: int, greedy: bool, solved:
     live = np.ones(k, dtype=bool)
     live[-1] = k == 1 or bool(seed % 2)
     outs = []
-    for impl in (_kernels, _reference):
+    for impl in (bellman, reference):
         v = values.copy()
         hist = np.zeros((6, k))
         backups = np.zeros(k, dtype=np.int64)
@@ -61,7 +61,7 @@ def test_improvement_matches_the_numpy_twin(mdp: GridMDP, k: int, seed: int) -> 
     live = np.ones(k, dtype=bool)
     order = np.flatnonzero(~c.terminal)
     results = []
-    for impl in (_kernels, _reference):
+    for impl in (bellman, reference):
         pol = policy.copy()
         changed = np.zeros(k, dtype=np.int64)
         residual = np.zeros(k)
@@ -83,8 +83,8 @@ def test_chain_evaluation_is_exact(mdp: GridMDP, seed: int) -> None:
     live = np.ones(2, dtype=bool)
     v1 = np.zeros((c.n_states, 2))
     v2 = np.zeros((c.n_states, 2))
-    _kernels.evaluate_chain(c.indptr, c.succ, reward, gamma, policy, v1, active, live)
-    _reference.evaluate_chain(c.indptr, c.succ, reward, gamma, policy, v2, active, live)
+    bellman.evaluate_chain(c.indptr, c.succ, reward, gamma, policy, v1, active, live)
+    reference.evaluate_chain(c.indptr, c.succ, reward, gamma, policy, v2, active, live)
     np.testing.assert_allclose(v1, v2, rtol=1e-9, atol=1e-8)
 
 
@@ -136,7 +136,7 @@ def test_dijkstra_and_components_match_scipy(mdp: GridMDP) -> None:
     inside = mask[e_src] & mask[e_dst]
     g2 = sp.csr_matrix((np.ones(int(inside.sum())), (e_src[inside], e_dst[inside])), shape=(n, n))
     _, labels = connected_components(g2, directed=True, connection="strong")
-    comp = _blocks.strong_components(c.indptr, c.succ, np.ones(n * c.n_actions, bool), mask, prep.active, c.n_actions)
+    comp = blocks.strong_components(c.indptr, c.succ, np.ones(n * c.n_actions, bool), mask, prep.active, c.n_actions)
     for s in prep.active:
         same_ref = labels[prep.active] == labels[s]
         same_ours = comp[prep.active] == comp[s]

@@ -8,8 +8,9 @@ import pytest
 from hypothesis import given, settings
 
 from mazeplan import GridMDP, ModifiedPolicyIteration, PolicyIteration, RewardPolicy, ValueIteration
-from mazeplan.solve import _threads, batch, solve_batch
-from mazeplan.solve import columns as cl
+from mazeplan.solve import batch, solve_batch
+from mazeplan.solve._engine import columns as cl
+from mazeplan.solve._engine import threads as engine_threads
 
 from .strategies import grid_mdps
 
@@ -20,7 +21,7 @@ SOLVERS = [PolicyIteration.fast(theta=1e-9), PolicyIteration(theta=1e-9), ValueI
 def _on(threads: int, run):  # type: ignore[no-untyped-def]
     """``run()`` with ``threads`` threads, every improvement split and one column per tile."""
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(_threads, "count", lambda: threads)
+        mp.setattr(engine_threads, "count", lambda: threads)
         mp.setattr(cl, "SPLIT_MIN", 1)
         mp.setattr(batch, "TILE", 1)
         return run()
@@ -54,6 +55,6 @@ def test_a_failing_tile_raises_on_the_calling_thread() -> None:
         raise ValueError("tile 2")
 
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(_threads, "count", lambda: 2)
+        mp.setattr(engine_threads, "count", lambda: 2)
         with pytest.raises(ValueError, match="tile 2"):
-            _threads.run([lambda: 1, boom, lambda: 3])
+            engine_threads.run([lambda: 1, boom, lambda: 3])

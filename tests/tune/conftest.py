@@ -1,17 +1,12 @@
 import pytest
+from tests.conftest import MAZE_TEXT
 
 from mazeplan import parse_text
 from mazeplan.tune.space import DesignSpace, Knob
 
-MAZE_TEXT = "S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG"
 OTHER = "S..b....\n.#.#.##.\n.o..b...\n.#o#.#b.\n...b..oG"
 SMALL_KNOBS = (Knob("penalty.speed_bump", (0.0, -2.0, -8.0)), Knob("penalty.oil", (0.0, -4.0)),
                Knob("gamma", (0.5, 0.9, 0.99)), Knob("slip.oil", (0.0, 0.3)))
-
-
-@pytest.fixture
-def maze():
-    return parse_text(MAZE_TEXT)
 
 
 @pytest.fixture

@@ -55,7 +55,7 @@ def test_resume_after_kill_loses_nothing(tmp_path, maze, small_space, name, batc
 
 
 def maze_text():
-    from tests.tune.conftest import MAZE_TEXT
+    from tests.conftest import MAZE_TEXT
 
     return MAZE_TEXT
 

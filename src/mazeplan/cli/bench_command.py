@@ -16,8 +16,8 @@ from mazeplan.cli.parser import defer
 SUITES: dict[str, str] = {
     "solvers": "mazeplan.bench.solvers",
     "batch": "mazeplan.bench.batching",
-    "tuner": "mazeplan.bench.tuner",
-    "tuner-ask": "mazeplan.bench.tuner_ask",
+    "tuner": "mazeplan.bench.tuner.benchmark",
+    "tuner-ask": "mazeplan.bench.tuner.ask",
 }
 
 

@@ -58,8 +58,8 @@ def generate(args: argparse.Namespace) -> int:
     import inspect
 
     from mazeplan.errors import MazeplanError
+    from mazeplan.files import check_writable
     from mazeplan.formats import is_maze_file, save_maze
-    from mazeplan.formats._io import check_writable
     from mazeplan.generate import GENERATORS
 
     out = check_writable(args.output, "-o")

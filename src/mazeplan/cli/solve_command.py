@@ -97,7 +97,7 @@ def solve(args: argparse.Namespace) -> int:
     """Solve, print the summary or JSON, draw the plot; exit code 1 if the path does not reach the goal."""
     import numpy as np
 
-    from mazeplan.formats._io import check_writable
+    from mazeplan.files import check_writable
     from mazeplan.planning import plan
     from mazeplan.solve.hidden import hidden_goal
 

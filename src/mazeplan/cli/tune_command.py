@@ -157,7 +157,7 @@ def tune_train(args: argparse.Namespace) -> int:
         raise MazeplanError("tune-train needs at least 2 training mazes (C is chosen by cross-validation across them)")
     from tqdm import tqdm
 
-    from mazeplan.formats._io import check_writable
+    from mazeplan.files import check_writable
 
     out = check_writable(args.output, "-o", suffixes=(".json",))  # before the training work, not after
     space = default_space()

@@ -40,8 +40,8 @@ PER_MAZE = 3
 
 def study_mazes(config: PaperConfig) -> list[tuple[str, Scenario]]:
     """The first ``config.study_mazes`` mazes of the shipped benchmark record's test suite, with their sites."""
-    from mazeplan.bench.tuner_report import load_record
-    from mazeplan.bench.tuner_suites import Site, candidate
+    from mazeplan.bench.tuner.report import load_record
+    from mazeplan.bench.tuner.suites import Site, candidate
 
     entries = load_record().get("suites", {}).get("test", [])
     if len(entries) < config.study_mazes:

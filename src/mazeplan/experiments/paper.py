@@ -7,6 +7,7 @@ import platform
 import time
 import traceback
 from collections.abc import Callable
+from importlib import metadata
 from pathlib import Path
 
 from tqdm import tqdm
@@ -62,9 +63,7 @@ def versions() -> dict[str, str]:
     import scipy
     import sklearn
 
-    import mazeplan
-
-    return {"python": platform.python_version(), "mazeplan": mazeplan.__version__, "numpy": numpy.__version__,
+    return {"python": platform.python_version(), "mazeplan": metadata.version("mazeplan"), "numpy": numpy.__version__,
             "scipy": scipy.__version__, "numba": numba.__version__, "scikit-learn": sklearn.__version__,
             "optuna": optuna.__version__, "matplotlib": matplotlib.__version__}
 

@@ -18,8 +18,8 @@ CACHE = Path("benchmarks/tuner")
 
 
 def _benchmark(config: PaperConfig) -> tuple[dict[str, Any], str]:
-    from mazeplan.bench.tuner import run_benchmark
-    from mazeplan.bench.tuner_report import RECORD_FILE, load_record, record
+    from mazeplan.bench.tuner.benchmark import run_benchmark
+    from mazeplan.bench.tuner.report import RECORD_FILE, load_record, record
 
     if config.rerun_tuner_benchmark:
         with tempfile.TemporaryDirectory() as tmp:

@@ -8,14 +8,15 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.formats._io import MAX_TERRAIN
+from mazeplan.files import MAX_TERRAIN
 from mazeplan.maze import Maze
 from mazeplan.terrain import Legend, Terrain
 
 _TERRAIN_FIELDS = {"name": str, "symbol": str, "passable": bool, "penalty": float, "slip": float}
 
 
-def _terrain(entry: Any, k: int, source: str) -> Terrain:
+def terrain_entry(entry: Any, k: int, source: str) -> Terrain:
+    """Terrain ``k`` of a file's ``terrain`` list (an object of Terrain fields), or a FormatError naming ``source``."""
     if not isinstance(entry, dict):
         raise FormatError(f"bad 'terrain' entry {k}: expected an object, got {type(entry).__name__}", source)
     unknown = sorted(set(entry) - set(_TERRAIN_FIELDS))
@@ -64,7 +65,7 @@ def parse_json(text: str, source: str = "<string>") -> Maze:
         raise FormatError("'terrain' must be a list of objects", source)
     if len(entries) > MAX_TERRAIN:
         raise FormatError(f"more than {MAX_TERRAIN} terrain declarations", source)
-    custom = [_terrain(t, k, source) for k, t in enumerate(entries)]
+    custom = [terrain_entry(t, k, source) for k, t in enumerate(entries)]
     try:
         legend = Legend.default().extended(custom)
     except MazeplanError as err:

@@ -6,9 +6,9 @@ from collections.abc import Callable
 from pathlib import Path
 
 from mazeplan.errors import FormatError, MazeplanError
+from mazeplan.files import read_text, write_atomic
 from mazeplan.formats import json as json_format
 from mazeplan.formats import movingai, ros, text
-from mazeplan.formats._io import read_text, write_atomic
 from mazeplan.limits import check_file_size, memory_budget
 from mazeplan.maze import Cell, Maze
 
@@ -82,7 +82,7 @@ def save_maze(maze: Maze, path: str | Path) -> None:
     """Save a maze in the format its suffix names: JSON (``.json``), Moving AI (``.map``: no start, goal
     or terrain beyond its own), a ROS map (``.yaml``, with its image), else mazeplan text.
 
-    The file is formatted first and written whole (see :func:`~mazeplan.formats._io.write_atomic`).
+    The file is formatted first and written whole (see :func:`~mazeplan.files.write_atomic`).
     """
     p = Path(path)
     if p.suffix in ros.SUFFIXES:

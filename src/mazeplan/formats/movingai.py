@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from mazeplan.errors import FormatError
-from mazeplan.formats._io import read_text, split_lines
+from mazeplan.files import read_text, split_lines
 from mazeplan.maze import Cell, Maze
 from mazeplan.terrain import WALL, Legend, Terrain
 

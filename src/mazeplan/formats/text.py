@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.formats._io import MAX_TERRAIN, split_lines
+from mazeplan.files import MAX_TERRAIN, split_lines
 from mazeplan.maze import Maze
 from mazeplan.terrain import Legend, Terrain
 

@@ -1,15 +1,15 @@
 """How mazeplan's objects show themselves in Jupyter: PNG figures and HTML tables.
 
 :class:`~mazeplan.maze.Maze`, :class:`~mazeplan.planning.Plan`, :class:`~mazeplan.solve.Solution`
-and the tuner's :class:`~mazeplan.tune.study.StudyResult` call these from their ``_repr_png_`` /
-``_repr_html_`` methods; they import matplotlib only when a notebook asks.
+and the tuner's :class:`~mazeplan.tune.study.StudyResult` reach :func:`png` / :func:`html` through the mixins
+of :mod:`mazeplan.jupyter`, so matplotlib is imported only when a notebook asks.
 """
 
 from __future__ import annotations
 
-import html
 import io
 from collections.abc import Sequence
+from html import escape
 from typing import Any
 
 import numpy as np
@@ -22,6 +22,7 @@ from mazeplan.plot._draw import root_figure
 from mazeplan.plot.heatmap import heatmap_data, plot_value_heatmap
 from mazeplan.plot.path import PathPlotData, draw_path_plot
 from mazeplan.solve import Solution
+from mazeplan.tune.study import StudyResult
 
 #: Resolution of notebook figures (lower than files': they are only looked at).
 NOTEBOOK_DPI = 80
@@ -67,9 +68,9 @@ def html_table(header: Sequence[str], rows: Sequence[Sequence[Any]], caption: st
         >>> html_table(["a"], [[1], ["<b>"]])
         '<table><thead><tr><th>a</th></tr></thead><tbody><tr><td>1</td></tr><tr><td>&lt;b&gt;</td></tr></tbody></table>'
     """
-    head = "".join(f"<th>{html.escape(str(h))}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in row) + "</tr>" for row in rows)
-    cap = f"<caption>{html.escape(caption)}</caption>" if caption else ""
+    head = "".join(f"<th>{escape(str(h))}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{escape(str(v))}</td>" for v in row) + "</tr>" for row in rows)
+    cap = f"<caption>{escape(caption)}</caption>" if caption else ""
     return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
 
@@ -89,7 +90,7 @@ def solution_html(sol: Solution) -> str:
                        "unreachable"], [row], caption="Solution")
 
 
-def study_html(result: Any, n: int = 12) -> str:
+def study_html(result: StudyResult, n: int = 12) -> str:
     """The top ``n`` design points of a tuner study result (``R0`` best), as in ``mazeplan study show``.
 
     Example:
@@ -111,3 +112,27 @@ def study_html(result: Any, n: int = 12) -> str:
     caption = (f"{len(result.trials)} trials: {result.evaluations} evaluations, {result.cache_hits} cache hits, "
                f"{result.seconds:.1f} s")
     return html_table(["rank", *knobs, "success", "true cost", "path steps", "sweeps"], rows, caption=caption)
+
+
+def png(obj: object) -> bytes:
+    """``obj`` (a Maze or a Plan) as Jupyter shows it.
+
+    Example:
+        >>> from mazeplan import parse_text
+        >>> png(parse_text("S.G"))[:4]
+        b'\\x89PNG'
+    """
+    if isinstance(obj, Maze):
+        return maze_png(obj)
+    if isinstance(obj, Plan):
+        return plan_png(obj)
+    raise MazeplanError(f"no notebook picture for a {type(obj).__name__}")
+
+
+def html(obj: object) -> str:
+    """``obj`` (a Solution or a tuner StudyResult) as the table Jupyter shows."""
+    if isinstance(obj, Solution):
+        return solution_html(obj)
+    if isinstance(obj, StudyResult):
+        return study_html(obj)
+    raise MazeplanError(f"no notebook table for a {type(obj).__name__}")

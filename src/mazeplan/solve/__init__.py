@@ -1,12 +1,18 @@
-"""Solvers: frozen configs whose ``solve(mdp)`` returns a :class:`Solution`."""
+"""Solvers: frozen configs whose ``solve(mdp)`` returns a :class:`Solution`.
 
+The public API is this package's modules without a leading underscore; ``_engine`` (what every solver
+shares) and ``_kernels`` (the compiled kernels and their numpy twins) are internal.
+"""
+
+from mazeplan.errors import IllPosedError
+from mazeplan.solve._engine.prepare import ConvergenceWarning
 from mazeplan.solve.batch import solve_batch
-from mazeplan.solve.evaluation import evaluate_policy
+from mazeplan.solve.evaluation import evaluate_policy, goal_directed_policy
 from mazeplan.solve.policy_iteration import PolicyIteration
-from mazeplan.solve.problem import ConvergenceWarning
 from mazeplan.solve.protocol import Solver
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ModifiedPolicyIteration, ValueIteration
+from mazeplan.solve.wellposed import check_well_posed
 
-__all__ = ["ConvergenceWarning", "ModifiedPolicyIteration", "PolicyIteration", "Solution", "Solver", "ValueIteration",
-           "evaluate_policy", "solve_batch"]
+__all__ = ["ConvergenceWarning", "IllPosedError", "ModifiedPolicyIteration", "PolicyIteration", "Solution", "Solver",
+           "ValueIteration", "check_well_posed", "evaluate_policy", "goal_directed_policy", "solve_batch"]

@@ -2,7 +2,7 @@
 
 The transitions, the reachability analysis and the sweep order are built once; the kernels
 then sweep :data:`TILE` value columns at a time (the tiles on the threads of
-:func:`mazeplan.solve._threads.count`, one each), so each successor lookup serves every column
+:func:`mazeplan.solve._engine.threads.count`, one each), so each successor lookup serves every column
 of the tile while the tile's values and rewards stay in cache. Each column keeps its own
 stopping rule (and, on stochastic MDPs, its own goal-directed start policy), so column k equals a
 separate solve of that design point (the same arithmetic; the tests check it).
@@ -22,11 +22,11 @@ from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP, check_discount
 from mazeplan.mdp.protocol import MDPLike
 from mazeplan.rewards import RewardPolicy
-from mazeplan.solve import _threads
-from mazeplan.solve import columns as cl
-from mazeplan.solve.problem import Prepared, as_compact, prepare
+from mazeplan.solve._engine import columns as cl
+from mazeplan.solve._engine import threads
+from mazeplan.solve._engine.prepare import Prepared, as_compact, prepare
+from mazeplan.solve._engine.reachability import analyse
 from mazeplan.solve.protocol import Solver
-from mazeplan.solve.reachability import analyse
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
 from mazeplan.solve.wellposed import check_well_posed
@@ -96,7 +96,7 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
 
         tiles = np.array_split(group, -(-group.size // TILE))
         # tiles are independent: one per thread (a tile's own work then stays on its thread)
-        for tile, sols in zip(tiles, _threads.run([partial(run_tile, tile) for tile in tiles])):
+        for tile, sols in zip(tiles, threads.run([partial(run_tile, tile) for tile in tiles])):
             for j, sol in zip(tile, sols):
                 out[int(j)] = sol
     seconds = time.perf_counter() - t0

@@ -8,8 +8,24 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP
-from mazeplan.solve import _kernels, structured
-from mazeplan.solve.problem import as_compact, check_positive, prepare
+from mazeplan.solve._engine import structured
+from mazeplan.solve._engine.prepare import as_compact, check_positive, prepare
+from mazeplan.solve._engine.reachability import analyse
+from mazeplan.solve._kernels import bellman
+
+
+def goal_directed_policy(mdp: Any, rewards: np.ndarray | None = None) -> np.ndarray:
+    """The policy that policy iteration starts from: on the states that can surely reach a terminal state, a
+    shortest-path tree to them under the costs ``-rewards`` ([S, A], default the MDP's own); -1 on terminal
+    states, 0 elsewhere.  # [S] int64
+
+    Example:
+        >>> from mazeplan import GridMDP, parse_text
+        >>> goal_directed_policy(GridMDP(parse_text("S.G"))).tolist()  # right, right; the goal is terminal
+        [1, 1, -1]
+    """
+    c = as_compact(mdp)
+    return analyse(c, None if rewards is None else np.asarray(rewards, dtype=np.float64).reshape(-1)).policy
 
 
 def induced_chain(mdp: CompactMDP, policy: np.ndarray) -> CompactMDP:
@@ -57,7 +73,7 @@ def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: floa
     Args:
         mdp: A GridMDP, TabularMDP or CompactMDP.
         policy: [S] actions (deterministic) or [S, A] action probabilities.
-        method: ``"exact"`` (block by block, see :mod:`mazeplan.solve.structured`) or ``"iterative"``
+        method: ``"exact"`` (block by block, see :mod:`mazeplan.solve._engine.structured`) or ``"iterative"``
             (Gauss-Seidel sweeps until the largest change is below ``theta``).
         theta: Threshold of the iterative method.
         max_sweeps: Sweep limit of the iterative method.
@@ -84,7 +100,7 @@ def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: floa
     live = np.ones(1, dtype=bool)
     if method == "exact":
         if chain.succ.shape[0] == chain.n_states:  # one outcome per state: one pass over the policy graph
-            _kernels.evaluate_chain(chain.indptr, chain.succ, chain.reward[:, :, None], gamma, zeros, values, active,
+            bellman.evaluate_chain(chain.indptr, chain.succ, chain.reward[:, :, None], gamma, zeros, values, active,
                                     live)
         else:  # block by block in the chain's topological order
             structured.evaluate(chain.indptr, chain.succ, chain.prob, chain.reward[:, :, None], gamma, values, zeros,
@@ -93,7 +109,7 @@ def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: floa
         check_positive("theta", theta)
         history = np.zeros((1, 1))
         counts = np.zeros(1, dtype=np.int64)
-        _kernels.sweep_blocks(chain.indptr, chain.succ, chain.prob, chain.reward[:, :, None], gamma, values, zeros,
+        bellman.sweep_blocks(chain.indptr, chain.succ, chain.prob, chain.reward[:, :, None], gamma, values, zeros,
                               False, active, np.array([0, active.size], dtype=np.int64), float(theta),
                               int(max_sweeps), False, live, history, counts, counts.copy())
     else:

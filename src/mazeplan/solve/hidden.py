@@ -14,8 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.solve import _upstream, structured
-from mazeplan.solve.problem import as_compact, incoming
+from mazeplan.solve._engine import structured
+from mazeplan.solve._engine.prepare import as_compact
+from mazeplan.solve._engine.reachability import incoming
+from mazeplan.solve._kernels import upstream
 from mazeplan.solve.solution import Solution
 
 #: A cell heads for the goal if its policy gets there in at most this many times the fewest moves
@@ -78,14 +80,14 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
         return HiddenGoal(empty, empty, c.discount, None)
     in_ptr, rows = incoming(c)
     terminal = np.flatnonzero(c.terminal)
-    steps = _upstream.moves_to(in_ptr, rows, terminal, c.n_actions)
+    steps = upstream.moves_to(in_ptr, rows, terminal, c.n_actions)
     policy = np.where(solution.policy < 0, 0, solution.policy)[:, None]
     everywhere = np.ones(c.n_states, dtype=bool)
     mark = np.zeros(c.n_states, dtype=bool)
     can = np.zeros(c.n_states, dtype=bool)  # the policy may get to a terminal state
-    can[_upstream.upstream(in_ptr, rows, policy, 0, everywhere, terminal, c.n_actions, mark)] = True
+    can[upstream.upstream(in_ptr, rows, policy, 0, everywhere, terminal, c.n_actions, mark)] = True
     sure = can.copy()  # ... and surely does: it cannot get where it never does
-    sure[_upstream.upstream(in_ptr, rows, policy, 0, everywhere, np.flatnonzero(~can), c.n_actions, mark)] = False
+    sure[upstream.upstream(in_ptr, rows, policy, 0, everywhere, np.flatnonzero(~can), c.n_actions, mark)] = False
     moves = np.full((c.n_states, 1), np.inf)
     moves[c.terminal] = 0.0
     states = np.flatnonzero(sure & ~c.terminal)

@@ -8,10 +8,10 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.protocol import MDPLike
-from mazeplan.solve import _upstream
-from mazeplan.solve import columns as cl
-from mazeplan.solve.factored import FactoredPolicies
-from mazeplan.solve.problem import Prepared, check_order, check_positive, warn_not_converged
+from mazeplan.solve._engine import columns as cl
+from mazeplan.solve._engine.factored import FactoredPolicies
+from mazeplan.solve._engine.prepare import Prepared, check_order, check_positive, warn_not_converged
+from mazeplan.solve._kernels import upstream
 from mazeplan.solve.solution import Solution
 
 #: Policy iteration re-evaluates only upstream of the changed actions when fewer than 1 / FEW of
@@ -24,7 +24,7 @@ FEW = 256
 class PolicyIteration:
     """Policy iteration: evaluate the policy, improve it greedily, stop when it is stable.
 
-    Starts from a goal-directed policy (see :mod:`mazeplan.solve.reachability`) unless
+    Starts from a goal-directed policy (see :mod:`mazeplan.solve._engine.reachability`) unless
     ``initial_policy`` is given to ``solve``. Improvement keeps the current action unless
     another is better by more than ``tie_tol`` (relative to ``max(1, |Q|)``); a replaced action
     becomes the lowest-index action within that tolerance of the best.
@@ -33,7 +33,7 @@ class PolicyIteration:
     the states in index order until the largest change is below ``theta``. The fast paths are
     options: ``order="goal"`` (blocks downstream first, self-loops solved exactly) and
     ``evaluation="exact"``: the policy graph's strongly connected blocks evaluated exactly in
-    topological order from the goal (:mod:`mazeplan.solve.structured`), after the first step only
+    topological order from the goal (:mod:`mazeplan.solve._engine.structured`), after the first step only
     upstream of the changed actions, with the tie margin capped at ``theta / 2`` so that the
     stable policy's Bellman residual is below ``theta``. :meth:`fast` is that choice.
 
@@ -44,7 +44,7 @@ class PolicyIteration:
         max_iter: Limit on improvement steps; hitting it warns and sets ``converged=False``.
         max_sweeps: Limit on sweeps of one evaluation.
         tie_tol: Improvement tolerance.
-        order: Sweep order, ``"index"`` (the paper) or ``"goal"`` (see :data:`~mazeplan.solve.problem.ORDERS`).
+        order: Sweep order, ``"index"`` (the paper) or ``"goal"`` (see :data:`~mazeplan.solve._engine.prepare.ORDERS`).
 
     Example:
         >>> from mazeplan import GridMDP, parse_text
@@ -140,7 +140,7 @@ class PolicyIteration:
         of them are not most of the maze, only those are re-evaluated and only the states with an
         outcome among them re-improved (the others keep their values and Q-values). A large block
         of the policy graph (cells that loiter) is solved with a factorization kept across steps
-        (:mod:`mazeplan.solve.factored`). The tie margin is capped at ``theta / 2``, so a stable
+        (:mod:`mazeplan.solve._engine.factored`). The tie margin is capped at ``theta / 2``, so a stable
         policy has a Bellman residual below ``theta``. Returns (iterations, backups, converged)."""
         m = prep.mdp
         inside = np.zeros(m.n_states, dtype=bool)
@@ -157,7 +157,7 @@ class PolicyIteration:
         try:
             for it in range(1, int(self.max_iter) + 1):
                 cl.evaluate_exact(prep, cols, dirty, only, factored)
-                recheck = everything if dirty is everything else _upstream.touching(*prep.incoming, inside, dirty,
+                recheck = everything if dirty is everything else upstream.touching(*prep.incoming, inside, dirty,
                                                                                    m.n_actions, mark)
                 before = cols.policy[recheck, k].copy()
                 _, residual = cl.improve(prep, cols, recheck, self.tie_tol, only, tie_cap=0.5 * self.theta)
@@ -175,7 +175,7 @@ class PolicyIteration:
                 if changed.size == 0:
                     return it, backups, True
                 # a search upstream costs about as much as evaluating everything: only when few changed
-                dirty = everything if many else _upstream.upstream(*prep.incoming, cols.policy, k, inside, changed,
+                dirty = everything if many else upstream.upstream(*prep.incoming, cols.policy, k, inside, changed,
                                                                    m.n_actions, mark)
             return int(self.max_iter), backups, False
         finally:

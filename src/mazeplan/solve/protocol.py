@@ -9,19 +9,19 @@ import numpy as np
 
 if TYPE_CHECKING:
     from mazeplan.mdp.protocol import MDPLike
-    from mazeplan.solve.columns import Columns
-    from mazeplan.solve.problem import Prepared
+    from mazeplan.solve._engine.columns import Columns
+    from mazeplan.solve._engine.prepare import Prepared
     from mazeplan.solve.solution import Solution
 
 
 @runtime_checkable
 class Solver(Protocol):
-    """A frozen solver config. ``solve`` is :func:`~mazeplan.solve.columns.solve_one` over ``run``,
+    """A frozen solver config. ``solve`` is :func:`~mazeplan.solve._engine.columns.solve_one` over ``run``,
     which solves K reward columns of one prepared MDP (K = 1 for a single solve).
 
     Attributes:
-        order: Sweep order, one of :data:`~mazeplan.solve.problem.ORDERS`.
-        max_iter: Iteration limit; hitting it warns (:class:`~mazeplan.solve.problem.ConvergenceWarning`).
+        order: Sweep order, one of :data:`~mazeplan.solve._engine.prepare.ORDERS`.
+        max_iter: Iteration limit; hitting it warns (:class:`~mazeplan.solve._engine.prepare.ConvergenceWarning`).
 
     Example:
         >>> from mazeplan import PolicyIteration, ValueIteration

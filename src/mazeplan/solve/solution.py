@@ -6,9 +6,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from mazeplan.jupyter import NotebookHTML
+
 
 @dataclass(frozen=True, eq=False)
-class Solution:
+class Solution(NotebookHTML):
     """Values and policy of a solved MDP, with how the solver got there.
 
     Attributes:
@@ -35,8 +37,3 @@ class Solution:
     unreachable: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))  # [S]
     algorithm: str = ""
 
-    def _repr_html_(self) -> str:
-        """A summary table in Jupyter (:func:`mazeplan.plot.notebook.solution_html`)."""
-        from mazeplan.plot.notebook import solution_html
-
-        return solution_html(self)

@@ -8,9 +8,9 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.protocol import MDPLike
-from mazeplan.solve import columns as cl
-from mazeplan.solve import structured
-from mazeplan.solve.problem import Prepared, check_order, check_positive, warn_not_converged
+from mazeplan.solve._engine import columns as cl
+from mazeplan.solve._engine import structured
+from mazeplan.solve._engine.prepare import Prepared, check_order, check_positive, warn_not_converged
 from mazeplan.solve.solution import Solution
 
 
@@ -76,7 +76,7 @@ class ValueIteration:
         block changes no value by ``tol``. From the start policy's exact values (a lower bound that
         backups only raise), on expected-cost mazes the blocks are small and a pass carries the values
         from the goal to the far end. Where the policy graph has a block of more than
-        :data:`~mazeplan.solve.structured.DENSE_MAX` states (cells that loiter), its order brings
+        :data:`~mazeplan.solve._engine.structured.DENSE_MAX` states (cells that loiter), its order brings
         nothing and every pass would sweep that block to ``tol`` again: the rest is plain value
         iteration over the MDP's blocks. ``iterations`` counts passes and plain sweeps,
         ``residuals`` their first sweeps."""

@@ -40,9 +40,8 @@ from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
 from mazeplan.rollout import greedy_path, policy_outcome
-from mazeplan.solve import ConvergenceWarning, PolicyIteration
+from mazeplan.solve import ConvergenceWarning, PolicyIteration, goal_directed_policy
 from mazeplan.solve.batch import solve_batch
-from mazeplan.solve.reachability import analyse
 from mazeplan.solve.solution import Solution
 from mazeplan.tune.outcome import Outcome
 
@@ -154,8 +153,7 @@ class Scenario:
                     # deterministic dynamics solve_batch would start all from the first's, and where the
                     # planner sees ties the policy it ends with, and so its true outcome, would then
                     # depend on the batch it was solved in)
-                    base = mdp.compact()
-                    starts = np.array([analyse(base, r.reshape(-1)).policy for r in rewards])
+                    starts = np.array([goal_directed_policy(mdp, r) for r in rewards])
                     sols = solve_batch(mdp, rewards, [designs[i].gamma for i in rows], solver=solver,
                                        initial_policy=starts)
                     for i, sol in zip(rows, sols):

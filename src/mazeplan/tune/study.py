@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.jupyter import NotebookHTML
 from mazeplan.tune.engines import InlineEngine
 from mazeplan.tune.outcome import Outcome, best_outcome, sort_key
 from mazeplan.tune.scenario import Scenario
@@ -90,7 +91,7 @@ class Trial:
 
 
 @dataclass
-class StudyResult:
+class StudyResult(NotebookHTML):
     """What a run produced."""
 
     trials: list[Trial] = field(default_factory=list)
@@ -110,11 +111,6 @@ class StudyResult:
         """The ``n`` best distinct points, best first."""
         return top_trials(self.trials, n)
 
-    def _repr_html_(self) -> str:
-        """The top design points as a table in Jupyter (:func:`mazeplan.plot.notebook.study_html`)."""
-        from mazeplan.plot.notebook import study_html
-
-        return study_html(self)
 
 
 def top_trials(trials: list[Trial], n: int = 12) -> list[Trial]:

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.formats._io import read_text
+from mazeplan.files import read_text
 from mazeplan.formats.frame import MapFrame, Pose2D
 from mazeplan.formats.ros import terrain as ros_terrain
 from mazeplan.formats.ros.metadata import XY, MapMetadata, MazeplanSection, parse_map_yaml

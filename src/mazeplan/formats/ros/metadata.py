@@ -16,9 +16,9 @@ from pathlib import Path
 from typing import Any
 
 from mazeplan.errors import FormatError
-from mazeplan.formats._io import split_lines
+from mazeplan.files import split_lines
 from mazeplan.formats.frame import Pose2D
-from mazeplan.formats.json import _terrain
+from mazeplan.formats.json import terrain_entry
 from mazeplan.formats.ros import terrain as ros_terrain
 from mazeplan.terrain import DEFAULT_TERRAIN, Terrain
 
@@ -137,7 +137,7 @@ def _section(sec: Any, source: str) -> MazeplanSection:
         rest = {key: v for key, v in entry.items() if key != "color"}
         name = str(entry["name"])
         colors[name] = ros_terrain.parse_color(entry["color"], f"{source}: mazeplan.terrain {name!r}")
-        terrains.append(builtin[name] if set(rest) == {"name"} and name in builtin else _terrain(rest, k, source))
+        terrains.append(builtin[name] if set(rest) == {"name"} and name in builtin else terrain_entry(rest, k, source))
     image = sec.get("terrain_image")
     if image is not None and not (isinstance(image, str) and image):
         raise FormatError(f"mazeplan.terrain_image must be a file name, got {image!r}", source)

@@ -1,0 +1,101 @@
+"""Files: reading one with clear errors, splitting lines as an editor does, and writing outputs whole (atomically)."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import re
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+from mazeplan.errors import FormatError, MazeplanError
+from mazeplan.limits import check_file_size
+
+_NEWLINE = re.compile(r"\r\n|\r|\n")
+#: Most terrain types one file may declare (codes must fit the grid's int16).
+MAX_TERRAIN = 1000
+
+
+def split_lines(text: str) -> list[str]:
+    """Lines as an editor numbers them: split at ``\\n``, ``\\r\\n`` and ``\\r`` only (not at the other
+    characters :meth:`str.splitlines` breaks on, so that reported line numbers match the file).
+
+    Example:
+        >>> split_lines("a\\r\\nb\\x0cc\\n")
+        ['a', 'b\\x0cc']
+    """
+    lines = _NEWLINE.split(text)
+    if lines and lines[-1] == "":
+        lines.pop()
+    return lines
+
+
+def read_text(path: str | Path) -> str:
+    """The text of a UTF-8 file; a missing, unreadable, too large or non-UTF-8 file is a clear error."""
+    p = Path(path)
+    try:
+        check_file_size(p, p.stat().st_size)  # refuse before reading what cannot be parsed in memory
+        with p.open(encoding="utf-8", newline="") as f:  # keep '\r' so line numbers are the file's
+            return f.read()
+    except FileNotFoundError:
+        raise MazeplanError(f"{p}: no such file") from None
+    except UnicodeDecodeError as err:
+        raise FormatError(f"not a UTF-8 text file (byte {err.start})", str(p)) from None
+    except OSError as err:
+        raise MazeplanError(f"{p}: cannot read ({err.strerror or err})") from None
+
+
+def check_writable(path: str | Path, what: str, suffixes: Sequence[str] | None = None) -> Path:
+    """``path`` if a file can be written there (checked before any work), else a clear error.
+
+    Args:
+        path: The file to write.
+        what: How the user named it, for the message (``"-o"``, ``"--plot"``).
+        suffixes: The suffixes accepted (lower case), or None for any.
+
+    Example:
+        >>> check_writable("/no/such/folder/x.txt", "-o")
+        Traceback (most recent call last):
+        ...
+        mazeplan.errors.MazeplanError: -o /no/such/folder/x.txt: the folder /no/such/folder does not exist
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise MazeplanError(f"{what} {p}: is a folder; give a file name")
+    if suffixes is not None and p.suffix.lower() not in suffixes:
+        raise MazeplanError(f"{what} {p}: expected a {' or '.join(suffixes)} file name, got "
+                            f"{repr(p.suffix) if p.suffix else 'no suffix'}")
+    if not p.parent.is_dir():
+        raise MazeplanError(f"{what} {p}: the folder {p.parent} does not exist")
+    if not os.access(p.parent, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise MazeplanError(f"{what} {p}: cannot be written (permission denied)")
+    return p
+
+
+def write_atomic(path: str | Path, data: str | bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file beside it, renamed over it: an error (a full
+    disk, a read-only folder, a kill) leaves the old file, or none, never half a file. A path that is
+    not a regular file (``/dev/stdout``, a pipe, a device) is written to as it is, never replaced;
+    a symbolic link is followed."""
+    p = Path(path)
+    if p.exists() and not p.is_file():
+        try:
+            with p.open("wb") as f:
+                f.write(data.encode() if isinstance(data, str) else data)
+        except OSError as err:
+            raise MazeplanError(f"{p}: cannot write ({err.strerror or err})") from None
+        return
+    p = p.resolve() if p.is_symlink() else p
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".part")
+        with os.fdopen(fd, "wb") as f:
+            f.write(data.encode() if isinstance(data, str) else data)
+        os.chmod(tmp, p.stat().st_mode & 0o7777 if p.exists() else 0o644)
+        os.replace(tmp, p)
+    except OSError as err:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+        raise MazeplanError(f"{p}: cannot write ({err.strerror or err})") from None
