@@ -12,7 +12,7 @@ from mazeplan.limits import check_memory
 from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
-from mazeplan.rollout import Path, greedy_path, path_reward
+from mazeplan.rollout import GridPath, greedy_path, path_reward
 from mazeplan.solve import PolicyIteration, Solution
 
 
@@ -22,7 +22,7 @@ class Plan(NotebookPNG):
 
     mdp: GridMDP
     solution: Solution
-    path: Path
+    path: GridPath
     solver: Any = field(default=None)
 
     @property

@@ -3,7 +3,9 @@ and seeded Monte-Carlo rollouts."""
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -16,7 +18,7 @@ from mazeplan.rewards import RewardPolicy
 
 
 @dataclass(frozen=True)
-class Path:
+class GridPath:
     """The path a policy traces when every move goes where intended.
 
     Attributes:
@@ -42,7 +44,7 @@ class Path:
         return len(self.actions)
 
 
-def greedy_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None, max_steps: int | None = None) -> Path:
+def greedy_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None, max_steps: int | None = None) -> GridPath:
     """Follow ``policy`` from ``start`` (default: the maze's start) with intended moves only.
 
     Example:
@@ -80,10 +82,10 @@ def greedy_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None, max
         name = mdp.maze.terrain_name(cell)
         if name != "free":
             hits[name] = hits.get(name, 0) + 1
-    return Path(cells, actions, reason == "goal", reason, float(sum(lengths[a] for a in actions)), hits)
+    return GridPath(cells, actions, reason == "goal", reason, float(sum(lengths[a] for a in actions)), hits)
 
 
-def path_reward(mdp: GridMDP, path: Path, rewards: RewardPolicy | None = None,
+def path_reward(mdp: GridMDP, path: GridPath, rewards: RewardPolicy | None = None,
                 gamma: float | None = None) -> tuple[float, float]:
     """(undiscounted, discounted) reward accumulated along ``path`` under ``rewards``
     (default: the MDP's own) and ``gamma`` (default: the MDP's)."""
@@ -206,3 +208,12 @@ def world_like(mdp: GridMDP, dynamics: Dynamics | None = None, rewards: RewardPo
     if dyn.connectivity != mdp.dynamics.connectivity:
         raise MazeplanError("the true world must have the planner's connectivity")
     return GridMDP(mdp.maze, rewards or mdp.rewards, dyn, mdp.gamma)
+
+
+def __getattr__(name: str) -> Any:
+    """``Path``, the old name of :class:`GridPath` (it shadowed :class:`pathlib.Path`), for one release."""
+    if name == "Path":
+        warnings.warn("mazeplan.rollout.Path is now GridPath; the old name goes in the next release",
+                      DeprecationWarning, stacklevel=2)
+        return GridPath
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -5,7 +5,8 @@
 solver owes: values within its tolerance of the optimal ones (exact policy iteration, checked in
 turn against a SuperLU solve of its own policy), its policy's own values (exact evaluation) close
 to its values, 0 and action -1 at terminal states, -inf and -1 where the goal cannot surely be
-reached at gamma = 1, the same numbers from :func:`~mazeplan.solve.batch.solve_batch`, and a
+reached at gamma = 1, the same numbers from :func:`~mazeplan.solve.batch.solve_batch` (for solvers built on
+:class:`~mazeplan.solve.protocol.DynamicProgramming`), and a
 :class:`~mazeplan.solve.ConvergenceWarning` with ``converged=False`` at ``max_iter=1``.
 """
 
@@ -25,7 +26,7 @@ from mazeplan.solve import ConvergenceWarning
 from mazeplan.solve.batch import solve_batch
 from mazeplan.solve.evaluation import evaluate_policy
 from mazeplan.solve.policy_iteration import PolicyIteration
-from mazeplan.solve.protocol import Solver
+from mazeplan.solve.protocol import DynamicProgramming, Solver
 
 
 def generated_mdps(n: int = 12, seed: int = 0) -> Iterator[GridMDP]:
@@ -49,10 +50,10 @@ def check_solver(solver: Solver, n: int = 12, seed: int = 0, atol: float = 1e-5)
 
     Example:
         >>> from mazeplan import ValueIteration
-        >>> check_solver(ValueIteration(tol=1e-10), n=3)
+        >>> check_solver(ValueIteration(theta=1e-10), n=3)
     """
     if not isinstance(solver, Solver):
-        raise AssertionError(f"{type(solver).__name__} is not a Solver (order, max_iter, name, solve, run)")
+        raise AssertionError(f"{type(solver).__name__} is not a Solver (name, solve)")
     reference = PolicyIteration(evaluation="exact", order="goal", theta=1e-12)
     for i, mdp in enumerate(generated_mdps(n, seed)):
         what = f"maze {i} ({mdp.maze.shape[0]} x {mdp.maze.shape[1]}, gamma {mdp.gamma:g})"
@@ -71,10 +72,12 @@ def check_solver(solver: Solver, n: int = 12, seed: int = 0, atol: float = 1e-5)
         gap = float(np.abs(own[finite] - best.values[finite]).max(initial=0.0))
         if gap > bound:
             raise AssertionError(f"{what}: its policy's exact values are {gap:.3g} from the optimal ones")
-        batched = solve_batch(mdp, solver=solver)[0]
-        if not np.array_equal(batched.values, sol.values):
-            raise AssertionError(f"{what}: solve_batch gives other values than solve")
-    _check_limit(solver)
+        if isinstance(solver, DynamicProgramming):
+            batched = solve_batch(mdp, solver=solver)[0]
+            if not np.array_equal(batched.values, sol.values):
+                raise AssertionError(f"{what}: solve_batch gives other values than solve")
+    if isinstance(solver, DynamicProgramming):
+        _check_limit(solver)
 
 
 def _check_shapes(sol: object, mdp: GridMDP, what: str) -> None:
@@ -92,7 +95,7 @@ def _check_shapes(sol: object, mdp: GridMDP, what: str) -> None:
         raise AssertionError(f"{what}: every other state needs an action in 0..{mdp.n_actions - 1}")
 
 
-def _check_limit(solver: Solver) -> None:
+def _check_limit(solver: DynamicProgramming) -> None:
     """One iteration is too few where the optimal policy leaves the goal-directed start (a room, and a
     slippery corridor whose bumps cost more than the goal is worth): a warning and converged=False."""
     terrain = np.full((3, 23), 1, dtype=np.int8)
@@ -102,7 +105,7 @@ def _check_limit(solver: Solver) -> None:
     maze = Maze(terrain, (1, 0), (0, 22))
     rewards = RewardPolicy(step=0.0, goal=1.0, wall_bump=-1.0, penalty={"oil": 0.0})
     mdp = GridMDP(maze, rewards, Dynamics(slip={"oil": 0.5}, deterministic_all=True), 0.9)
-    limited = dataclasses.replace(solver, max_iter=1)  # type: ignore[type-var]
+    limited = dataclasses.replace(solver, max_iter=1)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         sol = limited.solve(mdp)

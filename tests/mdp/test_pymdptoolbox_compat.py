@@ -57,7 +57,7 @@ def test_values_agree_with_the_toolboxes(lib: str, name: str, P, R, gamma: float
     mdp = TabularMDP.from_pymdptoolbox(P, R, gamma)
     scale = max(1.0, float(np.abs(ref_values).max()))
     for solver in (PolicyIteration(evaluation="exact"), PolicyIteration(theta=1e-10),
-                   ValueIteration(tol=1e-12), ModifiedPolicyIteration(tol=1e-12)):
+                   ValueIteration(theta=1e-12), ModifiedPolicyIteration(theta=1e-12)):
         sol = solver.solve(mdp)
         assert sol.converged
         np.testing.assert_allclose(sol.values, ref_values, rtol=0, atol=1e-6 * scale, err_msg=repr(solver))

@@ -25,7 +25,7 @@ def policy_values(mdp: GridMDP, policy: np.ndarray, states: np.ndarray,
     if states.size == 0:
         return out
     r = c.reward if reward is None else reward
-    g = Fraction(float(c.discount))
+    g = Fraction(float(c.gamma))
     local = np.full(c.n_states, -1)
     local[states] = np.arange(states.size)
     rows: list[list[tuple[int, Fraction]]] = []

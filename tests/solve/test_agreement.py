@@ -47,8 +47,8 @@ def problems(draw):
 def test_solvers_agree(mdp):
     tol = 1e-6 * (1 if mdp.gamma == 1.0 else 1 / (1 - mdp.gamma))
     exact = PolicyIteration(evaluation="exact").solve(mdp)
-    others = [PolicyIteration(theta=1e-11).solve(mdp), ValueIteration(tol=1e-11).solve(mdp),
-              ModifiedPolicyIteration(tol=1e-11).solve(mdp)]
+    others = [PolicyIteration(theta=1e-11).solve(mdp), ValueIteration(theta=1e-11).solve(mdp),
+              ModifiedPolicyIteration(theta=1e-11).solve(mdp)]
     finite = np.isfinite(exact.values)
     for sol in others:
         assert sol.converged

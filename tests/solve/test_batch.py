@@ -13,7 +13,7 @@ from mazeplan.solve.batch import TILE
 
 from .strategies import grid_mdps
 
-SOLVERS = [ValueIteration(tol=1e-9), ModifiedPolicyIteration(tol=1e-9), PolicyIteration(theta=1e-9, order="goal"),
+SOLVERS = [ValueIteration(theta=1e-9), ModifiedPolicyIteration(theta=1e-9), PolicyIteration(theta=1e-9, order="goal"),
            PolicyIteration(evaluation="exact", order="goal"), PolicyIteration(theta=1e-9)]
 
 
@@ -62,7 +62,7 @@ def test_stochastic_batch_columns_start_as_their_own_solves(mdp: GridMDP, which:
 @given(grid_mdps(), st.integers(1, 4), st.integers(0, 999))
 def test_batch_values_equal_exact_solves(mdp: GridMDP, k: int, seed: int) -> None:
     rewards, gammas = _points(seed, k)
-    for sol, r, g in zip(solve_batch(mdp, rewards, gammas, ValueIteration(tol=1e-10)), rewards, gammas):
+    for sol, r, g in zip(solve_batch(mdp, rewards, gammas, ValueIteration(theta=1e-10)), rewards, gammas):
         exact = PolicyIteration(evaluation="exact", order="goal").solve(mdp.compact(r, g))
         fin = np.isfinite(exact.values)
         bound = 1e-6 if g == 1.0 else 50 * 1e-10 / (1 - g)

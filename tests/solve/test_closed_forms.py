@@ -16,8 +16,8 @@ from mazeplan import (
     parse_text,
 )
 
-SOLVERS = [PolicyIteration(evaluation="exact"), PolicyIteration(theta=1e-12), ValueIteration(tol=1e-12),
-           ModifiedPolicyIteration(tol=1e-12)]
+SOLVERS = [PolicyIteration(evaluation="exact"), PolicyIteration(theta=1e-12), ValueIteration(theta=1e-12),
+           ModifiedPolicyIteration(theta=1e-12)]
 
 
 @pytest.mark.parametrize("solver", SOLVERS)
@@ -55,6 +55,6 @@ def test_mpi_stops_when_two_actions_are_nearly_tied_at_large_values() -> None:
     p[:, :, 1] = 1.0  # both actions end in the terminal state 1
     reward = np.array([[-1000.0, -1000.0 + 5e-7], [0.0, 0.0]])
     mdp = TabularMDP(p, reward, 0.9, terminal=np.array([False, True]))
-    sol = ModifiedPolicyIteration(tol=1e-8, max_iter=50).solve(mdp, initial_policy=np.array([0, 0]))
+    sol = ModifiedPolicyIteration(theta=1e-8, max_iter=50).solve(mdp, initial_policy=np.array([0, 0]))
     assert sol.converged and sol.policy[0] == 1
     assert sol.values[0] == pytest.approx(-1000.0 + 5e-7, abs=1e-9)

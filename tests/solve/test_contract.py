@@ -28,7 +28,7 @@ def test_a_broken_solver_is_caught() -> None:
     @dataclass(frozen=True)
     class Hasty(ValueIteration):
         def solve(self, mdp, initial_policy=None, initial_values=None) -> Solution:  # type: ignore[override]
-            return ValueIteration(tol=1.0, order=self.order).solve(mdp)
+            return ValueIteration(theta=1.0, order=self.order).solve(mdp)
 
     with pytest.raises(AssertionError, match="from the optimal ones|its policy"):
         check_solver(Hasty())

@@ -47,10 +47,10 @@ def test_successive_policies_equal_exact_values(kind: str, mdp: GridMDP, seed: i
             moved = rng.choice(states, size=min(changes, states.size), replace=False)
             policy = policy.copy()
             policy[moved] = rng.integers(0, c.n_actions, size=moved.size)
-            if c.discount == 1.0:
+            if c.gamma == 1.0:
                 policy = cl.proper_start(prepare(c, "goal"), policy)
         values = np.zeros((c.n_states, 1))
-        values[states, 0] = solver.solve(c.reward[:, :, None], np.array([c.discount]), values, policy[:, None], 0)
+        values[states, 0] = solver.solve(c.reward[:, :, None], np.array([c.gamma]), values, policy[:, None], 0)
         expect = policy_values(mdp, policy, states)
         magnitude = -policy_values(mdp, policy, states, -np.abs(c.reward))
         # the factorizations' error is bounded by the condition number (see test_structured)
@@ -70,7 +70,7 @@ def test_woodbury_updates_carry_the_changes_since_the_last_factorization(kind: s
     rng = np.random.default_rng(1)
     for _ in range(4):  # one row more each time: updates until the changes pass the limit
         values = np.zeros((c.n_states, 1))
-        values[states, 0] = solver.solve(c.reward[:, :, None], np.array([c.discount]), values, policy[:, None], 0)
+        values[states, 0] = solver.solve(c.reward[:, :, None], np.array([c.gamma]), values, policy[:, None], 0)
         np.testing.assert_allclose(values[:, 0], policy_values(mdp, policy, states), rtol=1e-10, atol=1e-10)
         policy = policy.copy()
         s = rng.choice(states)

@@ -23,7 +23,7 @@ def _columns(mdp: GridMDP, k: int, seed: int) -> tuple[np.ndarray, np.ndarray, n
     rng = np.random.default_rng(seed)
     reward = np.stack([c.reward * rng.uniform(0.5, 2.0) for _ in range(k)], axis=2)
     reward[c.terminal] = 0.0
-    gamma = np.full(k, c.discount)
+    gamma = np.full(k, c.gamma)
     values = rng.normal(size=(c.n_states, k)) * 5
     values[c.terminal] = 0.0
     policy = rng.integers(0, c.n_actions, size=(c.n_states, k))

@@ -56,7 +56,7 @@ def test_blocks_equal_exact_values(mdp: GridMDP, dense_max: int, seed: int) -> N
     values = np.zeros((c.n_states, 1))
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(structured, "DENSE_MAX", dense_max)
-        structured.evaluate(c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.discount]), values,
+        structured.evaluate(c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.gamma]), values,
                             policy[:, None].copy(), states, np.ones(1, dtype=bool))
     expect = policy_values(mdp, policy, states)
     magnitude = -policy_values(mdp, policy, states, -np.abs(c.reward))
@@ -80,7 +80,7 @@ def test_one_large_block_and_its_upstream() -> None:
         with pytest.MonkeyPatch.context() as mp:
             mp.setattr(structured, "DENSE_MAX", dense_max)
             c = mdp.compact()
-            structured.evaluate(c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.discount]), values,
+            structured.evaluate(c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.gamma]), values,
                                 policy[:, None].copy(), states, np.ones(1, dtype=bool))
         np.testing.assert_allclose(values[:, 0], policy_values(mdp, policy, states), rtol=1e-10, atol=1e-10)
 

@@ -81,7 +81,7 @@ RANDOM_5X5 = np.array([
 
 
 @pytest.mark.parametrize("solver", [PolicyIteration(evaluation="exact"), PolicyIteration(theta=1e-10),
-                                    ValueIteration(tol=1e-10), ModifiedPolicyIteration(tol=1e-10)])
+                                    ValueIteration(theta=1e-10), ModifiedPolicyIteration(theta=1e-10)])
 def test_example_3_8_optimal_values(solver):
     sol = solver.solve(gridworld_5x5())
     np.testing.assert_allclose(sol.values.reshape(5, 5), OPTIMAL_5X5, atol=0.05 + 1e-9)

@@ -14,8 +14,8 @@ from mazeplan.solve._engine import threads as engine_threads
 
 from .strategies import grid_mdps
 
-SOLVERS = [PolicyIteration.fast(theta=1e-9), PolicyIteration(theta=1e-9), ValueIteration(tol=1e-9),
-           ModifiedPolicyIteration(tol=1e-9)]
+SOLVERS = [PolicyIteration.fast(theta=1e-9), PolicyIteration(theta=1e-9), ValueIteration(theta=1e-9),
+           ModifiedPolicyIteration(theta=1e-9)]
 
 
 def _on(threads: int, run):  # type: ignore[no-untyped-def]

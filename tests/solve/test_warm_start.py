@@ -12,7 +12,8 @@ from mazeplan import Dynamics, GridMDP, Maze, ModifiedPolicyIteration, PolicyIte
 from .strategies import grid_mdps
 
 SOLVERS = [PolicyIteration(evaluation="exact", order="goal"), PolicyIteration(theta=1e-10),
-           PolicyIteration(theta=1e-10, order="goal"), ValueIteration(tol=1e-10), ModifiedPolicyIteration(tol=1e-10)]
+           PolicyIteration(theta=1e-10, order="goal"), ValueIteration(theta=1e-10),
+           ModifiedPolicyIteration(theta=1e-10)]
 
 
 def _bound(mdp: GridMDP, tol: float) -> float:

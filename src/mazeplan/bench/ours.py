@@ -20,8 +20,8 @@ def solver_for(name: str, case: Case) -> Any:
         "pi-iterative-goal": PolicyIteration(evaluation="iterative", theta=tol, order="goal"),
         "pi-exact-goal": PolicyIteration.fast(theta=tol),
         "pi-exact-scipy": PolicyIteration.fast(theta=tol),
-        "vi": ValueIteration(tol=tol),
-        "mpi": ModifiedPolicyIteration(tol=tol),
+        "vi": ValueIteration(theta=tol),
+        "mpi": ModifiedPolicyIteration(theta=tol),
     }[name]
 
 

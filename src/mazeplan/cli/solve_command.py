@@ -56,9 +56,9 @@ def solver_from(args: argparse.Namespace) -> Any:
     from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
 
     if args.algorithm == "vi":
-        return ValueIteration(tol=args.theta)
+        return ValueIteration(theta=args.theta)
     if args.algorithm == "mpi":
-        return ModifiedPolicyIteration(tol=args.theta)
+        return ModifiedPolicyIteration(theta=args.theta)
     if args.evaluation == "exact":
         return PolicyIteration.fast(theta=args.theta)
     return PolicyIteration(evaluation="iterative", theta=args.theta)

@@ -22,9 +22,9 @@ EXACT = "PI (exact evaluation)"
 SOLVERS: dict[str, PolicyIteration | ModifiedPolicyIteration | ValueIteration] = {
     PAPER: PolicyIteration(evaluation="iterative", theta=1e-8),
     EXACT: PolicyIteration(evaluation="exact"),
-    "modified PI (goal order)": ModifiedPolicyIteration(tol=1e-8),
-    "VI (goal order)": ValueIteration(tol=1e-8),
-    "VI (index order)": ValueIteration(tol=1e-8, order="index"),
+    "modified PI (goal order)": ModifiedPolicyIteration(theta=1e-8),
+    "VI (goal order)": ValueIteration(theta=1e-8),
+    "VI (index order)": ValueIteration(theta=1e-8, order="index"),
 }
 #: Slip probability on oil in this study (our choice).
 OIL_SLIP = 0.2

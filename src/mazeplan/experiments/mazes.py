@@ -13,7 +13,7 @@ from mazeplan.maze import Maze
 from mazeplan.planning import Plan, plan
 from mazeplan.plot import heatmap_data, plot_path, plot_value_heatmap
 from mazeplan.rewards import RewardPolicy
-from mazeplan.rollout import Path
+from mazeplan.rollout import GridPath
 from mazeplan.solve import PolicyIteration
 
 #: The paper's policy iteration (Algorithms 1-3: in-place evaluation sweeps to theta, greedy
@@ -44,12 +44,12 @@ def solve_presets(maze: Maze, gamma: float = PAPER_GAMMA) -> dict[str, Plan]:
     return {p: plan(maze, RewardPolicy.preset(p), Dynamics.deterministic(), gamma, PAPER_SOLVER) for p in PRESETS}
 
 
-def obstacles(path: Path) -> int:
+def obstacles(path: GridPath) -> int:
     """Speed bumps and oil cells entered along ``path``."""
     return sum(path.terrain_hits.values())
 
 
-def _route(maze: Maze, penalty: float) -> Path:
+def _route(maze: Maze, penalty: float) -> GridPath:
     """Shortest path when each obstacle costs ``penalty`` extra steps (0: ignored; large: fewest obstacles)."""
     rewards = RewardPolicy(goal=0.0, penalty={"speed_bump": penalty, "oil": penalty}, name="route")
     return plan(maze, rewards, Dynamics.deterministic(), 1.0, PolicyIteration(evaluation="exact")).path

@@ -10,9 +10,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
 
 
+@renamed(discount="gamma")
 @dataclass(frozen=True, eq=False)
 class CompactMDP:
     """A finite MDP as flat arrays (no S x S matrix).
@@ -23,7 +25,7 @@ class CompactMDP:
         prob: Probability of each outcome; each row sums to 1.  # [nnz] float64
         reward: Expected immediate reward of (s, a).  # [S, A] float64
         terminal: States whose value is 0 and after which nothing is earned.  # [S] bool
-        discount: gamma in (0, 1].
+        gamma: The discount factor, in (0, 1] (``discount`` is its old name, read and given, for one release).
     """
 
     indptr: np.ndarray  # [S*A + 1]
@@ -31,7 +33,7 @@ class CompactMDP:
     prob: np.ndarray  # [nnz]
     reward: np.ndarray  # [S, A]
     terminal: np.ndarray  # [S]
-    discount: float
+    gamma: float
 
     @property
     def n_states(self) -> int:
@@ -47,10 +49,10 @@ class CompactMDP:
         """Itself (a CompactMDP is :class:`~mazeplan.mdp.protocol.MDPLike`)."""
         return self
 
-    def with_rewards(self, reward: np.ndarray, discount: float | None = None) -> CompactMDP:
-        """The same transitions with other expected rewards (and discount)."""
+    def with_rewards(self, reward: np.ndarray, gamma: float | None = None) -> CompactMDP:
+        """The same transitions with other expected rewards (and gamma)."""
         return CompactMDP(self.indptr, self.succ, self.prob, np.ascontiguousarray(reward, dtype=np.float64),
-                          self.terminal, self.discount if discount is None else check_discount(discount))
+                          self.terminal, self.gamma if gamma is None else check_gamma(gamma))
 
     def outcome_rows(self) -> np.ndarray:
         """The (s*A + a) row of each outcome.  # [nnz]"""
@@ -72,7 +74,7 @@ class CompactMDP:
         return sp.csr_matrix((self.prob[idx], self.succ[idx], indptr), shape=(s_count, s_count))
 
 
-def check_discount(gamma: float) -> float:
+def check_gamma(gamma: float) -> float:
     """Return gamma as a float, or raise a clear error if it is not in (0, 1]."""
     try:
         g = float(gamma)

@@ -14,7 +14,7 @@ import numpy as np
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell, Maze
-from mazeplan.mdp.compact import CompactMDP, check_discount
+from mazeplan.mdp.compact import CompactMDP, check_gamma
 from mazeplan.rewards import RewardPolicy
 
 
@@ -53,7 +53,7 @@ class GridMDP:
     gamma: float = 0.95
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "gamma", check_discount(self.gamma))
+        object.__setattr__(self, "gamma", check_gamma(self.gamma))
         self.rewards.entry_rewards(self.maze.legend)
         self.dynamics.slip_by_code(self.maze.legend)
 
@@ -215,7 +215,7 @@ class GridMDP:
         if indptr[-1] < 2**31 - 1:  # int32 row starts: 200 MB less at 4096 x 4096
             indptr = indptr.astype(np.int32)
         compact = CompactMDP(indptr, succ_flat, prob_flat, self.expected_rewards(rewards), terminal,
-                             self.gamma if gamma is None else check_discount(gamma))
+                             self.gamma if gamma is None else check_gamma(gamma))
         for name in ("moves", "landing_terrain", "state_slip", "_into_goal"):
             if name not in kept:  # the move tables built for it go with it (450 MB at 4096 x 4096)
                 self.__dict__.pop(name, None)

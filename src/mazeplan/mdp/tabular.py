@@ -9,8 +9,9 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
+from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
-from mazeplan.mdp.compact import CompactMDP, check_discount
+from mazeplan.mdp.compact import CompactMDP, check_gamma
 
 
 def _as_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
@@ -41,6 +42,7 @@ def _convert_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
                         f"got {type(transitions).__name__}")
 
 
+@renamed(discount="gamma")
 @dataclass(frozen=True, eq=False)
 class TabularMDP:
     """A finite MDP as transition matrices and rewards (pymdptoolbox's array layout).
@@ -49,7 +51,7 @@ class TabularMDP:
         transitions: P[a][s, s'], dense [A, S, S] or a sequence of A scipy.sparse S x S matrices;
             each row a probability distribution.
         rewards: [S, A] expected rewards, or [A, S, S] reward of each transition.
-        discount: gamma in (0, 1].
+        gamma: The discount factor, in (0, 1] (``discount`` is its old name, for one release).
         terminal: [S] bool, states whose value is 0 (the reward of entering one is earned,
             nothing after it).
 
@@ -63,11 +65,11 @@ class TabularMDP:
 
     transitions: Any
     rewards: Any
-    discount: float
+    gamma: float
     terminal: Any = None
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "discount", check_discount(self.discount))
+        object.__setattr__(self, "gamma", check_gamma(self.gamma))
         mats = _as_action_matrices(self.transitions)
         n_actions, n_states = len(mats), mats[0].shape[0]
         for a, m in enumerate(mats):
@@ -143,10 +145,11 @@ class TabularMDP:
         terminal = self._terminal  # type: ignore[attr-defined]
         reward[terminal] = 0.0
         return CompactMDP(indptr, stacked.col[keep][order].astype(np.int64),
-                          stacked.data[keep][order].astype(np.float64), reward, terminal.copy(), self.discount)
+                          stacked.data[keep][order].astype(np.float64), reward, terminal.copy(), self.gamma)
 
     @classmethod
-    def from_pymdptoolbox(cls, P: Any, R: Any, discount: float) -> TabularMDP:  # noqa: N803
+    @renamed(discount="gamma")
+    def from_pymdptoolbox(cls, P: Any, R: Any, gamma: float) -> TabularMDP:  # noqa: N803
         """Build from the arrays pymdptoolbox and mdptoolbox-hiive solvers take.
 
         Accepts every layout ``mdptoolbox.util.check`` accepts: ``P`` as a dense [A, S, S]
@@ -176,10 +179,10 @@ class TabularMDP:
             rewards = list(rewards)
         if isinstance(rewards, (list, tuple)) and rewards and all(np.ndim(r) == 0 for r in rewards):
             rewards = np.asarray(rewards, dtype=np.float64)  # a plain list of numbers: [S]
-        return cls(transitions, rewards, discount)
+        return cls(transitions, rewards, gamma)
 
     def to_arrays(self, sparse: bool = False) -> tuple[Any, np.ndarray, float]:
-        """``(P, R, discount)`` in pymdptoolbox's layout, for its solvers or another toolbox.
+        """``(P, R, gamma)`` in pymdptoolbox's layout, for its solvers or another toolbox.
 
         ``P`` is a dense [A, S, S] array, or with ``sparse=True`` a tuple of A scipy.sparse CSR
         matrices (what pymdptoolbox takes for large MDPs); ``R`` is the [S, A] expected reward.
@@ -207,8 +210,8 @@ class TabularMDP:
         else:
             out = [sp.csr_matrix(m, copy=True) for m in mats]
         if sparse:
-            return tuple(out), reward, self.discount
-        return np.stack([m.toarray() for m in out]), reward, self.discount
+            return tuple(out), reward, self.gamma
+        return np.stack([m.toarray() for m in out]), reward, self.gamma
 
     @classmethod
     def from_compact(cls, mdp: CompactMDP) -> TabularMDP:
@@ -217,4 +220,4 @@ class TabularMDP:
         s_idx, a_idx = np.divmod(rows, mdp.n_actions)
         mats = [sp.csr_matrix((mdp.prob[a_idx == a], (s_idx[a_idx == a], mdp.succ[a_idx == a])),
                               shape=(mdp.n_states, mdp.n_states)) for a in range(mdp.n_actions)]
-        return cls(mats, mdp.reward.copy(), mdp.discount, terminal=mdp.terminal.copy())
+        return cls(mats, mdp.reward.copy(), mdp.gamma, terminal=mdp.terminal.copy())

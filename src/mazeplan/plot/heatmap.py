@@ -33,7 +33,7 @@ from mazeplan.plot.style import (
     VALUE_CMAP,
     terrain_styles,
 )
-from mazeplan.rollout import Path
+from mazeplan.rollout import GridPath
 from mazeplan.solve import Solution
 from mazeplan.terrain import Legend
 
@@ -273,7 +273,7 @@ def hidden_goal_grid(source: Plan | GridMDP, solution: Solution | None = None) -
     return np.asarray(mdp.to_grid(per_state, fill=False), dtype=bool)
 
 
-def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: Path | None = None,
+def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: GridPath | None = None,
                        arrows: bool | None = None, title: str | None = None,
                        vlim: tuple[float, float] | None = None, hidden: np.ndarray | None = None) -> Axes:
     """Draw the state-value heatmap with walls, terrain, policy arrows, start, goal and path.

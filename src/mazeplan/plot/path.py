@@ -16,10 +16,10 @@ from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell, Maze
 from mazeplan.plot import _draw
 from mazeplan.plot.style import PATH_COLORS, terrain_styles
-from mazeplan.rollout import Path
+from mazeplan.rollout import GridPath
 from mazeplan.terrain import Legend
 
-PathLike = Path | Sequence[Cell]
+PathLike = GridPath | Sequence[Cell]
 
 
 def path_xy(path: PathLike) -> np.ndarray:
@@ -29,7 +29,7 @@ def path_xy(path: PathLike) -> np.ndarray:
         >>> path_xy([(0, 0), (0, 1), (1, 1)]).tolist()
         [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
     """
-    cells = path.cells if isinstance(path, Path) else list(path)
+    cells = path.cells if isinstance(path, GridPath) else list(path)
     if not cells:
         return np.zeros((0, 2))
     arr = np.asarray(cells, dtype=np.float64)
@@ -85,7 +85,7 @@ def path_plot_data(maze: Maze, paths: PathLike | Sequence[PathLike], labels: Seq
 
     Args:
         maze: The maze drawn underneath.
-        paths: A :class:`~mazeplan.rollout.Path` or a list of (row, col) cells, or a list of those.
+        paths: A :class:`~mazeplan.rollout.GridPath` or a list of (row, col) cells, or a list of those.
         labels: One legend label per path; ``"path"`` or ``"path 1"``, ``"path 2"``, ... when None.
 
     Raises:
@@ -130,7 +130,7 @@ def path_plot_data(maze: Maze, paths: PathLike | Sequence[PathLike], labels: Seq
 
 
 def _as_list(paths: PathLike | Sequence[PathLike]) -> list[PathLike]:
-    if isinstance(paths, Path):
+    if isinstance(paths, GridPath):
         return [paths]
     items = list(paths)
     if not items:

@@ -19,14 +19,14 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.mdp.compact import CompactMDP, check_discount
+from mazeplan.mdp.compact import CompactMDP, check_gamma
 from mazeplan.mdp.protocol import MDPLike
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import threads
 from mazeplan.solve._engine.prepare import Prepared, as_compact, prepare
 from mazeplan.solve._engine.reachability import analyse
-from mazeplan.solve.protocol import Solver
+from mazeplan.solve.protocol import DynamicProgramming
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
 from mazeplan.solve.wellposed import check_well_posed
@@ -37,7 +37,7 @@ TILE = 8
 
 
 def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | None = None,
-                gammas: float | Sequence[float] | None = None, solver: Solver | None = None,
+                gammas: float | Sequence[float] | None = None, solver: DynamicProgramming | None = None,
                 initial_policy: np.ndarray | None = None, initial_values: np.ndarray | None = None) -> list[Solution]:
     """Solve K design points (reward policy, gamma) of one MDP together.
 
@@ -84,7 +84,7 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
         first = CompactMDP(base.indptr, base.succ, base.prob, arrays[group[0]], base.terminal, g0)
         prep = prepare(first, chosen.order)
         for j in group[1:]:  # prepare checked the first column's rewards and gamma: the others too
-            check_well_posed(replace(first, reward=arrays[j], discount=float(discounts[j])),
+            check_well_posed(replace(first, reward=arrays[j], gamma=float(discounts[j])),
                              getattr(mdp, "cell_of", None))
         def run_tile(tile: np.ndarray, prep: Prepared = prep) -> list[Solution]:
             reward = np.stack([arrays[j] for j in tile], axis=2)
@@ -92,7 +92,7 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
             cols = cl.make_columns(prep, reward, np.array([discounts[j] for j in tile]),
                                    None if start is None else np.ascontiguousarray(start.T),
                                    None if val is None else np.ascontiguousarray(val[tile].T))
-            return chosen.run(prep, cols, t0, seed=val is None)
+            return chosen.run(prep, cols, t0, seed_values=val is None)
 
         tiles = np.array_split(group, -(-group.size // TILE))
         # tiles are independent: one per thread (a tile's own work then stays on its thread)
@@ -138,10 +138,10 @@ def _reward_arrays(mdp: Any, base: CompactMDP, rewards: Sequence[Any] | None) ->
 
 def _discounts(base: CompactMDP, gammas: float | Sequence[float] | None, k: int) -> list[float]:
     if gammas is None:
-        return [base.discount] * k
+        return [base.gamma] * k
     if isinstance(gammas, (int, float)):
-        return [check_discount(gammas)] * k
-    return [check_discount(g) for g in gammas]
+        return [check_gamma(gammas)] * k
+    return [check_gamma(g) for g in gammas]
 
 
 def _per_column(x: np.ndarray | None, k: int, n_states: int, what: str, dtype: type) -> np.ndarray | None:

@@ -42,7 +42,7 @@ def induced_chain(mdp: CompactMDP, policy: np.ndarray) -> CompactMDP:
     counts = np.bincount(rows, minlength=mdp.n_states)
     reward = (policy * mdp.reward).sum(axis=1, keepdims=True)
     return CompactMDP(np.r_[0, np.cumsum(counts)].astype(np.int64), mdp.succ[keep],
-                      (mdp.prob * weights)[keep], reward, mdp.terminal, mdp.discount)
+                      (mdp.prob * weights)[keep], reward, mdp.terminal, mdp.gamma)
 
 
 def _check_policy(mdp: CompactMDP, policy: Any) -> np.ndarray:
@@ -92,11 +92,11 @@ def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: floa
     """
     compact = as_compact(mdp)
     chain = induced_chain(compact, _check_policy(compact, policy))
-    prepared = prepare(chain) if compact.discount == 1.0 else None
+    prepared = prepare(chain) if compact.gamma == 1.0 else None
     active = prepared.active if prepared is not None else np.flatnonzero(~compact.terminal).astype(np.int64)
     values = np.zeros((chain.n_states, 1))
     zeros = np.zeros((chain.n_states, 1), dtype=np.int64)
-    gamma = np.array([chain.discount])
+    gamma = np.array([chain.gamma])
     live = np.ones(1, dtype=bool)
     if method == "exact":
         if chain.succ.shape[0] == chain.n_states:  # one outcome per state: one pass over the policy graph

@@ -76,8 +76,8 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
     """
     c = as_compact(mdp)
     empty = np.zeros(0, dtype=np.int64)
-    if c.discount >= 1.0:
-        return HiddenGoal(empty, empty, c.discount, None)
+    if c.gamma >= 1.0:
+        return HiddenGoal(empty, empty, c.gamma, None)
     in_ptr, rows = incoming(c)
     terminal = np.flatnonzero(c.terminal)
     steps = upstream.moves_to(in_ptr, rows, terminal, c.n_actions)
@@ -95,7 +95,7 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
                         states, np.ones(1, dtype=bool))
     hidden = np.flatnonzero(~c.terminal & (steps >= 0) & (moves[:, 0] > slack * steps) & np.isfinite(solution.values))
     far = int(steps[hidden].max(initial=0))
-    return HiddenGoal(hidden, steps[hidden], c.discount, _gamma_for(far) if hidden.size else None)
+    return HiddenGoal(hidden, steps[hidden], c.gamma, _gamma_for(far) if hidden.size else None)
 
 
 def _gamma_for(steps: int) -> float:

@@ -7,11 +7,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine.factored import FactoredPolicies
-from mazeplan.solve._engine.prepare import Prepared, check_order, check_positive, warn_not_converged
+from mazeplan.solve._engine.prepare import Prepared, warn_not_converged
 from mazeplan.solve._kernels import upstream
+from mazeplan.solve.protocol import DynamicProgramming
 from mazeplan.solve.solution import Solution
 
 #: Policy iteration re-evaluates only upstream of the changed actions when fewer than 1 / FEW of
@@ -20,8 +20,8 @@ from mazeplan.solve.solution import Solution
 FEW = 256
 
 
-@dataclass(frozen=True)
-class PolicyIteration:
+@dataclass(frozen=True, kw_only=True)
+class PolicyIteration(DynamicProgramming):
     """Policy iteration: evaluate the policy, improve it greedily, stop when it is stable.
 
     Starts from a goal-directed policy (see :mod:`mazeplan.solve._engine.reachability`) unless
@@ -36,6 +36,8 @@ class PolicyIteration:
     topological order from the goal (:mod:`mazeplan.solve._engine.structured`), after the first step only
     upstream of the changed actions, with the tie margin capped at ``theta / 2`` so that the
     stable policy's Bellman residual is below ``theta``. :meth:`fast` is that choice.
+    (So ``PolicyIteration()`` sweeps in ``"index"`` order, the paper's, where :class:`~mazeplan.solve.ValueIteration`
+    and :class:`~mazeplan.solve.ModifiedPolicyIteration`, which are not the paper's, default to the faster ``"goal"``.)
 
     Attributes:
         evaluation: ``"iterative"`` (Gauss-Seidel sweeps to ``theta``, alternating forward and
@@ -63,11 +65,9 @@ class PolicyIteration:
     order: str = "index"
 
     def __post_init__(self) -> None:
+        super().__post_init__()
         if self.evaluation not in ("iterative", "exact"):
             raise MazeplanError(f"evaluation must be 'iterative' or 'exact', got {self.evaluation!r}")
-        check_positive("theta", self.theta)
-        check_positive("max_iter", self.max_iter)
-        check_order(self.order)
 
     @classmethod
     def fast(cls, theta: float = 1e-6, max_iter: int = 10_000) -> PolicyIteration:
@@ -87,14 +87,8 @@ class PolicyIteration:
         """Short label for tables: ``pi-iterative``, ``pi-exact``, with ``-goal`` in goal order."""
         return f"pi-{self.evaluation}" + ("-goal" if self.order == "goal" else "")
 
-    def solve(self, mdp: MDPLike, initial_policy: np.ndarray | None = None,
-              initial_values: np.ndarray | None = None) -> Solution:
-        """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
-        return cl.solve_one(self, mdp, initial_policy, initial_values)
-
-    def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
-        """Run on prepared columns (the :class:`~mazeplan.solve.protocol.Solver` contract; ``seed``
-        is unused: policy iteration starts from its policy)."""
+    def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed_values: bool = True) -> list[Solution]:
+        """Solve the prepared columns (``seed_values`` is unused: policy iteration starts from its policy)."""
         k = cols.k
         cl.solve_closed(prep, cols, self.tie_tol, int(self.max_iter))
         converged = np.zeros(k, dtype=bool)

@@ -6,23 +6,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
-from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import structured
-from mazeplan.solve._engine.prepare import Prepared, check_order, check_positive, warn_not_converged
+from mazeplan.solve._engine.prepare import Prepared, warn_not_converged
+from mazeplan.solve.protocol import DynamicProgramming
 from mazeplan.solve.solution import Solution
 
 
-@dataclass(frozen=True)
-class ValueIteration:
+@renamed(tol="theta")
+@dataclass(frozen=True, kw_only=True)
+class ValueIteration(DynamicProgramming):
     """Gauss-Seidel value iteration, sweeps alternating forward and backward.
 
-    Stops when the largest change of a sweep is below ``tol``; for gamma < 1 the values are
-    then within ``tol * gamma / (1 - gamma)`` of optimal. The policy is greedy with respect
+    Stops when the largest change of a sweep is below ``theta``; for gamma < 1 the values are
+    then within ``theta * gamma / (1 - gamma)`` of optimal. The policy is greedy with respect
     to the final values (same tie rule as :class:`~mazeplan.solve.policy_iteration.PolicyIteration`,
     starting from ``initial_policy`` when given). In ``order="goal"`` (the default) each
-    strongly connected block is swept to ``tol`` downstream first, nearest the goal first, with
+    strongly connected block is swept to ``theta`` downstream first, nearest the goal first, with
     self-loops solved exactly, and states that reach no terminal state (gamma < 1) are solved
     apart by exact policy iteration; ``order="index"`` sweeps all states in index order.
 
@@ -32,35 +34,22 @@ class ValueIteration:
         [197.0, 198.0, 199.0, 0.0]
     """
 
-    tol: float = 1e-8
+    theta: float = 1e-8
     max_iter: int = 1_000_000
-    tie_tol: float = 1e-9
-    order: str = "goal"
-
-    def __post_init__(self) -> None:
-        check_positive("tol", self.tol)
-        check_positive("max_iter", self.max_iter)
-        check_order(self.order)
 
     @property
     def name(self) -> str:
         """Short label for tables."""
         return "vi" + ("-index" if self.order == "index" else "")
 
-    def solve(self, mdp: MDPLike, initial_policy: np.ndarray | None = None,
-              initial_values: np.ndarray | None = None) -> Solution:
-        """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
-        return cl.solve_one(self, mdp, initial_policy, initial_values)
-
-    def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
-        """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`); ``seed``: start
-        from the start policy's values in ``"goal"`` order."""
+    def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed_values: bool = True) -> list[Solution]:
+        """Solve the prepared columns (``seed_values``: start from the start policy's values in ``"goal"`` order)."""
         cl.solve_closed(prep, cols, self.tie_tol, 10_000)
         live = np.ones(cols.k, dtype=bool)
-        if prep.solved and not prep.deterministic:
-            return self._policy_ordered(prep, cols, t0, seed)
-        spent = cl.seed_values(prep, cols, self.tol, self.max_iter) if seed and prep.solved else 0
-        ok, history, backups, sweeps = cl.sweep(prep, cols, True, self.tol, self.max_iter, live)
+        if prep.goal_order and not prep.deterministic:
+            return self._policy_ordered(prep, cols, t0, seed_values)
+        spent = cl.seed_values(prep, cols, self.theta, self.max_iter) if seed_values and prep.goal_order else 0
+        ok, history, backups, sweeps = cl.sweep(prep, cols, True, self.theta, self.max_iter, live)
         backups += spent
         cl.improve(prep, cols, prep.active, self.tie_tol, live)
         backups += prep.active.size
@@ -69,15 +58,15 @@ class ValueIteration:
             warn_not_converged("value iteration", int(self.max_iter), float(history[-1].max()))
         return cl.solutions(prep, cols, sweeps, backups, residuals, ok, t0, self.name)
 
-    def _policy_ordered(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool) -> list[Solution]:
+    def _policy_ordered(self, prep: Prepared, cols: cl.Columns, t0: float, seed_values: bool) -> list[Solution]:
         """Stochastic dynamics in ``"goal"`` order: passes over the blocks of the current greedy
-        policy's graph in topological order, each block swept to ``tol`` (greedy backups, self-loops
+        policy's graph in topological order, each block swept to ``theta`` (greedy backups, self-loops
         solved), then the greedy policy of the new values; until a pass whose first sweep of every
-        block changes no value by ``tol``. From the start policy's exact values (a lower bound that
+        block changes no value by ``theta``. From the start policy's exact values (a lower bound that
         backups only raise), on expected-cost mazes the blocks are small and a pass carries the values
         from the goal to the far end. Where the policy graph has a block of more than
         :data:`~mazeplan.solve._engine.structured.DENSE_MAX` states (cells that loiter), its order brings
-        nothing and every pass would sweep that block to ``tol`` again: the rest is plain value
+        nothing and every pass would sweep that block to ``theta`` again: the rest is plain value
         iteration over the MDP's blocks. ``iterations`` counts passes and plain sweeps,
         ``residuals`` their first sweeps."""
         m = prep.mdp
@@ -90,7 +79,7 @@ class ValueIteration:
         for k in range(cols.k):
             only = np.zeros(cols.k, dtype=bool)
             only[k] = True
-            if seed:
+            if seed_values:
                 cl.evaluate_exact(prep, cols, prep.active, only)
             for _ in range(int(self.max_iter)):
                 order, block_ptr = structured.policy_blocks(m.indptr, m.succ, cols.policy, k, inside, prep.active,
@@ -98,12 +87,12 @@ class ValueIteration:
                 # a large, nearly closed block (loitering): sweep the MDP's blocks to tol instead
                 large = np.diff(block_ptr).max(initial=0) > structured.DENSE_MAX
                 blocks = None if large else (order, block_ptr)
-                met, history, done, sweeps = cl.sweep(prep, cols, True, self.tol, self.max_iter, only, blocks)
+                met, history, done, sweeps = cl.sweep(prep, cols, True, self.theta, self.max_iter, only, blocks)
                 cl.improve(prep, cols, prep.active, self.tie_tol, only)
                 passes[k] += 1 if blocks is not None else sweeps[k]
                 backups[k] += done[k] + prep.active.size
                 residuals[k].extend(history[:1 if blocks is not None else sweeps[k], k].tolist())
-                if met[k] and (blocks is None or history[0, k] < self.tol):
+                if met[k] and (blocks is None or history[0, k] < self.theta):
                     ok[k] = True
                     break
         if not ok.all():
@@ -111,13 +100,14 @@ class ValueIteration:
         return cl.solutions(prep, cols, passes, backups, residuals, ok, t0, self.name)
 
 
-@dataclass(frozen=True)
-class ModifiedPolicyIteration:
+@renamed(tol="theta")
+@dataclass(frozen=True, kw_only=True)
+class ModifiedPolicyIteration(DynamicProgramming):
     """Modified policy iteration: greedy improvement, then ``sweeps_per_eval`` evaluation sweeps.
 
-    Stops when the Bellman residual ``max_s |max_a Q(s, a) - V(s)|`` falls below ``tol`` (so the tie
-    margin of the improvement is capped at ``tol / 2``: a kept, nearly tied action would hold the
-    residual above ``tol``). ``order`` as for :class:`ValueIteration`.
+    Stops when the Bellman residual ``max_s |max_a Q(s, a) - V(s)|`` falls below ``theta`` (so the tie
+    margin of the improvement is capped at ``theta / 2``: a kept, nearly tied action would hold the
+    residual above ``theta``). ``order`` as for :class:`ValueIteration`.
 
     Example:
         >>> from mazeplan import GridMDP, parse_text
@@ -125,16 +115,12 @@ class ModifiedPolicyIteration:
         [197.0, 198.0, 199.0, 0.0]
     """
 
-    tol: float = 1e-8
+    theta: float = 1e-8
     sweeps_per_eval: int = 20
     max_iter: int = 100_000
-    tie_tol: float = 1e-9
-    order: str = "goal"
 
     def __post_init__(self) -> None:
-        check_positive("tol", self.tol)
-        check_positive("max_iter", self.max_iter)
-        check_order(self.order)
+        super().__post_init__()
         if not (isinstance(self.sweeps_per_eval, int) and self.sweeps_per_eval >= 1):
             raise MazeplanError(f"sweeps_per_eval must be a positive integer, got {self.sweeps_per_eval!r}")
 
@@ -143,30 +129,24 @@ class ModifiedPolicyIteration:
         """Short label for tables."""
         return "mpi" + ("-index" if self.order == "index" else "")
 
-    def solve(self, mdp: MDPLike, initial_policy: np.ndarray | None = None,
-              initial_values: np.ndarray | None = None) -> Solution:
-        """Solve ``mdp`` (GridMDP, TabularMDP or CompactMDP), optionally warm-started."""
-        return cl.solve_one(self, mdp, initial_policy, initial_values)
-
-    def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed: bool = True) -> list[Solution]:
-        """Run on prepared columns (used by :func:`~mazeplan.solve.batch.solve_batch`); ``seed``: start
-        from the start policy's values in ``"goal"`` order."""
+    def run(self, prep: Prepared, cols: cl.Columns, t0: float, seed_values: bool = True) -> list[Solution]:
+        """Solve the prepared columns (``seed_values``: start from the start policy's values in ``"goal"`` order)."""
         k = cols.k
         cl.solve_closed(prep, cols, self.tie_tol, 10_000)
         live = np.ones(k, dtype=bool)
-        spent = cl.seed_values(prep, cols, self.tol, self.max_iter) if seed and prep.solved else 0
+        spent = cl.seed_values(prep, cols, self.theta, self.max_iter) if seed_values and prep.goal_order else 0
         converged = np.zeros(k, dtype=bool)
         iterations = np.zeros(k, dtype=np.int64)
         backups = np.zeros(k, dtype=np.int64)
         residuals: list[list[float]] = [[] for _ in range(k)]
         backups += spent
         for _ in range(int(self.max_iter)):
-            _, residual = cl.improve(prep, cols, prep.active, self.tie_tol, live, tie_cap=0.5 * self.tol)
+            _, residual = cl.improve(prep, cols, prep.active, self.tie_tol, live, tie_cap=0.5 * self.theta)
             for j in np.flatnonzero(live):
                 residuals[j].append(float(residual[j]))
             iterations[live] += 1
             backups[live] += prep.active.size
-            done = live & (residual < self.tol)
+            done = live & (residual < self.theta)
             converged |= done
             live &= ~done
             if not live.any():

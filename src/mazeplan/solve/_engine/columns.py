@@ -78,7 +78,7 @@ def proper_start(prep: Prepared, policy: np.ndarray) -> np.ndarray:
     out = np.asarray(policy, dtype=np.int64).copy()
     bad = (out < 0) | (out >= m.n_actions)
     out[bad] = prep.reach.policy[bad]
-    if m.discount < 1.0:
+    if m.gamma < 1.0:
         return out
     live = prep.reach.proper & ~m.terminal
     pm = m.policy_matrix(np.where(live, out, -1)).tocsr()
@@ -117,7 +117,7 @@ def sweep(prep: Prepared, cols: Columns, greedy: bool, tol: float, max_sweeps: i
     sweeps = np.zeros(cols.k, dtype=np.int64)
     order, block_ptr = prep.blocks if blocks is None else blocks
     ok = bellman.sweep_blocks(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, greedy,
-                               order, block_ptr, float(tol), int(max_sweeps), prep.solved, live, history,
+                               order, block_ptr, float(tol), int(max_sweeps), prep.goal_order, live, history,
                                backups, sweeps)
     return ok, history[:max(int(sweeps.max(initial=0)), 1)], backups, sweeps
 
@@ -191,8 +191,8 @@ class ColumnSolver(Protocol):
         """Sweep order, one of :data:`~mazeplan.solve._engine.prepare.ORDERS`."""
         ...
 
-    def run(self, prep: Prepared, cols: Columns, t0: float, seed: bool = True) -> list[Solution]:
-        """Solve the columns (``t0``: when the solve started; ``seed``: no start values were given)."""
+    def run(self, prep: Prepared, cols: Columns, t0: float, seed_values: bool = True) -> list[Solution]:
+        """Solve the columns (``t0``: when the solve started; ``seed_values``: no start values were given)."""
         ...
 
 
@@ -212,10 +212,10 @@ def solve_one(solver: ColumnSolver, mdp: MDPLike, initial_policy: np.ndarray | N
     column, the warm start (start values given: no seed values)."""
     t0 = time.perf_counter()
     prep = prepare(mdp, solver.order)
-    cols = make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.discount]),
+    cols = make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.gamma]),
                         as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
                         as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
-    return solver.run(prep, cols, t0, seed=initial_values is None)[0]
+    return solver.run(prep, cols, t0, seed_values=initial_values is None)[0]
 
 
 def as_column(x: np.ndarray | None, n_states: int, what: str, dtype: type) -> np.ndarray | None:

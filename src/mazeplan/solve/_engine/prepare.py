@@ -68,7 +68,7 @@ class Prepared:
         active: States updated by sweeps: non-terminal, and proper when gamma = 1; in ``"goal"``
             order at gamma < 1, not those of ``closed``.  # [n] int64
         unreachable: States that cannot surely reach a terminal state.  # [S] bool
-        solved: Whether backups solve their self-loop exactly, in blocks (``"goal"`` order).
+        goal_order: Sweeping in ``"goal"`` order: backups solve their self-loop exactly, in blocks.
         closed: States that reach no terminal state at all, solved apart (``"goal"`` order,
             gamma < 1 only; else empty).  # [m] int64
         deterministic: Every (state, action) has one outcome.
@@ -78,7 +78,7 @@ class Prepared:
     reach: Reach
     active: np.ndarray  # [n]
     unreachable: np.ndarray  # [S]
-    solved: bool
+    goal_order: bool
     closed: np.ndarray  # [m]
     deterministic: bool
 
@@ -89,7 +89,7 @@ class Prepared:
         connected components, downstream first, each in memory order (sweeping in distance order
         costs a cache miss per state and, measured on random mazes, saves few sweeps); else one
         block. Found on first use: exact evaluation on deterministic dynamics never sweeps.  # [n], [B + 1]"""
-        if not self.solved:
+        if not self.goal_order:
             return self.active, np.array([0, self.active.size], dtype=np.int64)
         m = self.mdp
         mask = np.zeros(m.n_states, dtype=bool)
@@ -107,7 +107,7 @@ class Prepared:
     def initial_values(self, n_cols: int = 1) -> np.ndarray:
         """0 everywhere, -inf on unreachable states when gamma = 1.  # [S, K]"""
         values = np.zeros((self.mdp.n_states, n_cols))
-        if self.mdp.discount == 1.0:
+        if self.mdp.gamma == 1.0:
             values[self.unreachable] = -np.inf
         return values
 
@@ -115,7 +115,7 @@ class Prepared:
         """-1 where no action is meaningful (terminal states; unreachable ones when gamma = 1)."""
         out = policy.astype(np.int64, copy=True)
         out[self.mdp.terminal] = -1
-        if self.mdp.discount == 1.0:
+        if self.mdp.gamma == 1.0:
             out[self.unreachable] = -1
         return out
 
@@ -130,7 +130,7 @@ def prepare(mdp: MDPLike, order: str = "index", row_reward: np.ndarray | None = 
     unreachable = ~reach.proper
     live = ~compact.terminal
     deterministic = compact.succ.shape[0] == compact.n_states * compact.n_actions
-    if compact.discount == 1.0:
+    if compact.gamma == 1.0:
         if not reach.proper.any():
             raise MazeplanError("with gamma = 1 some terminal state must be reachable; none is")
         mask = reach.proper & live
@@ -140,7 +140,7 @@ def prepare(mdp: MDPLike, order: str = "index", row_reward: np.ndarray | None = 
         mask = live
     active = np.flatnonzero(mask).astype(np.int64)
     closed = np.zeros(0, dtype=np.int64)
-    if order == "goal" and compact.discount < 1.0:
+    if order == "goal" and compact.gamma < 1.0:
         closed = np.flatnonzero(~reach.reaches & live).astype(np.int64)
     return Prepared(compact, reach, active, unreachable, order == "goal", closed, deterministic)
 

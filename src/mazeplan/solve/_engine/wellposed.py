@@ -36,7 +36,7 @@ def check_well_posed(mdp: CompactMDP, label: Callable[[int], object] | None = No
     """
     name = label or (lambda s: f"state {s}")
     _check_magnitude(mdp)
-    if mdp.discount < 1.0:
+    if mdp.gamma < 1.0:
         return
     n_actions = mdp.n_actions
     reward = mdp.reward.reshape(-1)
@@ -81,10 +81,10 @@ def _check_magnitude(mdp: CompactMDP) -> None:
     if not np.isfinite(mdp.reward).all():
         raise IllPosedError("every reward must be a finite number; the MDP has inf or nan rewards")
     largest = float(np.abs(mdp.reward).max(initial=0.0))
-    horizon = UNDISCOUNTED_HORIZON if mdp.discount == 1.0 else 1.0 / (1.0 - mdp.discount)
+    horizon = UNDISCOUNTED_HORIZON if mdp.gamma == 1.0 else 1.0 / (1.0 - mdp.gamma)
     if largest * horizon > VALUE_LIMIT:
-        steps = "2**53 steps at gamma = 1" if mdp.discount == 1.0 else f"about {horizon:.3g} steps at gamma " \
-            f"{mdp.discount:g}"
+        steps = "2**53 steps at gamma = 1" if mdp.gamma == 1.0 else f"about {horizon:.3g} steps at gamma " \
+            f"{mdp.gamma:g}"
         raise IllPosedError(f"rewards as large as {largest:g} in magnitude can sum past the largest float over the "
                             f"horizon ({steps}); keep every reward below {VALUE_LIMIT / horizon:.3g} in magnitude")
 

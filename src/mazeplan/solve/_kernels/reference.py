@@ -16,7 +16,7 @@ def q_values(mdp: CompactMDP, values: np.ndarray) -> np.ndarray:
     contrib = mdp.prob * values[mdp.succ]
     expect = np.add.reduceat(contrib, mdp.indptr[:-1]) if contrib.size else np.zeros(mdp.n_states * mdp.n_actions)
     expect = np.where(np.diff(mdp.indptr) > 0, expect, 0.0)
-    return mdp.reward + mdp.discount * expect.reshape(mdp.n_states, mdp.n_actions)
+    return mdp.reward + mdp.gamma * expect.reshape(mdp.n_states, mdp.n_actions)
 
 
 def _backup(indptr, succ, prob, r, g, values, s, a, n_actions, solved, greedy):  # type: ignore[no-untyped-def]
