@@ -174,10 +174,12 @@ def elapsed(what: str, enabled: bool) -> Iterator[None]:
     import sys
     import threading
 
+    if not (enabled and sys.stderr.isatty()):  # nothing to show: not even tqdm's import (tens of ms)
+        yield
+        return
     from tqdm import tqdm
 
-    with tqdm(desc=what, bar_format="{desc}: {elapsed}", delay=1.0, leave=False,
-              disable=not (enabled and sys.stderr.isatty())) as bar:
+    with tqdm(desc=what, bar_format="{desc}: {elapsed}", delay=1.0, leave=False) as bar:
         done = threading.Event()
 
         def tick() -> None:

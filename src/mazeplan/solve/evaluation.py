@@ -11,7 +11,7 @@ from mazeplan.mdp.compact import CompactMDP
 from mazeplan.solve._engine import structured
 from mazeplan.solve._engine.prepare import as_compact, check_positive, prepare
 from mazeplan.solve._engine.reachability import analyse
-from mazeplan.solve._kernels import bellman
+from mazeplan.solve._kernels import pick
 
 
 def goal_directed_policy(mdp: Any, rewards: np.ndarray | None = None) -> np.ndarray:
@@ -98,6 +98,7 @@ def evaluate_policy(mdp: Any, policy: Any, *, method: str = "exact", theta: floa
     zeros = np.zeros((chain.n_states, 1), dtype=np.int64)
     gamma = np.array([chain.gamma])
     live = np.ones(1, dtype=bool)
+    bellman = pick("bellman", chain.n_states)
     if method == "exact":
         if chain.succ.shape[0] == chain.n_states:  # one outcome per state: one pass over the policy graph
             bellman.evaluate_chain(chain.indptr, chain.succ, chain.reward[:, :, None], gamma, zeros, values, active,

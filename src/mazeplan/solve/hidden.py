@@ -17,7 +17,7 @@ import numpy as np
 from mazeplan.solve._engine import structured
 from mazeplan.solve._engine.prepare import as_compact
 from mazeplan.solve._engine.reachability import incoming
-from mazeplan.solve._kernels import upstream
+from mazeplan.solve._kernels import pick
 from mazeplan.solve.solution import Solution
 
 #: A cell heads for the goal if its policy gets there in at most this many times the fewest moves
@@ -79,6 +79,7 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
     if c.gamma >= 1.0:
         return HiddenGoal(empty, empty, c.gamma, None)
     in_ptr, rows = incoming(c)
+    upstream = pick("upstream", c.n_states)
     terminal = np.flatnonzero(c.terminal)
     steps = upstream.moves_to(in_ptr, rows, terminal, c.n_actions)
     policy = np.where(solution.policy < 0, 0, solution.policy)[:, None]

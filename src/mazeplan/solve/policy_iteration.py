@@ -10,7 +10,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine.factored import FactoredPolicies
 from mazeplan.solve._engine.prepare import Prepared, warn_not_converged
-from mazeplan.solve._kernels import upstream
+from mazeplan.solve._kernels import pick
 from mazeplan.solve.protocol import DynamicProgramming
 from mazeplan.solve.solution import Solution
 
@@ -147,6 +147,7 @@ class PolicyIteration(DynamicProgramming):
         factored = None if prep.deterministic else FactoredPolicies(m.indptr, m.succ, m.prob, everything,
                                                                     m.n_actions)
         backups = 0
+        upstream = pick("upstream", m.n_states)
         sweeping = not prep.deterministic  # deterministic PI takes one or two improvements anyway
         try:
             for it in range(1, int(self.max_iter) + 1):

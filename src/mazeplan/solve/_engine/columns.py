@@ -18,7 +18,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve._engine import structured, threads
 from mazeplan.solve._engine.prepare import Prepared, prepare
-from mazeplan.solve._kernels import bellman
+from mazeplan.solve._kernels import pick
 from mazeplan.solve.solution import Solution
 
 if TYPE_CHECKING:
@@ -116,6 +116,7 @@ def sweep(prep: Prepared, cols: Columns, greedy: bool, tol: float, max_sweeps: i
     backups = np.zeros(cols.k, dtype=np.int64)
     sweeps = np.zeros(cols.k, dtype=np.int64)
     order, block_ptr = prep.blocks if blocks is None else blocks
+    bellman = pick("bellman", m.n_states)
     ok = bellman.sweep_blocks(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, greedy,
                                order, block_ptr, float(tol), int(max_sweeps), prep.goal_order, live, history,
                                backups, sweeps)
@@ -130,6 +131,8 @@ def improve(prep: Prepared, cols: Columns, states: np.ndarray, tie_tol: float, l
     m = prep.mdp
     parts = 1 if states.size < SPLIT_MIN else threads.count()
     outs = [(np.zeros(cols.k, dtype=np.int64), np.zeros(cols.k)) for _ in range(parts)]
+
+    bellman = pick("bellman", m.n_states)
 
     def part(i: int, lo: int, hi: int) -> None:
         bellman.improve(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, states[lo:hi],
@@ -149,6 +152,7 @@ def evaluate_exact(prep: Prepared, cols: Columns, states: np.ndarray, live: np.n
     if states.size == 0:
         return
     if prep.deterministic:
+        bellman = pick("bellman", m.n_states)
         bellman.evaluate_chain(m.indptr, m.succ, cols.reward, cols.gamma, cols.policy, cols.values, states, live)
         return
     structured.evaluate(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values, cols.policy, states, live,

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.solve._kernels import blocks, pattern
+from mazeplan.solve._kernels import blocks_np, pick
 
 #: Below this many states SuperLU is used even where Pardiso is installed (its analysis costs
 #: about 3 microseconds per state, once; a factorization by either is milliseconds here).
@@ -92,9 +92,9 @@ class FactoredPolicies:
 
         indptr, succ, states, n_actions = self.indptr, self.succ, self.states, self.n_actions
         n_states = int(indptr.shape[0] - 1) // n_actions
-        local = blocks.state_ids(n_states, n_states)
+        local = blocks_np.state_ids(n_states, n_states)
         local[states] = np.arange(states.size, dtype=local.dtype)
-        rows, cols = pattern.union_pattern(indptr, succ, states, local, n_actions)
+        rows, cols = pick("pattern", n_states).union_pattern(indptr, succ, states, local, n_actions)
         n = states.size
         union = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
         union.sum_duplicates()
@@ -112,10 +112,12 @@ class FactoredPolicies:
         and ``policy`` [S, K]; values off ``states`` are the boundary)."""
         if not self.engaged:
             self._setup()
+        n_states = values.shape[0]
+        blocks = pick("blocks", n_states)
         ptr, idx, vals, rhs, exit_mass = blocks.block_system(self.indptr, self.succ, self.prob, reward, gamma,
                                                               values, policy, k, self.states, self.local)
         data = np.zeros_like(self.pattern.data)
-        pattern.scatter(ptr, idx, vals, self.pattern.indptr, self.pattern.indices, data)
+        pick("pattern", n_states).scatter(ptr, idx, vals, self.pattern.indptr, self.pattern.indices, data)
         if gamma[k] >= 1.0 and exit_mass <= 1e-12:
             return np.full(self.states.size, -np.inf)
         if self.factored is not None:

@@ -16,7 +16,7 @@ from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.protocol import MDPLike
 from mazeplan.solve._engine.reachability import Reach, analyse, incoming
 from mazeplan.solve._engine.wellposed import check_well_posed
-from mazeplan.solve._kernels import blocks, graph
+from mazeplan.solve._kernels import pick
 
 T = TypeVar("T")
 
@@ -95,8 +95,8 @@ class Prepared:
         mask = np.zeros(m.n_states, dtype=bool)
         mask[self.active] = True
         row_ok = np.ones(m.n_states * m.n_actions, dtype=bool)
-        comp = blocks.strong_components(m.indptr, m.succ, row_ok, mask, self.active, m.n_actions)
-        order, block_ptr = graph.group_by_component(comp, self.active)
+        comp = pick("blocks", m.n_states).strong_components(m.indptr, m.succ, row_ok, mask, self.active, m.n_actions)
+        order, block_ptr = pick("graph", m.n_states).group_by_component(comp, self.active)
         return order, block_ptr
 
     @_once

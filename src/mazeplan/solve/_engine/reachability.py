@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazeplan.mdp.compact import CompactMDP
-from mazeplan.solve._kernels import graph, upstream
+from mazeplan.solve._kernels import pick
 
 
 @dataclass(frozen=True, eq=False)
@@ -46,6 +46,7 @@ def analyse(mdp: CompactMDP, row_reward: np.ndarray | None = None) -> Reach:
             (default ``mdp.reward``).  # [S * A]
     """
     n_states, n_actions = mdp.n_states, mdp.n_actions
+    graph = pick("graph", n_states)
     reward = (mdp.reward if row_reward is None else row_reward).reshape(-1)
     safe_row = np.repeat(~mdp.terminal, n_actions)
     scratch = np.empty(mdp.succ.shape[0], dtype=np.int32 if n_states * n_actions < 2**31 - 1 else np.int64)
@@ -68,5 +69,5 @@ def incoming(m: CompactMDP) -> tuple[np.ndarray, np.ndarray]:
     ``rows[ptr[t]:ptr[t + 1]]`` (int32 where that fits).  # [S + 1], [nnz]"""
     rows = np.empty(m.succ.shape[0], dtype=np.int32 if m.indptr.shape[0] < 2**31 else np.int64)
     ptr = np.zeros(m.n_states + 1, dtype=np.int32 if m.succ.shape[0] < 2**31 else np.int64)
-    upstream.incoming(m.indptr, m.succ, rows, ptr)
+    pick("upstream", m.n_states).incoming(m.indptr, m.succ, rows, ptr)
     return ptr, rows

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mazeplan.solve._kernels import blocks
+from mazeplan.solve._kernels import blocks_np, pick
 
 if TYPE_CHECKING:
     from mazeplan.solve._engine.factored import FactoredPolicies
@@ -43,7 +43,8 @@ def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.
     n_states, n_actions = reward.shape[0], reward.shape[1]
     inside = np.zeros(n_states, dtype=bool)
     inside[states] = True
-    local = blocks.state_ids(n_states, n_states)
+    local = blocks_np.state_ids(n_states, n_states)
+    blocks = pick("blocks", n_states)
     matrix = np.empty((DENSE_MAX, DENSE_MAX))
     rhs = np.empty((2, DENSE_MAX))
     profile = np.empty((2, DENSE_MAX), dtype=np.int64)
@@ -67,6 +68,7 @@ def _solve_sparse(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward
     import scipy.sparse as sp
     import scipy.sparse.linalg as spla
 
+    blocks = pick("blocks", reward.shape[0])
     ptr, idx, data, rhs, exit_mass = blocks.block_system(indptr, succ, prob, reward, gamma, values, policy, k, block,
                                                           local)
     if gamma[k] >= 1.0 and exit_mass <= 1e-12:
@@ -84,11 +86,10 @@ def policy_blocks(indptr: np.ndarray, succ: np.ndarray, policy: np.ndarray, k: i
                   states: np.ndarray, n_actions: int) -> tuple[np.ndarray, np.ndarray]:
     """(order, block_ptr): ``states`` grouped into the strongly connected blocks of column ``k``'s
     policy graph, downstream blocks first, each in ``states`` order.  # [n], [B + 1]"""
-    from mazeplan.solve._kernels import graph
-
+    n_states = inside.shape[0]
     none = np.zeros((1, 1))
-    comp, _, _ = blocks.tarjan(indptr, succ, none[0], none[:, :, None], none[0], none, policy, k,
+    comp, _, _ = pick("blocks", n_states).tarjan(indptr, succ, none[0], none[:, :, None], none[0], none, policy, k,
                                 np.zeros(1, dtype=bool), inside, states, n_actions, 0,
-                                blocks.state_ids(inside.shape[0], 1), none, none, np.zeros((2, 1), dtype=np.int64))
-    order, block_ptr = graph.group_by_component(comp, states)
+                                blocks_np.state_ids(n_states, 1), none, none, np.zeros((2, 1), dtype=np.int64))
+    order, block_ptr = pick("graph", n_states).group_by_component(comp, states)
     return order, block_ptr

@@ -47,7 +47,7 @@ def run(tasks: Sequence[Callable[[], T]]) -> list[T]:
         >>> run([lambda: 1, lambda: 2, lambda: 3])
         [1, 2, 3]
     """
-    n = min(count(), len(tasks))
+    n = min(count(), len(tasks)) if len(tasks) > 1 else 1  # one task: no need to ask numba
     if n <= 1:
         return [task() for task in tasks]
     results: list[Any] = [None] * len(tasks)

@@ -9,7 +9,7 @@ import numpy as np
 from mazeplan.errors import IllPosedError
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.solve._engine.reachability import incoming
-from mazeplan.solve._kernels import upstream
+from mazeplan.solve._kernels import pick
 
 #: Largest magnitude a value may reach (leaves room below the largest float, 1.8e308, for sums).
 VALUE_LIMIT = 1e300
@@ -106,7 +106,7 @@ def _witness(mdp: CompactMDP, stays: np.ndarray, reward: np.ndarray, first: np.n
     that is not their own state)."""
     n_actions, n_states = mdp.n_actions, mdp.n_states
     alive = stays & (reward >= 0)
-    upstream.prune(*incoming(mdp), alive, n_actions, n_states)
+    pick("upstream", n_states).prune(*incoming(mdp), alive, n_actions, n_states)
     if alive.any():
         return _follow(mdp.indptr, mdp.succ, alive, reward, n_actions, int(np.flatnonzero(alive)[0]) // n_actions)
     rows = np.flatnonzero(sure)

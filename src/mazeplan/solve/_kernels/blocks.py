@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from mazeplan.jitcache import njit
+from mazeplan.solve._kernels.blocks_np import state_ids
 
 #: Below this, 1 - gamma * p(self) counts as zero: the action surely stays put forever.
 _SURE_LOOP = 1e-12
@@ -30,11 +31,6 @@ def strong_components(indptr, succ, row_ok, inside, roots, n_actions):  # type: 
                         -1, row_ok, inside, roots, n_actions, 0, state_ids(inside.shape[0], 1), none, none,
                         np.zeros((2, 1), dtype=np.int64))
     return comp
-
-
-def state_ids(n_states: int, size: int) -> np.ndarray:
-    """[size] scratch of -1 in the dtype that holds a state index: int32 below 2**31 states."""
-    return np.full(size, -1, dtype=np.int32 if n_states < 2**31 - 1 else np.int64)
 
 
 @njit(cache=True, nogil=True)

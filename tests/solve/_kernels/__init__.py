@@ -1,0 +1,1 @@
+"""Every compiled kernel against its numpy twin, and both against references from outside the project."""
