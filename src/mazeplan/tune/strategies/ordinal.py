@@ -23,7 +23,6 @@ from __future__ import annotations
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.maze import Maze
 from mazeplan.tune.candidates import Candidates, build_candidates
 from mazeplan.tune.model import TunerModel, default_model
 from mazeplan.tune.outcome import Outcome
@@ -69,14 +68,14 @@ class OrdinalSearch(Strategy):
         self.refit_after, self.unlike_tau, self.diversity = refit_after, unlike_tau, diversity
         self.spread_batch = spread_batch
 
-    def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
-        super().start(space, maze, seed, scenario)
+    def start(self, space: DesignSpace, scenario: Scenario, seed: int) -> None:
+        super().start(space, scenario, seed)
         model = self.model or default_model()
         if set(model.space.names) != set(space.names):
             raise MazeplanError(f"the model was trained on knobs {list(model.space.names)}, "
                                 f"the space has {list(space.names)}")
         self.candidates: Candidates = build_candidates(space, model, self.scenario, self.pool, seed)
-        w = model.design_weights(maze)
+        w = model.design_weights(scenario.maze)
         self._w_global = w / (self.candidates.spread(w)[1] or 1.0)  # standardised global score
         self._weights = self._w_global  # the blend of global and per-maze scores, as one weight vector
         n = self.candidates.size
