@@ -84,7 +84,7 @@ def test_improvement_matches_the_numpy_twin(mdp: GridMDP, k: int, seed: int) -> 
 @SETTINGS
 @given(mdp=grid_mdps(), seed=st.integers(0, 99))
 def test_improvement_is_greedy_on_q_values(impl: ModuleType, mdp: GridMDP, seed: int) -> None:
-    """Against the plain formula Q = r + gamma P V (no tie margin: the first best action)."""
+    """Against the plain formula Q = r + gamma P V (no tie margin: a best action, up to rounding)."""
     c = mdp.compact()
     _, _, values, policy = columns(mdp, 1, seed)
     order = np.flatnonzero(~c.terminal)
@@ -92,7 +92,9 @@ def test_improvement_is_greedy_on_q_values(impl: ModuleType, mdp: GridMDP, seed:
     impl.improve(c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.gamma]), values, policy, order, 0.0,
                  0.0, np.ones(1, bool), changed, residual)
     q = bellman_np.q_values(c, values[:, 0])[order]
-    assert (q[np.arange(order.size), policy[order, 0]] == q.max(axis=1)).all()
+    best = q.max(axis=1)
+    chosen = q[np.arange(order.size), policy[order, 0]]
+    assert (chosen >= best - 1e-12 * np.maximum(1.0, np.abs(best))).all()  # up to the sum's rounding
     np.testing.assert_allclose(residual[0], np.abs(q.max(axis=1) - values[order, 0]).max(initial=0.0), rtol=1e-12)
 
 
