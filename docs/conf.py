@@ -3,7 +3,8 @@ the guides from the README's sections, the example notebook with its stored outp
 
 from __future__ import annotations
 
-import pkgutil
+import importlib
+import inspect
 import shutil
 import sys
 from pathlib import Path
@@ -39,22 +40,38 @@ autodoc_default_options = {"members": True, "exclude-members": "set_fit_request,
 suppress_warnings = ["ref.python"]
 
 
+#: The public API a user calls: the top-level package, then the public subpackages and modules. Everything
+#: else (the solver engine and kernels, the CLI handlers, the benchmarks, the experiments) is internal; its
+#: docstrings are for contributors (docs/architecture.md shows where each part lives).
+PUBLIC = ("mazeplan.solve", "mazeplan.mdp", "mazeplan.rollout", "mazeplan.formats", "mazeplan.generate",
+          "mazeplan.plot", "mazeplan.tune", "mazeplan.tune.strategies", "mazeplan.gym", "mazeplan.testing")
+
+
+def _public_home(name: str) -> str | None:
+    """The public page that documents a top-level name, if it is a re-export of one."""
+    return next((page for page in PUBLIC if name in getattr(importlib.import_module(page), "__all__", ())), None)
+
+
+def _top_level_page() -> str:
+    own = "".join(f"\n.. auto{'function' if inspect.isfunction(getattr(mazeplan, n)) else 'class'}:: mazeplan.{n}\n"
+                  for n in mazeplan.__all__ if _public_home(n) is None)
+    again = "\n".join(f"- :obj:`~{_public_home(n)}.{n}`" for n in mazeplan.__all__ if _public_home(n) is not None)
+    return ("mazeplan\n========\n\n.. automodule:: mazeplan\n   :no-members:\n" + own +
+            "\nAlso importable from the top level\n----------------------------------\n\n" + again + "\n")
+
+
 def _api_pages() -> None:
-    """One page per public module of mazeplan (packages show their overview, modules their members)."""
+    """The API reference: one page per public package or module, showing its exports."""
     api = GENERATED / "api"
     shutil.rmtree(api, ignore_errors=True)  # pages of modules renamed or removed since the last build go
     api.mkdir(parents=True)
-    names = ["mazeplan"] + sorted(m.name for m in pkgutil.walk_packages(mazeplan.__path__, "mazeplan.")
-                                  if not any(part.startswith("_") for part in m.name.split(".")))
-    toc = []
-    for name in names:
-        is_package = name == "mazeplan" or hasattr(__import__(name, fromlist=["_"]), "__path__")
-        options = "   :no-members:\n" if is_package else ""
-        (api / f"{name}.rst").write_text(f"{name}\n{'=' * len(name)}\n\n.. automodule:: {name}\n{options}")
-        toc.append(f"   {name}")
-    (api / "index.rst").write_text("API reference\n=============\n\nEvery public module, from its docstrings; "
+    (api / "mazeplan.rst").write_text(_top_level_page())
+    for name in PUBLIC:
+        (api / f"{name}.rst").write_text(f"{name}\n{'=' * len(name)}\n\n.. automodule:: {name}\n   :members:\n")
+    toc = "\n".join(f"   {name}" for name in ("mazeplan", *PUBLIC))
+    (api / "index.rst").write_text("API reference\n=============\n\nThe public API, from its docstrings; "
                                    "the examples in them are doctests that the test suite runs.\n\n"
-                                   ".. toctree::\n   :maxdepth: 1\n\n" + "\n".join(toc) + "\n")
+                                   ".. toctree::\n   :maxdepth: 1\n\n" + toc + "\n")
 
 
 def _copy_notebook() -> None:

@@ -2,11 +2,13 @@
 
 from typing import Any
 
+from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob, default_space
+from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import Evaluator, FrozenTrial, PointEvaluator, Study, StudyResult, Trial, create_study
 
-__all__ = ["DesignSpace", "Evaluator", "FrozenTrial", "Knob", "OrdinalSampler", "PointEvaluator", "Study",
-           "StudyResult", "Trial", "create_study", "default_space", "design_objective"]
+__all__ = ["DesignSpace", "Evaluator", "FrozenTrial", "Knob", "OrdinalSampler", "PointEvaluator", "Scenario", "Study",
+           "StudyResult", "Trial", "create_study", "default_space", "design_objective", "make_strategy"]
 
 
 def __getattr__(name: str) -> Any:
