@@ -1,4 +1,5 @@
-"""Grid distances against scipy's breadth-first shortest paths on the same 4-connected graph."""
+"""Grid distances (compiled and numpy twin) against scipy's breadth-first shortest paths on the same
+4-connected graph."""
 
 from __future__ import annotations
 
@@ -25,8 +26,11 @@ def scipy_distances(ok: np.ndarray, source: tuple[int, int]) -> np.ndarray:
     return np.where(np.isinf(d), -1, d).astype(np.int64)
 
 
+@pytest.mark.parametrize("kernels", ["compiled", "numpy"])
 @pytest.mark.parametrize("seed", range(6))
-def test_bfs_matches_scipy(seed):
+def test_bfs_matches_scipy(seed, kernels, monkeypatch):
+    """The compiled search (:mod:`mazeplan.bfs`) and its numpy twin, against scipy."""
+    monkeypatch.setenv("MAZEPLAN_KERNELS", kernels)
     maze = multi_modal(rows=17, cols=23, seed=seed, wall_fraction=0.3)
     rng = np.random.default_rng(seed)
     allowed = rng.random(maze.shape) > 0.2

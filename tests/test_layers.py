@@ -17,10 +17,12 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Bottom first. A module belongs to the layer of its longest matching prefix; it may import its own layer
 #: and the layers below. Within a layer the imports must not form a cycle either.
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("foundation", ("mazeplan.errors", "mazeplan.frozen", "mazeplan.jitcache", "mazeplan.horizon",
+    ("foundation", ("mazeplan.errors", "mazeplan.frozen", "mazeplan.jitcache", "mazeplan.kernel_choice",
+                    "mazeplan.horizon", "mazeplan.horizon_np",
                     "mazeplan.provenance", "mazeplan.limits", "mazeplan.files", "mazeplan.jsonfile",
                     "mazeplan.jupyter", "mazeplan.deprecation")),
-    ("grid", ("mazeplan.terrain", "mazeplan.maze", "mazeplan.distances", "mazeplan.dynamics", "mazeplan.rewards")),
+    ("grid", ("mazeplan.terrain", "mazeplan.maze", "mazeplan.bfs", "mazeplan.bfs_np",
+              "mazeplan.distances", "mazeplan.dynamics", "mazeplan.rewards")),
     ("maps", ("mazeplan.formats", "mazeplan.generate")),
     ("models", ("mazeplan.mdp",)),
     ("results", ("mazeplan.solve.solution",)),

@@ -9,7 +9,7 @@ import pytest
 import scipy.sparse as sp
 
 from mazeplan import Dynamics, GridMDP, MazeplanError, PolicyIteration, RewardPolicy, parse_text
-from mazeplan.horizon import MOVING_EPS
+from mazeplan.horizon_np import MOVING_EPS
 from mazeplan.planning import plan
 from mazeplan.rollout import greedy_path, path_reward, policy_outcome, simulate, world_like
 
@@ -115,11 +115,16 @@ def _propagate_reference(target: np.ndarray, weight: np.ndarray, step_reward: np
     return min(success, 1.0), ret, steps, hits
 
 
+@pytest.mark.parametrize("twin", ["mazeplan.horizon", "mazeplan.horizon_np"])
 @pytest.mark.parametrize("seed", range(6))
-def test_propagation_kernel_matches_its_numpy_twin(seed):
+def test_propagation_matches_a_sparse_product(seed, twin):
+    """The compiled kernel and its numpy twin against the whole-vector scipy.sparse propagation."""
+    import importlib
+
     from mazeplan.generate import multi_modal
-    from mazeplan.horizon import propagate
     from mazeplan.rollout import policy_chain
+
+    propagate = importlib.import_module(twin).propagate
 
     maze = multi_modal(12, 14, seed=seed, bump_fraction=0.15, oil_fraction=0.2)
     world = GridMDP(maze, RewardPolicy(goal=3.0, wall_bump=-2.0, penalty={"speed_bump": -5.0}),

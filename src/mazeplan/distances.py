@@ -1,34 +1,14 @@
-"""Grid distances on a maze: 4-connected breadth-first move counts (compiled: the ordinal tuner
-computes six of them per maze before its first proposal)."""
+"""Grid distances on a maze: 4-connected breadth-first move counts (the ordinal tuner computes six of
+them per maze before its first proposal), by :mod:`mazeplan.bfs` (compiled) or its numpy twin
+:mod:`mazeplan.bfs_np` on small mazes (:mod:`mazeplan.kernel_choice`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.jitcache import njit
+from mazeplan.kernel_choice import choose
 from mazeplan.maze import Cell, Maze
-
-
-@njit(cache=True)
-def _bfs(ok: np.ndarray, r0: int, c0: int) -> np.ndarray:
-    h, w = ok.shape
-    dist = np.full((h, w), -1, dtype=np.int64)
-    queue = np.empty(h * w, dtype=np.int64)
-    dist[r0, c0] = 0
-    queue[0] = r0 * w + c0
-    head, tail = 0, 1
-    while head < tail:
-        r, c = divmod(queue[head], w)
-        head += 1
-        d = dist[r, c] + 1
-        for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
-            nr, nc = r + dr, c + dc
-            if 0 <= nr < h and 0 <= nc < w and ok[nr, nc] and dist[nr, nc] < 0:
-                dist[nr, nc] = d
-                queue[tail] = nr * w + nc
-                tail += 1
-    return dist
 
 
 def bfs_distances(maze: Maze, source: Cell, allowed: np.ndarray | None = None) -> np.ndarray:
@@ -42,7 +22,8 @@ def bfs_distances(maze: Maze, source: Cell, allowed: np.ndarray | None = None) -
         [[0, 1, -1], [1, 2, 3]]
     """
     ok = maze.passable if allowed is None else allowed & maze.passable
-    return _bfs(np.ascontiguousarray(ok, dtype=np.bool_), int(source[0]), int(source[1]))
+    bfs = choose("mazeplan.bfs", ok.size).bfs
+    return bfs(np.ascontiguousarray(ok, dtype=np.bool_), int(source[0]), int(source[1]))
 
 
 def shortest_steps(maze: Maze) -> int:

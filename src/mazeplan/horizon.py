@@ -7,7 +7,8 @@ leaves. Only the states that hold mass are visited (the support of the distribut
 along the policy's route), so a step costs the size of that band, not the maze. States without
 an action (``live`` false) keep their mass in place.
 
-The tests compare it with a plain sparse-matrix propagation of the whole state vector.
+:mod:`mazeplan.horizon_np` is its numpy twin (small problems, see :mod:`mazeplan.kernel_choice`); the
+tests run both and compare them with a plain sparse-matrix propagation of the whole state vector.
 """
 
 from __future__ import annotations
@@ -15,8 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-#: Moving mass at or below this ends the propagation early (nothing left that can change the totals).
-MOVING_EPS = 1e-15
+from mazeplan.horizon_np import MOVING_EPS
 
 
 @njit(cache=True)

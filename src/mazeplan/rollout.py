@@ -149,7 +149,7 @@ def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: floa
         >>> policy_outcome(mdp, PolicyIteration().solve(mdp).policy, horizon=10).success_probability
         1.0
     """
-    from mazeplan.horizon import propagate
+    from mazeplan.kernel_choice import choose
 
     horizon = check_count("horizon", horizon)
     if policy.shape != (world.n_states,):
@@ -158,6 +158,7 @@ def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: floa
     names = list(hit_rate)
     rates = np.stack([hit_rate[n] for n in names], axis=1) if names else np.zeros((world.n_states, 0))
     s0 = world.state_of(start or world.maze.start)
+    propagate = choose("mazeplan.horizon", world.n_states).propagate
     success, ret, steps, hits = propagate(target.astype(np.int64), weights, step_reward, np.ascontiguousarray(rates),
                                           policy >= 0, s0, world.goal_state, int(horizon), float(gamma))
     return PolicyOutcome(float(success), float(ret), float(steps), {n: float(h) for n, h in zip(names, hits)},

@@ -12,37 +12,22 @@ problem never imports numba. Kernels import nothing from mazeplan but :mod:`maze
 
 from __future__ import annotations
 
-import importlib
-import os
-import sys
 from types import ModuleType
 
-from mazeplan.errors import MazeplanError
-
-#: Problems of at most this many states run on the numpy twins while the compiled kernel is not
-#: loaded yet: importing numba and loading the compiled kernels from its cache costs more than the
-#: twins' whole solve there (measured by ``benchmarks/kernel_threshold.py``, see its results).
-NUMPY_MAX = 10_000
-
-#: Values of ``MAZEPLAN_KERNELS``: ``auto`` (:func:`pick`'s rule), ``compiled`` or ``numpy`` (always).
-CHOICES = ("auto", "compiled", "numpy")
+from mazeplan.kernel_choice import NUMPY_MAX, choose
 
 
 def pick(name: str, n_states: int) -> ModuleType:
     """The kernel module ``name`` (``"bellman"``, ``"blocks"``, ...) for a problem of ``n_states`` states:
-    its numpy twin while the problem is small (at most :data:`NUMPY_MAX` states) and the compiled
-    module is not loaded, else the compiled one. ``MAZEPLAN_KERNELS`` (one of :data:`CHOICES`) overrides.
+    its numpy twin while the problem is small (at most :data:`~mazeplan.kernel_choice.NUMPY_MAX` states)
+    and the compiled module is not loaded, else the compiled one (:func:`mazeplan.kernel_choice.choose`).
 
     Example:
         >>> import os
-        >>> pick("graph", 100).__name__ if "MAZEPLAN_KERNELS" not in os.environ else "mazeplan.solve._kernels.graph_np"
-        'mazeplan.solve._kernels.graph_np'
+        >>> pick("graph", 10**6).__name__ if os.environ.get("MAZEPLAN_KERNELS") != "numpy" else "graph"
+        'mazeplan.solve._kernels.graph'
     """
-    chosen = os.environ.get("MAZEPLAN_KERNELS", "auto")
-    if chosen not in CHOICES:
-        raise MazeplanError(f"MAZEPLAN_KERNELS must be one of {', '.join(CHOICES)}, got {chosen!r}")
-    compiled = f"{__name__}.{name}"
-    small = n_states <= NUMPY_MAX and compiled not in sys.modules
-    if chosen == "numpy" or (chosen == "auto" and small):
-        return importlib.import_module(compiled + "_np")
-    return importlib.import_module(compiled)
+    return choose(f"{__name__}.{name}", n_states)
+
+
+__all__ = ["NUMPY_MAX", "pick"]

@@ -1,0 +1,41 @@
+"""Which implementation of a compiled module runs: numba's, or its plain-numpy twin ``NAME_np``.
+
+Importing numba and loading compiled kernels from its cache costs more than a small problem's
+whole run on the twins (tenths of a second), so a small problem takes the twin unless the compiled
+module is loaded already; ``MAZEPLAN_KERNELS`` overrides. Each twin has the compiled module's
+functions with the same arguments and results, and the same tests run both.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import sys
+from types import ModuleType
+
+from mazeplan.errors import MazeplanError
+
+#: Problems of at most this many states (or cells) run on the numpy twins while the compiled module
+#: is not loaded yet (measured by ``benchmarks/startup.py``: a 64 x 64 maze solves on the twins in
+#: less time than importing numba takes).
+NUMPY_MAX = 10_000
+
+#: Values of ``MAZEPLAN_KERNELS``: ``auto`` (:func:`choose`'s rule), ``compiled`` or ``numpy`` (always).
+CHOICES = ("auto", "compiled", "numpy")
+
+
+def choose(module: str, size: int) -> ModuleType:
+    """The compiled module ``module`` (a full name) or its twin ``module + "_np"`` for a problem of
+    ``size`` states: the twin while ``size`` is at most :data:`NUMPY_MAX` and ``module`` is not loaded.
+
+    Example:
+        >>> choose("mazeplan.bfs", 10**9).__name__ if os.environ.get("MAZEPLAN_KERNELS") != "numpy" else "mazeplan.bfs"
+        'mazeplan.bfs'
+    """
+    chosen = os.environ.get("MAZEPLAN_KERNELS", "auto")
+    if chosen not in CHOICES:
+        raise MazeplanError(f"MAZEPLAN_KERNELS must be one of {', '.join(CHOICES)}, got {chosen!r}")
+    small = size <= NUMPY_MAX and module not in sys.modules
+    if chosen == "numpy" or (chosen == "auto" and small):
+        return importlib.import_module(module + "_np")
+    return importlib.import_module(module)
