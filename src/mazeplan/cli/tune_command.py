@@ -27,7 +27,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--store", help="SQLite study store; a rerun resumes from it")
     p.add_argument("--engine", choices=("local", "ray"), default="local", help="process pool (default) or Ray")
     p.add_argument("--address", help="Ray cluster address (with --engine ray)")
-    p.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    p.add_argument("--workers", type=int, help="worker processes (default: in this process while a batch takes "
+                   "under a second, then all cores)")
     p.add_argument("--batch", type=int, default=8, help="points proposed and solved together (default 8)")
     p.add_argument("--planner", choices=("fast", "paper"), default="fast",
                    help="fast: exact policy iteration, a batch in one solve (default); paper: the paper's PI")
@@ -42,7 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     t.add_argument("--points", type=int, default=600, help="random design points evaluated per maze (default 600)")
     t.add_argument("--scenario", help="true-world JSON (default: the documented default)")
     t.add_argument("--seed", type=whole(0), default=0, help="seed of the point sample and the pair sample")
-    t.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    t.add_argument("--workers", type=int, help="worker processes (default: in this process while a chunk takes "
+                   "under a second, then all cores)")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
     t.set_defaults(handler=tune_train)
 

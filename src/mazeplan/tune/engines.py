@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -50,8 +51,19 @@ class InlineEngine:
         """Nothing to release."""
 
 
+#: An automatic :class:`LocalEngine` evaluates in this process until one call has taken longer than this
+#: many seconds, then starts its pool: spawning workers that each import the planner costs about a
+#: second, which a small study (``mazeplan tune --budget 16`` on 48 x 48: tens of milliseconds of
+#: evaluations) would spend for nothing (``benchmarks/startup.py``).
+POOL_AFTER_S = 1.0
+
+
 class LocalEngine:
     """A pool of worker processes (``spawn``ed, so safe beside threads); ``workers=1`` runs inline.
+
+    ``workers=None`` (automatic) runs inline while the work is small and starts a pool of all cores
+    once one call has taken more than :data:`POOL_AFTER_S` seconds; ``workers`` (how many items run at
+    once) says which. Results never depend on it.
 
     Example:
         >>> with LocalEngine(workers=1) as engine:
@@ -62,7 +74,9 @@ class LocalEngine:
     name = "local"
 
     def __init__(self, workers: int | None = None, retries: int = 3):
-        self.workers = check_count("workers", (os.cpu_count() or 1) if workers is None else workers)
+        self.cores = check_count("workers", (os.cpu_count() or 1) if workers is None else workers)
+        self.auto = workers is None
+        self.workers = 1 if self.auto else self.cores
         self.retries = retries
         self.restarts = 0
         self._pool: ProcessPoolExecutor | None = None
@@ -82,7 +96,11 @@ class LocalEngine:
     def map(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
         """Results of ``fn`` on each item, in order; items whose worker died are retried."""
         if self.workers == 1:
-            return [fn(x) for x in items]
+            t0 = time.perf_counter()
+            out = [fn(x) for x in items]
+            if self.auto and time.perf_counter() - t0 > POOL_AFTER_S:
+                self.workers = self.cores  # the pool pays from now on
+            return out
         results: dict[int, Any] = {}
         tries = dict.fromkeys(range(len(items)), 0)
         while len(results) < len(items):
