@@ -15,7 +15,8 @@ from types import ModuleType
 
 from mazeplan.errors import MazeplanError
 
-#: Problems of at most this many states (or cells) run on the numpy twins while the compiled module
+#: Problems of at most this much work (states, or cells, times the reward columns solved at once) run on
+#: the numpy twins while the compiled module
 #: is not loaded yet (measured by ``benchmarks/startup.py``: a 64 x 64 maze solves on the twins in
 #: less time than importing numba takes).
 NUMPY_MAX = 10_000

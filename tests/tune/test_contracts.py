@@ -63,13 +63,13 @@ def test_every_engine_keeps_the_contract(make):
 
 def test_the_automatic_engine_runs_inline_until_a_call_is_slow(monkeypatch):
     """``LocalEngine()`` evaluates in this process (no pool) while calls are quick, starts the pool of all cores
-    after one that took longer than ``POOL_AFTER_S``, and keeps the contract across the switch."""
+    after one (not the first) that took longer than ``POOL_AFTER_S``, and keeps the contract across the switch."""
     from mazeplan.tune import engines
 
     engine = LocalEngine()
     try:
-        assert engine.workers == 1 and engine.map(abs, [-1, 2]) == [1, 2] and engine._pool is None
         monkeypatch.setattr(engines, "POOL_AFTER_S", -1.0)
+        assert engine.map(abs, [-1, 2]) == [1, 2] and engine.workers == 1  # the first call does not count
         engine.map(abs, [-3])
         assert engine.workers == engine.cores == (os.cpu_count() or 1)
         check_engine(engine)

@@ -4,7 +4,8 @@ import pytest
 from mazeplan import MazeplanError
 from mazeplan.tune.features import joint_features
 from mazeplan.tune.outcome import Outcome
-from mazeplan.tune.ranking import RankSVM, mean_kendall_tau, ranking_levels, ranking_pairs, select_c
+from mazeplan.tune.ranking import fit_ranker, kendall_tau_b, mean_kendall_tau, ranking_levels, ranking_pairs
+from mazeplan.tune.ranksvm import RankSVM, select_c
 
 
 def out(sp, cost, sweeps=10):
@@ -73,3 +74,33 @@ def test_estimator_contract_and_errors():
         RankSVM().fit(np.ones((3, 2)), np.zeros(3))
     with pytest.raises(MazeplanError, match="C must be positive"):
         RankSVM(C=0.0).fit(np.ones((3, 2)), np.arange(3))
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_numpy_ranker_is_linearsvc_squared_hinge_optimum(seed):
+    """``fit_ranker`` (numpy) against scikit-learn's LinearSVC on the same pairs, run to a tight tolerance."""
+    from sklearn.svm import LinearSVC
+
+    from mazeplan.tune.ranking import pair_differences
+
+    rng = np.random.default_rng(seed)
+    X = rng.normal(size=(12, 4))
+    y = rng.integers(0, 5, size=12)
+    C = [0.1, 1.0, 10.0, 100.0, 3.0][seed]
+    got = fit_ranker(X, y, C=C, max_pairs_per_group=2000, seed=seed)
+    diff, sign, scale = pair_differences(X, y, np.zeros(12, int), 2000, seed)
+    svm = LinearSVC(C=C / len(diff), loss="squared_hinge", fit_intercept=False, dual=False, tol=1e-12,
+                    max_iter=100000).fit(diff, sign)
+    np.testing.assert_allclose(got, svm.coef_.ravel() / scale, rtol=1e-6, atol=1e-9)
+    ours = RankSVM(C=C, loss="squared_hinge", max_pairs_per_group=2000, random_state=seed).fit(X, y).coef_
+    np.testing.assert_allclose(got, ours, rtol=1e-2, atol=1e-4)  # LinearSVC at its default tolerance
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_kendall_tau_b_is_scipy(seed):
+    from scipy.stats import kendalltau
+
+    rng = np.random.default_rng(seed)
+    x, y = rng.integers(0, 4, size=15).astype(float), rng.integers(0, 3, size=15)
+    assert kendall_tau_b(x, y) == pytest.approx(kendalltau(x, y).statistic, abs=1e-12)
+    assert kendall_tau_b(np.ones(4), np.arange(4)) == 0.0

@@ -51,10 +51,10 @@ class InlineEngine:
         """Nothing to release."""
 
 
-#: An automatic :class:`LocalEngine` evaluates in this process until one call has taken longer than this
-#: many seconds, then starts its pool: spawning workers that each import the planner costs about a
-#: second, which a small study (``mazeplan tune --budget 16`` on 48 x 48: tens of milliseconds of
-#: evaluations) would spend for nothing (``benchmarks/startup.py``).
+#: An automatic :class:`LocalEngine` evaluates in this process until a call other than the first (which
+#: pays one-off imports) has taken longer than this many seconds, then starts its pool: spawning workers
+#: that each import the planner costs about a second, which a small study (``mazeplan tune --budget 16``
+#: on 48 x 48: tens of milliseconds of evaluations) would spend for nothing (``benchmarks/startup.py``).
 POOL_AFTER_S = 1.0
 
 
@@ -62,7 +62,7 @@ class LocalEngine:
     """A pool of worker processes (``spawn``ed, so safe beside threads); ``workers=1`` runs inline.
 
     ``workers=None`` (automatic) runs inline while the work is small and starts a pool of all cores
-    once one call has taken more than :data:`POOL_AFTER_S` seconds; ``workers`` (how many items run at
+    once a call after the first has taken more than :data:`POOL_AFTER_S` seconds; ``workers`` (how many items run at
     once) says which. Results never depend on it.
 
     Example:
@@ -77,6 +77,7 @@ class LocalEngine:
         self.cores = check_count("workers", (os.cpu_count() or 1) if workers is None else workers)
         self.auto = workers is None
         self.workers = 1 if self.auto else self.cores
+        self._calls = 0
         self.retries = retries
         self.restarts = 0
         self._pool: ProcessPoolExecutor | None = None
@@ -98,7 +99,8 @@ class LocalEngine:
         if self.workers == 1:
             t0 = time.perf_counter()
             out = [fn(x) for x in items]
-            if self.auto and time.perf_counter() - t0 > POOL_AFTER_S:
+            self._calls += 1
+            if self.auto and self._calls > 1 and time.perf_counter() - t0 > POOL_AFTER_S:
                 self.workers = self.cores  # the pool pays from now on
             return out
         results: dict[int, Any] = {}

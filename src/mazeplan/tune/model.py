@@ -1,6 +1,6 @@
 """TunerModel: a trained ranking model over (maze, design point), saved as JSON.
 
-``train_model`` fits :class:`~mazeplan.tune.ranking.RankSVM` on the joint feature map of
+``train_model`` fits :class:`~mazeplan.tune.ranksvm.RankSVM` on the joint feature map of
 training mazes' partial rankings, with C = 100 by default (given several, C is chosen by
 cross-validation across mazes on Kendall tau). The package ships one trained on the built-in
 training suite (:func:`default_model`).
@@ -31,7 +31,7 @@ from mazeplan.tune.features import (
     maze_features,
 )
 from mazeplan.tune.outcome import Outcome
-from mazeplan.tune.ranking import REGRET_BOUNDS, RankSVM, ranking_levels, regret_levels, select_c
+from mazeplan.tune.ranking import REGRET_BOUNDS, ranking_levels, regret_levels
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 
@@ -212,6 +212,8 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
     X, y, groups = training_matrix(data, space, q_mean, q_scale, kind)  # noqa: N806
     if levels == "regret":
         y = np.concatenate([regret_levels(d.outcomes, regret_bounds) for d in data])
+    from mazeplan.tune.ranksvm import RankSVM, select_c  # scikit-learn: training only
+
     params = {"max_pairs_per_group": max_pairs_per_group, "random_state": seed, "loss": loss}
     best_c, table = select_c(X, y, groups, cs, **params)  # type: ignore[arg-type]
     svm = RankSVM(C=best_c, **params).fit(X, y, groups)  # type: ignore[arg-type]

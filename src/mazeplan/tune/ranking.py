@@ -1,21 +1,15 @@
-"""Partial rankings and the ranking SVM (Joachims; as used by Cosenza et al., IPDPS 2017).
+"""Partial rankings, their pairs, Kendall's tau and the small ranker a search refits on one maze's results.
 
-The model minimises ``1/2 w'w + C/m' sum xi_jk`` over the pairs (j, k) of each maze's partial
-ranking P_i, subject to ``w'Phi(q_i, t_j) >= w'Phi(q_i, t_k) + 1 - xi_jk``: a linear SVM with
-hinge loss and no intercept on the pair differences ``Phi_j - Phi_k`` (half of them negated and
-labelled -1 so that both classes exist). It follows scikit-learn's estimator contract.
+Numpy only, so that a study scores, judges and refits without importing scikit-learn or
+scipy.stats (about a second of start-up; issue 18). The ranking SVM trained on many mazes
+(:class:`~mazeplan.tune.ranksvm.RankSVM`, scikit-learn's LinearSVC) fits the same pairs.
 """
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.stats import kendalltau
-from sklearn.base import BaseEstimator
-from sklearn.exceptions import ConvergenceWarning
-from sklearn.svm import LinearSVC
 
 from mazeplan.errors import MazeplanError
 from mazeplan.tune.outcome import SUCCESS_TOL, Outcome
@@ -87,75 +81,78 @@ def ranking_pairs(levels: np.ndarray, groups: np.ndarray, max_pairs_per_group: i
     return np.concatenate(out) if out else np.zeros((0, 2), dtype=np.int64)
 
 
-class RankSVM(BaseEstimator):  # type: ignore[misc]
-    """Linear ranking SVM on partial rankings (hinge loss, or ``loss="squared_hinge"``).
+def pair_differences(X: np.ndarray, y: np.ndarray, groups: np.ndarray, max_pairs_per_group: int,  # noqa: N803
+                     seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """What a ranking SVM fits: (standardised pair differences ``Phi_j - Phi_k``, half of them negated,
+    their signs, the feature scale), over the pairs of each group's partial ranking.  # [M, F], [M], [F]"""
+    pairs = ranking_pairs(y, groups, max_pairs_per_group, seed)
+    if len(pairs) < 2:  # a classifier needs both signs: at least two pairs
+        raise MazeplanError(f"RankSVM.fit: {'only 1 comparable pair' if len(pairs) else 'no comparable pairs'} "
+                            "(every row ties or fails), at least 2 needed: evaluate more design points")
+    std = X.std(axis=0)
+    scale = np.where(std > 1e-12, std, 1.0)
+    diff = (X[pairs[:, 0]] - X[pairs[:, 1]]) / scale
+    sign = np.where(np.random.default_rng(seed).random(len(diff)) < 0.5, -1.0, 1.0)
+    sign[:2] = (1.0, -1.0)
+    return diff * sign[:, None], sign, scale
 
-    ``fit(X, y, groups)``: ``X`` [N, F] feature rows Phi(q_i, t_j), ``y`` [N] ranking levels
-    (higher is better; equal levels are incomparable, see :func:`ranking_levels`), ``groups`` [N]
-    the maze of each row. Pairs are only formed inside a group.
 
-    Attributes:
-        coef_: The weights w.  # [F]
-        scale_: Feature scale used to standardise rows.  # [F]
-        n_pairs_: Pairs m' the model was fitted on.
+def squared_hinge(diff: np.ndarray, sign: np.ndarray, C: float, tol: float = 1e-10,  # noqa: N803
+                  max_iter: int = 100) -> np.ndarray:
+    """The minimiser of ``1/2 w'w + C sum_i max(0, 1 - s_i w'd_i)^2`` (LinearSVC's L2-loss primal,
+    no intercept), by Newton steps with backtracking (Keerthi & DeCoste 2005).  # [F]"""
+    w = np.zeros(diff.shape[1])
+
+    def loss(v: np.ndarray) -> float:
+        slack = np.maximum(0.0, 1.0 - sign * (diff @ v))
+        return 0.5 * float(v @ v) + C * float(slack @ slack)
+
+    f = loss(w)
+    for _ in range(max_iter):
+        slack = 1.0 - sign * (diff @ w)
+        on = slack > 0
+        d_on = diff[on]
+        grad = w - 2.0 * C * d_on.T @ (sign[on] * slack[on])
+        if float(np.abs(grad).max(initial=0.0)) <= tol * max(1.0, float(np.abs(w).max(initial=0.0))):
+            break
+        step = np.linalg.solve(np.eye(w.size) + 2.0 * C * d_on.T @ d_on, grad)
+        t = 1.0
+        while t > 1e-12 and loss(w - t * step) > f - 0.5 * t * float(grad @ step):
+            t *= 0.5
+        w, f = w - t * step, loss(w - t * step)
+    return w
+
+
+def fit_ranker(X: np.ndarray, y: np.ndarray, C: float, max_pairs_per_group: int = 4000,  # noqa: N803
+               seed: int = 0) -> np.ndarray:
+    """Weights w of the L2-loss ranking SVM on one group's partial ranking, as
+    ``RankSVM(C, loss="squared_hinge").fit(X, y).coef_`` (the same pairs; its exact optimum, in numpy).  # [F]
 
     Example:
         >>> X = np.array([[0.0], [1.0], [2.0]])
-        >>> RankSVM(C=10.0).fit(X, np.array([0, 1, 2])).predict(X).argmax()
-        np.int64(2)
+        >>> bool(fit_ranker(X, np.array([0, 1, 2]), C=10.0)[0] > 0)
+        True
     """
+    X = np.asarray(X, dtype=np.float64)  # noqa: N806
+    diff, sign, scale = pair_differences(X, np.asarray(y), np.zeros(len(y), dtype=np.int64), max_pairs_per_group,
+                                         seed)
+    return squared_hinge(diff, sign, C / len(diff)) / scale
 
-    def __init__(self, C: float = 1.0, max_pairs_per_group: int = 4000, max_iter: int = 3000,  # noqa: N803
-                 random_state: int = 0, loss: str = "hinge"):
-        self.C = C
-        self.loss = loss
-        self.max_pairs_per_group = max_pairs_per_group
-        self.max_iter = max_iter
-        self.random_state = random_state
 
-    def fit(self, X: np.ndarray, y: np.ndarray, groups: np.ndarray | None = None) -> RankSVM:  # noqa: N803
-        """Fit on the pairs of each group's partial ranking; returns self."""
-        X = np.asarray(X, dtype=np.float64)  # noqa: N806
-        y = np.asarray(y)
-        groups = np.zeros(len(y), dtype=np.int64) if groups is None else np.asarray(groups)
-        if X.ndim != 2 or len(X) != len(y) or len(y) != len(groups):
-            raise MazeplanError(f"RankSVM.fit: X [N, F], y [N] and groups [N] must agree, got {X.shape}, "
-                                f"{y.shape}, {groups.shape}")
-        if not self.C > 0:
-            raise MazeplanError(f"RankSVM: C must be positive, got {self.C}")
-        if self.loss not in ("hinge", "squared_hinge"):
-            raise MazeplanError(f"RankSVM: loss must be 'hinge' or 'squared_hinge', got {self.loss!r}")
-        pairs = ranking_pairs(y, groups, self.max_pairs_per_group, self.random_state)
-        if len(pairs) < 2:  # LinearSVC needs both signs: at least two pairs
-            raise MazeplanError(f"RankSVM.fit: {'only 1 comparable pair' if len(pairs) else 'no comparable pairs'} "
-                                "(every row ties or fails), at least 2 needed: evaluate more design points")
-        scale = X.std(axis=0)
-        self.scale_ = np.where(scale > 1e-12, scale, 1.0)
-        diff = (X[pairs[:, 0]] - X[pairs[:, 1]]) / self.scale_
-        sign = np.where(np.random.default_rng(self.random_state).random(len(diff)) < 0.5, -1.0, 1.0)
-        sign[:2] = (1.0, -1.0)
-        diff = diff * sign[:, None]
-        # squared hinge: the L2-loss ranking SVM (Chapelle & Keerthi 2010), solved in the primal, much
-        # faster than the dual on many pairs
-        svm = LinearSVC(C=self.C / len(diff), loss=self.loss, fit_intercept=False, dual=self.loss == "hinge",
-                        max_iter=self.max_iter, random_state=self.random_state)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", ConvergenceWarning)
-            svm.fit(diff, sign)
-        self.coef_ = svm.coef_.ravel() / self.scale_
-        self.n_pairs_ = len(diff)
-        self.n_features_in_ = X.shape[1]
-        return self
+def kendall_tau_b(x: np.ndarray, y: np.ndarray) -> float:
+    """Kendall's tau-b of two score vectors (ties in either counted as scipy.stats.kendalltau does), from one
+    product of their pairwise signs; 0 where either is constant.
 
-    def predict(self, X: np.ndarray) -> np.ndarray:  # noqa: N803
-        """Ranking scores w'Phi, higher is better.  # [N]"""
-        return np.asarray(X, dtype=np.float64) @ self.coef_
-
-    decision_function = predict
-
-    def score(self, X: np.ndarray, y: np.ndarray, groups: np.ndarray | None = None) -> float:  # noqa: N803
-        """Mean Kendall tau (tau-b) of predicted scores against ``y`` over the groups."""
-        return mean_kendall_tau(self.predict(X), y, groups)
+    Example:
+        >>> kendall_tau_b(np.array([1.0, 2.0, 3.0]), np.array([1, 3, 2]))
+        0.3333333333333333
+    """
+    sx = np.sign(np.subtract.outer(x, x))
+    sy = np.sign(np.subtract.outer(y, y))
+    untied_x, untied_y = float(np.count_nonzero(sx)), float(np.count_nonzero(sy))
+    if untied_x == 0 or untied_y == 0:
+        return 0.0
+    return float((sx * sy).sum() / np.sqrt(untied_x * untied_y))
 
 
 def mean_kendall_tau(scores: np.ndarray, y: np.ndarray, groups: np.ndarray | None = None) -> float:
@@ -166,28 +163,8 @@ def mean_kendall_tau(scores: np.ndarray, y: np.ndarray, groups: np.ndarray | Non
         rows = groups == g
         if len(np.unique(y[rows])) < 2:
             continue
-        tau = kendalltau(scores[rows], y[rows]).statistic
-        taus.append(0.0 if np.isnan(tau) else float(tau))
+        taus.append(kendall_tau_b(scores[rows], y[rows]))
     return float(np.mean(taus)) if taus else 0.0
-
-
-def select_c(X: np.ndarray, y: np.ndarray, groups: np.ndarray, cs: Sequence[float] = (1.0, 10.0, 100.0, 1e3, 1e4),  # noqa: N803
-             n_splits: int = 4, **params: object) -> tuple[float, dict[float, float]]:
-    """C by cross-validation across mazes (whole mazes held out) on mean Kendall tau: (best C, C -> tau)."""
-    maze_ids = np.unique(groups)
-    if maze_ids.size < 2:
-        raise MazeplanError("choosing C by cross-validation needs at least 2 training mazes")
-    folds = np.array_split(np.random.default_rng(0).permutation(maze_ids), min(n_splits, maze_ids.size))
-    table: dict[float, float] = {}
-    for c in cs:
-        taus = []
-        for held in folds:
-            test = np.isin(groups, held)
-            model = RankSVM(C=c, **params).fit(X[~test], y[~test], groups[~test])  # type: ignore[arg-type]
-            taus.append(model.score(X[test], y[test], groups[test]))
-        table[float(c)] = float(np.mean(taus))
-    best = max(table, key=lambda c: (table[c], -c))
-    return best, table
 
 
 #: Relative regret bounds of :func:`regret_levels` (within 0.1 %, 1 %, 3 %, 10 %, 30 % of the best).

@@ -262,10 +262,11 @@ class Study:
         limit = budget if budget is not None else self.space.size
         result = self.result
         t_start = time.perf_counter()
-        from tqdm import tqdm
+        bar = None
+        if progress:  # tqdm only when it shows (its import costs tens of milliseconds)
+            from tqdm import tqdm
 
-        bar = tqdm(total=limit, initial=result.evaluations, disable=not progress, unit="eval",
-                   desc=self.scenario.maze.name, leave=False)
+            bar = tqdm(total=limit, initial=result.evaluations, unit="eval", desc=self.scenario.maze.name, leave=False)
         asked, max_asked = 0, 50 * limit + 1000
         try:
             while result.evaluations < limit and asked < max_asked:
@@ -281,12 +282,13 @@ class Study:
                     if answer is None:
                         break  # beyond the budget: not evaluated, not told
                     done = self.tell(t, *answer)
-                    if not done.cache_hit:
+                    if bar is not None and not done.cache_hit:
                         bar.update(1)
                     if on_trial:
                         on_trial(done)
         finally:
-            bar.close()
+            if bar is not None:
+                bar.close()
         result.seconds += time.perf_counter() - t_start
         return result
 

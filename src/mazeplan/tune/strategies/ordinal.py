@@ -26,7 +26,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.tune.candidates import Candidates, build_candidates
 from mazeplan.tune.model import TunerModel, default_model
 from mazeplan.tune.outcome import Outcome
-from mazeplan.tune.ranking import RankSVM, mean_kendall_tau, ranking_levels
+from mazeplan.tune.ranking import fit_ranker, mean_kendall_tau, ranking_levels
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.strategies.base import Strategy
@@ -155,9 +155,9 @@ class OrdinalSearch(Strategy):
         terms = self.candidates.terms[rows].astype(np.float64)
         glob = terms @ self._w_global
         self._unlike = mean_kendall_tau(glob, y) < self.unlike_tau
-        local = RankSVM(C=self.local_c, max_pairs_per_group=2000, random_state=self.seed, loss="squared_hinge")
-        local.fit(np.hstack([glob[:, None], terms]), y)
-        w_local = local.coef_[0] * self._w_global + local.coef_[1:]  # its score as one product with D
+        coef = fit_ranker(np.hstack([glob[:, None], terms]), y, C=self.local_c, max_pairs_per_group=2000,
+                          seed=self.seed)  # numpy: no scikit-learn import in a study
+        w_local = coef[0] * self._w_global + coef[1:]  # its score as one product with D
         w_local = w_local / (self.candidates.spread(w_local)[1] or 1.0)
         weight = n / (n + 2.0 * self.refit_after)
         self._weights = (1.0 - weight) * self._w_global + weight * w_local
