@@ -1,4 +1,6 @@
-"""Start-up: ``--help``, ``generate`` and ``show`` import nothing heavy; the JIT cache never stops an import."""
+"""Start-up: ``--help``, ``generate``, ``show`` and a small ``solve`` or ``tune`` import nothing heavy (a small
+problem runs on the numpy twins of the kernels, a small study in this process); the JIT cache never stops an
+import."""
 
 from __future__ import annotations
 
@@ -33,6 +35,8 @@ def _run(args: list[str], cwd: Path, env: dict[str, str] | None = None) -> subpr
     ["generate", "rooms", "-o", "r.json"],
     ["generate", "multi-lane", "-o", "l.txt"],
     ["show", "{maze}"],
+    ["solve", "{maze}"],
+    ["tune", "{maze}", "--budget", "9", "--no-progress"],
 ])
 def test_light_commands_import_nothing_heavy(tmp_path, args):
     maze = tmp_path / "m.txt"
