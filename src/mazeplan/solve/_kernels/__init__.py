@@ -7,7 +7,8 @@
 :mod:`~mazeplan.solve._kernels.pattern` (the sparsity pattern of the kept factorization);
 each ``NAME_np`` beside them is the numpy twin of ``NAME``: the same functions with the same
 arguments and results, run by the same tests. :func:`pick` chooses between them, so a small
-problem never imports numba. Kernels import nothing from mazeplan but :mod:`mazeplan.jitcache`.
+problem never imports numba (:mod:`mazeplan.kernel_choice` holds the rule). Kernels import nothing from
+mazeplan but :mod:`mazeplan.jitcache` (and this package, :mod:`mazeplan.kernel_choice`).
 """
 
 from __future__ import annotations
