@@ -1,8 +1,9 @@
 """Numpy twins of :mod:`mazeplan.solve._kernels.blocks` (same arguments, same results; no numba).
 
 Tarjan's search is sequential: here over Python lists, in the compiled kernel's order (so the
-component ids are the same); a block is evaluated by :func:`numpy.linalg.solve` instead of the
-compiled skyline elimination, an independent check of it.
+component ids are the same); a block is evaluated by the compiled kernel's elimination (pivots
+rebuilt from row sums, accurate on nearly singular blocks) on a dense numpy matrix, in sorted order
+instead of the stack's.
 """
 
 from __future__ import annotations
@@ -132,7 +133,8 @@ def _single(ptr, out, pr, v, r, g, s, row):  # type: ignore[no-untyped-def]
 
 
 def _block_values(indptr, succ, prob, reward, g, values, policy, members, n_actions):  # type: ignore[no-untyped-def]
-    """Exact values of one block whose successors outside it are known: a dense solve of (I - g P_BB)."""
+    """Exact values of one block whose successors outside it are known: (I - g P_BB) x = b by
+    :func:`_gth_solve`, as the compiled kernel's elimination."""
     n = members.size
     where = np.full(values.shape[0], -1)
     where[members] = np.arange(n)
@@ -142,16 +144,38 @@ def _block_values(indptr, succ, prob, reward, g, values, policy, members, n_acti
     edge = np.concatenate([np.arange(a, b) for a, b in zip(lo.tolist(), hi.tolist())]).astype(np.int64)
     t, p = succ[edge], prob[edge]
     j = where[t]
-    into = j >= 0
-    matrix = np.eye(n)
-    np.add.at(matrix, (owner[into], j[into]), -g * p[into])
+    away = j < 0
+    off = ~away & (j != owner)  # the self-loop is in the row sum, not in the matrix
+    matrix = np.zeros((n, n))
+    np.add.at(matrix, (owner[off], j[off]), -g * p[off])
     b = reward[members, policy[members]].astype(float)
-    np.add.at(b, owner[~into], g * p[~into] * values[t[~into]])
-    if g >= 1.0 and p[~into].sum() <= _SURE_LOOP:
+    np.add.at(b, owner[away], g * p[away] * values[t[away]])
+    out = np.zeros(n)
+    np.add.at(out, owner[away], p[away])
+    if g >= 1.0 and out.sum() <= _SURE_LOOP:
         return np.full(n, -np.inf)
-    if n == 1 and matrix[0, 0] <= _SURE_LOOP:
-        return np.full(1, -np.inf)
-    return np.linalg.solve(matrix, b)
+    return _gth_solve(matrix, (1.0 - g) + g * out, b)
+
+
+def _gth_solve(off: np.ndarray, leak: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x with (D + off) x = b, where ``off`` holds the off-diagonal entries (<= 0) and the row sums of
+    D + off are ``leak`` (>= 0): Gaussian elimination without pivoting whose pivots are rebuilt from
+    the row sums, updated as a right-hand side (Grassmann, Taksar and Heyman 1985), so they are
+    sums of nonnegative terms, accurate however close to singular the block (the compiled kernel's
+    ``_skyline_solve``, dense)."""
+    m, leak, b = off.copy(), leak.astype(float), b.astype(float)
+    n = b.size
+    piv = np.empty(n)
+    for c in range(n):
+        piv[c] = leak[c] - m[c, c + 1:].sum()
+        f = m[c + 1:, c] / piv[c]
+        m[c + 1:, c + 1:] -= np.outer(f, m[c, c + 1:])  # the diagonal is never read: rebuilt from the sums
+        b[c + 1:] -= f * b[c]
+        leak[c + 1:] -= f * leak[c]
+    x = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        x[i] = (b[i] - m[i, i + 1:] @ x[i + 1:]) / piv[i]
+    return x
 
 
 def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, local):  # type: ignore[no-untyped-def]
