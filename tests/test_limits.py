@@ -213,7 +213,7 @@ def test_the_cli_refuses_gamma_zero(tmp_path, capsys: pytest.CaptureFixture[str]
     (lambda: PolicyIteration(theta=0), "theta must be a positive number, got 0"),
     (lambda: PolicyIteration(theta=math.nan), "theta must be a positive number, got nan"),
     (lambda: PolicyIteration(max_iter=0), "max_iter must be a positive number, got 0"),
-    (lambda: ValueIteration(theta=-1.0), "tol must be a positive number, got -1.0"),
+    (lambda: ValueIteration(theta=-1.0), "theta must be a positive number, got -1.0"),
     (lambda: Dynamics(slip={"oil": math.nan}), r"slip for 'oil' must be a probability in \[0, 1\], got nan"),
     (lambda: Dynamics(slip={"oil": 1.5}), r"slip for 'oil' must be a probability in \[0, 1\], got 1.5"),
 ])

@@ -141,8 +141,9 @@ def test_processes_writing_one_store_at_once_do_not_corrupt_it(tmp_path: Path) -
 
 
 def _open_at_once(store: str, barrier: object) -> None:
-    barrier.wait()  # type: ignore[attr-defined]
     try:
+        _study(1, f"{store}.{os.getpid()}.warm").close()  # first use (numba's dispatch) done: the race is to open
+        barrier.wait()  # type: ignore[attr-defined]
         _study(1, store).close()
     except Exception:  # the exit code carries the failure to the parent, the traceback goes to stderr
         traceback.print_exc()
@@ -151,15 +152,15 @@ def _open_at_once(store: str, barrier: object) -> None:
 
 
 def test_processes_opening_a_new_study_at_the_same_moment(tmp_path: Path) -> None:
-    failures = 0
+    failures = []
     for round_ in range(5):
         barrier = FORK.Barrier(6)
         store = str(tmp_path / f"race{round_}.db")
         children = [FORK.Process(target=_open_at_once, args=(store, barrier)) for _ in range(6)]
         for child in children:
             child.start()
-        failures += sum(_join(child, 30) != 0 for child in children)
-    assert failures == 0, f"{failures} of 30 processes failed to open the study"
+        failures += [code for code in (_join(child, 120) for child in children) if code != 0]
+    assert failures == [], f"{len(failures)} of 30 processes failed to open the study (exit codes {failures})"
 
 
 TUNE_MAZE = "S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG\n"
