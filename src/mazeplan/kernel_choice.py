@@ -15,11 +15,11 @@ from types import ModuleType
 
 from mazeplan.errors import MazeplanError
 
-#: Problems of at most this much work (states, or cells, times the reward columns solved at once) run on
-#: the numpy twins while the compiled module
-#: is not loaded yet (measured by ``benchmarks/startup.py``: a 64 x 64 maze solves on the twins in
-#: less time than importing numba takes).
-NUMPY_MAX = 10_000
+#: Problems of at most this many states (or cells) run on the numpy twins while the compiled module is
+#: not loaded yet: a 64 x 64 maze (4,096 cells) solves on the twins in less time than importing numba
+#: takes (``benchmarks/startup.py``). Not higher: the twins' Python lists use more memory per state than
+#: :func:`mazeplan.limits.estimate_for` allows for (1.3x its estimate at 8,100 states, tests/test_limits.py).
+NUMPY_MAX = 5_000
 
 #: Values of ``MAZEPLAN_KERNELS``: ``auto`` (:func:`choose`'s rule), ``compiled`` or ``numpy`` (always).
 CHOICES = ("auto", "compiled", "numpy")
