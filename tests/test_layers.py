@@ -27,7 +27,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("kernels", ("mazeplan.solve._kernels",)),
     ("engine", ("mazeplan.solve._engine",)),
     ("solvers", ("mazeplan.solve",)),
-    ("plans", ("mazeplan.rollout", "mazeplan.planning")),
+    ("plans", ("mazeplan.rollout", "mazeplan.planning", "mazeplan.replanning")),
     ("uses", ("mazeplan.gym", "mazeplan.testing")),
     ("tuner", ("mazeplan.tune",)),
     ("pictures", ("mazeplan.plot",)),

@@ -7,14 +7,18 @@ from .generate import multi_lane, multi_modal, perfect, rooms
 from .maze import Maze
 from .mdp import GridMDP, TabularMDP
 from .planning import Plan, plan
+from .replanning import replan
 from .rewards import RewardPolicy
 from .solve import (
     ConvergenceWarning,
     ModifiedPolicyIteration,
     PolicyIteration,
+    ReplanReport,
+    Replanner,
     Solution,
     ValueIteration,
     evaluate_policy,
+    replan_solution,
 )
 from .terrain import Legend, Terrain
 
@@ -31,6 +35,8 @@ __all__ = [
     "ModifiedPolicyIteration",
     "Plan",
     "PolicyIteration",
+    "ReplanReport",
+    "Replanner",
     "RewardPolicy",
     "Solution",
     "TabularMDP",
@@ -44,6 +50,8 @@ __all__ = [
     "parse_text",
     "perfect",
     "plan",
+    "replan",
+    "replan_solution",
     "rooms",
     "save_maze",
 ]

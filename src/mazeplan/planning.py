@@ -18,12 +18,14 @@ from mazeplan.solve import PolicyIteration, Solution
 
 @dataclass(frozen=True, eq=False)
 class Plan(NotebookPNG):
-    """A solved maze: the MDP, the solver's result and the greedy path from the start."""
+    """A solved maze: the MDP, the solver's result and the greedy path from the start (``replanner``:
+    what :func:`~mazeplan.replanning.replan` keeps for the next change, set on the plans it returns)."""
 
     mdp: GridMDP
     solution: Solution
     path: GridPath
     solver: Any = field(default=None)
+    replanner: Any = field(default=None, repr=False)
 
     @property
     def value_at_start(self) -> float:

@@ -10,9 +10,11 @@ from mazeplan.solve.batch import solve_batch
 from mazeplan.solve.evaluation import evaluate_policy, goal_directed_policy
 from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.protocol import Solver
+from mazeplan.solve.replan import Replanner, ReplanReport, replan_solution
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ModifiedPolicyIteration, ValueIteration
 from mazeplan.solve.wellposed import check_well_posed
 
-__all__ = ["ConvergenceWarning", "IllPosedError", "ModifiedPolicyIteration", "PolicyIteration", "Solution", "Solver",
-           "ValueIteration", "check_well_posed", "evaluate_policy", "goal_directed_policy", "solve_batch"]
+__all__ = ["ConvergenceWarning", "IllPosedError", "ModifiedPolicyIteration", "PolicyIteration", "ReplanReport",
+           "Replanner", "Solution", "Solver", "ValueIteration", "check_well_posed", "evaluate_policy",
+           "goal_directed_policy", "replan_solution", "solve_batch"]

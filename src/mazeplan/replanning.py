@@ -1,0 +1,44 @@
+"""Replanning a :class:`~mazeplan.planning.Plan` when some cells' terrain changes (a robot finds an obstacle)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+
+from mazeplan.errors import MazeplanError
+from mazeplan.maze import Cell
+from mazeplan.planning import Plan
+from mazeplan.rollout import greedy_path
+from mazeplan.solve.replan import Replanner, ReplanReport
+
+
+def replan(plan: Plan, changes: Mapping[Cell, str]) -> tuple[Plan, ReplanReport]:
+    """The plan of the maze with ``changes`` (cell -> terrain name, e.g. ``{(3, 4): "wall"}``), re-solved from
+    ``plan`` and touching only the states whose values can change (:class:`~mazeplan.solve.replan.Replanner`);
+    the same policy as a fresh :func:`~mazeplan.planning.plan` up to ties, values within its tolerance.
+
+    The returned plan keeps the replanner, so a sequence of replans pays for setting it up once
+    (``plan`` itself is left as it was; replanning it again starts over from it). The start and goal
+    cannot change; a clear error if the goal becomes unreachable from the start.
+
+    Example:
+        >>> from mazeplan import parse_text, plan
+        >>> before = plan(parse_text("S...\\n....\\n...G"), gamma=1.0)
+        >>> after, report = replan(before, {(0, 1): "wall", (1, 1): "wall"})
+        >>> after.path.steps, before.path.steps, report.changed
+        (5, 5, 2)
+    """
+    kept = plan.replanner
+    if isinstance(kept, Replanner) and kept.solution is plan.solution:
+        replanner = kept
+    else:
+        theta = getattr(plan.solver, "theta", 1e-6)
+        replanner = Replanner(plan.mdp, plan.solution, theta=theta)
+    report = replanner.replan(changes)
+    mdp, solution = replanner.mdp, replanner.solution
+    if solution.unreachable[mdp.start_state]:
+        maze = mdp.maze
+        raise MazeplanError(f"maze {maze.name!r}: after the change the goal {maze.goal} cannot be reached from the "
+                            f"start {maze.start}")
+    return replace(plan, mdp=mdp, solution=solution, path=greedy_path(mdp, solution.policy),
+                   replanner=replanner), report

@@ -1,0 +1,178 @@
+"""Replanning: the optimal policy of a solved maze after some cells' terrain changed, without solving again.
+
+Only states whose values can change are touched. After the changed rows are rebuilt, the states
+upstream of them in the policy graph (those whose policy leads into a changed row) are re-solved,
+with every other value held fixed, by exact policy iteration (:meth:`PolicyIteration.fast`) on that
+region alone, starting from the previous policy; so are cells without a proper policy that may now
+reach it (a pocket opened). The states next to the region whose greedy action changes then widen
+it: the states upstream of them are re-solved the same way, until no action changes. The result is
+a fresh solve's (the same policy up to ties, the values within the solver's tolerance): the region
+is solved exactly, and every state outside it kept an action that its unchanged Q-values still make
+greedy. At gamma < 1 only :attr:`Solution.unreachable <mazeplan.solve.Solution.unreachable>` needs the
+whole maze; it is kept for the regions re-solved, and recomputed over the grid when a change may cut
+a route (see :meth:`Replanner.replan`).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from mazeplan.errors import MazeplanError
+from mazeplan.maze import Cell
+from mazeplan.mdp.compact import CompactMDP
+from mazeplan.mdp.grid import GridMDP
+from mazeplan.solve._engine.gridstore import GridStore
+from mazeplan.solve._engine.reachability import analyse
+from mazeplan.solve._kernels import bellman, local
+from mazeplan.solve.policy_iteration import PolicyIteration
+from mazeplan.solve.solution import Solution
+
+
+@dataclass(frozen=True)
+class ReplanReport:
+    """What one replan did.
+
+    Attributes:
+        changed: Cells whose terrain changed.
+        touched: States re-solved (in some region) or re-checked (next to one).
+        solved: States re-solved, counted once per region they were in.
+        regions: Regions re-solved (1 + the times the region was widened).
+        seconds: Wall time of the replan (the new :class:`Solution` and GridMDP included).
+    """
+
+    changed: int
+    touched: int
+    solved: int
+    regions: int
+    seconds: float
+
+
+class Replanner:
+    """A solved :class:`~mazeplan.mdp.grid.GridMDP` that follows changes of its terrain.
+
+    Args:
+        mdp: The solved grid MDP.
+        solution: Its converged solution (from any solver; a policy iteration's is exact).
+        theta: Tolerance of the exact policy iteration that re-solves each region.
+
+    Example:
+        >>> from mazeplan import GridMDP, PolicyIteration, parse_text
+        >>> mdp = GridMDP(parse_text("S...\\n....\\n...G"), gamma=1.0)
+        >>> r = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+        >>> report = r.replan({(1, 1): "wall", (1, 2): "wall"})
+        >>> report.changed, float(r.solution.values[r.mdp.start_state])
+        (2, 196.0)
+    """
+
+    def __init__(self, mdp: GridMDP, solution: Solution, theta: float = 1e-6) -> None:
+        if not isinstance(mdp, GridMDP):
+            raise MazeplanError(f"replanning needs a GridMDP, got {type(mdp).__name__}")
+        if solution.values.shape != (mdp.n_states,):
+            raise MazeplanError(f"the solution has {solution.values.shape[0]} values; the maze has {mdp.n_states} states")
+        if not solution.converged:
+            raise MazeplanError("replanning starts from a converged solution; this one is not")
+        self.solver = PolicyIteration.fast(theta=theta)
+        self.store = GridStore(mdp, solution)
+        self.mdp, self.solution = mdp, solution
+        self.version = 0  # replans done
+
+    def replan(self, changes: Mapping[Cell, str]) -> ReplanReport:
+        """Set the terrain of the changed cells (cell -> terrain name of the maze's legend) and re-solve;
+        :attr:`mdp` and :attr:`solution` become the new maze's. The start and goal cannot change.
+
+        At gamma < 1, a change that makes a cell impassable or changes its slip may cut a route to
+        the goal somewhere no value changes; then :attr:`Solution.unreachable` is recomputed over the
+        whole grid (a pass of Dijkstra: values and policy do not need it). Gamma = 1 never needs that.
+        """
+        t0 = time.perf_counter()
+        st = self.store
+        codes = st.codes_of(changes)
+        before = st.terrain.reshape(-1)[list(codes)].copy() if codes else np.zeros(0, dtype=st.terrain.dtype)
+        seeds = st.apply(codes)
+        touched = np.zeros(0, dtype=np.int64)
+        solved = regions = 0
+        region = self._upstream(seeds)
+        while region.size:
+            self._solve_region(region)
+            regions += 1
+            solved += region.size
+            near = local.touching(st.succ, st.prob, st.width, st.n_actions, st.shape[1], st.inside, region, st.mark)
+            touched = np.union1d(touched, np.union1d(region, near))
+            region = self._upstream(self._improve(near))
+        if st.gamma < 1.0 and codes and self._may_cut(before, np.fromiter(codes.values(), dtype=before.dtype)):
+            self._recompute_improper()
+        self.mdp, self.solution = st.solution(time.perf_counter() - t0, regions)
+        self.version += 1
+        return ReplanReport(len(codes), int(touched.size), solved, regions, time.perf_counter() - t0)
+
+    def _upstream(self, seeds: np.ndarray) -> np.ndarray:
+        st = self.store
+        if seeds.size == 0:
+            return seeds
+        return local.upstream(st.succ, st.prob, st.width, st.n_actions, st.shape[1], st.policy[:, 0], st.inside,
+                              st.improper, seeds, st.mark)
+
+    def _solve_region(self, region: np.ndarray) -> None:
+        """Re-solve ``region`` with the values around it fixed, from the stored policy."""
+        st = self.store
+        sub = st.region_mdp(region)
+        if not _leaves(sub):  # nothing in it reaches the goal or the values around it
+            st.improper[region] = True
+            st.values[region] = -np.inf if st.gamma == 1.0 else st.values[region]
+            if st.gamma == 1.0:
+                return
+        start = np.concatenate([st.policy[region, 0], np.zeros(2, dtype=np.int64)])
+        sol = self.solver.solve(sub, initial_policy=start)
+        st.values[region, 0] = sol.values[:region.size]
+        st.policy[region, 0] = np.maximum(sol.policy[:region.size], 0)
+        st.improper[region] = sol.unreachable[:region.size] if _leaves(sub) else True
+
+    def _improve(self, states: np.ndarray) -> np.ndarray:
+        """Greedy improvement of ``states`` (the solver's tie rule); returns those whose action changed."""
+        st = self.store
+        if states.size == 0:
+            return states
+        before = st.policy[states, 0].copy()
+        pi = self.solver
+        bellman.improve(st.indptr, st.succ, st.prob, st.reward, np.array([st.gamma]), st.values, st.policy, states,
+                        pi.tie_tol, 0.5 * pi.theta, np.ones(1, dtype=bool), np.zeros(1, dtype=np.int64), np.zeros(1))
+        return states[st.policy[states, 0] != before]
+
+    def _may_cut(self, before: np.ndarray, after: np.ndarray) -> bool:
+        """Whether a change from terrain codes ``before`` to ``after`` may cut a route (a cell closed, a slip changed)."""
+        st = self.store
+        slip = st.dynamics.slip_by_code(st.legend)
+        passable = np.array([t.passable for t in st.legend.terrains])
+        return bool(np.any(passable[before] & ~passable[after]) or np.any(slip[before] != slip[after]))
+
+    def _recompute_improper(self) -> None:
+        st = self.store
+        whole = CompactMDP(st.indptr, st.succ, st.prob, st.reward[:, :, 0], st.terminal, st.gamma)
+        st.improper = st.passable & ~st.terminal & ~analyse(whole).proper
+
+
+def _leaves(sub: CompactMDP) -> bool:
+    """Whether any outcome of the region's MDP reaches its terminal state."""
+    n = sub.n_states - 2
+    return bool(np.any(sub.succ[:sub.indptr[n * sub.n_actions]] == n))
+
+
+def replan_solution(mdp: GridMDP, solution: Solution, changes: Mapping[Cell, str],
+                    theta: float = 1e-6) -> tuple[GridMDP, Solution, ReplanReport]:
+    """The new maze's GridMDP and its optimal solution after ``changes`` (cell -> terrain name), re-solved from
+    ``solution`` (see :class:`Replanner`, which keeps what it built for the next change).
+
+    Example:
+        >>> from mazeplan import GridMDP, PolicyIteration, parse_text
+        >>> mdp = GridMDP(parse_text("S.#\\n...\\n..G"), gamma=1.0)
+        >>> new, sol, report = replan_solution(mdp, PolicyIteration.fast().solve(mdp), {(0, 2): "free"})
+        >>> new.n_states, report.changed
+        (9, 1)
+    """
+    replanner = Replanner(mdp, solution, theta)
+    report = replanner.replan(changes)
+    return replanner.mdp, replanner.solution, report

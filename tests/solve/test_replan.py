@@ -1,0 +1,136 @@
+"""Replanning against fresh solves of the changed maze, and against scipy's Dijkstra."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from mazeplan import Dynamics, GridMDP, Maze, MazeplanError, PolicyIteration, RewardPolicy, parse_text
+from mazeplan.solve import Replanner, replan_solution
+
+from .strategies import grid_mdps
+
+TERRAINS = ("free", "wall", "speed_bump", "oil")
+
+
+@st.composite
+def change_batches(draw: st.DrawFn, mdp: GridMDP, n_batches: int) -> list[dict[tuple[int, int], str]]:
+    """Batches of cells (never the start or goal) set to a drawn terrain: walls added and removed, terrain swapped."""
+    h, w = mdp.maze.shape
+    cells = [(r, c) for r in range(h) for c in range(w) if (r, c) not in (mdp.maze.start, mdp.maze.goal)]
+    if not cells:
+        return []
+    batch = st.dictionaries(st.sampled_from(cells), st.sampled_from(TERRAINS), min_size=1, max_size=4)
+    return [draw(batch) for _ in range(n_batches)]
+
+
+def check_same_as_fresh(mdp: GridMDP, replanned_values: np.ndarray, policy: np.ndarray,
+                        unreachable: np.ndarray) -> None:
+    """Values within tolerance of a fresh solve, the same unreachable states, and a policy greedy for the
+    fresh values (the same policy up to ties)."""
+    fresh = PolicyIteration.fast().solve(mdp)
+    np.testing.assert_array_equal(unreachable, fresh.unreachable)
+    finite = np.isfinite(fresh.values)
+    np.testing.assert_array_equal(np.isfinite(replanned_values), finite)
+    scale = max(1.0, float(np.abs(fresh.values[finite]).max(initial=0.0)))
+    np.testing.assert_allclose(replanned_values[finite], fresh.values[finite], rtol=0, atol=1e-6 * scale)
+    m = mdp.compact()
+    live = np.flatnonzero(finite & ~m.terminal)
+    q = np.array([[m.reward[s, a] + m.gamma * np.dot(m.prob[m.indptr[s * m.n_actions + a]:m.indptr[s * m.n_actions + a + 1]],
+                   np.where(np.isfinite(fresh.values), fresh.values, -1e300)[
+                       m.succ[m.indptr[s * m.n_actions + a]:m.indptr[s * m.n_actions + a + 1]]])
+                   for a in range(m.n_actions)] for s in live]).reshape(-1, m.n_actions)
+    if live.size:
+        chosen = q[np.arange(live.size), policy[live]]
+        assert np.all(chosen >= q.max(axis=1) - 1e-6 * scale)
+
+
+def _solvable(mdp: GridMDP) -> bool:
+    try:
+        return bool(PolicyIteration.fast().solve(mdp).converged)
+    except MazeplanError:  # ill posed at gamma = 1 (a free loop), or no terminal state reachable
+        return False
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_replanning_matches_a_fresh_solve(data: st.DataObject) -> None:
+    mdp = data.draw(grid_mdps(max_side=8, gammas=(0.9, 1.0)))
+    if not _solvable(mdp):
+        return
+    replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+    for changes in data.draw(change_batches(mdp, 3)):
+        candidate = replanner.store.maze()
+        terrain = np.array(candidate.terrain)
+        for (r, c), name in changes.items():
+            terrain[r, c] = candidate.legend.code(name)
+        new = GridMDP(Maze(terrain, candidate.start, candidate.goal, candidate.legend), mdp.rewards, mdp.dynamics,
+                      mdp.gamma)
+        if not _solvable(new):
+            continue
+        report = replanner.replan(changes)
+        assert replanner.mdp.maze == new.maze
+        assert report.touched <= new.n_states
+        sol = replanner.solution
+        check_same_as_fresh(new, sol.values, sol.policy, sol.unreachable)
+
+
+def test_one_wall_on_the_path_against_scipy_dijkstra() -> None:
+    """Deterministic, gamma = 1, step -1: the values are minus the shortest distances, which scipy finds."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    rng = np.random.default_rng(5)
+    terrain = np.where(rng.random((30, 30)) < 0.2, 1, 0).astype(np.int8)
+    terrain[0, 0] = terrain[-1, -1] = 0
+    rewards = RewardPolicy(step=-1.0, goal=0.0, wall_bump=-1.0)
+    mdp = GridMDP(Maze(terrain, (0, 0), (29, 29)), rewards, Dynamics.deterministic(4), 1.0)
+    replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+    path = [mdp.cell_of(s) for s in _policy_path(mdp, replanner.solution.policy)]
+    for cell in path[3:-3:5]:
+        replanner.replan({cell: "wall"})
+        new = replanner.mdp
+        moves = new.moves
+        rows = np.repeat(np.arange(new.n_states), new.n_actions)[~moves.blocked.ravel()]
+        graph = csr_matrix((np.ones(rows.size), (moves.target.ravel()[~moves.blocked.ravel()], rows)),
+                           shape=(new.n_states, new.n_states))
+        distance = dijkstra(graph, indices=new.goal_state)
+        finite = np.isfinite(distance)
+        np.testing.assert_allclose(replanner.solution.values[finite], -distance[finite], atol=1e-9)
+        assert np.all(replanner.solution.unreachable == ~finite)
+
+
+def _policy_path(mdp: GridMDP, policy: np.ndarray) -> list[int]:
+    s, out = mdp.start_state, [mdp.start_state]
+    while s != mdp.goal_state:
+        s = int(mdp.moves.target[s, policy[s]])
+        out.append(s)
+    return out
+
+
+def test_a_pocket_opened_and_closed() -> None:
+    mdp = GridMDP(parse_text("S.#..\n..#..\n###..\n....G"), gamma=1.0)
+    sol = PolicyIteration.fast().solve(mdp)
+    assert sol.unreachable[mdp.start_state]  # the start's corner is walled off
+    new, opened, report = replan_solution(mdp, sol, {(2, 1): "free"})
+    assert not opened.unreachable.any() and report.changed == 1
+    check_same_as_fresh(new, opened.values, opened.policy, opened.unreachable)
+    replanner = Replanner(new, opened)
+    replanner.replan({(2, 1): "wall"})
+    assert replanner.solution.unreachable[replanner.mdp.start_state]
+
+
+def test_clear_errors() -> None:
+    mdp = GridMDP(parse_text("S..\n...\n..G"), gamma=1.0)
+    replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+    with pytest.raises(MazeplanError, match="outside the 3 x 3 grid"):
+        replanner.replan({(5, 0): "wall"})
+    with pytest.raises(MazeplanError, match="is the start"):
+        replanner.replan({(0, 0): "wall"})
+    with pytest.raises(MazeplanError, match="unknown terrain 'lava'"):
+        replanner.replan({(1, 1): "lava"})
+    with pytest.raises(MazeplanError, match=r"must be \(row, col\)"):
+        replanner.replan({"x": "wall"})  # type: ignore[dict-item]
+    assert replanner.version == 0  # nothing applied
