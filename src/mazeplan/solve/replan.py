@@ -41,7 +41,7 @@ class ReplanReport:
         touched: States re-solved (in some region) or re-checked (next to one).
         solved: States re-solved, counted once per region they were in.
         regions: Regions re-solved (1 + the times the region was widened).
-        seconds: Wall time of the replan (the new :class:`Solution` and GridMDP included).
+        seconds: Wall time of the replan (not counting :attr:`Replanner.solution`, built on first use).
     """
 
     changed: int
@@ -77,8 +77,37 @@ class Replanner:
             raise MazeplanError("replanning starts from a converged solution; this one is not")
         self.solver = PolicyIteration.fast(theta=theta)
         self.store = GridStore(mdp, solution)
-        self.mdp, self.solution = mdp, solution
+        self._current: tuple[GridMDP, Solution] | None = (mdp, solution)
+        self._seconds, self._regions = 0.0, 0
         self.version = 0  # replans done
+
+    @property
+    def mdp(self) -> GridMDP:
+        """The current maze's GridMDP (built on first use after a replan: O(S))."""
+        return self._solved()[0]
+
+    @property
+    def solution(self) -> Solution:
+        """The current solution, in :attr:`mdp`'s state order (built on first use after a replan: O(S);
+        its ``seconds`` is the last replan's, ``iterations`` its regions)."""
+        return self._solved()[1]
+
+    def _solved(self) -> tuple[GridMDP, Solution]:
+        if self._current is None:
+            self._current = self.store.solution(self._seconds, self._regions)
+        return self._current
+
+    def value_at(self, cell: Cell) -> float:
+        """The current value of a cell (O(1): what a robot asks between replans)."""
+        return float(self.store.values[self.store.flat(cell), 0])
+
+    def action_at(self, cell: Cell) -> int:
+        """The current policy's action at a passable cell, -1 at the goal and where the goal cannot be reached."""
+        st = self.store
+        g = st.flat(cell)
+        if not st.passable[g]:
+            raise MazeplanError(f"cell {tuple(cell)} is not passable")
+        return -1 if st.terminal[g] or (st.improper[g] and st.gamma == 1.0) else int(st.policy[g, 0])
 
     def replan(self, changes: Mapping[Cell, str]) -> ReplanReport:
         """Set the terrain of the changed cells (cell -> terrain name of the maze's legend) and re-solve;
@@ -105,9 +134,9 @@ class Replanner:
             region = self._upstream(self._improve(near))
         if st.gamma < 1.0 and codes and self._may_cut(before, np.fromiter(codes.values(), dtype=before.dtype)):
             self._recompute_improper()
-        self.mdp, self.solution = st.solution(time.perf_counter() - t0, regions)
+        self._current, self._seconds, self._regions = None, time.perf_counter() - t0, regions
         self.version += 1
-        return ReplanReport(len(codes), int(touched.size), solved, regions, time.perf_counter() - t0)
+        return ReplanReport(len(codes), int(touched.size), solved, regions, self._seconds)
 
     def _upstream(self, seeds: np.ndarray) -> np.ndarray:
         st = self.store
@@ -120,16 +149,17 @@ class Replanner:
         """Re-solve ``region`` with the values around it fixed, from the stored policy."""
         st = self.store
         sub = st.region_mdp(region)
-        if not _leaves(sub):  # nothing in it reaches the goal or the values around it
+        if not _leaves(sub) and st.gamma == 1.0:  # nothing in it reaches the goal or the values around it
             st.improper[region] = True
-            st.values[region] = -np.inf if st.gamma == 1.0 else st.values[region]
-            if st.gamma == 1.0:
-                return
+            st.values[region] = -np.inf
+            st.update_inside(region)
+            return
         start = np.concatenate([st.policy[region, 0], np.zeros(2, dtype=np.int64)])
         sol = self.solver.solve(sub, initial_policy=start)
         st.values[region, 0] = sol.values[:region.size]
         st.policy[region, 0] = np.maximum(sol.policy[:region.size], 0)
         st.improper[region] = sol.unreachable[:region.size] if _leaves(sub) else True
+        st.update_inside(region)
 
     def _improve(self, states: np.ndarray) -> np.ndarray:
         """Greedy improvement of ``states`` (the solver's tie rule); returns those whose action changed."""
@@ -153,6 +183,7 @@ class Replanner:
         st = self.store
         whole = CompactMDP(st.indptr, st.succ, st.prob, st.reward[:, :, 0], st.terminal, st.gamma)
         st.improper = st.passable & ~st.terminal & ~analyse(whole).proper
+        st.update_inside()
 
 
 def _leaves(sub: CompactMDP) -> bool:

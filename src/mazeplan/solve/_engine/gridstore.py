@@ -38,6 +38,7 @@ class GridStore:
         values: Values (0 on walls and the goal, -inf where improper at gamma = 1).  # [H * W, 1]
         policy: Actions (0 where none is meaningful).  # [H * W, 1] int64
         passable, improper: Cells that can be entered; passable non-goal cells with no proper policy.  # [H * W] bool
+        inside: See :meth:`update_inside`.  # [H * W] bool
     """
 
     def __init__(self, mdp: GridMDP, solution: Solution) -> None:
@@ -68,7 +69,10 @@ class GridStore:
         self.improper = np.zeros(n, dtype=bool)
         self.improper[cells] = solution.unreachable if solution.unreachable.size else False
         self.improper &= ~self.terminal
+        self.inside = np.zeros(n, dtype=bool)
+        self.update_inside()
         self.mark = np.zeros(n, dtype=bool)  # scratch of the searches
+        self.local = np.full(n, -1, dtype=np.int64)  # scratch of region_mdp
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -79,11 +83,12 @@ class GridStore:
         """The store's index of a cell."""
         return int(cell[0]) * self.terrain.shape[1] + int(cell[1])
 
-    @property
-    def inside(self) -> np.ndarray:
-        """Cells whose values are finite and may be improved: passable, not the goal, proper at gamma = 1.  # [H * W]"""
-        live = self.passable & ~self.terminal
-        return live & ~self.improper if self.gamma == 1.0 else live
+    def update_inside(self, cells: np.ndarray | None = None) -> None:
+        """Recompute :attr:`inside` (on ``cells``, default everywhere): the cells whose values are finite
+        and may be improved: passable, not the goal, proper at gamma = 1."""
+        at = slice(None) if cells is None else cells
+        live = self.passable[at] & ~self.terminal[at]
+        self.inside[at] = live & ~self.improper[at] if self.gamma == 1.0 else live
 
     def maze(self) -> Maze:
         """The current maze."""
@@ -129,6 +134,8 @@ class GridStore:
         cells = np.unique(np.concatenate(rebuilt))
         opened = index[self.passable[index]]
         self.values[opened] = -np.inf if self.gamma == 1.0 else 0.0  # unknown until solved
+        self.improper[opened] = self.gamma == 1.0
+        self.update_inside(index)
         return cells[self.passable[cells] & ~self.terminal[cells]]
 
     def _rebuild(self, cells: np.ndarray) -> np.ndarray:
@@ -195,7 +202,7 @@ class GridStore:
         into the reward, or, into a cell with no proper policy, to state n + 1 (a trap that stays put,
         worth 0: its value is folded in; at gamma = 1, where that cell's value is -inf, it loses 1 a step)."""
         n, a, w = region.size, self.n_actions, self.width
-        local = np.full(self.values.shape[0], -1, dtype=np.int64)
+        local = self.local
         local[region] = np.arange(n)
         slots = ((region[:, None] * a + np.arange(a)).ravel()[:, None] * w + np.arange(w)).ravel()
         succ, prob = self.succ[slots].astype(np.int64), self.prob[slots]
@@ -203,6 +210,7 @@ class GridStore:
         row = np.repeat(np.arange(n * a), w)[keep]
         succ, prob = succ[keep], prob[keep]
         target = local[succ]
+        local[region] = -1
         out = target < 0
         trap = out & self.improper[succ]
         value = np.where(out & ~trap, self.values[succ, 0], 0.0)
