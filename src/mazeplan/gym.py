@@ -39,6 +39,7 @@ from mazeplan.limits import check_count, check_memory
 from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
+from mazeplan.solve import PolicyIteration, Replanner, ReplanReport
 
 #: Built-in mazes by name (mazeplan text format). ``exercise`` is the 20 x 20 maze of the
 #: exercise as commonly set: outer and inner walls, oil and speed bumps.
@@ -186,18 +187,56 @@ class MazeEnv(gymnasium.Env[Any, np.int64]):
         self.max_steps = check_count("max_steps", 4 * self.mdp.n_states if max_steps is None else max_steps)
         self.cell_pixels = check_count("cell_pixels", cell_pixels)
         self.action_space = spaces.Discrete(self.mdp.n_actions)
-        h, w = the_maze.shape
-        self.observation_space: spaces.Space[Any] = (
-            spaces.Discrete(self.mdp.n_states) if observation == "state" else spaces.MultiDiscrete([h, w]))
-        # The MDP's arrays, once: where each move lands, what it earns, how actions deflect.
-        self._target = self.mdp.moves.target  # [S, A]
-        self._reward = self.mdp.move_rewards()  # [S, A]
-        self._cumulative = np.cumsum(self.mdp.outcome_probs, axis=2)  # [S, A, A]
-        self._cumulative[:, :, -1] = 1.0
-        self._sure = self.mdp.outcome_probs[:, np.arange(self.mdp.n_actions), np.arange(self.mdp.n_actions)] >= 1.0
+        self._replanner: Replanner | None = None
+        self._use(self.mdp)
         self._state = self.mdp.start_state
         self._steps = 0
         self._done = True
+
+    def _use(self, mdp: GridMDP) -> None:
+        """Make ``mdp`` the world: its observation space and its arrays, once (where each move lands, what it
+        earns, how actions deflect)."""
+        self.mdp = mdp
+        h, w = mdp.maze.shape
+        self.observation_space: spaces.Space[Any] = (
+            spaces.Discrete(mdp.n_states) if self.observation_kind == "state" else spaces.MultiDiscrete([h, w]))
+        self._target = mdp.moves.target  # [S, A]
+        self._reward = mdp.move_rewards()  # [S, A]
+        self._cumulative = np.cumsum(mdp.outcome_probs, axis=2)  # [S, A, A]
+        self._cumulative[:, :, -1] = 1.0
+        self._sure = mdp.outcome_probs[:, np.arange(mdp.n_actions), np.arange(mdp.n_actions)] >= 1.0
+
+    @property
+    def replanner(self) -> Replanner:
+        """The optimal policy of the current maze, kept up to date by :meth:`change` (solved on first use by
+        :meth:`PolicyIteration.fast() <mazeplan.solve.PolicyIteration.fast>`): ``env.unwrapped.replanner.
+        action_at(info["cell"])`` is the planned move, O(1)."""
+        if self._replanner is None:
+            self._replanner = Replanner(self.mdp, PolicyIteration.fast().solve(self.mdp))
+        return self._replanner
+
+    def change(self, changes: Mapping[Cell, str]) -> ReplanReport:
+        """Change the terrain of some cells (cell -> terrain name, e.g. ``{(3, 4): "wall"}``), during an
+        episode too, as a robot finds an obstacle; :attr:`replanner` re-solves from its last solution,
+        touching only the states whose values can change. The start, the goal and the agent's cell cannot
+        become walls. With ``observation="state"`` the states are renumbered (passable cells in row-major
+        order) and :attr:`observation_space` replaced when a cell opens or closes; cells stay as they are.
+
+        Example:
+            >>> env = MazeEnv("corridor", gamma=1.0, observation="cell")
+            >>> _ = env.reset(seed=0)
+            >>> report = env.change({(0, 3): "oil"})
+            >>> report.changed, env.maze.terrain_name((0, 3)), env.replanner.action_at((0, 0))
+            (1, 'oil', 1)
+        """
+        cell = self.mdp.cell_of(self._state)
+        name = changes.get(cell) if isinstance(changes, Mapping) else None
+        if name is not None and not self.mdp.maze.legend[self.mdp.maze.legend.code(str(name))].passable:
+            raise MazeplanError(f"cannot make the agent's cell {cell} {name!r}: it is not passable")
+        report = self.replanner.replan(changes)
+        self._use(self.replanner.mdp)
+        self._state = self.mdp.state_of(cell)
+        return report
 
     @property
     def maze(self) -> Maze:

@@ -49,6 +49,10 @@ def add_output_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("output")
     g.add_argument("--plot", metavar="OUT", help="write the value heatmap with the path (.png or .svg)")
     g.add_argument("--json", action="store_true", help="print one JSON object")
+    g.add_argument("--changes", metavar="FILE",
+                   help="replay terrain changes after the solve, one replan per batch (lines 'ROW,COL TERRAIN', "
+                        "batches ended by '---'), printing each replan's time and touched states; the path, "
+                        "value and plot are the last maze's")
 
 
 def solver_from(args: argparse.Namespace) -> Any:
@@ -97,19 +101,33 @@ def solve(args: argparse.Namespace) -> int:
     """Solve, print the summary or JSON, draw the plot; exit code 1 if the path does not reach the goal."""
     import numpy as np
 
+    from mazeplan.errors import MazeplanError
     from mazeplan.files import check_writable
+    from mazeplan.formats.changes import load_changes
     from mazeplan.planning import plan
+    from mazeplan.replanning import replan
     from mazeplan.solve.hidden import hidden_goal
 
     check_gamma(args.gamma)
     if args.plot:
         check_writable(args.plot, "--plot", suffixes=(".png", ".svg"))
+    batches = load_changes(args.changes) if args.changes else []
     maze, frame = load_for_solve(args)
     check_terrain_options(args, maze)
     connectivity, why = connectivity_of(args)
     with elapsed(f"solving {maze.shape[0]} x {maze.shape[1]}", enabled=not args.json):
         result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
-    sol, path = result.solution, result.path
+    sol = result.solution
+    replans = []
+    for number_of, changes in enumerate(batches, start=1):
+        try:
+            result, done = replan(result, changes)
+        except MazeplanError as err:
+            raise MazeplanError(f"{args.changes}, batch {number_of}: {err}") from None
+        replans.append({"changed": done.changed, "touched": done.touched, "solved": done.solved,
+                        "regions": done.regions, "seconds": round(done.seconds, 6),
+                        "value_at_start": result.value_at_start, "path_steps": result.path.steps})
+    path = result.path
     report = {
         "maze": args.maze,
         "algorithm": args.algorithm,
@@ -120,6 +138,7 @@ def solve(args: argparse.Namespace) -> int:
         "iterations": sol.iterations,
         "sweeps": sol.sweeps,
         "seconds": round(sol.seconds, 6),
+        **({"changes": args.changes, "replans": replans} if args.changes else {}),
         "start": list(maze.start),
         "goal": list(maze.goal),
         "value_at_start": result.value_at_start,
@@ -148,6 +167,10 @@ def solve(args: argparse.Namespace) -> int:
               f"{connectivity}-connected ({why})")
         print(f"{describe(args)}, gamma {args.gamma:g}: {'converged' if sol.converged else 'NOT converged'} after "
               f"{sol.iterations} iterations, {sol.sweeps} sweeps, {sol.seconds:.3f} s")
+        for k, r in enumerate(replans, start=1):
+            print(f"replan {k}: {r['changed']} cells changed, {r['touched']} states touched ({r['solved']} re-solved "
+                  f"in {r['regions']} regions), {1000 * r['seconds']:.2f} ms; value at start "
+                  f"{number(r['value_at_start'])}, path {r['path_steps']} steps")
         print(f"value at start {number(result.value_at_start)}")
         print(f"path: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}, "
               f"{path.steps} steps, length {number(path.length)}, terrain entered: {hits}")

@@ -1,0 +1,68 @@
+"""Terrain changes for replanning, as a text file: a sequence of batches of changed cells.
+
+The format (``mazeplan solve --changes FILE`` replays one replan per batch)::
+
+    # a robot finds an obstacle, then the oil is cleaned up
+    12,40 wall
+    13,40 wall
+    ---
+    7,3 free
+
+Each line is ``ROW,COL TERRAIN`` (a cell and the name of a terrain of the maze's legend, such as
+``wall``, ``free``, ``oil``, ``speed_bump``); a line ``---`` ends a batch; ``#`` starts a comment;
+blank lines are ignored. A cell given twice in one batch is an error (which one would hold?).
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from mazeplan.errors import MazeplanError
+from mazeplan.maze import Cell
+
+#: One change: ``ROW,COL TERRAIN``.
+CHANGE_LINE = re.compile(r"^(\d+)\s*,\s*(\d+)\s+([A-Za-z_][\w-]*)$")
+
+
+def parse_changes(text: str, source: str = "<changes>") -> list[dict[Cell, str]]:
+    """The batches of ``text`` (see the module's format), in order; a clear error naming the line of a bad one.
+
+    Example:
+        >>> parse_changes("1,2 wall\\n1,3 wall\\n---\\n1,2 free\\n")
+        [{(1, 2): 'wall', (1, 3): 'wall'}, {(1, 2): 'free'}]
+    """
+    batches: list[dict[Cell, str]] = []
+    batch: dict[Cell, str] = {}
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        if line == "---":
+            if not batch:
+                raise MazeplanError(f"{source}, line {number}: '---' ends an empty batch of changes")
+            batches.append(batch)
+            batch = {}
+            continue
+        match = CHANGE_LINE.match(line)
+        if match is None:
+            raise MazeplanError(f"{source}, line {number}: expected 'ROW,COL TERRAIN' (e.g. '12,40 wall') or '---', "
+                                f"got {line!r}")
+        cell = (int(match[1]), int(match[2]))
+        if cell in batch:
+            raise MazeplanError(f"{source}, line {number}: cell {cell} is changed twice in one batch")
+        batch[cell] = match[3]
+    if batch:
+        batches.append(batch)
+    if not batches:
+        raise MazeplanError(f"{source}: no changes (expected lines 'ROW,COL TERRAIN')")
+    return batches
+
+
+def load_changes(path: str | Path) -> list[dict[Cell, str]]:
+    """The batches of changes in the file at ``path`` (:func:`parse_changes`)."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise MazeplanError(f"cannot read the changes file {str(path)!r}: {err}") from None
+    return parse_changes(text, str(path))
