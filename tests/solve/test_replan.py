@@ -38,10 +38,13 @@ def check_same_as_fresh(mdp: GridMDP, replanned_values: np.ndarray, policy: np.n
     np.testing.assert_allclose(replanned_values[finite], fresh.values[finite], rtol=0, atol=1e-6 * scale)
     m = mdp.compact()
     live = np.flatnonzero(finite & ~m.terminal)
-    q = np.array([[m.reward[s, a] + m.gamma * np.dot(m.prob[m.indptr[s * m.n_actions + a]:m.indptr[s * m.n_actions + a + 1]],
-                   np.where(np.isfinite(fresh.values), fresh.values, -1e300)[
-                       m.succ[m.indptr[s * m.n_actions + a]:m.indptr[s * m.n_actions + a + 1]]])
-                   for a in range(m.n_actions)] for s in live]).reshape(-1, m.n_actions)
+    v = np.where(finite, fresh.values, -1e300)
+
+    def q_value(s: int, a: int) -> float:
+        lo, hi = m.indptr[s * m.n_actions + a], m.indptr[s * m.n_actions + a + 1]
+        return float(m.reward[s, a] + m.gamma * np.dot(m.prob[lo:hi], v[m.succ[lo:hi]]))
+
+    q = np.array([[q_value(s, a) for a in range(m.n_actions)] for s in live]).reshape(-1, m.n_actions)
     if live.size:
         chosen = q[np.arange(live.size), policy[live]]
         assert np.all(chosen >= q.max(axis=1) - 1e-6 * scale)

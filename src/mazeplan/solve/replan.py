@@ -72,7 +72,8 @@ class Replanner:
         if not isinstance(mdp, GridMDP):
             raise MazeplanError(f"replanning needs a GridMDP, got {type(mdp).__name__}")
         if solution.values.shape != (mdp.n_states,):
-            raise MazeplanError(f"the solution has {solution.values.shape[0]} values; the maze has {mdp.n_states} states")
+            raise MazeplanError(f"the solution has {solution.values.shape[0]} values; "
+                                f"the maze has {mdp.n_states} states")
         if not solution.converged:
             raise MazeplanError("replanning starts from a converged solution; this one is not")
         self.solver = PolicyIteration.fast(theta=theta)
@@ -173,7 +174,7 @@ class Replanner:
         return states[st.policy[states, 0] != before]
 
     def _may_cut(self, before: np.ndarray, after: np.ndarray) -> bool:
-        """Whether a change from terrain codes ``before`` to ``after`` may cut a route (a cell closed, a slip changed)."""
+        """Whether changing terrain codes ``before`` to ``after`` may cut a route (a cell closed, a slip changed)."""
         st = self.store
         slip = st.dynamics.slip_by_code(st.legend)
         passable = np.array([t.passable for t in st.legend.terrains])

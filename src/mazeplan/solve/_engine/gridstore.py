@@ -223,9 +223,10 @@ class GridStore:
         indptr[n * a + 1:] = indptr[n * a] + np.arange(1, 2 * a + 1)
         terminal = np.zeros(n + 2, dtype=bool)
         terminal[n] = True
-        return CompactMDP(indptr, np.concatenate([target, np.repeat([n, n + 1], a)]),
-                          np.concatenate([prob, np.ones(2 * a)]), np.concatenate([reward, np.zeros(a), np.full(a, -1.0 if self.gamma == 1.0 else 0.0)]).reshape(-1, a),
-                          terminal, self.gamma)
+        trap_reward = np.full(a, -1.0 if self.gamma == 1.0 else 0.0)  # at gamma 1 the trap state is improper
+        targets = np.concatenate([target, np.repeat([n, n + 1], a)])
+        return CompactMDP(indptr, targets, np.concatenate([prob, np.ones(2 * a)]),
+                          np.concatenate([reward, np.zeros(a), trap_reward]).reshape(-1, a), terminal, self.gamma)
 
     def solution(self, seconds: float, rounds: int) -> tuple[GridMDP, Solution]:
         """The current maze's GridMDP and the stored solution in its state order."""

@@ -16,9 +16,11 @@ from mazeplan.jitcache import njit
 @njit(cache=True, inline="always")
 def _row_hits(succ, prob, row, width, t):  # type: ignore[no-untyped-def]
     """Whether row ``row`` has an outcome of positive probability in cell ``t``."""
-    for j in range(row * width, (row + 1) * width):
+    j, end = row * width, (row + 1) * width
+    while j < end:
         if succ[j] == t and prob[j] > 0.0:
             return True
+        j += 1
     return False
 
 
