@@ -194,3 +194,25 @@ def test_rgb_array_and_ansi_rendering() -> None:
     text = MazeEnv("tiny", render_mode="ansi")
     text.reset(seed=0)
     assert text.render().splitlines()[0] == "S.o"
+
+
+@pytest.mark.parametrize("observation", ["state", "cell"])
+def test_a_change_mid_episode_replans_as_a_fresh_solve(observation: str) -> None:
+    """Walls dropped on the planned path mid-episode: the replanner's values are a fresh solve's of the new maze,
+    the agent stays on its cell, and the episode goes on in the changed world."""
+    env = MazeEnv("exercise", dynamics=SLIPPERY, gamma=0.95, observation=observation)
+    obs, info = env.reset(seed=3)
+    path = greedy_path(env.mdp, env.replanner.solution.policy).cells
+    for _ in range(2):
+        obs, *_, info = env.step(env.replanner.action_at(info["cell"]))
+    ahead = [c for c in path[4:] if c != env.maze.goal and c != info["cell"]][:2]
+    report = env.change(dict.fromkeys(ahead, "wall"))
+    assert report.changed == 2 and all(env.maze.terrain_name(c) == "wall" for c in ahead)
+    fresh = PolicyIteration.fast().solve(GridMDP(env.maze, env.mdp.rewards, env.mdp.dynamics, 0.95))
+    np.testing.assert_allclose(env.replanner.solution.values, fresh.values, atol=1e-6)
+    assert env.unwrapped.state == env.mdp.state_of(info["cell"])
+    assert env.observation_space.contains(env._observe())
+    *_, info = env.step(env.replanner.action_at(info["cell"]))
+    assert info["cell"] not in ahead
+    with pytest.raises(MazeplanError, match=r"cannot make the agent's cell .* 'wall': it is not passable"):
+        env.change({info["cell"]: "wall"})

@@ -243,3 +243,36 @@ def test_generate_writes_into_a_pipe_without_replacing_it(capsys, tmp_path):
     assert code == 0, err
     assert received and received[0].decode().splitlines()[1].startswith("#S")
     assert stat.S_ISFIFO(fifo.stat().st_mode) and sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]
+
+
+def test_changes_are_replayed_one_replan_per_batch(capsys, tmp_path, lanes):
+    """The lanes maze, deterministic, gamma 1 (step -1, goal +200): the top lane is 4 steps past a speed bump;
+    with (1, 2) walled the bottom lane is 8 steps (200 - 8 = 192); opened again and (3, 3) oil, the top again."""
+    changes = tmp_path / "changes.txt"
+    changes.write_text("# a robot finds an obstacle\n1,2 wall\n---\n1,2 free\n3,3 oil\n")
+    base = ["solve", lanes, "--gamma", "1", "--deterministic", "--penalty", "speed_bump=-1"]
+    code, out, _ = run(capsys, *base, "--changes", changes, "--json")
+    report = json.loads(out)
+    assert code == 0 and [(r["changed"], r["value_at_start"], r["path_steps"]) for r in report["replans"]] == \
+        [(1, 192.0, 8), (2, 195.0, 4)]
+    assert all(r["touched"] >= r["changed"] and r["seconds"] >= 0 for r in report["replans"])
+    changed = tmp_path / "changed.txt"
+    changed.write_text(LANES.replace("#.....#", "#..o..#"))
+    fresh = json.loads(run(capsys, *base[:1], changed, *base[2:], "--json")[1])
+    for key in ("value_at_start", "path", "accumulated_reward"):
+        assert report[key] == fresh[key]
+    code, out, _ = run(capsys, *base, "--changes", changes)
+    assert code == 0 and "replan 1: 1 cells changed" in out and "replan 2: 2 cells changed" in out
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("1,2 lava\n", "changes.txt, line 1: unknown terrain 'lava'"),
+    ("1,1 wall\n", "changes.txt, line 1: cell (1, 1) is the start"),
+    ("1,3 wall\n---\n3,3 wall\n", "changes.txt, batch 2: maze 'lanes': after the change the goal (1, 5) cannot be "
+                                  "reached from the start (1, 1)"),
+])
+def test_bad_changes_are_one_line_exit_2(capsys, tmp_path, lanes, text, message):
+    (tmp_path / "changes.txt").write_text(text)
+    code, out, err = call(capsys, "solve", lanes, "--gamma", "1", "--changes", tmp_path / "changes.txt")
+    assert code == 2 and out == "" and err.startswith("mazeplan: error: ") and err.count("\n") == 1, err
+    assert message in err, err

@@ -111,8 +111,8 @@ def solve(args: argparse.Namespace) -> int:
     check_gamma(args.gamma)
     if args.plot:
         check_writable(args.plot, "--plot", suffixes=(".png", ".svg"))
-    batches = load_changes(args.changes) if args.changes else []
     maze, frame = load_for_solve(args)
+    batches = load_changes(args.changes, maze) if args.changes else []
     check_terrain_options(args, maze)
     connectivity, why = connectivity_of(args)
     with elapsed(f"solving {maze.shape[0]} x {maze.shape[1]}", enabled=not args.json):

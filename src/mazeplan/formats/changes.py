@@ -8,9 +8,12 @@ The format (``mazeplan solve --changes FILE`` replays one replan per batch)::
     ---
     7,3 free
 
-Each line is ``ROW,COL TERRAIN`` (a cell and the name of a terrain of the maze's legend, such as
-``wall``, ``free``, ``oil``, ``speed_bump``); a line ``---`` ends a batch; ``#`` starts a comment;
-blank lines are ignored. A cell given twice in one batch is an error (which one would hold?).
+Each line is ``ROW,COL TERRAIN`` (a cell, 0-based as everywhere in mazeplan, and the name of a
+terrain of the maze's legend, such as ``wall``, ``free``, ``oil``, ``speed_bump``); a line ``---``
+ends a batch; ``#`` starts a comment; blank lines are ignored. A cell given twice in one batch is an
+error (which one would hold?). Given the maze, every line is also checked against it before anything
+is solved: the cell on the grid and neither the start nor the goal (replanning keeps both), the
+terrain one of its legend's.
 """
 
 from __future__ import annotations
@@ -19,14 +22,16 @@ import re
 from pathlib import Path
 
 from mazeplan.errors import MazeplanError
-from mazeplan.maze import Cell
+from mazeplan.files import read_text, split_lines
+from mazeplan.maze import Cell, Maze
 
 #: One change: ``ROW,COL TERRAIN``.
 CHANGE_LINE = re.compile(r"^(\d+)\s*,\s*(\d+)\s+([A-Za-z_][\w-]*)$")
 
 
-def parse_changes(text: str, source: str = "<changes>") -> list[dict[Cell, str]]:
-    """The batches of ``text`` (see the module's format), in order; a clear error naming the line of a bad one.
+def parse_changes(text: str, source: str = "<changes>", maze: Maze | None = None) -> list[dict[Cell, str]]:
+    """The batches of ``text`` (see the module's format), in order, checked against ``maze`` if given; a clear
+    error naming the line of a bad one.
 
     Example:
         >>> parse_changes("1,2 wall\\n1,3 wall\\n---\\n1,2 free\\n")
@@ -34,7 +39,7 @@ def parse_changes(text: str, source: str = "<changes>") -> list[dict[Cell, str]]
     """
     batches: list[dict[Cell, str]] = []
     batch: dict[Cell, str] = {}
-    for number, raw in enumerate(text.splitlines(), start=1):
+    for number, raw in enumerate(split_lines(text), start=1):
         line = raw.split("#", 1)[0].strip()
         if not line:
             continue
@@ -51,6 +56,8 @@ def parse_changes(text: str, source: str = "<changes>") -> list[dict[Cell, str]]
         cell = (int(match[1]), int(match[2]))
         if cell in batch:
             raise MazeplanError(f"{source}, line {number}: cell {cell} is changed twice in one batch")
+        if maze is not None:
+            _check(maze, cell, match[3], f"{source}, line {number}")
         batch[cell] = match[3]
     if batch:
         batches.append(batch)
@@ -59,10 +66,19 @@ def parse_changes(text: str, source: str = "<changes>") -> list[dict[Cell, str]]
     return batches
 
 
-def load_changes(path: str | Path) -> list[dict[Cell, str]]:
-    """The batches of changes in the file at ``path`` (:func:`parse_changes`)."""
+def _check(maze: Maze, cell: Cell, name: str, where: str) -> None:
+    h, w = maze.shape
+    if not (0 <= cell[0] < h and 0 <= cell[1] < w):
+        raise MazeplanError(f"{where}: cell {cell} is outside the {h} x {w} grid")
+    if cell in (maze.start, maze.goal):
+        raise MazeplanError(f"{where}: cell {cell} is the {'start' if cell == maze.start else 'goal'}; "
+                            "replanning keeps the start and the goal")
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
-        raise MazeplanError(f"cannot read the changes file {str(path)!r}: {err}") from None
-    return parse_changes(text, str(path))
+        maze.legend.code(name)
+    except MazeplanError as err:
+        raise MazeplanError(f"{where}: {err}") from None
+
+
+def load_changes(path: str | Path, maze: Maze | None = None) -> list[dict[Cell, str]]:
+    """The batches of changes in the file at ``path``, checked against ``maze`` if given (:func:`parse_changes`)."""
+    return parse_changes(read_text(path), str(path), maze)
