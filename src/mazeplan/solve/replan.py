@@ -1,10 +1,14 @@
 """Replanning: the optimal policy of a solved maze after some cells' terrain changed, without solving again.
 
-Only states whose values can change are touched. After the changed rows are rebuilt, the states
-upstream of them in the policy graph (those whose policy leads into a changed row) are re-solved,
-with every other value held fixed, by exact policy iteration (:meth:`PolicyIteration.fast`) on that
-region alone, starting from the previous policy; so are cells without a proper policy that may now
-reach it (a pocket opened). The states next to the region whose greedy action changes then widen
+Only states whose values can change are touched. After the changed rows are rebuilt, the region of
+states upstream of them in the policy graph (those whose policy leads into a changed row), and the
+cells without a proper policy that may now reach it (a pocket opened), may change. First the states
+of the region whose value provably holds are taken out of it, from its edge inwards: those with an
+action, into states outside the region or taken out before, that keeps their value (an equally good
+detour: on a grid most of them, as LPA* expands only the states whose distance changes). The rest is
+re-solved, with every other value held fixed, by exact policy iteration (:meth:`PolicyIteration.fast`)
+on that region alone, starting from the previous policy. The states next to the region (and the
+changed ones kept) whose greedy action changes then widen
 it: the states upstream of them are re-solved the same way, until no action changes. The result is
 a fresh solve's (the same policy up to ties, the values within the solver's tolerance): the region
 is solved exactly, and every state outside it kept an action that its unchanged Q-values still make
@@ -65,7 +69,7 @@ class Replanner:
         >>> r = Replanner(mdp, PolicyIteration.fast().solve(mdp))
         >>> report = r.replan({(1, 1): "wall", (1, 2): "wall"})
         >>> report.changed, float(r.solution.values[r.mdp.start_state])
-        (2, 196.0)
+        (2, 195.0)
     """
 
     def __init__(self, mdp: GridMDP, solution: Solution, theta: float = 1e-6) -> None:
@@ -123,21 +127,26 @@ class Replanner:
         codes = st.codes_of(changes)
         before = st.terrain.reshape(-1)[list(codes)].copy() if codes else np.zeros(0, dtype=st.terrain.dtype)
         seeds = st.apply(codes)
-        touched = np.zeros(0, dtype=np.int64)
         solved = regions = 0
         region = self._upstream(seeds)
-        while region.size:
-            self._solve_region(region)
-            regions += 1
-            solved += region.size
-            near = local.touching(st.succ, st.prob, st.width, st.n_actions, st.shape[1], st.inside, region, st.mark)
-            touched = np.union1d(touched, np.union1d(region, near))
+        touched = [region]
+        # First round only: a widened region is re-solved whole (taking states out again could loop).
+        region, near = self._certify(region, seeds)
+        while region.size or near.size:
+            if region.size:
+                self._solve_region(region)
+                regions += 1
+                solved += region.size
+            found = local.touching(st.succ, st.prob, st.width, st.n_actions, st.shape[1], st.inside, region, st.mark)
+            near = np.union1d(near, found) if near.size else found
+            touched.append(near)
             region = self._upstream(self._improve(near))
+            near = near[:0]
         if st.gamma < 1.0 and codes and self._may_cut(before, np.fromiter(codes.values(), dtype=before.dtype)):
             self._recompute_improper()
         self._current, self._seconds, self._regions = None, time.perf_counter() - t0, regions
         self.version += 1
-        return ReplanReport(len(codes), int(touched.size), solved, regions, self._seconds)
+        return ReplanReport(len(codes), self._count(touched), solved, regions, self._seconds)
 
     def _upstream(self, seeds: np.ndarray) -> np.ndarray:
         st = self.store
@@ -145,6 +154,33 @@ class Replanner:
             return seeds
         return local.upstream(st.succ, st.prob, st.width, st.n_actions, st.shape[1], st.policy[:, 0], st.inside,
                               st.improper, seeds, st.mark)
+
+    def _certify(self, region: np.ndarray, seeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Take the states whose values provably stay out of ``region`` (see :func:`local.certify`), each given
+        an action that keeps its value. Returns the rest of the region, to re-solve, and the ``seeds`` (changed
+        states) taken out, whose changed rows may offer a better action.  # [n], [m] int64"""
+        st, pi = self.store, self.solver
+        st.mark[region] = True
+        kept = local.certify(st.succ, st.prob, st.reward[:, :, 0], st.gamma, st.width, st.n_actions, st.shape[1],
+                             st.values, st.policy, region, st.mark, pi.tie_tol, 0.5 * pi.theta)
+        rest = region[st.mark[region]]
+        st.mark[region] = False
+        st.mark[seeds] = True
+        changed_kept = np.sort(kept[st.mark[kept]])
+        st.mark[seeds] = False
+        return rest, changed_kept
+
+    def _count(self, parts: list[np.ndarray]) -> int:
+        """How many distinct states ``parts`` hold (O(their size), through the store's scratch mark)."""
+        mark = self.store.mark
+        n = 0
+        for part in parts:
+            new = part[~mark[part]]
+            mark[new] = True
+            n += new.size
+        for part in parts:
+            mark[part] = False
+        return n
 
     def _solve_region(self, region: np.ndarray) -> None:
         """Re-solve ``region`` with the values around it fixed, from the stored policy."""

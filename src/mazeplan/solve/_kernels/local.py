@@ -105,3 +105,61 @@ def _collect(mark, found, n):  # type: ignore[no-untyped-def]
     for i in range(n):
         mark[out[i]] = False
     return out
+
+
+@njit(cache=True, nogil=True)
+def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, tie_tol,  # type: ignore[no-untyped-def]
+            tie_cap):
+    """The states of ``region`` whose stored value provably holds: those with an action whose outcomes all land
+    outside the region, on a state certified before, or on the state itself, and whose value under it (the
+    self-loop solved, the other values fixed) is within the tie margin (``tie_tol`` relative to
+    ``max(1, |V|)``, at most ``tie_cap``) of the stored one. The first such action (the stored one tried
+    first) becomes the state's policy, the value is kept, and ``in_region`` (the region's cells, [S] bool)
+    is cleared there; the states left in it must be re-solved. On a grid with equal-length detours this
+    is most of the region (as LPA* touches only the states whose distance changes). ``reward``: [S, A].
+    Returns the certified states in the order found.  # [n] int64"""
+    n_rows = in_region.shape[0] // n_cols
+    cap = 9 * region.shape[0] + 1
+    queue = np.empty(cap, dtype=np.int64)
+    queue[:region.shape[0]] = region
+    n, head = region.shape[0], 0
+    found = np.empty(region.shape[0], dtype=np.int64)
+    k = 0
+    while head < n:
+        s = queue[head]
+        head += 1
+        if not in_region[s]:
+            continue
+        v_old = values[s, 0]
+        margin = min(tie_tol * max(1.0, abs(v_old)), tie_cap)
+        for i in range(n_actions):
+            a = policy[s, 0] if i == 0 else (i - 1 if i - 1 < policy[s, 0] else i)
+            q, p_self, ok = reward[s, a], 0.0, True
+            for j in range((s * n_actions + a) * width, (s * n_actions + a + 1) * width):
+                p = prob[j]
+                if p == 0.0:
+                    continue
+                t = succ[j]
+                if t == s:
+                    p_self += p
+                elif in_region[t]:
+                    ok = False
+                    break
+                else:
+                    q += gamma * p * values[t, 0]
+            if not ok or 1.0 - gamma * p_self <= 1e-12:
+                continue
+            if abs(q / (1.0 - gamma * p_self) - v_old) <= margin:
+                in_region[s] = False
+                policy[s, 0] = a
+                found[k] = s
+                k += 1
+                r, c = s // n_cols, s % n_cols
+                for dr in range(-1, 2):
+                    for dc in range(-1, 2):
+                        rr, cc = r + dr, c + dc
+                        if 0 <= rr < n_rows and 0 <= cc < n_cols and in_region[rr * n_cols + cc] and n < cap:
+                            queue[n] = rr * n_cols + cc
+                            n += 1
+                break
+    return found[:k]
