@@ -14,7 +14,7 @@ from mazeplan.solve.replan import Replanner, ReplanReport
 
 def replan(plan: Plan, changes: Mapping[Cell, str]) -> tuple[Plan, ReplanReport]:
     """The plan of the maze with ``changes`` (cell -> terrain name, e.g. ``{(3, 4): "wall"}``), re-solved from
-    ``plan`` and touching only the states whose values can change (:class:`~mazeplan.solve.replan.Replanner`);
+    ``plan`` and touching only the states whose values can change (:class:`~mazeplan.solve.Replanner`);
     the same policy as a fresh :func:`~mazeplan.planning.plan` up to ties, values within its tolerance.
 
     The returned plan keeps the replanner, so a sequence of replans pays for setting it up once

@@ -156,7 +156,7 @@ class Replanner:
                               st.improper, seeds, st.mark)
 
     def _certify(self, region: np.ndarray, seeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Take the states whose values provably stay out of ``region`` (see :func:`local.certify`), each given
+        """Take the states whose values provably stay out of ``region`` (see ``local.certify``), each given
         an action that keeps its value. Returns the rest of the region, to re-solve, and the ``seeds`` (changed
         states) taken out, whose changed rows may offer a better action.  # [n], [m] int64"""
         st, pi = self.store, self.solver
