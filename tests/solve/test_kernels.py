@@ -143,3 +143,37 @@ def test_dijkstra_and_components_match_scipy(mdp: GridMDP) -> None:
         assert (same_ref == same_ours).all()
     # topological: every edge goes to the same or an earlier (smaller id) component
     assert (comp[e_src[inside]] >= comp[e_dst[inside]]).all()
+
+
+@SETTINGS
+@given(grid_mdps(gammas=(0.9, 1.0)), st.integers(0, 99))
+def test_replanning_searches_match_the_numpy_twins(mdp: GridMDP, seed: int) -> None:
+    """upstream / touching / certify (mazeplan.solve._kernels.local) on a solved maze's grid store, with a few
+    cells' values perturbed as a change would."""
+    from mazeplan.solve._engine.gridstore import GridStore
+    from mazeplan.solve._kernels import local
+
+    sol = PolicyIteration.fast().solve(mdp)
+    s = GridStore(mdp, sol)
+    rng = np.random.default_rng(seed)
+    live = np.flatnonzero(s.inside)
+    if live.size == 0:
+        return
+    seeds = np.unique(rng.choice(live, size=min(3, live.size)))
+    args = (s.succ, s.prob, s.width, s.n_actions, s.shape[1])
+    up = local.upstream(*args, s.policy[:, 0], s.inside, s.improper, seeds, s.mark)
+    np.testing.assert_array_equal(up, reference.upstream(*args, s.policy[:, 0], s.inside, s.improper, seeds, s.mark))
+    np.testing.assert_array_equal(local.touching(*args, s.inside, up, s.mark),
+                                  reference.touching(*args, s.inside, up, s.mark))
+    assert not s.mark.any()  # the scratch is left clean
+    values = s.values.copy()
+    values[seeds] -= rng.uniform(0, 3, size=(seeds.size, 1)) * (seeds % 2)[:, None]  # some seeds changed
+    found = []
+    for kernel in (local, reference):
+        in_region, policy = s.mark.copy(), s.policy.copy()
+        in_region[up] = True
+        kept = kernel.certify(s.succ, s.prob, s.reward[:, :, 0], s.gamma, s.width, s.n_actions, s.shape[1], values,
+                              policy, up, in_region, 1e-9, 5e-7)
+        found.append(np.sort(kept))
+        np.testing.assert_array_equal(in_region[up], ~np.isin(up, kept))
+    np.testing.assert_array_equal(found[0], found[1])

@@ -110,3 +110,66 @@ def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  
             v[fresh] = b[fresh] + np.where(inside[fresh], v[where[nxt[fresh]]] if fresh.any() else 0.0, 0.0)
         v[np.isnan(v)] = -np.inf
         values[act, k] = v
+
+
+# Twins of mazeplan.solve._kernels.local: the per-cell grid store, each row ``width`` outcome slots.
+
+
+def _edges(succ, prob, width, n_actions, rows):  # type: ignore[no-untyped-def]
+    """(row's cell, outcome cell) of every positive outcome of the rows ``rows`` (global row indices)."""
+    slots = (rows[:, None] * width + np.arange(width)).ravel()
+    keep = prob[slots] > 0
+    return np.repeat(rows // n_actions, width)[keep], succ[slots][keep].astype(np.int64)
+
+
+def upstream(succ, prob, width, n_actions, n_cols, policy, inside, loose, seeds, mark):  # type: ignore[no-untyped-def]
+    """Twin of :func:`mazeplan.solve._kernels.local.upstream`: backward reachability from ``seeds`` over the
+    policy rows of ``inside`` cells and every row of ``loose`` ones, by repeated edge relaxation."""
+    n, cells = inside.shape[0], np.arange(inside.shape[0])
+    rows = np.concatenate([cells[inside] * n_actions + policy[inside],
+                           (cells[loose][:, None] * n_actions + np.arange(n_actions)).ravel()])
+    src, dst = _edges(succ, prob, width, n_actions, rows.astype(np.int64))
+    reached = np.zeros(n, dtype=bool)
+    reached[seeds] = True
+    while True:
+        new = reached[dst] & ~reached[src]
+        if not new.any():
+            return np.flatnonzero(reached)
+        reached[src[new]] = True
+
+
+def touching(succ, prob, width, n_actions, n_cols, inside, states, mark):  # type: ignore[no-untyped-def]
+    """Twin of :func:`mazeplan.solve._kernels.local.touching`: the ``inside`` cells outside ``states`` with a
+    positive outcome in them."""
+    n = inside.shape[0]
+    rows = (np.flatnonzero(inside)[:, None] * n_actions + np.arange(n_actions)).ravel()
+    src, dst = _edges(succ, prob, width, n_actions, rows)
+    member = np.zeros(n, dtype=bool)
+    member[states] = True
+    return np.unique(src[member[dst] & ~member[src]])
+
+
+def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, tie_tol,  # type: ignore[no-untyped-def]
+            tie_cap):
+    """Twin of :func:`mazeplan.solve._kernels.local.certify`: sweeps over the region until no state is added
+    (the set is the least fixed point, so it is the kernel's whatever the order; the actions may differ
+    among those that qualify). Returns the certified states ascending."""
+    out = []
+    while True:
+        added = False
+        for s in region[in_region[region]]:
+            margin = min(tie_tol * max(1.0, abs(values[s, 0])), tie_cap)
+            for a in [int(policy[s, 0])] + [b for b in range(n_actions) if b != policy[s, 0]]:
+                slots = np.arange((s * n_actions + a) * width, (s * n_actions + a + 1) * width)
+                slots = slots[prob[slots] > 0]
+                t, p = succ[slots], prob[slots]
+                other = t != s
+                if in_region[t[other]].any() or 1.0 - gamma * p[~other].sum() <= 1e-12:
+                    continue
+                v = (reward[s, a] + gamma * np.dot(p[other], values[t[other], 0])) / (1.0 - gamma * p[~other].sum())
+                if abs(v - values[s, 0]) <= margin:
+                    in_region[s], policy[s, 0], added = False, a, True
+                    out.append(s)
+                    break
+        if not added:
+            return np.array(sorted(out), dtype=np.int64)
