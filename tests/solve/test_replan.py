@@ -137,3 +137,26 @@ def test_clear_errors() -> None:
     with pytest.raises(MazeplanError, match=r"must be \(row, col\)"):
         replanner.replan({"x": "wall"})  # type: ignore[dict-item]
     assert replanner.version == 0  # nothing applied
+
+
+@pytest.mark.parametrize("connectivity", [4, 8])
+def test_scattered_changes_near_the_border_and_the_goal(connectivity: int) -> None:
+    """Cells far apart (one window each, stacked into one rebuild), on the border and next to the goal, on a
+    slippery maze: the same as a fresh solve."""
+    rng = np.random.default_rng(connectivity)
+    terrain = rng.choice(4, size=(40, 40), p=[0.6, 0.2, 0.1, 0.1]).astype(np.int8)
+    terrain[0, 0] = terrain[-1, -1] = 0
+    dynamics = Dynamics(connectivity=connectivity, slip={"free": 0.1, "oil": 0.3})
+    mdp = GridMDP(Maze(terrain, (0, 0), (39, 39)), RewardPolicy(goal=100.0), dynamics, 1.0)
+    replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+    cells = [(0, 20), (20, 0), (39, 20), (20, 39), (38, 39), (39, 37), (20, 20), (10, 30), (30, 10)]
+    for names in (("wall", "oil"), ("free", "speed_bump")):
+        changes = {cell: names[k % 2] for k, cell in enumerate(cells)}
+        maze = replanner.store.maze()
+        terrain = np.array(maze.terrain)
+        for cell, name in changes.items():
+            terrain[cell] = maze.legend.code(name)
+        new = GridMDP(Maze(terrain, maze.start, maze.goal), mdp.rewards, dynamics, 1.0)
+        replanner.replan(changes)
+        sol = replanner.solution
+        check_same_as_fresh(new, sol.values, sol.policy, sol.unreachable)

@@ -3,7 +3,7 @@
 :class:`GridStore` holds the model of every cell of the grid (walls too, as rows that stay put),
 each row ``g * A + a`` (``g = r * W + c``) with :attr:`GridStore.width` outcome slots, and the values
 and policy of the current solution. A changed cell changes the rows of its 3 x 3 neighbourhood; they
-are rebuilt from a :class:`~mazeplan.mdp.grid.GridMDP` of a small window around it, so the grid's
+are rebuilt from one :class:`~mazeplan.mdp.grid.GridMDP` of small windows around the changes, so the grid's
 rules live in one place. :meth:`GridStore.region_mdp` cuts out the problem on a set of cells with the
 values around it held fixed, for a solver to re-solve.
 """
@@ -61,7 +61,7 @@ class GridStore:
         self._passable_code = np.array([t.passable for t in self.legend.terrains], dtype=bool)
         self.passable = self._passable_code[self.terrain].ravel()
         cells = np.flatnonzero(self.passable)
-        self._write_rows(mdp.compact(), cells, np.arange(cells.size), None)
+        self._write_rows(mdp.compact(), cells, np.arange(cells.size))
         self.values = np.zeros((n, 1))
         self.values[cells, 0] = solution.values
         self.policy = np.zeros((n, 1), dtype=np.int64)
@@ -130,42 +130,51 @@ class GridStore:
             self.values[walled] = 0.0
             self.policy[walled] = 0
             self.improper[walled] = False
-        rebuilt = [self._rebuild(group) for group in _clusters(np.column_stack([index // w, index % w]))]
-        cells = np.unique(np.concatenate(rebuilt))
+        cells = np.unique(self._rebuild(_clusters(np.column_stack([index // w, index % w]))))
         opened = index[self.passable[index]]
         self.values[opened] = -np.inf if self.gamma == 1.0 else 0.0  # unknown until solved
         self.improper[opened] = self.gamma == 1.0
         self.update_inside(index)
         return cells[self.passable[cells] & ~self.terminal[cells]]
 
-    def _rebuild(self, cells: np.ndarray) -> np.ndarray:
-        """Rewrite the rows of the passable cells within 1 of ``cells`` [k, 2] from a window's GridMDP;
-        returns their store indices."""
+    def _rebuild(self, groups: list[np.ndarray]) -> np.ndarray:
+        """Rewrite the rows of the passable cells within 1 of each group's cells ([k, 2] each) from one GridMDP
+        of all their windows, stacked with a wall between them (a move never crosses it, and a blocked move is
+        the same at a wall as at the border); returns their store indices. The goal is the maze's where a
+        window holds it, else a stand-in cell walled off in the last row, which no move enters."""
         h, w = self.shape
-        r0, c0 = np.maximum(cells.min(axis=0) - MARGIN, 0)
-        r1, c1 = np.minimum(cells.max(axis=0) + MARGIN + 1, (h, w))
-        window = self.terrain[r0:r1, c0:c1]
-        near = np.zeros(window.shape, dtype=bool)
-        for dr in (-1, 0, 1):
-            for dc in (-1, 0, 1):
-                rr, cc = cells[:, 0] - r0 + dr, cells[:, 1] - c0 + dc
-                ok = (rr >= 0) & (rr < window.shape[0]) & (cc >= 0) & (cc < window.shape[1])
-                near[rr[ok], cc[ok]] = True
-        open_ = self._passable_code[window]
-        goal = (self.goal[0] - r0, self.goal[1] - c0)
-        fake = None
-        if not (0 <= goal[0] < window.shape[0] and 0 <= goal[1] < window.shape[1]):
-            spare = np.argwhere(open_ & ~near)
-            if spare.size == 0:  # no cell to hold the window's goal: rebuild every row
-                everything = np.flatnonzero(self.passable)
-                self._write_rows(GridMDP(self.maze(), self.rewards, self.dynamics, self.gamma).compact(), everything,
-                                 np.arange(everything.size), None)
-                return everything
-            goal = fake = (int(spare[0, 0]), int(spare[0, 1]))
-        sub = GridMDP(Maze(window, goal, goal, self.legend, "window"), self.rewards, self.dynamics, self.gamma)
-        wanted = (near & open_)[sub.maze.passable]
-        cells_of = (sub.cells[:, 0] + r0) * w + sub.cells[:, 1] + c0
-        self._write_rows(sub.compact(), cells_of, np.flatnonzero(wanted), None if fake is None else sub.state_of(fake))
+        if self._passable_code.all():  # no terrain to wall the windows off with: rebuild every row
+            everything = np.flatnonzero(self.passable)
+            whole = GridMDP(self.maze(), self.rewards, self.dynamics, self.gamma).compact()
+            self._write_rows(whole, everything, np.arange(everything.size))
+            return everything
+        boxes = []
+        for cells in groups:
+            r0, c0 = np.maximum(cells.min(axis=0) - MARGIN, 0)
+            r1, c1 = np.minimum(cells.max(axis=0) + MARGIN + 1, (h, w))
+            boxes.append((int(r0), int(r1), int(c0), int(c1)))
+        offsets = np.cumsum([0] + [r1 - r0 + 1 for r0, r1, _, _ in boxes])
+        wall = int(np.flatnonzero(~self._passable_code)[0])
+        width = max(c1 - c0 for _, _, c0, c1 in boxes) + 2
+        grid = np.full((int(offsets[-1]) + 1, width), wall, dtype=self.terrain.dtype)
+        near = np.zeros(grid.shape, dtype=bool)
+        origin = np.full(grid.shape, -1, dtype=np.int64)  # store index of each stacked cell
+        goal = (grid.shape[0] - 1, 0)
+        grid[goal] = int(np.flatnonzero(self._passable_code)[0])
+        for cells, (r0, r1, c0, c1), top in zip(groups, boxes, offsets):
+            grid[top:top + r1 - r0, :c1 - c0] = self.terrain[r0:r1, c0:c1]
+            origin[top:top + r1 - r0, :c1 - c0] = np.arange(r0, r1)[:, None] * w + np.arange(c0, c1)
+            for dr in (-1, 0, 1):
+                for dc in (-1, 0, 1):
+                    rr, cc = cells[:, 0] + dr, cells[:, 1] + dc
+                    ok = (rr >= r0) & (rr < r1) & (cc >= c0) & (cc < c1)
+                    near[rr[ok] - r0 + top, cc[ok] - c0] = True
+            if r0 <= self.goal[0] < r1 and c0 <= self.goal[1] < c1:
+                goal = (int(top + self.goal[0] - r0), int(self.goal[1] - c0))
+        sub = GridMDP(Maze(grid, goal, goal, self.legend, "windows"), self.rewards, self.dynamics, self.gamma)
+        cells_of = origin[sub.cells[:, 0], sub.cells[:, 1]]
+        wanted = np.flatnonzero(near[sub.cells[:, 0], sub.cells[:, 1]])
+        self._write_rows(sub.compact(), cells_of, wanted)
         return cells_of[wanted]
 
     def _clear_rows(self, cells: np.ndarray) -> None:
@@ -174,9 +183,8 @@ class GridStore:
         self.succ[slots] = np.repeat(cells, a * w)
         self.prob[slots] = 0.0
 
-    def _write_rows(self, m: CompactMDP, cells_of: np.ndarray, states: np.ndarray, fake_goal: int | None) -> None:
-        """Copy the rows of ``m``'s ``states`` to the store (``cells_of``: store index of each of ``m``'s
-        states); moves into ``fake_goal``, a window's stand-in goal, lose the goal bonus again."""
+    def _write_rows(self, m: CompactMDP, cells_of: np.ndarray, states: np.ndarray) -> None:
+        """Copy the rows of ``m``'s ``states`` to the store (``cells_of``: store index of each of ``m``'s states)."""
         a, w = self.n_actions, self.width
         cells = cells_of[states]
         self._clear_rows(cells)
@@ -189,12 +197,7 @@ class GridStore:
         dest = np.repeat((cells[:, None] * a + np.arange(a)).ravel() * w, counts) + step
         self.succ[dest] = cells_of[m.succ[src]]
         self.prob[dest] = m.prob[src]
-        reward = m.reward[states].copy()
-        if fake_goal is not None and self.rewards.goal:
-            into = np.zeros(rows.size)
-            np.add.at(into, np.repeat(np.arange(rows.size), counts), np.where(m.succ[src] == fake_goal, m.prob[src], 0))
-            reward -= self.rewards.goal * into.reshape(-1, a)
-        self.reward[cells, :, 0] = reward
+        self.reward[cells, :, 0] = m.reward[states]
 
     def region_mdp(self, region: np.ndarray) -> CompactMDP:
         """The MDP on the cells of ``region`` (ascending) with every value outside it held fixed: state
