@@ -23,7 +23,9 @@ median of ``repeat`` fresh solves of the unchanged maze by :meth:`PolicyIteratio
 GridMDP not counted). Every changed maze is also solved fresh once and the replanned values compared
 (max abs difference). On the deterministic maze, scipy's Dijkstra (``scipy.sparse.csgraph.dijkstra``
 from the goal on the reversed move graph, the graph built beforehand and not timed) solves every
-changed maze from scratch: the anchor that D* Lite / LPA* are measured against. Writes
+changed maze from scratch: the anchor that D* Lite / LPA* are measured against (no maintained Python
+D* Lite or LPA* could be found to install: the package lists hold none; the one ``dstar`` is an
+unrelated library). Writes
 ``benchmarks/results/replan.{json,md}``.
 """
 
@@ -32,6 +34,7 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -170,11 +173,13 @@ def main() -> None:
     rows = []
     for case in (Case(args.size, "det", 1.0, 1e-6), Case(args.size, "oil", 1.0, 1e-6, slip=0.2)):
         rows += run_case(case, args.repeat)
+    commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip()
     table = "\n".join([HEAD, *(_line(r) for r in rows)])
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.with_suffix(".json").write_text(json.dumps({"command": " ".join(sys.argv), "rows": rows}, indent=1) + "\n")
-    out.with_suffix(".md").write_text(f"Medians of {args.repeat} replans each (`{' '.join(sys.argv)}`); "
+    record = {"command": " ".join(sys.argv), "commit": commit, "rows": rows}
+    out.with_suffix(".json").write_text(json.dumps(record, indent=1) + "\n")
+    out.with_suffix(".md").write_text(f"Medians of {args.repeat} replans each (`{' '.join(sys.argv)}`, {commit}); "
                                       "replan / fresh against the median of as many fresh solves in the same run:"
                                       f"\n\n{table}\n")
 
