@@ -139,8 +139,8 @@ class Replanner:
                 solved += region.size
             found = local.touching(st.succ, st.prob, st.width, st.n_actions, st.shape[1], st.inside, region, st.mark)
             near = np.union1d(near, found) if near.size else found
-            touched.append(near)
             region = self._upstream(self._improve(near))
+            touched += [near, region]
             near = near[:0]
         if st.gamma < 1.0 and codes and self._may_cut(before, np.fromiter(codes.values(), dtype=before.dtype)):
             self._recompute_improper()
