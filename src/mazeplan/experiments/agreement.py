@@ -7,45 +7,23 @@ from collections import Counter
 from collections.abc import Callable
 from typing import Any
 
+from mazeplan.experiments import verdicts as rule
 from mazeplan.experiments.numbers import fmt
+from mazeplan.experiments.policies import split
 from mazeplan.experiments.report import Section, Table
 from mazeplan.tune.outcome import SUCCESS_TOL
 
 PAPER_MEAN, PAPER_PEAK = 1.48, 1.82
-#: Verdicts; a measured factor within this relative distance of the paper's counts as agreeing.
-AGREE_WITHIN = 0.1
+#: A value difference below this is no difference (the solvers' tolerance is far below).
+SAME_VALUES = 1e-4
 Row = list[Any]
-
-
-def factor_verdict(ours: float, paper: float) -> str:
-    """'agrees' within :data:`AGREE_WITHIN` of the paper's factor, else which is higher.
-
-    Example:
-        >>> factor_verdict(2.13, 1.48), factor_verdict(1.5, 1.48), factor_verdict(0.9, 1.48)
-        ('ours is higher', 'agrees', 'ours is lower')
-    """
-    if abs(ours - paper) <= AGREE_WITHIN * paper:
-        return "agrees"
-    return "ours is higher" if ours > paper else "ours is lower"
-
-
-def share_verdict(hits: int, cases: int) -> str:
-    """'agrees' when the claim holds in every case, 'partly' in some, 'disagrees' in none.
-
-    Example:
-        >>> share_verdict(5, 5), share_verdict(2, 5), share_verdict(0, 5), share_verdict(0, 0)
-        ('agrees', 'partly', 'disagrees', 'not measurable')
-    """
-    if cases == 0:
-        return "not measurable"
-    return "agrees" if hits == cases else "partly" if hits else "disagrees"
 
 
 def _maze_claims(d: dict[str, Any]) -> list[Row]:
     simple = d["simple"]
     hits, n = simple["tradeoff_seeds"], simple["seeds"]
     return [["Figure 2: the challenge is a closer lane with more speed bumps against a farther lane with fewer",
-             "seeds whose multi-lane maze has that trade-off", "yes", f"{hits} of {n}", share_verdict(hits, n)]]
+             "seeds whose multi-lane maze has that trade-off", "yes", f"{hits} of {n}", rule.share(hits, n)]]
 
 
 def _policy_claims(d: dict[str, Any]) -> list[Row]:
@@ -53,38 +31,36 @@ def _policy_claims(d: dict[str, Any]) -> list[Row]:
     pairs = list(zip(runs[0::2], runs[1::2]))  # (low, high) of one maze, seed and gamma
     differ = [(lo, hi) for lo, hi in pairs if lo["differs"]]
     fewer = sum(hi["obstacles"] < lo["obstacles"] for lo, hi in differ)
-    never_more = all(hi["obstacles"] <= lo["obstacles"] for lo, hi in pairs)
-    g, r = faster["goal-directed"], faster["random"]
-    loss = [hi["reference reward"] - lo["reference reward"] for lo, hi in differ]
+    r, g = faster["random"], faster["goal-directed"]
+    gap = [x for x in (abs(hi["reference reward"] - lo["reference reward"]) for lo, hi in differ) if x > 0]
+    suboptimal = len(gap)
     converged = sum(x["converged"] for x in runs)
     reached = sum(x["reached"] for x in runs)
     return [
         ["Figures 6-8: the low- and high-penalty policies take different paths", "maze/seed/gamma cases where "
-         "the paths differ", "yes", f"{len(differ)} of {len(pairs)}", "agrees" if differ else "disagrees"],
+         "the paths differ", "yes", f"{len(differ)} of {len(pairs)}", rule.occurs(len(differ))],
         ["Section IV: the high-penalty policy's path encounters fewer obstacles", "cases with different paths where "
-         "the high-penalty path hits fewer obstacles (never more in any case)", "yes",
-         f"{fewer} of {len(differ)}" + ("" if never_more else "; more in some case"),
-         share_verdict(fewer, len(differ)) if never_more else "partly"],
+         "the high-penalty path hits fewer obstacles", "yes", f"{fewer} of {len(differ)}",
+         rule.share(fewer, len(differ))],
         ["Section IV: the high-penalty policy finds the optimal path more quickly; the low-penalty one may take "
-         "longer to converge", "policy-iteration improvement steps, low against high penalty (median)", "high faster",
-         f"goal-directed start: {fmt(g['low']['median'])} against {fmt(g['high']['median'])}, high fewer in "
-         f"{g['high_fewer']} of {g['cases']}; random start: {fmt(r['low']['median'])} against "
-         f"{fmt(r['high']['median'])}, high fewer in {r['high_fewer']} of {r['cases']}",
-         "disagrees (contradiction: low penalty converges faster)"
-         if g["low_fewer"] + r["low_fewer"] > g["high_fewer"] + r["high_fewer"] else
-         share_verdict(g["high_fewer"] + r["high_fewer"], g["cases"] + r["cases"])],
-        ["Figure 8: the best path is the one with the highest reward and the fewest steps", "multi-modal seeds "
-         "with different paths where the path of higher reference reward is also the shorter", "yes",
-         f"{best['best_is_shortest']} of {best['paths_differ']}", share_verdict(best["best_is_shortest"],
-                                                                               best["paths_differ"])],
+         "longer to converge", "policy-iteration improvement steps from the paper's random start, low against high "
+         "penalty, sign test; evaluation sweeps and our goal-directed start beside", "high faster",
+         f"random start, improvement steps: {split(r['iterations'])}; sweeps: {split(r['sweeps'])}; goal-directed "
+         f"start, improvement steps: {split(g['iterations'])}",
+         rule.claimed_fewer(r["iterations"]["high_fewer"], r["iterations"]["low_fewer"])],
+        ["Figure 8: the best path is the one with the highest reward and the fewest steps", f"multi-modal seeds "
+         f"(of {best['seeds']}) with different paths where the path of higher reward under a neutral judge "
+         "(penalties halfway between the two presets) is also the shorter", "yes",
+         f"{best['best_is_shortest']} of {best['paths_differ']}", rule.share(best["best_is_shortest"],
+                                                                             best["paths_differ"])],
         ["Section IV: wrong penalties or discount lead to a suboptimal solution, or none at all",
-         "reference reward lost by the low-penalty path where the paths differ; solves that converged",
-         "may happen", (f"{fmt(min(loss))} to {fmt(max(loss))} lost; " if loss else "no differing paths; ")
-         + f"{converged} of {len(runs)} converged", "partly: suboptimal yes, non-convergence never seen"
-         if loss and converged == len(runs) else "partly" if loss else "disagrees"],
+         "cases where the two paths differ in judge reward (one of them is suboptimal); solves that did not converge",
+         "may happen", (f"{suboptimal} of {len(pairs)} suboptimal ({fmt(min(gap))} to {fmt(max(gap))} judge reward "
+                        "apart); " if gap else "no differing paths; ") + f"{len(runs) - converged} of {len(runs)} "
+         "did not converge", rule.seen({"suboptimal": suboptimal, "non-convergence": len(runs) - converged})],
         ["Section II: a robot trained by policy iteration finds the goal in a high percentage of trials",
          "planned paths that reach the goal (deterministic moves)", "high", f"{reached} of {len(runs)}",
-         share_verdict(reached, len(runs))],
+         rule.share(reached, len(runs))],
         ["Section IV: the low-penalty policy explores more of the maze", "-", "yes",
          "policy iteration evaluates every state at every sweep whatever the rewards; there is no exploration to "
          "count", "not measurable"],
@@ -99,16 +75,16 @@ def _convergence_claims(d: dict[str, Any]) -> list[Row]:
     return [
         ["Section II-B: policy evaluation can be solved directly as |S| linear equations",
          "largest |V| difference between exact (linear solve) and iterative evaluation, over the gammas", "yes",
-         f"{paper_gap:.1e}", "agrees" if paper_gap < 1e-4 else "disagrees"],
+         f"{paper_gap:.1e}", rule.below(paper_gap, SAME_VALUES)],
         ["Section II-C: greedy improvement may converge to a local maximum, missing the global one",
          "largest |V| difference between policy iteration and value iteration (the Bellman optimum)", "may happen",
          f"{max(paper_gap, vi_gap):.1e}: the same optimum at every gamma",
-         "disagrees" if max(paper_gap, vi_gap) < 1e-4 else "agrees"],
+         rule.occurs(int(max(paper_gap, vi_gap) >= SAME_VALUES))],
         ["Section II: the cost of policy iteration scales quadratically with the design space", "reading the design "
          "space as the states: exponent k of time ~ states^k, the paper's "
          f"policy iteration on {len(scaling['states'])} multi-modal mazes of {scaling['states'][0]}-"
          f"{scaling['states'][-1]} states", "k = 2", f"k = {k:.2f}",
-         "agrees" if abs(k - 2) <= 0.3 else "ours is lower" if k < 2 else "ours is higher"],
+         rule.exponent(k, 2.0)],
     ]
 
 
@@ -126,8 +102,8 @@ def _gamma_claims(d: dict[str, Any]) -> list[Row]:
     n = len(panels)
     winners: dict[str, list[str]] = {}
     untied_winners: dict[str, set[str]] = {}
-    flat = low_all = 0
-    low_better = high_better = changed = pairs = 0
+    spreads = []
+    low_all = low_better = high_better = changed = pairs = 0
     for v in panels.values():
         scores = _scores(v)
         lo, hi = scores.values()
@@ -141,7 +117,7 @@ def _gamma_claims(d: dict[str, Any]) -> list[Row]:
             winners.setdefault(g, []).append(w)
             if sum(x >= max(xs) - tol for x in xs) == 1:
                 untied_winners.setdefault(g, set()).add(w)
-        flat += all(max(xs) - min(xs) <= tol for xs in scores.values())
+        spreads.append(max(rule.relative_spread(xs) for xs in scores.values()))
         low_all += all(a > b + tol for a, b in zip(lo, hi))
         low_better += max(lo) > max(hi) + tol
         high_better += max(hi) > max(lo) + tol
@@ -151,56 +127,73 @@ def _gamma_claims(d: dict[str, Any]) -> list[Row]:
     untied = {g: len(untied_winners.get(g, set())) for g in winners}
     top = {g: Counter(w).most_common(1)[0] for g, w in winners.items()}
     n_policies = {len(v["policies"]) for v in panels.values()}
+    varied = sum(x >= rule.VARIED_SHARE for x in spreads)
     return [
         ["Section V: eight large mazes of the same size; the auto-tuner's top 12 reward policies R0-R11",
          "mazes; reward policies per maze", "8; 12", f"{n}; {', '.join(map(str, sorted(n_policies)))}",
-         "agrees" if n == 8 and n_policies == {12} else "partly"],
+         rule.share(int(n == 8) + int(n_policies == {12}), 2)],
         ["Section V: the reward policy with the highest accumulated reward differs from maze to maze",
          "distinct winners (the largest reference reward, Figure 9's table) over the mazes at each gamma, and how "
          "many of them win without a tie", "yes",
          "; ".join(f"{g}: {distinct[g]} distinct, {untied[g]} untied, the most frequent {top[g][0]} on {top[g][1]} "
                    f"of {n}" for g in distinct),
-         "agrees" if all(u > 1 for u in untied.values()) else "partly: some winners are decided by ties"
-         if any(x > 1 for x in distinct.values()) else "disagrees"],
+         rule.winners_differ(list(distinct.values()), list(untied.values()))],
         ["Section V: the accumulated rewards varied significantly across reward policies and mazes",
-         "panels of Figure 9 in which all 12 policies score the same at both gammas", "none",
-         f"{flat} of {n} flat", "agrees" if flat == 0 else "partly" if flat < n else "disagrees"],
+         "panels of Figure 9 whose policies spread (largest - smallest reward) over at least "
+         f"{100 * rule.VARIED_SHARE:g} % of the panel's best, at either gamma", "all",
+         f"{varied} of {n} (spreads {100 * min(spreads):.2g}-{100 * max(spreads):.3g} %)", rule.varied(spreads)],
         ["Section V: better at low gamma on some mazes, at high gamma on others", "mazes where the best policy "
          "scores higher at low / at high gamma (by more than 1e-3 of the goal reward)", "both occur",
          f"low {low_better}, high {high_better}, tied {n - low_better - high_better} of {n}",
-         "agrees" if low_better and high_better else "partly: one discount never wins" if low_better or high_better
-         else "disagrees"],
+         rule.both_directions(low_better, high_better)],
         ["Section V: certain mazes score higher across all policies at low gamma (which the paper reads as "
          "far-sighted policies winning, though a low gamma is near-sighted)", "mazes where every policy scores "
-         "higher at low gamma", "some", f"{low_all} of {n}", "agrees" if low_all else "disagrees"],
+         "higher at low gamma", "some", f"{low_all} of {n}", rule.occurs(low_all)],
         ["Section V: the choice of discount factor has a significant impact", "(maze, policy) pairs whose score "
-         "changes between the two gammas", "yes", f"{changed} of {pairs}",
-         "agrees" if changed * 2 > pairs else "partly" if changed else "disagrees"],
+         "changes between the two gammas", "yes", f"{changed} of {pairs}", rule.majority(changed, pairs)],
     ]
+
+
+def _over(test: dict[str, Any], what: str) -> dict[str, float]:
+    """'baseline group eps' -> the ordinal tuner's speedup ``what`` (geomean or peak) over that baseline."""
+    return {f"{k.split('_vs_')[1]} {group} {eps}": float(v[what])
+            for group, by in test.items() for k, e in by.items() if k.startswith("ordinal_vs_")
+            for eps, v in e.items()}
+
+
+def _range(xs: dict[str, float]) -> str:
+    lo, hi = min(xs, key=xs.__getitem__), max(xs, key=xs.__getitem__)
+    return f"{fmt(xs[lo], 2)}x ({lo}) to {fmt(xs[hi], 2)}x ({hi})"
 
 
 def _speedup_claims(d: dict[str, Any]) -> list[Row]:
-    test = d["summary"]["speedup"]["test"]
-    main = test["ordinal_vs_random"]["0.01"]
-    others = ", ".join(f"{fmt(test[k]['0.01']['geomean'])}x over {k.split('_vs_')[1].upper()}"
-                       for k in ("ordinal_vs_tpe",) if k in test)
-    oracle = test.get("oracle_vs_random", {}).get("0.01")
-    ceiling = f"; the oracle's ceiling over random: {fmt(oracle['geomean'])}x" if oracle else ""
-    metric = ("evaluations to reach a design within 1 % of the exhaustive best, random search / ordinal (geometric "
-              "mean over the held-out mazes)")
+    s = d["summary"]["speedup"]
+    main = s["test"]["ordinal_vs_random"]["0.01"]
+    means, peaks = _over(s, "geomean"), _over(s, "peak")
+    where = (f"over {len(means)} (baseline, mazes, eps) settings: baselines "
+             + ", ".join(sorted({k.split()[0] for k in means})) + "; held-out test and out-of-distribution mazes; "
+             "eps " + ", ".join(sorted({k.split()[2] for k in means})))
+    metric = ("evaluations to reach a design within eps of the exhaustive best, baseline / ordinal (geometric mean "
+              "over the mazes), on our mazes against our baselines (the paper's heuristics and problem are not "
+              "given)")
     rows = [
         ["Abstract, Sections I and VII: 1.48x average speedup of design-space exploration over heuristics", metric,
-         f"{PAPER_MEAN}x", f"{fmt(main['geomean'])}x over random" + (f", {others}" if others else "") + ceiling,
-         factor_verdict(main["geomean"], PAPER_MEAN)],
+         f"{PAPER_MEAN}x", f"{fmt(main['geomean'], 2)}x over random at eps 0.01 on the test mazes; range "
+         f"{where}: {_range(means)}", rule.direction(list(means.values()))],
         ["Abstract: 1.82x peak speedup", metric.replace("geometric mean over", "largest of"), f"{PAPER_PEAK}x",
-         f"{fmt(main['peak'])}x over random", factor_verdict(main["peak"], PAPER_PEAK)],
+         f"{fmt(main['peak'], 2)}x over random; range: {_range(peaks)}", rule.direction(list(peaks.values()))],
     ]
-    if "ordinal_vs_grid" in test:
-        grid = test["ordinal_vs_grid"]["0.01"]["geomean"]
+    grid = s["test"].get("ordinal_vs_grid")
+    if grid:
+        exact = [x for x in s["test"]["grid_vs_random"].get("0.0", {}).get("per_maze", []) if x > 0]
+        n = len(main.get("per_maze", exact))
+        slower = {eps: float(v["geomean"]) for eps, v in grid.items()}
         rows.append(["Section I: a brute-force search yields non-optimal solutions, prone to local minima",
-                     "exhaustive grid search: evaluations to the target against the ordinal tuner's", "yes",
-                     f"grid finds the exact best when run to the end, after {fmt(grid)}x more evaluations",
-                     "partly: slower, never non-optimal"])
+                     "test mazes where exhaustive grid search reaches the exact best (eps 0); its evaluations "
+                     "against the ordinal tuner's", "yes",
+                     f"{len(exact)} of {n}; slower by "
+                     + ", ".join(f"{fmt(x, 3)}x at eps {e}" for e, x in sorted(slower.items())),
+                     rule.brute_force(len(exact), n, list(slower.values()))])
     return rows
 
 
@@ -220,24 +213,32 @@ CLAIMS: dict[str, Callable[[dict[str, Any]], list[Row]]] = {
 
 
 def agreement(sections: list[Section]) -> Section:
-    """Compare the claims of the paper with the numbers of the other sections."""
+    """Compare the claims of the paper with the numbers of the other sections; each row says whether its
+    numbers were measured by this run or come from a recorded one."""
     by_key = {s.key: s for s in sections}
-    table = Table(["claim of the paper", "metric", "paper", "ours", "verdict"], [],
-                  "The paper's claims against our measurements")
+    table = Table(["claim of the paper", "metric", "paper", "ours", "numbers from", "verdict"], [],
+                  "The paper's claims against our measurements ('-': nothing to measure)")
     missing = []
     for key, rows in CLAIMS.items():
         s = by_key.get(key)
         if s is None or s.error:
             missing.append(key)
             continue
-        table.rows += rows(s.data)
-    table.rows += UNMEASURABLE
+        source = "recorded run (see its section)" if s.recorded else "this run"
+        table.rows += [[*row[:-1], "-" if row[-1] == "not measurable" else source, row[-1]] for row in rows(s.data)]
+    table.rows += [[*row[:-1], "-", row[-1]] for row in UNMEASURABLE]
     verdicts = Counter(row[-1].split(" (")[0].split(":")[0] for row in table.rows)
-    text = ("Each row is a claim of the paper (where it makes it), what we measure, the paper's number, ours, and a "
-            "verdict that follows from the two: 'agrees', 'partly', 'disagrees', 'ours is higher' or 'ours is "
-            "lower' for a number, 'not measurable'. The paper gives no absolute rewards, sizes or timings for its "
-            "figures, so most claims are qualitative. In all: " + ", ".join(f"{n} {v}" for v, n in verdicts.items())
-            + ".")
+    text = ("Each row is a claim of the paper (where it makes it), what we measure, the paper's number, ours, where "
+            "our numbers come from, and a verdict computed from the numbers by a stated rule "
+            "(mazeplan.experiments.verdicts): 'agrees' / 'partly' / 'disagrees' by the share of cases where the "
+            "claim holds (all, some, none); a claim that two things both occur disagrees when only one direction is "
+            f"seen; 'fewer steps' claims by a two-sided sign test at p < {rule.ALPHA:g} ('not supported' when not "
+            f"significant); 'varied significantly' as a spread of at least {100 * rule.VARIED_SHARE:g} % of the "
+            f"panel's best; a factor agrees within {100 * rule.AGREE_WITHIN:g} % of the paper's, else 'ours is "
+            "higher' or 'lower'; a speedup measured on other mazes against other baselines reproduces at most the "
+            "direction (every setting above 1x), never the magnitude. The paper gives no absolute rewards, sizes "
+            "or timings for its figures, so most claims are qualitative. In all: "
+            + ", ".join(f"{n} {v}" for v, n in verdicts.items()) + ".")
     if missing:
         text += f" Not checked because the experiment failed or did not run: {', '.join(missing)}."
     return Section("agreement", "Where we agree with the paper, and where not", text, tables=[table],

@@ -6,10 +6,12 @@ from __future__ import annotations
 from mazeplan.dynamics import Dynamics
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.convergence import OIL_SLIP, SOLVERS
+from mazeplan.experiments.gamma_study import PER_MAZE, study_mazes
 from mazeplan.experiments.mazes import PAPER_GAMMA, PAPER_SOLVER, paper_mazes
 from mazeplan.experiments.numbers import fmt
-from mazeplan.experiments.policies import TABLE_GAMMAS
+from mazeplan.experiments.policies import JUDGE, TABLE_GAMMAS
 from mazeplan.experiments.report import Section, Table
+from mazeplan.plot.style import VALUE_CMAP
 from mazeplan.rewards import RewardPolicy
 from mazeplan.tune import default_space
 from mazeplan.tune.outcome import SUCCESS_TOL
@@ -55,6 +57,27 @@ def describe_space() -> str:
     return f"{space.size} points: " + "; ".join(parts)
 
 
+def _span(xs: list[float], unit: str = "") -> str:
+    lo, hi = min(xs), max(xs)
+    return f"{fmt(lo)}{unit}" if lo == hi else f"{fmt(lo)}-{fmt(hi)}{unit}"
+
+
+def describe_sites(config: PaperConfig) -> str:
+    """The true worlds of Figure 9's mazes, read from the scenarios that ran (each maze has its own site)."""
+    worlds = [sc for _, sc in study_mazes(config)]
+    models = sorted({sc.true_dynamics.slip_model for sc in worlds})
+    slips = [sc.true_dynamics.slip.get("oil", 0.0) for sc in worlds]
+    bumps = [-sc.reference.penalty.get("speed_bump", 0.0) for sc in worlds]
+    walls = [-sc.reference.wall_bump for sc in worlds]
+    steps = [abs(sc.reference.step) for sc in worlds]
+    return (f"each of the {len(worlds)} mazes its own site: {worlds[0].true_dynamics.connectivity}-connected moves, "
+            f"a move started on oil slips with probability {_span(slips)} ({', '.join(models)}); true costs: "
+            f"{_span(steps)} a move, {_span(bumps)} more on entering a speed bump, {_span(walls)} more for a wall "
+            f"bump; deadline {_span([float(sc.horizon) for sc in worlds])} moves (per maze: "
+            + ", ".join(f"slip {fmt(p)}, bump {fmt(b)}, {sc.horizon} moves" for p, b, sc in zip(slips, bumps, worlds))
+            + "); the speedup benchmark's test mazes are these and more, each with its own site")
+
+
 def choices(config: PaperConfig) -> Section:
     """The table of our choices."""
     low, high = RewardPolicy.low_penalty(), RewardPolicy.high_penalty()
@@ -72,8 +95,8 @@ def choices(config: PaperConfig) -> Section:
         ["moves", "'actions'", f"Figures 2-8: {describe_dynamics(Dynamics.deterministic())}; convergence study: "
          f"{describe_dynamics(Dynamics(slip={'oil': OIL_SLIP}))}"],
         ["start policy of policy iteration", "'an initial, randomly generated policy'",
-         "goal-directed (a shortest-path tree to the goal); the policy table also counts improvement steps from a "
-         "random start"],
+         "goal-directed (a shortest-path tree to the goal) for the figures; the convergence verdict (high against "
+         "low penalty) is from a random start, as the paper's, with the goal-directed start beside it"],
         ["Algorithm 1's loop", "printed as 'while Delta < theta'", "sweep until Delta < theta (as printed the loop "
          "would never run); sweeps alternate forward and backward over the states"],
         ["Algorithm 2's stop", "returns inside the loop over states", "after a full pass in which no state changed "
@@ -82,13 +105,24 @@ def choices(config: PaperConfig) -> Section:
          f"generators), seeds {config.seed}-{config.seed + config.seeds - 1}; figures from seed {config.seed}"],
         ["mazes of Figure 9", "'eight large mazes of the same size'", f"{config.study_mazes} mazes of {tr} x {tc}"],
         ["design space of the tuner", "'reward policy and discount factor'", describe_space()],
-        ["scoring world (the 'accumulated reward' of Figure 9 and the tuner's ranking)", "not given",
+        ["scoring worlds of Figure 9 and the speedup benchmark (the 'accumulated reward')", "not given",
+         describe_sites(config)],
+        ["default scoring world (`mazeplan tune` without a scenario file)", "not given",
          f"true moves: {describe_dynamics(world.true_dynamics)}; true costs: {describe_rewards(world.reference)}; "
          f"horizon: {world.horizon} moves on the {cr} x {cc} maze"],
         ["best reward policy", "'the highest accumulated reward'", BEST_RULE],
         ["heuristic baseline of the speedup", "'heuristics', 'the previous state of the art' (unnamed)",
          "random search (also grid search and Optuna's TPE), to reach a design within eps of the exhaustive best"],
-        ["tuner budget per maze in Figure 9", "not given", f"{config.tuner_budget} evaluations"],
+        ["tuner budget per maze in Figure 9", "not given", f"{config.tuner_budget} evaluations per maze and "
+                                                              "discount"],
+        ["Figure 9's pool", "'the top 12 reward policies'", f"each discount tuned alone (gamma fixed), the "
+         f"{PER_MAZE} best distinct reward policies of each (maze, discount) search; R0..R11 the best mean rank"],
+        ["judge of the low- and high-penalty paths (Figures 6-8)", "'the highest reward'",
+         describe_rewards(JUDGE) + " (neither arm's rewards)"],
+        ["colours", "'the darker the color, the higher the value'; 'the best path ... in red'",
+         f"values: the {VALUE_CMAP} colormap (dark = high, as the paper); cells that cannot reach the goal grey; "
+         "Figure 8: the path of the higher judge reward red; the one path of Figures 6 and 7 white with a black "
+         "outline (red would not read on every value colour)"],
     ]
     table = Table(["what", "the paper", "we chose"], rows, "The paper does not give these numbers; we chose them")
     text = ("The paper describes its experiments in words; every number below is ours. Where the paper does say "

@@ -24,6 +24,7 @@ class PaperConfig:
         rerun_tuner_benchmark: Rerun the tuner benchmark (minutes) instead of showing the recorded one.
         seeds: Maze seeds of the robustness tables of Figures 2-8 (``seed``, ``seed + 1``, ...);
             the figures show the first.
+        judge_seeds: Multi-modal maze seeds of Figure 8's claim (the best path is the shortest).
         repeats: Timed runs behind each wall time (median and range).
         quick_mode: Whether this is the quick configuration (the report says so at the top).
     """
@@ -41,6 +42,7 @@ class PaperConfig:
     tuner_budget: int = 120
     rerun_tuner_benchmark: bool = True
     seeds: int = 10
+    judge_seeds: int = 40
     repeats: int = 7
     quick_mode: bool = False
 
@@ -49,4 +51,4 @@ class PaperConfig:
         """Small mazes and budgets: minutes on 2 cores."""
         return cls(seed=seed, simple_shape=(11, 21), complex_shape=(20, 20), gammas=(0.5, 0.9, 0.95, 0.99, 0.999),
                    tuner_seeds=5, tuner_budget=40,
-                   rerun_tuner_benchmark=False, seeds=5, repeats=5, quick_mode=True)
+                   rerun_tuner_benchmark=False, seeds=5, judge_seeds=20, repeats=5, quick_mode=True)

@@ -4,8 +4,9 @@ high discount factor.
 
 The mazes are the tuner benchmark's test suite (48 x 48 braided trade-off mazes, each with its
 site: oil slip, bump cost, deadline), regenerated from the seeds the shipped benchmark record
-lists. Per tuner seed: the ordinal tuner searches each maze (``tuner_budget`` evaluations); the
-three best distinct reward policies (the design point without gamma) of each maze form a pool;
+lists. Per tuner seed: the ordinal tuner searches each maze at each discount alone (``tuner_budget``
+evaluations each); the three best distinct reward policies (the design point without gamma) of each
+search form a pool, drawn equally from both discounts;
 every pool policy is judged on every maze at both discounts; R0..R11 are the 12 with the best
 mean rank over those 16 (maze, discount) cells. Every ranking here (the pool, R0..R11, each maze's
 best, the figure) is by one value, the maze's reference reward: its true costs plus a goal reward
@@ -30,12 +31,15 @@ from mazeplan.experiments.report import Section, Table
 from mazeplan.plot.radar import plot_radar, radar_data
 from mazeplan.tune.outcome import FAILURE_LEVEL, Outcome, sort_key
 from mazeplan.tune.scenario import Scenario
-from mazeplan.tune.space import DesignSpace, Point, default_space
+from mazeplan.tune.space import DesignSpace, Knob, Point, default_space
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import Study
 
-#: Distinct reward policies each maze's search adds to the pool.
+#: Distinct reward policies each maze's search at each discount adds to the pool.
 PER_MAZE = 3
+#: Figure 9's shared radial axis, in % of each panel's best reference reward: its inner ring (values
+#: below it are clipped to it and marked with their value) and outer edge.
+AXIS_PERCENT = (80.0, 101.0)
 
 
 def study_mazes(config: PaperConfig) -> list[tuple[str, Scenario]]:
@@ -101,22 +105,31 @@ def _reward_key(point: Point) -> str:
     return json.dumps({k: v for k, v in point.items() if k != "gamma"}, sort_keys=True)
 
 
-def _pool(scenarios: Sequence[Scenario], space: DesignSpace, budget: int, seed: int) -> list[Point]:
-    """The best ``PER_MAZE`` distinct reward policies (by reference reward) of the ordinal tuner's search on
-    each maze."""
-    pool: dict[str, Point] = {}
-    for sc in scenarios:
-        goal = goal_reward(sc)
-        trials = sorted(Study(sc, space, make_strategy("ordinal"), seed=seed).run(budget=budget).trials,
-                        key=lambda t: -reference_reward(t.outcome, goal))
-        mine: dict[str, Point] = {}
-        for t in trials:
-            mine.setdefault(_reward_key(t.point), {k: v for k, v in t.point.items() if k != "gamma"})
-            if len(mine) == PER_MAZE:
-                break
-        for k, p in mine.items():
-            pool.setdefault(k, p)
-    return list(pool.values())
+def at_gamma(space: DesignSpace, gamma: float) -> DesignSpace:
+    """``space`` with its discount fixed at ``gamma`` (one arm of the study)."""
+    return DesignSpace([Knob("gamma", (gamma,)) if k.name == "gamma" else k for k in space.knobs])
+
+
+def _pool(scenarios: Sequence[Scenario], space: DesignSpace, gammas: Sequence[float], budget: int,
+          seed: int) -> tuple[list[Point], list[float]]:
+    """The pool, drawn equally from both arms: the ordinal tuner searches each maze at each discount alone
+    (``budget`` evaluations per maze and discount) and adds the best ``PER_MAZE`` distinct reward policies (by
+    reference reward) of each search. Returns the pool and, per policy, the discount it was first tuned at."""
+    pool: dict[str, tuple[Point, float]] = {}
+    for gamma in gammas:
+        arm = at_gamma(space, gamma)
+        for sc in scenarios:
+            goal = goal_reward(sc)
+            trials = sorted(Study(sc, arm, make_strategy("ordinal"), seed=seed).run(budget=budget).trials,
+                            key=lambda t: -reference_reward(t.outcome, goal))
+            mine: dict[str, Point] = {}
+            for t in trials:
+                mine.setdefault(_reward_key(t.point), {k: v for k, v in t.point.items() if k != "gamma"})
+                if len(mine) == PER_MAZE:
+                    break
+            for k, p in mine.items():
+                pool.setdefault(k, (p, gamma))
+    return [p for p, _ in pool.values()], [g for _, g in pool.values()]
 
 
 def judge_pool(scenarios: Sequence[Scenario], space: DesignSpace, pool: Sequence[Point],
@@ -128,6 +141,21 @@ def judge_pool(scenarios: Sequence[Scenario], space: DesignSpace, pool: Sequence
         flat = sc.evaluate_many(designs)
         out.append([flat[i * len(pool):(i + 1) * len(pool)] for i in range(len(gammas))])
     return out
+
+
+def percent_of_best(rewards: dict[str, list[float]], failed: dict[str, list[bool]]) -> dict[str, list[float]]:
+    """Each reward as % of the panel's best (the largest reward at either discount), Figure 9's shared scale;
+    the failures (never arriving) do not count for the best.
+
+    Example:
+        >>> percent_of_best({"a": [50.0, 100.0], "b": [80.0, -10.0]}, {"a": [False, False], "b": [False, True]})
+        {'a': [50.0, 100.0], 'b': [80.0, -10.0]}
+    """
+    good = [x for k, xs in rewards.items() for x, f in zip(xs, failed[k]) if not f]
+    best = max(good) if good else 0.0
+    if best <= 0:
+        raise MazeplanError(f"Figure 9: a panel's best reference reward is {best:g}; % of it means nothing")
+    return {k: [100.0 * x / best for x in xs] for k, xs in rewards.items()}
 
 
 def top_over_suite(rewards: list[list[list[float]]], n: int) -> list[int]:
@@ -177,15 +205,17 @@ def gamma_study(config: PaperConfig) -> Section:
     goals = [goal_reward(sc) for sc in scenarios]
     seeds = [config.seed + k for k in range(3 if config.quick_mode else 5)]
     per_seed = []
+    tuned_at = []
     for seed in seeds:
-        pool = _pool(scenarios, space, config.tuner_budget, seed)
+        pool, origin = _pool(scenarios, space, gammas, config.tuner_budget, seed)
         judged = judge_pool(scenarios, space, pool, gammas)
         top = top_over_suite([[[reference_reward(o, g) for o in cell] for cell in maze]
                               for maze, g in zip(judged, goals)], config.top_policies)
         per_seed.append(([pool[i] for i in top], [[[cell[i] for i in top] for cell in maze] for maze in judged]))
+        tuned_at.append([origin[i] for i in top])
     policies, outcomes = per_seed[0]
     labels = [f"R{k}" for k in range(len(policies))]
-    fig = Figure(figsize=(12, 24), layout="constrained")
+    fig = Figure(figsize=(12, 23), layout="constrained")
     table = Table(["maze", "goal reward", f"best at gamma {low}", "its reward", "its cost", "its success",
                    f"best at gamma {high}", "its reward", "its cost", "its success",
                    f"best reward at gamma {low} over seeds", f"best reward at gamma {high} over seeds"], [],
@@ -206,22 +236,31 @@ def gamma_study(config: PaperConfig) -> Section:
         table.rows.append(row + [str(sp) for sp in spreads])
         ax = fig.add_subplot(4, 2, i + 1, projection="polar")
         failed = {k: [p <= FAILURE_LEVEL for p in ps] for k, ps in d["success"].items()}
-        plot_radar(radar_data(labels, d["reward"]), ax=ax, title=f"{name}\ngoal reward {fmt(goals[i])}",
-                   legend=False, failed=failed)
+        best = max(x for k, xs in d["reward"].items() for x, f in zip(xs, failed[k]) if not f)
+        plot_radar(radar_data(labels, percent_of_best(d["reward"], failed)), ax=ax, limits=AXIS_PERCENT, unit=" %",
+                   title=f"{name}\nbest (100 %): {fmt(best)}, goal reward {fmt(goals[i])}", legend=False,
+                   failed=failed)
         section.data[name] = {"policies": policies, **d, "best_reward_over_seeds": {
             f"gamma {g}": sp.to_dict() for g, sp in zip(gammas, spreads)}}
     handles = {lab: h for a in fig.axes for h, lab in zip(*a.get_legend_handles_labels())}
-    fig.legend(handles.values(), handles.keys(), loc="outside upper center", ncol=3, fontsize=12,
-               title=f"Reference reward (larger is better) of R0..R{len(policies) - 1} at gamma {low} and {high}",
+    fig.legend(handles.values(), handles.keys(), loc="outside upper center", ncol=2, fontsize=12,
+               title=f"Reference reward of R0..R{len(policies) - 1} at gamma {low} and {high}, in % of each panel's "
+                     f"best (one radial axis for all panels, {fmt(AXIS_PERCENT[0])}-{fmt(AXIS_PERCENT[1])} %)",
                title_fontsize=14)
     section.text += (f" In this run the largest reference reward and the tuner's outcome order pick the same best "
                      f"policy in {same} of {2 * len(names)} (maze, gamma) cells.")
     section.data["seeds"] = seeds
+    section.data["tuned_at"] = {f"seed {sd}": [f"gamma {g}" for g in origin] for sd, origin in zip(seeds, tuned_at)}
+    section.text += (" R0..R11 of the figure were first found by the searches at gamma "
+                     + ", ".join(f"{g}: {tuned_at[0].count(g)}" for g in gammas) + ".")
     section.figures.append(("fig9_spider_gamma", fig, "Figure 9: spider plots of one set R0..R11 on each maze at low "
-                                                      "and high gamma (one panel per maze, two per row; an X on "
-                                                      "the inner ring: the policy never arrives in time)"))
-    policy_table = Table(["policy", *[k for k in policies[0]]], [[labels[k], *p.values()] for k, p in
-                                                                  enumerate(policies)], "The reward policies R0..R11")
+                                                      "and high gamma, in % of each panel's best (one panel per "
+                                                      "maze, two per row; a triangle: below the axis, clipped, its "
+                                                      "value beside; an X on the inner ring: the policy never arrives "
+                                                      "in time)"))
+    policy_table = Table(["policy", *[k for k in policies[0]], "found by the search at"],
+                         [[labels[k], *p.values(), f"gamma {tuned_at[0][k]}"] for k, p in enumerate(policies)],
+                         "The reward policies R0..R11")
     section.tables += [table, policy_table]
     return section
 
@@ -229,10 +268,12 @@ def gamma_study(config: PaperConfig) -> Section:
 def _text(n_mazes: int, n_policies: int, budget: int, seeds: Sequence[int]) -> str:
     return (f"{n_mazes} mazes of 48 x 48 cells, the tuner benchmark's held-out test suite, each in its own true world "
             "(how slippery its oil is, what a speed bump costs, its deadline). One set of reward policies "
-            f"R0..R{n_policies - 1} for every panel: the ordinal auto-tuner searches each maze ({budget} "
-            f"evaluations), the {PER_MAZE} best distinct reward policies of each maze form a pool, every pool policy "
-            "is judged on every maze at both discounts, and R0..R11 are the 12 with the best mean rank over the "
-            "mazes and discounts (R0 best). Plotted: the accumulated reward under the maze's reference reward, its "
+            f"R0..R{n_policies - 1} for every panel, drawn equally from both discounts: the ordinal auto-tuner "
+            f"searches each maze at each of the two discounts alone (the discount fixed, {budget} evaluations each), "
+            f"the {PER_MAZE} best distinct reward policies of each search form a pool (so each discount contributes "
+            "alike, and no policy is tuned at one discount and judged at the other by construction), every pool "
+            "policy is judged on every maze at both discounts, and R0..R11 are the 12 with the best mean rank over "
+            "the mazes and discounts (R0 best). Plotted: the accumulated reward under the maze's reference reward, its "
             "true costs (1 a move, the maze's bump cost on entering a speed bump, 2 more for a wall bump) plus a goal "
             "reward for arriving within the deadline, G = the deadline in moves times the largest cost of one move "
             "(the most any trip can cost before the deadline; 1,430 for a 110-move deadline and bump cost 12). So "

@@ -26,12 +26,32 @@ PRESETS = ("low_penalty", "high_penalty")
 KINDS = {"simple": "multi-lane", "complex": "multi-modal"}
 
 
+def lane_layout(rows: int, cols: int, seed: int) -> tuple[int, list[int]]:
+    """What a seed varies in the multi-lane maze (our choice): the number of lanes, 2-4 (as many as fit),
+    and the speed bumps per lane, lane 0 (the closest) a share 0.25-0.6 of the lane length, each farther
+    lane fewer in proportion, each count times a factor 0.7-1.3; the bumps' columns vary too.
+
+    Example:
+        >>> lanes, bumps = lane_layout(11, 21, seed=3)
+        >>> 2 <= lanes <= 4 and len(bumps) == lanes and bumps[-1] == 0
+        True
+    """
+    rng = np.random.default_rng([seed, 2])
+    lanes = int(rng.integers(2, min(4, (rows - 1) // 2) + 1))
+    length = cols - 4
+    top = rng.uniform(0.25, 0.6) * length
+    return lanes, [min(length, round(top * (lanes - 1 - i) / (lanes - 1) * rng.uniform(0.7, 1.3)))
+                   for i in range(lanes)]
+
+
 def paper_mazes(config: PaperConfig, seed: int | None = None) -> dict[str, Maze]:
-    """The simple (multi-lane, Figure 2) and complex (multi-modal, Figure 3) mazes of ``seed``
-    (default the config's)."""
+    """The simple (multi-lane, Figure 2; lanes and bumps from :func:`lane_layout`) and complex (multi-modal,
+    Figure 3) mazes of ``seed`` (default the config's)."""
     (sr, sc), (cr, cc) = config.simple_shape, config.complex_shape
     s = config.seed if seed is None else seed
-    return {"simple": multi_lane(rows=sr, cols=sc, seed=s), "complex": multi_modal(rows=cr, cols=cc, seed=s)}
+    lanes, bumps = lane_layout(sr, sc, s)
+    return {"simple": multi_lane(rows=sr, cols=sc, lanes=lanes, bumps=bumps, seed=s),
+            "complex": multi_modal(rows=cr, cols=cc, seed=s)}
 
 
 def seeds(config: PaperConfig) -> list[int]:
@@ -62,8 +82,10 @@ def maze_kinds(config: PaperConfig) -> Section:
                 "fewer. The multi-modal maze (Figure 3): walls, speed bumps and oil spills mixed. Both are our "
                 "generators (the paper shows its mazes only as pictures, without sizes); the line is the shortest "
                 f"path when obstacles cost nothing. The table gives the same routes on {config.seeds} maze seeds "
-                f"({config.seed}-{config.seed + config.seeds - 1}; the figures show seed {config.seed}).")
-    table = Table(["maze", "size", "walls", "speed bumps", "oil", "shortest path: steps", "its obstacles",
+                f"({config.seed}-{config.seed + config.seeds - 1}; the figures show seed {config.seed}); a seed varies "
+                "the multi-lane maze's number of lanes (2-4), its bumps per lane and where they sit, and every cell "
+                "of the multi-modal maze.")
+    table = Table(["maze", "size", "lanes", "walls", "speed bumps", "oil", "shortest path: steps", "its obstacles",
                    "fewest-obstacle path: steps", "its obstacles", "seeds with a trade-off"], [],
                   f"The routes over {config.seeds} seeds: median [min-max]")
     per_seed: dict[str, list[dict[str, float]]] = {k: [] for k in KINDS}
@@ -71,10 +93,11 @@ def maze_kinds(config: PaperConfig) -> Section:
         for key, maze in paper_mazes(config, seed).items():
             short, clean = _route(maze, 0.0), _route(maze, -1000.0)
             counts = maze.counts()
-            per_seed[key].append({"walls": counts.get("wall", 0), "speed bumps": counts.get("speed_bump", 0),
-                                  "oil": counts.get("oil", 0), "short steps": short.steps,
-                                  "short obstacles": obstacles(short), "clean steps": clean.steps,
-                                  "clean obstacles": obstacles(clean)})
+            lanes = lane_layout(*config.simple_shape, seed)[0] if key == "simple" else 0
+            per_seed[key].append({"lanes": lanes, "walls": counts.get("wall", 0),
+                                  "speed bumps": counts.get("speed_bump", 0), "oil": counts.get("oil", 0),
+                                  "short steps": short.steps, "short obstacles": obstacles(short),
+                                  "clean steps": clean.steps, "clean obstacles": obstacles(clean)})
             if seed == config.seed:
                 caption = (f"Figure {2 if key == 'simple' else 3}: {KINDS[key]} maze "
                            + ("with speed bumps" if key == "simple" else "with walls, speed bumps and oil"))
@@ -84,7 +107,8 @@ def maze_kinds(config: PaperConfig) -> Section:
     for key, rows in per_seed.items():
         col = {k: Spread.of([r[k] for r in rows]) for k in rows[0]}
         trade = sum(r["clean steps"] > r["short steps"] and r["clean obstacles"] < r["short obstacles"] for r in rows)
-        table.rows.append([KINDS[key], f"{shapes[key][0]} x {shapes[key][1]}", col["walls"], col["speed bumps"],
+        table.rows.append([KINDS[key], f"{shapes[key][0]} x {shapes[key][1]}",
+                           col["lanes"] if key == "simple" else "- (no lanes)", col["walls"], col["speed bumps"],
                            col["oil"], col["short steps"], col["short obstacles"], col["clean steps"],
                            col["clean obstacles"], f"{trade} of {len(rows)}"])
         s.data[key] = {"per_seed": rows, "tradeoff_seeds": trade, "seeds": len(rows), **jsonable(col)}

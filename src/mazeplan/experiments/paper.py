@@ -22,7 +22,7 @@ from mazeplan.experiments.mazes import maze_kinds, value_heatmaps
 from mazeplan.experiments.policies import policy_comparison
 from mazeplan.experiments.report import Section, write_report
 from mazeplan.experiments.speedup import speedup
-from mazeplan.provenance import source_commit
+from mazeplan.provenance import commit_on_main, source_commit, source_tree
 
 Experiment = Callable[[PaperConfig], Section]
 
@@ -68,6 +68,14 @@ def versions() -> dict[str, str]:
             "optuna": optuna.__version__, "matplotlib": matplotlib.__version__}
 
 
+def on_main(commit: str, tree: str) -> str:
+    """The commit of main that holds this run's source, or why there is none (yet)."""
+    if commit.endswith("+dirty"):
+        return "none: the source had uncommitted changes"
+    found = commit_on_main(tree) if tree != "unknown" else None
+    return found or "none yet (the source tree resolves to its commit once it is on main)"
+
+
 def run_paper(config: PaperConfig, out: Path, only: list[str] | None = None,
               progress: bool = True) -> tuple[list[Section], dict[str, Path]]:
     """Run the experiments (all, or those named in ``only``) and write the report to ``out``."""
@@ -89,9 +97,10 @@ def run_paper(config: PaperConfig, out: Path, only: list[str] | None = None,
         section.data["seconds"] = round(time.perf_counter() - started, 3)
         sections.append(section)
     sections.append(agreement(sections))
+    commit, tree = source_commit(), source_tree()
     meta = {"command": "mazeplan paper" + (" --quick" if config.quick_mode else ""), "seed": config.seed,
-            "commit": source_commit(), "seconds": round(time.perf_counter() - t0, 1), **versions(),
+            "commit": commit, "source tree": tree, "commit on main": on_main(commit, tree), **versions(),
             "config": config.__dict__}
     files = write_report(sections, out, "mazeplan: Path Planning using Reinforcement Learning, reproduced", meta,
-                         banner(config, sections))
+                         banner(config, sections), started=t0)
     return sections, files

@@ -5,6 +5,7 @@ from __future__ import annotations
 import base64
 import html
 import json
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -79,7 +80,7 @@ def _paragraphs(text: str) -> str:
 #: (others at most 820 px, so that a square maze fits on a screen); none is drawn wider than it is.
 WIDE_ASPECT = 1.6
 #: Images more than this many pixels wide (multi-panel grids) take the full width too.
-WIDE_PIXELS = 1800
+WIDE_PIXELS = 1500
 
 STYLE = """body{font-family:system-ui,sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222}
 h1{border-bottom:2px solid #446}h2{margin-top:2em;border-bottom:1px solid #ccc}
@@ -103,10 +104,30 @@ box.addEventListener('click',()=>box.classList.remove('open'));
 document.addEventListener('keydown',e=>{if(e.key==='Escape')box.classList.remove('open');});"""
 
 
+#: Widths in CSS pixels of the report's text column and of a figure that is not wide (see STYLE).
+PAGE_WIDTH, NARROW_WIDTH = 1180, 820
+
+
+def is_wide(width: int, height: int) -> bool:
+    """Whether an image of ``width`` x ``height`` pixels takes the report's full width."""
+    return width >= WIDE_ASPECT * height or width > WIDE_PIXELS
+
+
+def shown_width(width: int, height: int) -> int:
+    """CSS pixels an image of ``width`` x ``height`` pixels is drawn at in the report (never wider than
+    it is; on a page at least :data:`PAGE_WIDTH` wide).
+
+    Example:
+        >>> shown_width(1259, 1208), shown_width(3000, 1000), shown_width(500, 400)
+        (820, 1180, 500)
+    """
+    return min(width, PAGE_WIDTH if is_wide(width, height) else NARROW_WIDTH)
+
+
 def _figure_html(png: Path, caption: str) -> str:
     with Image.open(png) as im:
         width, height = im.size
-    wide = width >= WIDE_ASPECT * height or width > WIDE_PIXELS
+    wide = is_wide(width, height)
     encoded = base64.b64encode(png.read_bytes()).decode("ascii")
     return (f"<figure{' class=wide' if wide else ''} style='width:{width}px'><img alt='{html.escape(caption)}' "
             f"width='{width}' "
@@ -128,9 +149,8 @@ def _section(s: Section, out: Path, md: list[str], body: list[str]) -> None:
     for t in s.tables:
         md.append("\n" + _markdown_table(t))
         body.append(_html_table(t))
-    for stem, fig, caption in s.figures:
-        png = save_figure(fig, out / "figures" / f"{stem}.png")
-        save_figure(fig, out / "figures" / f"{stem}.svg")
+    for stem, _, caption in s.figures:
+        png = out / "figures" / f"{stem}.png"
         md.append(f"\n![{caption}](figures/{stem}.png)\n\n*{caption}*\n")
         body.append(_figure_html(png, caption))
     body.append("</section>")
@@ -139,13 +159,20 @@ def _section(s: Section, out: Path, md: list[str], body: list[str]) -> None:
 
 
 def write_report(sections: list[Section], out: Path, title: str, meta: dict[str, Any],
-                 banner: str | None = None) -> dict[str, Path]:
+                 banner: str | None = None, started: float | None = None) -> dict[str, Path]:
     """Write every figure (PNG and SVG), each section's JSON, ``report.md`` and a self-contained
     ``report.html`` (figures embedded, each opening full size on click) under ``out``; returns the
-    main files. ``banner`` (e.g. that this is a quick run) goes at the top of both."""
+    main files. ``banner`` (e.g. that this is a quick run) goes at the top of both. With ``started``
+    (a ``time.perf_counter()`` reading), ``meta["seconds"]`` is the time from it to the last figure written."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "figures").mkdir(exist_ok=True)
     (out / "data").mkdir(exist_ok=True)
+    for s in sections:
+        for stem, fig, _ in s.figures:
+            save_figure(fig, out / "figures" / f"{stem}.png")
+            save_figure(fig, out / "figures" / f"{stem}.svg")
+    if started is not None:
+        meta = {**meta, "seconds": round(time.perf_counter() - started, 1)}
     shown = {k: v for k, v in meta.items() if k != "config"}
     md = [f"# {title}\n\n"]
     body = [f"<h1>{html.escape(title)}</h1>"]

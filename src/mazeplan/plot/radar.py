@@ -44,6 +44,11 @@ def radar_data(labels: Sequence[str], series: Mapping[str, Sequence[float]]) -> 
     return RadarData(tuple(labels), np.r_[angles, angles[:1]], closed)
 
 
+def fmt(x: float) -> str:
+    """A radius label: 4 significant digits, no trailing zeros."""
+    return f"{x:.4g}"
+
+
 #: Line style and marker of each series in turn: apart by shape as well as colour, so that a
 #: polygon lying on another still shows.
 SERIES_STYLES: tuple[tuple[str, str, str], ...] = (("#1f77b4", "--", "o"), ("#d62728", "-", "s"),
@@ -52,13 +57,14 @@ SERIES_STYLES: tuple[tuple[str, str, str], ...] = (("#1f77b4", "--", "o"), ("#d6
 
 def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "",
                limits: tuple[float, float] | None = None, legend: bool = True,
-               failed: Mapping[str, Sequence[bool]] | None = None) -> Axes:
+               failed: Mapping[str, Sequence[bool]] | None = None, unit: str = "") -> Axes:
     """Draw the polygons on polar axes (created if ``ax`` is None), the radius spanning ``limits``
     (default: the range of the values not marked ``failed``, with a margin, so negative values plot too).
 
     A point marked in ``failed`` (series -> one flag per spoke) is drawn as an X on an inner ring
-    (the lower limit), whatever its value, so a failure never sits among the good values. The radius
-    labels stand between the first two spokes, clear of the spoke labels.
+    (the lower limit), whatever its value, so a failure never sits among the good values. A value below
+    given ``limits`` is clipped to the lower limit and marked (a triangle, its value beside). The radius
+    labels (with ``unit``) stand between the first two spokes, clear of the spoke labels.
 
     Example:
         >>> d = radar_data(["R0", "R1", "R2"], {"low": [5, 7, -1]})
@@ -79,15 +85,28 @@ def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "",
         lo, hi = float(values.min()), float(values.max())
         pad = 0.1 * (hi - lo) or 1.0
         limits = (lo - pad, hi + pad)
+    clipped_label = f"below {fmt(limits[0])}{unit}: clipped to the ring, value inside" if limits else ""
+    span = limits[1] - limits[0] if limits is not None else 0.0
+    inner = False
     for k, (name, values) in enumerate(data.series.items()):
         color, style, marker = SERIES_STYLES[k % len(SERIES_STYLES)]
         shown = np.where(flags[name], limits[0], values) if limits is not None else values
+        if limits is not None:
+            low = ~flags[name] & (values < limits[0])
+            shown = np.where(low, limits[0], shown)
+            for i in np.flatnonzero(low[:-1]):
+                ax.plot(data.angles[i], limits[0], ls="none", marker="v", ms=10, mec="black", color=color,
+                        label=clipped_label, clip_on=False, zorder=5)
+                ax.text(data.angles[i], limits[0] - (0.1 + 0.13 * (k % 2)) * span, f"{values[i]:.2g}", fontsize=10,
+                        color=color, ha="center", va="center", clip_on=False)
+                clipped_label = "_nolegend_"
+            inner = inner or bool(low.any() or flags[name].any())
         ax.plot(data.angles, shown, lw=1.8, ls=style, marker=marker, ms=5, color=color, label=name)
         ax.fill(data.angles, shown, alpha=0.04, color=color)
     if limits is not None:
         ax.set_ylim(*limits)
-        if any(f.any() for f in flags.values()):  # an inner ring to put the failures on, apart by spoke
-            ax.set_rorigin(limits[0] - 0.3 * (limits[1] - limits[0]))  # type: ignore[attr-defined]
+        if inner:  # an inner ring to put the failures and the clipped values on, apart by spoke
+            ax.set_rorigin(limits[0] - 0.3 * span)  # type: ignore[attr-defined]
         label = "never arrives in time (on the inner ring)"
         for k, f in enumerate(flags.values()):
             if f[:-1].any():
@@ -97,11 +116,15 @@ def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "",
                 label = "_nolegend_"
     ax.set_xticks(data.angles[:-1])
     ax.set_xticklabels(data.labels, fontsize=12)
-    ax.yaxis.set_major_locator(MaxNLocator(4))
+    lo, hi = ax.get_ylim()
+    ticks = [t for t in MaxNLocator(4, steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi) if lo <= t <= hi]
+    ax.set_yticks(ticks, [f"{fmt(t)}{unit}" for t in ticks])
     ax.set_rlabel_position(180.0 / max(n, 1))  # type: ignore[attr-defined]
-    ax.tick_params(axis="y", labelsize=9, labelcolor="#555")
+    ax.tick_params(axis="y", labelsize=11, labelcolor="#222")
+    for t in ax.get_yticklabels():  # readable where a data line crosses them
+        t.set_bbox({"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.85})
     if title:
         ax.set_title(title, fontsize=12)
     if legend and data.series:
-        ax.legend(fontsize=9, loc="upper right", bbox_to_anchor=(1.3, 1.1))
+        ax.legend(fontsize=10, loc="upper right", bbox_to_anchor=(1.3, 1.1))
     return ax

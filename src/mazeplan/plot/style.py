@@ -9,8 +9,9 @@ from dataclasses import dataclass
 
 from mazeplan.terrain import Legend
 
-#: Colormap of state values (perceptually uniform, readable in grey scale).
-VALUE_CMAP = "viridis"
+#: Colormap of state values (perceptually uniform, readable in grey scale), reversed so that the darker
+#: the colour, the higher the value, as in the paper.
+VALUE_CMAP = "viridis_r"
 #: Solid fill of walls (and the default for other impassable terrain).
 WALL_COLOR = "#1c1c24"
 #: Fill of cells whose value is -inf (they cannot reach the goal).
