@@ -33,7 +33,7 @@ from mazeplan.tune.outcome import FAILURE_LEVEL, Outcome, sort_key
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob, Point, default_space
 from mazeplan.tune.strategies import make_strategy
-from mazeplan.tune.study import Study
+from mazeplan.tune.study import create_study
 
 #: Distinct reward policies each maze's search at each discount adds to the pool.
 PER_MAZE = 3
@@ -120,7 +120,7 @@ def _pool(scenarios: Sequence[Scenario], space: DesignSpace, gammas: Sequence[fl
         arm = at_gamma(space, gamma)
         for sc in scenarios:
             goal = goal_reward(sc)
-            trials = sorted(Study(sc, arm, make_strategy("ordinal"), seed=seed).run(budget=budget).trials,
+            trials = sorted(create_study(sc, arm, make_strategy("ordinal"), seed=seed).run(budget=budget).trials,
                             key=lambda t: -reference_reward(t.outcome, goal))
             mine: dict[str, Point] = {}
             for t in trials:
