@@ -36,8 +36,11 @@ class PolicyIteration(DynamicProgramming):
     topological order from the goal (:mod:`mazeplan.solve._engine.structured`), after the first step only
     upstream of the changed actions, with the tie margin capped at ``theta / 2`` so that the
     stable policy's Bellman residual is below ``theta``. :meth:`fast` is that choice.
-    (So ``PolicyIteration()`` sweeps in ``"index"`` order, the paper's, where :class:`~mazeplan.solve.ValueIteration`
-    and :class:`~mazeplan.solve.ModifiedPolicyIteration`, which are not the paper's, default to the faster ``"goal"``.)
+    In every variant, states that reach no terminal state (gamma < 1: walled-off pockets) are solved apart first
+    by exact policy iteration (their values do not depend on the rest), so that sweeps and improvement steps count
+    the reachable part. (So ``PolicyIteration()`` sweeps in ``"index"`` order, the paper's, where
+    :class:`~mazeplan.solve.ValueIteration` and :class:`~mazeplan.solve.ModifiedPolicyIteration`, which are not the
+    paper's, default to the faster ``"goal"``.)
 
     Attributes:
         evaluation: ``"iterative"`` (Gauss-Seidel sweeps to ``theta``, alternating forward and

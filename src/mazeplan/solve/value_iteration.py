@@ -25,8 +25,8 @@ class ValueIteration(DynamicProgramming):
     to the final values (same tie rule as :class:`~mazeplan.solve.policy_iteration.PolicyIteration`,
     starting from ``initial_policy`` when given). In ``order="goal"`` (the default) each
     strongly connected block is swept to ``theta`` downstream first, nearest the goal first, with
-    self-loops solved exactly, and states that reach no terminal state (gamma < 1) are solved
-    apart by exact policy iteration; ``order="index"`` sweeps all states in index order.
+    self-loops solved exactly; ``order="index"`` sweeps the states in index order. In both, states that
+    reach no terminal state (gamma < 1, walled-off pockets) are solved apart by exact policy iteration.
 
     Example:
         >>> from mazeplan import GridMDP, parse_text

@@ -169,7 +169,7 @@ def seed_values(prep: Prepared, cols: Columns, tol: float, max_sweeps: int) -> i
 
 
 def solve_closed(prep: Prepared, cols: Columns, tie_tol: float, max_iter: int) -> int:
-    """Optimal values on the closed set (gamma < 1, ``"goal"`` order) by exact policy iteration;
+    """Optimal values on the closed set (gamma < 1: states that reach no terminal state) by exact policy iteration;
     sweeps would only converge there geometrically, at rate gamma. Returns the iterations."""
     if prep.closed.size == 0:
         return 0

@@ -20,10 +20,11 @@ from mazeplan.solve._kernels import blocks, graph
 
 T = TypeVar("T")
 
-#: Sweep orders: ``"index"`` sweeps all states in index order (the paper's Algorithm 1);
+#: Sweep orders: ``"index"`` sweeps the states in index order (the paper's Algorithm 1);
 #: ``"goal"`` solves strongly connected blocks downstream first (each in memory order), starts
-#: from the goal-directed policy's values, solves self-loops exactly, and the closed set that cannot reach a terminal
-#: state (gamma < 1) apart by exact policy iteration.
+#: from the goal-directed policy's values and solves self-loops exactly. In both, the closed set that cannot reach
+#: a terminal state (gamma < 1: walled-off pockets) is solved apart by exact policy iteration: its values do not
+#: depend on the rest, and sweeps would settle it only at rate gamma.
 ORDERS = ("index", "goal")
 
 
@@ -65,12 +66,12 @@ class Prepared:
     Attributes:
         mdp: The compact MDP.
         reach: Reachability analysis (proper states, goal-directed policy, distance order).
-        active: States updated by sweeps: non-terminal, and proper when gamma = 1; in ``"goal"``
-            order at gamma < 1, not those of ``closed``.  # [n] int64
+        active: States updated by sweeps: non-terminal, and proper when gamma = 1; at gamma < 1, not
+            those of ``closed``.  # [n] int64
         unreachable: States that cannot surely reach a terminal state.  # [S] bool
         goal_order: Sweeping in ``"goal"`` order: backups solve their self-loop exactly, in blocks.
-        closed: States that reach no terminal state at all, solved apart (``"goal"`` order,
-            gamma < 1 only; else empty).  # [m] int64
+        closed: States that reach no terminal state at all, solved apart (gamma < 1 only; else
+            empty).  # [m] int64
         deterministic: Every (state, action) has one outcome.
     """
 
@@ -134,13 +135,11 @@ def prepare(mdp: MDPLike, order: str = "index", row_reward: np.ndarray | None = 
         if not reach.proper.any():
             raise MazeplanError("with gamma = 1 some terminal state must be reachable; none is")
         mask = reach.proper & live
-    elif order == "goal":
-        mask = reach.reaches & live
     else:
-        mask = live
+        mask = reach.reaches & live
     active = np.flatnonzero(mask).astype(np.int64)
     closed = np.zeros(0, dtype=np.int64)
-    if order == "goal" and compact.gamma < 1.0:
+    if compact.gamma < 1.0:
         closed = np.flatnonzero(~reach.reaches & live).astype(np.int64)
     return Prepared(compact, reach, active, unreachable, order == "goal", closed, deterministic)
 
