@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test lint bench bench-tuner paper docs notebook clean
+.PHONY: install demo test lint bench bench-tuner paper docs notebook figures clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -46,6 +46,13 @@ notebook: $(STAMP)
 	cd examples && ../$(BIN)/python -c "import nbformat; from nbclient import NotebookClient; \
 	nb = nbformat.read('notebook.ipynb', as_version=4); NotebookClient(nb, timeout=300).execute(); \
 	nbformat.write(nb, 'notebook.ipynb')"
+
+# Redraw the README's images (docs/*.png, with docs/figures.json: checksums of each image and of the code that
+# drew it) and re-execute the notebook; tests/experiments/test_docs_figures.py and tests/test_notebook.py fail
+# when either is stale.
+figures: $(STAMP)
+	$(BIN)/python -m mazeplan.experiments.docs_figures docs
+	$(MAKE) notebook
 
 clean:
 	rm -rf $(VENV) out docs/_generated

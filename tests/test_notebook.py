@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import re
 from pathlib import Path
 
 import nbformat
@@ -54,11 +55,35 @@ def test_study_result_shows_its_top_designs():
     assert "4 trials: 4 evaluations, 0 cache hits" in html
 
 
-def test_example_notebook_runs_without_errors():
+def _text_outputs(nb) -> list[list[str]]:
+    """Per code cell, its printed text and its HTML tables with the timings masked (they vary from run to run)."""
+    out = []
+    for c in (c for c in nb.cells if c.cell_type == "code"):
+        texts = [o.text for o in c.outputs if o.output_type == "stream"]
+        texts += [_untimed(o.data["text/html"]) for o in c.outputs if "text/html" in o.get("data", {})]
+        out.append(texts)
+    return out
+
+
+def _untimed(html: str) -> str:
+    """An HTML table with its 'seconds' column and any 'N s' duration masked."""
+    html = re.sub(r"\b\d+(\.\d+)? s<", "(time) s<", html)
+    head = re.findall(r"<th>(.*?)</th>", html)
+    if "seconds" not in head:
+        return html
+    k = head.index("seconds")
+    rows = [re.findall(r"<td>(.*?)</td>", row) for row in re.findall(r"<tr>(.*?)</tr>", html)]
+    return " | ".join(",".join(r[:k] + ["(time)"] + r[k + 1:]) for r in rows if r) + "".join(head)
+
+
+def test_example_notebook_runs_without_errors_and_shows_what_it_stores():
     nb = nbformat.read(NOTEBOOK, as_version=4)
+    stored = _text_outputs(nb)
     NotebookClient(nb, timeout=180, kernel_name="python3", resources={"metadata": {"path": NOTEBOOK.parent}}).execute()
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
     assert not [o.text for o in outputs if o.output_type == "stream" and o.name == "stderr"]  # no warnings
     mimes = [set(o.get("data", {})) for o in outputs]
     assert sum("image/png" in m for m in mimes) >= 5 and sum("text/html" in m for m in mimes) == 2
+    # the saved outputs are what the code prints now (else: `make notebook`)
+    assert _text_outputs(nb) == stored, "examples/notebook.ipynb's saved outputs are stale: run `make notebook`"

@@ -1,4 +1,5 @@
-"""The agreement section: its verdicts follow from the numbers it is given."""
+"""The agreement section: its verdicts follow from the numbers it is given, by the rules of
+mazeplan.experiments.verdicts (each on a small table here)."""
 
 from __future__ import annotations
 
@@ -6,60 +7,97 @@ from mazeplan.experiments.agreement import agreement
 from mazeplan.experiments.report import Section
 
 
-def _run(low_iterations: int, high_iterations: int, differs: bool = True) -> list[dict]:
-    base = {"steps": 18, "obstacles": 6, "reference reward": 122.0, "converged": True, "reached": True,
-            "differs": differs}
-    low = {**base, "iterations": low_iterations, "random-start iterations": low_iterations + 10}
-    high = {**base, "steps": 34, "obstacles": 0, "reference reward": 166.0, "iterations": high_iterations,
-            "random-start iterations": high_iterations + 10}
+def _pair(low_it: int, high_it: int, low_sw: int, high_sw: int, differs: bool = True) -> list[dict]:
+    base = {"maze": "complex", "gamma": 0.99, "steps": 18, "obstacles": 6, "reference reward": 122.0,
+            "converged": True, "reached": True, "differs": differs, "path": [[0, 18]]}
+    low = {**base, "rewards": "low_penalty", "iterations": low_it, "sweeps": low_sw,
+           "random-start iterations": low_it, "random-start sweeps": low_sw}
+    high = {**base, "rewards": "high_penalty", "steps": 34, "obstacles": 0, "reference reward": 166.0,
+            "iterations": high_it, "sweeps": high_sw, "random-start iterations": high_it,
+            "random-start sweeps": high_sw, "path": [[0, 34]]}
     return [low, high]
 
 
-def _policies(low_iterations: int, high_iterations: int) -> Section:
-    from mazeplan.experiments.policies import _best_path, _faster
+def _policies(pairs: list[tuple[int, int, int, int]], best: dict | None = None) -> Section:
+    from mazeplan.experiments.policies import _faster
 
-    runs = _run(low_iterations, high_iterations) * 3
-    for r in runs:
-        r.update({"maze": "complex", "gamma": 0.99, "rewards": "low_penalty" if r["steps"] == 18 else "high_penalty",
-                  "path": [[0, r["steps"]]]})
-    return Section("policies", "p", data={"runs": runs, "faster": _faster(runs), "best_path": _best_path(runs)})
+    runs = [r for p in pairs for r in _pair(*p)]
+    best = best or {"seeds": 4, "paths_differ": 2, "best_is_shortest": 0}
+    return Section("policies", "p", data={"runs": runs, "faster": _faster(runs), "best_path": best})
 
 
 def _rows(section: Section) -> dict[str, list]:
     return {r[0]: r for r in agreement([section]).data["rows"]}
 
 
-def test_high_penalty_converging_slower_is_flagged_as_a_contradiction():
-    rows = _rows(_policies(low_iterations=2, high_iterations=8))
-    row = next(r for k, r in rows.items() if "more quickly" in k)
-    assert row[-1].startswith("disagrees") and "contradiction" in row[-1]
-    assert "2 against 8" in row[3]
-    rows = _rows(_policies(low_iterations=9, high_iterations=3))
-    assert next(r for k, r in rows.items() if "more quickly" in k)[-1] == "agrees"
+def _row(rows: dict[str, list], words: str) -> list:
+    return next(r for k, r in rows.items() if words in k)
+
+
+def test_more_quickly_is_judged_by_the_random_start_sign_test():
+    # 12 cases low fewer, 6 high fewer, 2 tied: not significant (p 0.24), whatever the medians say
+    table = [(2, 3, 10, 20)] * 12 + [(3, 2, 10, 20)] * 6 + [(2, 2, 10, 20)] * 2
+    row = _row(_rows(_policies(table)), "more quickly")
+    assert row[-1] == "not supported: no significant difference (sign test p = 0.24)"
+    assert "low fewer in 12, high fewer in 6, tied 2 of 20" in row[3]
+    assert "sweeps: median 10 (low) against 20 (high); low fewer in 20" in row[3]  # sweeps shown beside
+    row = _row(_rows(_policies([(5, 2, 10, 20)] * 16 + [(2, 5, 10, 20)] * 4)), "more quickly")
+    assert row[-1] == "agrees (sign test p = 0.012)"
 
 
 def test_best_path_claim_uses_the_numbers():
-    # the high-penalty path has the higher reference reward (166) but more steps (34 > 18)
-    rows = _rows(_policies(2, 8))
-    assert next(r for k, r in rows.items() if "fewest steps" in k)[-1] == "disagrees"
+    rows = _rows(_policies([(2, 3, 1, 1)], best={"seeds": 20, "paths_differ": 5, "best_is_shortest": 0}))
+    row = _row(rows, "fewest steps")
+    assert row[3] == "0 of 5" and row[-1] == "disagrees" and "(of 20)" in row[1]
 
 
-def test_speedup_verdict_says_which_is_higher():
-    summary = {"speedup": {"test": {"ordinal_vs_random": {"0.01": {"geomean": 2.13, "peak": 1.8}}}}}
-    rows = _rows(Section("speedup", "s", data={"summary": summary}))
-    assert next(r for k, r in rows.items() if "1.48x" in k)[-1] == "ours is higher"
-    assert next(r for k, r in rows.items() if "1.82x" in k)[-1] == "agrees"
+def test_suboptimal_and_non_convergence_are_named_apart():
+    row = _row(_rows(_policies([(2, 3, 1, 1)] * 3)), "suboptimal solution")
+    assert row[-1] == "partly: suboptimal seen, non-convergence never"
+    assert row[3].startswith("3 of 3 suboptimal (44 to 44 judge reward apart)")
 
 
-def test_figure_9_winners_are_the_tables_not_recomputed():
-    # every policy costs the same: a 3-way tie at each gamma, decided in the table by planning sweeps
-    panel = {"policies": [{}, {}, {}], "cost": {"gamma 0.55": [5.0, 5.0, 5.0], "gamma 0.95": [5.0, 5.0, 5.0]}}
-    data = {f"m{i}": {**panel, "best": {"gamma 0.55": f"R{i % 3}", "gamma 0.95": "R0"}} for i in range(8)}
-    rows = _rows(Section("gamma_study", "g", data=data))
-    row = next(r for k, r in rows.items() if "differs from maze to maze" in k)
-    assert "gamma 0.55: 3 distinct, 0 untied" in row[3]
-    assert row[-1] == "partly: some winners are decided by ties"
-    assert next(r for k, r in rows.items() if "varied significantly" in k)[3] == "8 of 8 flat"
+def _speedup(ood_eps0: float) -> Section:
+    per = {"0.01": {"geomean": 8.13, "peak": 135.0}, "0.0": {"geomean": 2.0, "peak": 20.0}}
+    summary = {"speedup": {"test": {"ordinal_vs_random": per, "ordinal_vs_tpe": {"0.01": {"geomean": 1.96,
+                                                                                           "peak": 9.0}}},
+                           "ood": {"ordinal_vs_random": {"0.0": {"geomean": ood_eps0, "peak": 3.0}}}}}
+    return Section("speedup", "s", data={"summary": summary})
+
+
+def test_speedup_reproduces_at_most_the_direction_with_its_range():
+    row = _row(_rows(_speedup(0.61)), "1.48x")
+    assert row[-1] == "partly: direction in 3 of 4, magnitude not comparable"
+    assert "0.61x (random ood 0.0) to 8.1x (random test 0.01)" in row[3]
+    assert _row(_rows(_speedup(1.43)), "1.48x")[-1] == "direction reproduced, magnitude not comparable"
+
+
+def _gamma(low: list[float], high: list[float], n: int = 8) -> Section:
+    panel = {"policies": [{}, {}, {}], "reward": {"gamma 0.95": low, "gamma 0.995": high}}
+    data = {f"m{i}": {**panel, "best": {"gamma 0.95": "R0", "gamma 0.995": f"R{i % 3}"}} for i in range(n)}
+    return Section("gamma_study", "g", data=data)
+
+
+def test_one_direction_only_disagrees():
+    rows = _rows(_gamma([100.0, 90.0, 80.0], [110.0, 95.0, 85.0]))
+    row = _row(rows, "better at low gamma on some mazes")
+    assert row[3] == "low 0, high 8, tied 0 of 8" and row[-1] == "disagrees: only one direction seen"
+
+
+def test_varied_significantly_is_a_stated_spread():
+    wide = _row(_rows(_gamma([100.0, 90.0, 80.0], [110.0, 95.0, 85.0])), "varied significantly")
+    assert wide[-1] == "agrees" and "at least 5 % of the panel's best" in wide[1]
+    narrow = _row(_rows(_gamma([100.0, 99.0, 98.0], [100.0, 99.5, 99.0])), "varied significantly")
+    assert narrow[-1] == "disagrees" and narrow[3].startswith("0 of 8")
+
+
+def test_rows_say_where_their_numbers_come_from():
+    s = _speedup(1.43)
+    s.recorded = "from the recorded run"
+    row = _row(_rows(s), "1.48x")
+    assert row[-2] == "recorded run (see its section)"
+    assert _row(_rows(_policies([(2, 3, 1, 1)])), "more quickly")[-2] == "this run"
+    assert _row(_rows(_policies([(2, 3, 1, 1)])), "explores more")[-2] == "-"
 
 
 def test_failed_experiments_are_named():

@@ -15,6 +15,7 @@ from PIL import Image
 
 from mazeplan.experiments.numbers import Spread, Timing, jsonable
 from mazeplan.plot import save_figure
+from mazeplan.plot.output import PNG_DPI, smallest_text_points
 
 
 @dataclass
@@ -124,6 +125,21 @@ def shown_width(width: int, height: int) -> int:
     return min(width, PAGE_WIDTH if is_wide(width, height) else NARROW_WIDTH)
 
 
+#: Smallest text, in CSS pixels as displayed in the report, that every figure must reach.
+MIN_TEXT_PX = 10.0
+
+
+def text_size(fig: Figure, png: Path) -> dict[str, Any]:
+    """How big ``fig``'s smallest text is in its PNG and as the report displays it (scaled to
+    :func:`shown_width`): the numbers the report's readability test checks against :data:`MIN_TEXT_PX`."""
+    with Image.open(png) as im:
+        width, height = im.size
+    px = smallest_text_points(fig) * PNG_DPI / 72
+    shown = shown_width(width, height)
+    return {"pixels": [width, height], "shown_width": shown, "smallest_text_px": round(px, 1),
+            "smallest_text_shown_px": round(px * shown / width, 1)}
+
+
 def _figure_html(png: Path, caption: str) -> str:
     with Image.open(png) as im:
         width, height = im.size
@@ -163,13 +179,15 @@ def write_report(sections: list[Section], out: Path, title: str, meta: dict[str,
     """Write every figure (PNG and SVG), each section's JSON, ``report.md`` and a self-contained
     ``report.html`` (figures embedded, each opening full size on click) under ``out``; returns the
     main files. ``banner`` (e.g. that this is a quick run) goes at the top of both. With ``started``
-    (a ``time.perf_counter()`` reading), ``meta["seconds"]`` is the time from it to the last figure written."""
+    (a ``time.perf_counter()`` reading), ``meta["seconds"]`` is the time from it to the last figure written.
+    ``data/figures.json`` gives each figure's smallest text as displayed (:func:`text_size`)."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "figures").mkdir(exist_ok=True)
     (out / "data").mkdir(exist_ok=True)
+    sizes = {}
     for s in sections:
         for stem, fig, _ in s.figures:
-            save_figure(fig, out / "figures" / f"{stem}.png")
+            sizes[stem] = text_size(fig, save_figure(fig, out / "figures" / f"{stem}.png"))
             save_figure(fig, out / "figures" / f"{stem}.svg")
     if started is not None:
         meta = {**meta, "seconds": round(time.perf_counter() - started, 1)}
@@ -193,4 +211,5 @@ def write_report(sections: list[Section], out: Path, title: str, meta: dict[str,
             f"<style>{STYLE}</style></head><body>{''.join(body)}{lightbox}<script>{SCRIPT}</script></body></html>")
     (out / "report.html").write_text(page)
     (out / "data" / "meta.json").write_text(json.dumps(jsonable(meta), indent=1, default=str))
+    (out / "data" / "figures.json").write_text(json.dumps(sizes, indent=1))
     return {"html": out / "report.html", "markdown": out / "report.md"}

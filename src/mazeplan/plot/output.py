@@ -8,6 +8,7 @@ from pathlib import Path as FilePath
 import matplotlib
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure, SubFigure
+from matplotlib.text import Text
 
 from mazeplan.errors import MazeplanError
 from mazeplan.planning import Plan
@@ -18,6 +19,24 @@ from mazeplan.plot.heatmap import heatmap_data, hidden_goal_grid, plot_value_hea
 FORMATS = {".png": "png", ".svg": "svg"}
 #: Resolution of PNG output.
 PNG_DPI = 150
+
+
+def smallest_text_points(fig: Figure) -> float:
+    """The font size, in points, of the smallest visible non-empty text of ``fig`` (titles, labels,
+    tick labels, legends, annotations); ``inf`` when it has none. At :data:`PNG_DPI` it is
+    ``points * PNG_DPI / 72`` pixels tall in the PNG.
+
+    Example:
+        >>> fig = Figure()
+        >>> ax = fig.add_subplot()
+        >>> _ = ax.set_title("t", fontsize=14), ax.set_xticks([0, 1], ["a", "b"], fontsize=7)
+        >>> smallest_text_points(fig)
+        7.0
+    """
+    fig.draw_without_rendering()  # tick labels exist once the figure is laid out
+    sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()
+             and (t.axes is None or t.axes.get_visible())]
+    return float(min(sizes, default=float("inf")))
 
 
 def save_figure(fig: Figure | SubFigure | Axes, path: str | os.PathLike[str]) -> FilePath:

@@ -31,7 +31,7 @@ from mazeplan.bench.tuner.suites import Site
 from mazeplan.bench.tuner.truth import Table
 from mazeplan.limits import check_count
 from mazeplan.maze import Maze
-from mazeplan.provenance import source_commit
+from mazeplan.provenance import source_commit, source_tree
 from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
 from mazeplan.tune.strategies import STRATEGY_NAMES
@@ -127,7 +127,7 @@ def run_benchmark(cache: Path, out: Path, seeds: int = 20, workers: int = 2,
             print(msg, flush=True)
 
     t0 = time.perf_counter()
-    commit = source_commit()  # before this run writes its model and record into the checkout
+    commit, tree = source_commit(), source_tree()  # before this run writes its model and record into the checkout
     space = default_space()
     selection = select_all(cache, workers, say=say)
     say(f"suites ready ({time.perf_counter() - t0:.1f} s)")
@@ -159,7 +159,7 @@ def run_benchmark(cache: Path, out: Path, seeds: int = 20, workers: int = 2,
     result = {
         "command": " ".join(["mazeplan", "bench", "tuner", *sys.argv[3:]]) if sys.argv[1:3] == ["bench", "tuner"]
         else "mazeplan bench tuner",
-        "commit": commit,
+        "commit": commit, "tree": tree,
         "space_points": space.size, "seeds": seeds, "batch": BATCH, "epsilons": list(EPSILONS), "caps": CAPS,
         "ground_truth": {"mazes": sum(len(t) for t in tables.values()),
                          "one_core_seconds": round(sum(t.seconds for ts in tables.values() for t in ts), 1)},
