@@ -27,9 +27,11 @@ MANIFEST = "figures.json"
 def complex_high_penalty_values() -> Figure:
     """The README's first image: the quick report's multi-modal maze (20 x 20, seed 0), high penalty,
     gamma 0.99, deterministic moves, solved by :func:`mazeplan.plan` (exact policy iteration)."""
-    from mazeplan import RewardPolicy, multi_modal, plan
+    from mazeplan.generate import multi_modal
+    from mazeplan.planning import plan
     from mazeplan.plot import heatmap_data, plot_value_heatmap
     from mazeplan.plot.heatmap import hidden_goal_grid
+    from mazeplan.rewards import RewardPolicy
 
     p = plan(multi_modal(rows=20, cols=20, seed=0), RewardPolicy.high_penalty(), gamma=0.99)
     ax = plot_value_heatmap(heatmap_data(p), path=p.path, hidden=hidden_goal_grid(p))
@@ -63,8 +65,8 @@ def _root() -> Path:
 def loaded_sources() -> list[str]:
     """The source files (relative to the package) of every mazeplan module loaded now, sorted."""
     root = _root()
-    files = {Path(m.__file__).resolve() for name, m in list(sys.modules.items())
-             if (name == "mazeplan" or name.startswith("mazeplan.")) and getattr(m, "__file__", None)}
+    files = {Path(f).resolve() for name, m in list(sys.modules.items())
+             if (name == "mazeplan" or name.startswith("mazeplan.")) and (f := getattr(m, "__file__", None))}
     return sorted(str(f.relative_to(root)) for f in files if f.is_relative_to(root))
 
 
