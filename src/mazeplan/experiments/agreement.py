@@ -83,7 +83,8 @@ def _convergence_claims(d: dict[str, Any]) -> list[Row]:
         ["Section II: the cost of policy iteration scales quadratically with the design space", "reading the design "
          "space as the states: exponent k of time ~ states^k, the paper's "
          f"policy iteration on {len(scaling['states'])} multi-modal mazes of {scaling['states'][0]}-"
-         f"{scaling['states'][-1]} states", "k = 2", f"k = {k:.2f}",
+         f"{scaling['states'][-1]} states", "k = 2",
+         f"k = {k:.2f}" + (f" (sweeps {', '.join(map(str, scaling['sweeps']))})" if "sweeps" in scaling else ""),
          rule.exponent(k, 2.0)],
     ]
 

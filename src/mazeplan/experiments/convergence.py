@@ -64,12 +64,14 @@ def convergence(config: PaperConfig) -> Section:
         ax = plot_against_gamma(config.gammas, series, ylabel)
         ax.set_title(f"{name} against gamma")
         figures.append((f"convergence_{name}_vs_gamma", ax.figure, f"{ylabel} against gamma"))
-    s = Section("convergence", "Convergence of policy iteration and value iteration", _text(config, cost),
-                tables=[table], figures=figures)  # type: ignore[arg-type]
+    scaling = _scaling(config)
+    walled = int(np.sum(SOLVERS[EXACT].solve(GridMDP(maze, RewardPolicy.high_penalty(), dynamics, 0.99)).unreachable))
+    s = Section("convergence", "Convergence of policy iteration and value iteration",
+                _text(config, cost, walled, scaling), tables=[table], figures=figures)  # type: ignore[arg-type]
     s.data.update({"residuals": {c.label: c.residuals.tolist() for c in curves}, "gammas": list(config.gammas),
                    "iterations": cost["iterations"], "sweeps": cost["sweeps"], "oil_slip": OIL_SLIP,
                    "seconds": {label: [t.to_dict() for t in ts] for label, ts in seconds.items()},
-                   "max_value_gap_to_exact": gap, "scaling": _scaling(config)})
+                   "max_value_gap_to_exact": gap, "scaling": scaling, "walled off": walled})
     return s
 
 
@@ -80,36 +82,60 @@ def _gap(values: np.ndarray, exact: np.ndarray) -> float:
 
 
 def _scaling(config: PaperConfig) -> dict[str, Any]:
-    """Wall time of the paper's policy iteration (Figures 4-8's settings) on multi-modal mazes of
+    """Wall time (and sweeps) of the paper's policy iteration (Figures 4-8's settings) on multi-modal mazes of
     once, twice and four times the complex maze's side, and the exponent k of time ~ states^k."""
     rows, cols = config.complex_shape
-    states, times = [], []
+    states, times, sweeps, walled = [], [], [], []
     for f in (1, 2, 4):
         maze = multi_modal(rows=rows * f, cols=cols * f, seed=config.seed)
         mdp = GridMDP(maze, RewardPolicy.high_penalty(), Dynamics.deterministic(), PAPER_GAMMA)
-        _, t = timed(lambda: PAPER_SOLVER.solve(mdp), config.repeats)  # noqa: B023 - called at once
+        sol, t = timed(lambda: PAPER_SOLVER.solve(mdp), config.repeats)  # noqa: B023 - called at once
         states.append(mdp.n_states)
         times.append(t.seconds.median)
+        sweeps.append(sol.sweeps)
+        walled.append(int(np.sum(sol.unreachable)))
     k = float(np.polyfit(np.log(states), np.log(times), 1)[0])
-    return {"states": states, "seconds": times, "exponent": k}
+    return {"states": states, "seconds": times, "sweeps": sweeps, "walled off": walled, "exponent": k}
 
 
 def _span(xs: list[Any]) -> str:
     return fmt(min(xs)) if min(xs) == max(xs) else f"{fmt(min(xs))}-{fmt(max(xs))}"
 
 
-def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]]) -> str:
+def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]], walled: int,
+          scaling: dict[str, Any]) -> str:
     g0, g1 = config.gammas[0], config.gammas[-1]
     it, sw = cost["iterations"], cost["sweeps"]
     horizon = (1 - g0) / (1 - g1)
-    vi_growth = sw["VI (index order)"][-1] / sw["VI (index order)"][0]
+    growth = {label: xs[-1] / xs[0] for label, xs in sw.items()}
+    most = max(growth, key=growth.__getitem__)
+    n, secs = scaling["states"], scaling["seconds"]
     return (f"The complex maze with oil that slips with probability {OIL_SLIP} and the high-penalty rewards (our "
             "choices); every solver to the tolerance 1e-8 (the paper's theta of the other sections, 0.01, would "
             "stop its evaluations early). First the residual after each iteration at gamma 0.99, then the cost "
-            f"at each gamma from {g0} to {g1}, over which 1 / (1 - gamma) grows {fmt(horizon)}x.\n\n"
-            f"What the table shows: the paper's policy iteration needs {_span(it[PAPER])} improvement steps at "
-            f"every gamma, but its evaluation sweeps grow from {fmt(sw[PAPER][0])} at gamma {g0} to "
-            f"{fmt(sw[PAPER][-1])} at {g1}. Value iteration in index order (the textbook sweep) needs "
-            f"{fmt(sw['VI (index order)'][0])} to {fmt(sw['VI (index order)'][-1])} sweeps ({fmt(vi_growth)}x); "
-            f"in goal order (blocks nearest the goal first, mazeplan's default) it needs {_span(sw['VI (goal order)'])}"
-            f" sweeps, and exact policy evaluation {_span(it[EXACT])} improvement steps.")
+            f"at each gamma from {g0} to {g1}, over which 1 / (1 - gamma) grows {fmt(horizon)}x. "
+            + (f"{walled} of the maze's cells cannot reach the goal (grey in Figure 5)" if walled else
+               "None of the maze's cells is walled off from the goal here")
+            + "; every solver settles such cells apart, exactly (their "
+            "value is the discounted sum of their own rewards, independent of the rest), and sweeps only the cells "
+            "that reach the goal; otherwise such a pocket, which settles only at rate gamma, would dominate every "
+            "sweep count near gamma 1 and the table would measure the pocket.\n\n"
+            f"What the table shows: the paper's policy iteration needs {_span(it[PAPER])} improvement steps and "
+            f"{_span(sw[PAPER])} evaluation sweeps at every gamma; value iteration in index order (the textbook "
+            f"sweep) {_span(sw['VI (index order)'])} sweeps, in goal order (blocks nearest the goal first, "
+            f"mazeplan's default) {_span(sw['VI (goal order)'])}, modified policy iteration "
+            f"{_span(sw['modified PI (goal order)'])}, and exact policy evaluation {_span(it[EXACT])} improvement "
+            f"steps ({_span(sw[EXACT])} sweeps). From gamma {g0} to {g1} the sweeps grow at most "
+            f"{fmt(growth[most])}x ({most}), against the {fmt(horizon)}x of 1 / (1 - gamma)"
+            + (": once the pockets are settled apart, the sweeps are set by the paths to the goal, not by "
+               "the discount." if growth[most] < 0.1 * horizon
+               else ".") + "\n\n"
+            f"Scaling: the paper's policy iteration (deterministic moves, gamma {PAPER_GAMMA}, theta "
+            f"{PAPER_SOLVER.theta}) on multi-modal mazes of {', '.join(map(str, n))} states (of which "
+            f"{', '.join(map(str, scaling['walled off']))} walled off, settled apart) takes "
+            f"{', '.join(fmt(x) for x in scaling['sweeps'])} sweeps and {', '.join(fmt(1e3 * x) for x in secs)} ms "
+            f"(median of {config.repeats} runs): from the smallest to the largest maze the states grow "
+            f"{fmt(n[-1] / n[0])}x, the sweeps {fmt(scaling['sweeps'][-1] / scaling['sweeps'][0])}x and the time "
+            f"{fmt(secs[-1] / secs[0])}x, time ~ states^{scaling['exponent']:.2f}"
+            + (" (on the milliseconds of a quick run's small mazes, fixed costs weigh in and lower the exponent)."
+               if config.quick_mode else "."))
