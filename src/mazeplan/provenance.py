@@ -77,3 +77,15 @@ def commit_exists(commit: str) -> bool:
         False
     """
     return _git("rev-parse", "--verify", "--quiet", f"{commit.split('+')[0]}^{{commit}}") is not None
+
+
+def landed_on_main(path: Path, branch: str = "main") -> str | None:
+    """The latest commit of ``branch`` that changed the file ``path`` (10 hex digits): where a recorded result
+    landed, a commit a reader can check out. None outside a checkout or when ``branch`` never had the file.
+
+    Example:
+        >>> landed_on_main(Path("no-such-file")) is None
+        True
+    """
+    found = _git("log", "-1", "--format=%H", branch, "--", str(Path(path).resolve()))
+    return found[:10] if found else None

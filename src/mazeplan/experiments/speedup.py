@@ -13,7 +13,7 @@ from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.numbers import fmt
 from mazeplan.experiments.report import Section, Table
 from mazeplan.plot.curves import regret_figure
-from mazeplan.provenance import commit_exists, commit_on_main
+from mazeplan.provenance import commit_exists, commit_on_main, landed_on_main
 
 #: The ground-truth cache of a rerun (exhaustive evaluation of the space on the test mazes).
 CACHE = Path("benchmarks/tuner")
@@ -30,6 +30,13 @@ def _benchmark(config: PaperConfig) -> tuple[dict[str, Any], str]:
     return load_record(), f"the recorded run shipped in the package (mazeplan/data/{RECORD_FILE})"
 
 
+def _landed() -> str | None:
+    """The commit of main that holds the shipped benchmark record."""
+    from mazeplan.bench.tuner.report import RECORD_FILE
+
+    return landed_on_main(Path(__file__).resolve().parents[1] / "data" / RECORD_FILE)
+
+
 def _ratio(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
     """Per maze a / b (e.g. (random/ordinal) / (random/grid) = grid/ordinal), summarised like the benchmark."""
     out = {}
@@ -40,13 +47,16 @@ def _ratio(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def recorded_commit(record: dict[str, Any]) -> str:
+def recorded_commit(record: dict[str, Any], landed: str | None = None) -> str:
     """The source commit a benchmark record names, checked against this repository (resolved through the
-    record's source tree when it has one).
+    record's source tree when it has one), and ``landed``, the commit of main that holds the record, when the
+    record's own commit is not one of this repository.
 
     Example:
         >>> recorded_commit({"commit": "0000000000"}).split(" (")[1][:34]
         'not a commit of this repository, e'
+        >>> recorded_commit({"commit": "0000000000"}, landed="68b9edf000").endswith("on main in 68b9edf000")
+        True
     """
     commit = str(record.get("commit", "unknown"))
     found = commit_on_main(record["tree"]) if record.get("tree") else None
@@ -54,9 +64,10 @@ def recorded_commit(record: dict[str, Any]) -> str:
         return f"source commit {found} on main (source tree {record['tree'][:10]})"
     if commit_exists(commit):
         return f"source commit {commit}"
-    return (f"source commit {commit} (not a commit of this repository, e.g. a hash from before a rebase; "
-            + ("its source tree is on no commit of main)" if record.get("tree") else
-               "the record has no source tree to resolve it by)"))
+    why = ("its source tree is on no commit of main" if record.get("tree") else
+           "the record has no source tree to resolve it by")
+    where = f"; the record itself landed on main in {landed}" if landed else ""
+    return f"source commit {commit} (not a commit of this repository, e.g. a hash from before a rebase; {why}){where}"
 
 
 def ratio(x: float) -> str:
@@ -112,5 +123,5 @@ def speedup(config: PaperConfig) -> Section:
               "training": result.get("training"), "ground_truth": result.get("ground_truth")}
     if not config.rerun_tuner_benchmark:
         s.recorded = (f"every number of this section is from the recorded full run ('{result.get('command', '?')}', "
-                      f"{result['seeds']} seeds), {source}; {recorded_commit(result)}")
+                      f"{result['seeds']} seeds), {source}; {recorded_commit(result, _landed())}")
     return s
