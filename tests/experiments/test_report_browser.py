@@ -19,6 +19,8 @@ from PIL import Image
 
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.paper import EXPERIMENTS, run_paper
+from mazeplan.experiments.report import MIN_TEXT_PX
+from mazeplan.experiments.verdicts import WORDS
 
 CHROMEDRIVER = shutil.which("chromedriver")
 ROOT = Path(__file__).resolve().parents[2]
@@ -54,11 +56,18 @@ def test_report_files(report):
 def test_agreement_has_a_verdict_for_every_claim(report):
     rows = json.loads((report["html"].parent / "data" / "agreement.json").read_text())["rows"]
     assert len(rows) >= 20
-    starts = ("agrees", "partly", "disagrees", "not measurable", "ours is higher", "ours is lower")
-    assert all(r[-1].startswith(starts) for r in rows), [r[-1] for r in rows]
+    assert all(r[-1].startswith(WORDS) for r in rows), [r[-1] for r in rows]
     claims = " ".join(r[0] for r in rows)
     for words in ("1.48x", "1.82x", "more quickly", "differs from maze to maze", "fewest steps"):
         assert words in claims
+
+
+def test_every_figure_s_smallest_text_is_readable_as_shown(report):
+    # issue 19 item 9: the smallest text of each figure, scaled to the width the report draws it at
+    sizes = json.loads((report["html"].parent / "data" / "figures.json").read_text())
+    assert len(sizes) >= 14
+    small = {k: v["smallest_text_shown_px"] for k, v in sizes.items() if v["smallest_text_shown_px"] < MIN_TEXT_PX}
+    assert small == {}
 
 
 def _pixels(path: Path) -> np.ndarray:
@@ -97,11 +106,14 @@ def test_report_renders_in_headless_chromium(report):
         figures = driver.find_elements("css selector", "figure img")
         assert len(figures) >= 14
         viewport = driver.execute_script("return window.innerWidth")
+        sizes = json.loads((report["html"].parent / "data" / "figures.json").read_text())
         for img in figures:
             alt = img.get_attribute("alt")
             done, natural, drawn = driver.execute_script(
                 "const i = arguments[0]; return [i.complete, i.naturalWidth, i.getBoundingClientRect().width];", img)
             assert done and natural > 0, alt
+            text = sizes[img.get_attribute("data-stem")]["smallest_text_px"] * drawn / natural  # as drawn
+            assert text >= MIN_TEXT_PX, f"{alt}: smallest text {text:.1f} px as drawn"
             driver.execute_script("arguments[0].scrollIntoView({block: 'center'});", img)
             img.click()
             big = driver.execute_script(

@@ -93,3 +93,11 @@ def test_winners_differ_without_ties():
     assert rule.winners_differ([3, 4], [2, 2]) == "agrees"
     assert rule.winners_differ([3, 1], [1, 0]) == "partly: some winners are decided by ties"
     assert rule.winners_differ([1, 1], [1, 1]) == "disagrees"
+
+
+def test_every_rule_answers_with_one_of_the_stated_words():
+    answers = [rule.share(1, 2), rule.factor(2.0, 1.48), rule.both_directions(0, 1), rule.claimed_fewer(6, 12),
+               rule.varied([0.1]), rule.below(1.0, 2.0), rule.exponent(1.0, 2.0), rule.direction([2.0, 0.5]),
+               rule.brute_force(8, 8, [2.0]), rule.occurs(0), rule.majority(0, 0), rule.seen({"a": 1, "b": 0}),
+               rule.winners_differ([2], [2]), rule.direction([2.0])]
+    assert all(a.startswith(rule.WORDS) for a in answers), answers

@@ -146,7 +146,7 @@ def _figure_html(png: Path, caption: str) -> str:
     wide = is_wide(width, height)
     encoded = base64.b64encode(png.read_bytes()).decode("ascii")
     return (f"<figure{' class=wide' if wide else ''} style='width:{width}px'><img alt='{html.escape(caption)}' "
-            f"width='{width}' "
+            f"data-stem='{png.stem}' width='{width}' "
             f"height='{height}' src='data:image/png;base64,{encoded}'><figcaption>{html.escape(caption)}"
             "</figcaption></figure>")
 

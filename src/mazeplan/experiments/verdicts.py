@@ -12,6 +12,9 @@ from collections.abc import Sequence
 
 from scipy.stats import binomtest
 
+#: How every verdict starts (what follows a colon or a parenthesis says why).
+WORDS = ("agrees", "partly", "disagrees", "not supported", "ours is higher", "ours is lower",
+         "direction reproduced, magnitude not comparable", "not measurable")
 #: A measured factor within this relative distance of the paper's agrees with it.
 AGREE_WITHIN = 0.1
 #: Significance level of the sign tests.

@@ -73,7 +73,7 @@ def plot_regret_curves(curves: Mapping[str, RegretCurve], ax: Axes | None = None
     ax.set_ylabel("best-so-far regret")
     ax.set_ylim(-0.02, 1.02)
     if title:
-        ax.set_title(title, fontsize=8)
+        ax.set_title(title, fontsize=9)
     return ax
 
 
@@ -127,14 +127,16 @@ def regret_figure(curves: Mapping[str, Mapping[str, Any]], test: Sequence[str], 
     names = list(test) + list(ood)
     cols = 4
     rows = -(-len(names) // cols)
-    fig = Figure(figsize=(4 * cols, 3 * rows), layout="constrained")
+    # panels small enough, and text large enough (9 pt and up), that the report's full-width display
+    # (1,180 px for 2,100) keeps every label at 10 px or more
+    fig = Figure(figsize=(3.5 * cols, 2.9 * rows), layout="constrained")
     axes = fig.subplots(rows, cols, squeeze=False).ravel()
     for ax, name in zip(axes, names):
         by_strategy = {s: curve_from_dict(c[what]) for s, c in curves[name].items()}
         plot_regret_curves(by_strategy, ax, xlabel, f"{name}{' (OOD)' if name in ood else ''}")
     for ax in axes[len(names):]:
         ax.set_visible(False)
-    axes[0].legend(fontsize=7)
+    axes[0].legend(fontsize=9)
     return fig
 
 

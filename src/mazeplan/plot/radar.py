@@ -87,7 +87,7 @@ def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "",
         limits = (lo - pad, hi + pad)
     clipped_label = f"below {fmt(limits[0])}{unit}: clipped to the ring, value inside" if limits else ""
     span = limits[1] - limits[0] if limits is not None else 0.0
-    inner = False
+    inner = clipped = False
     for k, (name, values) in enumerate(data.series.items()):
         color, style, marker = SERIES_STYLES[k % len(SERIES_STYLES)]
         shown = np.where(flags[name], limits[0], values) if limits is not None else values
@@ -97,16 +97,18 @@ def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "",
             for i in np.flatnonzero(low[:-1]):
                 ax.plot(data.angles[i], limits[0], ls="none", marker="v", ms=10, mec="black", color=color,
                         label=clipped_label, clip_on=False, zorder=5)
-                ax.text(data.angles[i], limits[0] - (0.1 + 0.13 * (k % 2)) * span, f"{values[i]:.2g}", fontsize=10,
+                ax.text(data.angles[i], limits[0] - (0.12 + 0.22 * (k % 2)) * span, f"{values[i]:.2g}", fontsize=9,
                         color=color, ha="center", va="center", clip_on=False)
                 clipped_label = "_nolegend_"
             inner = inner or bool(low.any() or flags[name].any())
+            clipped = clipped or bool(low.any())
         ax.plot(data.angles, shown, lw=1.8, ls=style, marker=marker, ms=5, color=color, label=name)
         ax.fill(data.angles, shown, alpha=0.04, color=color)
     if limits is not None:
         ax.set_ylim(*limits)
-        if inner:  # an inner ring to put the failures and the clipped values on, apart by spoke
-            ax.set_rorigin(limits[0] - 0.3 * span)  # type: ignore[attr-defined]
+        if inner:  # an inner ring to put the failures and the clipped values on (inside it, one circle of
+            # values per series), apart by spoke
+            ax.set_rorigin(limits[0] - (0.75 if clipped else 0.3) * span)  # type: ignore[attr-defined]
         label = "never arrives in time (on the inner ring)"
         for k, f in enumerate(flags.values()):
             if f[:-1].any():
