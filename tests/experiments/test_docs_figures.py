@@ -34,6 +34,10 @@ def test_a_change_to_the_image_or_to_its_code_is_caught(tmp_path, monkeypatch):
 
 
 def test_the_code_checksum_covers_the_drawing_modules():
-    sources = docs_figures.loaded_sources()
-    assert "experiments/docs_figures.py" in sources and "plot/heatmap.py" in sources
-    assert docs_figures.code_checksum(sources) != docs_figures.code_checksum(sources[:-1])
+    manifest = json.loads((DOCS / MANIFEST).read_text())
+    drew = {"complex_high_penalty_values": "plot/heatmap.py", "fig9_spider_gamma": "plot/radar.py"}
+    for stem, module in drew.items():
+        sources = manifest[stem]["sources"]
+        assert "experiments/docs_figures.py" in sources and module in sources, stem
+        assert docs_figures.code_checksum(sources) != docs_figures.code_checksum([s for s in sources if s != module])
+    assert "experiments/docs_figures.py" in docs_figures.loaded_sources()  # what this process has imported

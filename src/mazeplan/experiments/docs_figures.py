@@ -67,6 +67,7 @@ def loaded_sources() -> list[str]:
     root = _root()
     files = {Path(f).resolve() for name, m in list(sys.modules.items())
              if (name == "mazeplan" or name.startswith("mazeplan.")) and (f := getattr(m, "__file__", None))}
+    files.add(Path(__file__).resolve())  # this module, also when it runs as __main__ (`make figures`)
     return sorted(str(f.relative_to(root)) for f in files if f.is_relative_to(root))
 
 
