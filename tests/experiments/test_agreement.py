@@ -3,6 +3,8 @@ mazeplan.experiments.verdicts (each on a small table here)."""
 
 from __future__ import annotations
 
+import numpy as np
+
 from mazeplan.experiments.agreement import agreement
 from mazeplan.experiments.report import Section
 
@@ -105,3 +107,18 @@ def test_failed_experiments_are_named():
     assert s.data["missing"] == ["maze_kinds", "policies", "convergence", "gamma_study", "speedup"]
     assert "did not run: maze_kinds, policies" in s.text
     assert all(r[-1] == "not measurable" for r in s.data["rows"])
+
+
+def _convergence(sweeps: list[int], seconds: list[float]) -> Section:
+    states = [100, 400, 1600]
+    gap = {"PI (paper: iterative evaluation)": 1e-9, "VI (index order)": 2e-9}
+    scaling = {"states": states, "sweeps": sweeps, "seconds": seconds, "exponent": 0.5,
+               "work exponent": float(np.polyfit(np.log(states), np.log(np.multiply(sweeps, states)), 1)[0])}
+    return Section("convergence", "c", data={"max_value_gap_to_exact": gap, "scaling": scaling})
+
+
+def test_scaling_is_judged_by_the_work_exponent():
+    # work = sweeps x states: sweeps 10, 20, 40 on 100, 400, 1600 states grow as states^1.5; 10, 40, 160 as states^2
+    row = _row(_rows(_convergence([10, 20, 40], [1e-3, 1.1e-3, 1.2e-3])), "quadratically")
+    assert row[3].startswith("k = 1.50 (sweeps 10, 20, 40; by wall time k = 0.50)") and row[-1] == "ours is lower"
+    assert _row(_rows(_convergence([10, 40, 160], [1e-3, 1e-3, 1e-3])), "quadratically")[-1] == "agrees"

@@ -71,7 +71,7 @@ def _convergence_claims(d: dict[str, Any]) -> list[Row]:
     gap, scaling = d["max_value_gap_to_exact"], d["scaling"]
     paper_gap = gap["PI (paper: iterative evaluation)"]
     vi_gap = max(v for k, v in gap.items() if k.startswith("VI"))
-    k = scaling["exponent"]
+    k = scaling.get("work exponent", scaling["exponent"])
     return [
         ["Section II-B: policy evaluation can be solved directly as |S| linear equations",
          "largest |V| difference between exact (linear solve) and iterative evaluation, over the gammas", "yes",
@@ -81,10 +81,11 @@ def _convergence_claims(d: dict[str, Any]) -> list[Row]:
          f"{max(paper_gap, vi_gap):.1e}: the same optimum at every gamma",
          rule.occurs(int(max(paper_gap, vi_gap) >= SAME_VALUES))],
         ["Section II: the cost of policy iteration scales quadratically with the design space", "reading the design "
-         "space as the states: exponent k of time ~ states^k, the paper's "
-         f"policy iteration on {len(scaling['states'])} multi-modal mazes of {scaling['states'][0]}-"
+         "space as the states: exponent k of cost ~ states^k, the cost the work (sweeps x states; wall time beside), "
+         f"the paper's policy iteration on {len(scaling['states'])} multi-modal mazes of {scaling['states'][0]}-"
          f"{scaling['states'][-1]} states", "k = 2",
-         f"k = {k:.2f}" + (f" (sweeps {', '.join(map(str, scaling['sweeps']))})" if "sweeps" in scaling else ""),
+         f"k = {k:.2f}" + (f" (sweeps {', '.join(map(str, scaling['sweeps']))}; by wall time k = "
+                           f"{scaling['exponent']:.2f})" if "sweeps" in scaling else ""),
          rule.exponent(k, 2.0)],
     ]
 

@@ -95,7 +95,10 @@ def _scaling(config: PaperConfig) -> dict[str, Any]:
         sweeps.append(sol.sweeps)
         walled.append(int(np.sum(sol.unreachable)))
     k = float(np.polyfit(np.log(states), np.log(times), 1)[0])
-    return {"states": states, "seconds": times, "sweeps": sweeps, "walled off": walled, "exponent": k}
+    # the same exponent of the work (sweeps x states, each sweep visits every state): free of timing noise
+    work = float(np.polyfit(np.log(states), np.log(np.multiply(sweeps, states)), 1)[0])
+    return {"states": states, "seconds": times, "sweeps": sweeps, "walled off": walled, "exponent": k,
+            "work exponent": work}
 
 
 def _span(xs: list[Any]) -> str:
@@ -137,5 +140,7 @@ def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]], walled: in
             f"(median of {config.repeats} runs): from the smallest to the largest maze the states grow "
             f"{fmt(n[-1] / n[0])}x, the sweeps {fmt(scaling['sweeps'][-1] / scaling['sweeps'][0])}x and the time "
             f"{fmt(secs[-1] / secs[0])}x, time ~ states^{scaling['exponent']:.2f}"
-            + (" (on the milliseconds of a quick run's small mazes, fixed costs weigh in and lower the exponent)."
-               if config.quick_mode else "."))
+            + (" (on the milliseconds of a quick run's small mazes fixed costs and a shared machine's noise weigh "
+               "in)" if config.quick_mode else "")
+            + f"; the work, sweeps x states, grows as states^{scaling['work exponent']:.2f}, the exponent the "
+            "agreement section judges (it does not vary from run to run).")
