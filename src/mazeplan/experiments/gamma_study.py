@@ -256,8 +256,8 @@ def gamma_study(config: PaperConfig) -> Section:
     section.figures.append(("fig9_spider_gamma", fig, "Figure 9: spider plots of one set R0..R11 on each maze at low "
                                                       "and high gamma, in % of each panel's best (one panel per "
                                                       "maze, two per row; a triangle: below the axis, clipped, its "
-                                                      "value beside; an X on the inner ring: the policy never arrives "
-                                                      "in time)"))
+                                                      "value inside the ring; an X on the inner ring: the policy never "
+                                                      "arrives in time)"))
     policy_table = Table(["policy", *[k for k in policies[0]], "found by the search at"],
                          [[labels[k], *p.values(), f"gamma {tuned_at[0][k]}"] for k, p in enumerate(policies)],
                          "The reward policies R0..R11")
