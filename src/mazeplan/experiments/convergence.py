@@ -16,6 +16,7 @@ from mazeplan.mdp.grid import GridMDP
 from mazeplan.plot.convergence import plot_against_gamma, plot_residuals, residual_curve
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
+from mazeplan.solve.hidden import hidden_goal
 
 PAPER = "PI (paper: iterative evaluation)"
 EXACT = "PI (exact evaluation)"
@@ -47,9 +48,12 @@ def convergence(config: PaperConfig) -> Section:
     cost: dict[str, dict[str, list[Any]]] = {k: {label: [] for label in SOLVERS} for k in ("iterations", "sweeps")}
     seconds: dict[str, list[Timing]] = {label: [] for label in SOLVERS}
     gap = dict.fromkeys(SOLVERS, 0.0)  # largest |V - V of exact PI| over the gammas
+    hidden: list[int] = []  # per gamma: cells that could reach the goal but whose optimal policy circles
     for gamma in config.gammas:
         mdp = GridMDP(maze, RewardPolicy.high_penalty(), dynamics, gamma)
-        exact = SOLVERS[EXACT].solve(mdp).values
+        best = SOLVERS[EXACT].solve(mdp)
+        exact = best.values
+        hidden.append(hidden_goal(mdp, best).count)
         for label, solver in SOLVERS.items():
             sol, t = timed(lambda: solver.solve(mdp), config.repeats)  # noqa: B023 - called at once
             cost["iterations"][label].append(sol.iterations)
@@ -67,11 +71,12 @@ def convergence(config: PaperConfig) -> Section:
     scaling = _scaling(config)
     walled = int(np.sum(SOLVERS[EXACT].solve(GridMDP(maze, RewardPolicy.high_penalty(), dynamics, 0.99)).unreachable))
     s = Section("convergence", "Convergence of policy iteration and value iteration",
-                _text(config, cost, walled, scaling), tables=[table], figures=figures)  # type: ignore[arg-type]
+                _text(config, cost, walled, scaling, hidden), tables=[table], figures=figures)  # type: ignore[arg-type]
     s.data.update({"residuals": {c.label: c.residuals.tolist() for c in curves}, "gammas": list(config.gammas),
                    "iterations": cost["iterations"], "sweeps": cost["sweeps"], "oil_slip": OIL_SLIP,
                    "seconds": {label: [t.to_dict() for t in ts] for label, ts in seconds.items()},
-                   "max_value_gap_to_exact": gap, "scaling": scaling, "walled off": walled})
+                   "max_value_gap_to_exact": gap, "scaling": scaling, "walled off": walled,
+                   "goal hidden by the discount": hidden})
     return s
 
 
@@ -106,12 +111,13 @@ def _span(xs: list[Any]) -> str:
 
 
 def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]], walled: int,
-          scaling: dict[str, Any]) -> str:
+          scaling: dict[str, Any], hidden: list[int]) -> str:
     g0, g1 = config.gammas[0], config.gammas[-1]
     it, sw = cost["iterations"], cost["sweeps"]
     horizon = (1 - g0) / (1 - g1)
-    growth = {label: xs[-1] / xs[0] for label, xs in sw.items()}
+    growth = {label: max(xs) / xs[0] for label, xs in sw.items()}  # the most above the count at the first gamma
     most = max(growth, key=growth.__getitem__)
+    peak = config.gammas[sw[most].index(max(sw[most]))]
     n, secs = scaling["states"], scaling["seconds"]
     return (f"The complex maze with oil that slips with probability {OIL_SLIP} and the high-penalty rewards (our "
             "choices); every solver to the tolerance 1e-8 (the paper's theta of the other sections, 0.01, would "
@@ -124,15 +130,20 @@ def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]], walled: in
             "that reach the goal; otherwise such a pocket, which settles only at rate gamma, would dominate every "
             "sweep count near gamma 1 and the table would measure the pocket.\n\n"
             f"What the table shows: the paper's policy iteration needs {_span(it[PAPER])} improvement steps and "
-            f"{_span(sw[PAPER])} evaluation sweeps at every gamma; value iteration in index order (the textbook "
+            f"{_span(sw[PAPER])} evaluation sweeps over the gammas; value iteration in index order (the textbook "
             f"sweep) {_span(sw['VI (index order)'])} sweeps, in goal order (blocks nearest the goal first, "
             f"mazeplan's default) {_span(sw['VI (goal order)'])}, modified policy iteration "
             f"{_span(sw['modified PI (goal order)'])}, and exact policy evaluation {_span(it[EXACT])} improvement "
-            f"steps ({_span(sw[EXACT])} sweeps). From gamma {g0} to {g1} the sweeps grow at most "
-            f"{fmt(growth[most])}x ({most}), against the {fmt(horizon)}x of 1 / (1 - gamma)"
-            + (": once the pockets are settled apart, the sweeps are set by the paths to the goal, not by "
-               "the discount." if growth[most] < 0.1 * horizon
-               else ".") + "\n\n"
+            f"steps ({_span(sw[EXACT])} sweeps). No solver's sweeps rise more than {fmt(growth[most])}x above "
+            f"their count at gamma {g0} ({most}, at gamma {peak}), against the {fmt(horizon)}x of 1 / (1 - gamma)"
+            + (": with the pockets settled apart, the sweep counts do not follow the horizon 1 / (1 - gamma)."
+               if growth[most] < 0.1 * horizon else ".")
+            + (" The discount hides the goal from cells that could reach it (their optimal policy circles: the "
+               "goal, discounted over the way, is worth less than the way costs) at gamma "
+               + ", ".join(f"{g} ({n} cells)" for g, n in zip(config.gammas, hidden) if n)
+               + "; such cells settle only at rate gamma (ln 1e-8 / ln gamma = "
+               + ", ".join(f"{np.log(1e-8) / np.log(g):.0f}" for g, n in zip(config.gammas, hidden) if n)
+               + " sweeps there)." if any(hidden) else "") + "\n\n"
             f"Scaling: the paper's policy iteration (deterministic moves, gamma {PAPER_GAMMA}, theta "
             f"{PAPER_SOLVER.theta}) on multi-modal mazes of {', '.join(map(str, n))} states (of which "
             f"{', '.join(map(str, scaling['walled off']))} walled off, settled apart) takes "
