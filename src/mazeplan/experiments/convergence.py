@@ -16,6 +16,7 @@ from mazeplan.mdp.grid import GridMDP
 from mazeplan.plot.convergence import plot_against_gamma, plot_residuals, residual_curve
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
+from mazeplan.solve.hidden import hidden_goal
 
 PAPER = "PI (paper: iterative evaluation)"
 EXACT = "PI (exact evaluation)"
@@ -47,9 +48,12 @@ def convergence(config: PaperConfig) -> Section:
     cost: dict[str, dict[str, list[Any]]] = {k: {label: [] for label in SOLVERS} for k in ("iterations", "sweeps")}
     seconds: dict[str, list[Timing]] = {label: [] for label in SOLVERS}
     gap = dict.fromkeys(SOLVERS, 0.0)  # largest |V - V of exact PI| over the gammas
+    hidden: list[int] = []  # per gamma: cells that could reach the goal but whose optimal policy circles
     for gamma in config.gammas:
         mdp = GridMDP(maze, RewardPolicy.high_penalty(), dynamics, gamma)
-        exact = SOLVERS[EXACT].solve(mdp).values
+        best = SOLVERS[EXACT].solve(mdp)
+        exact = best.values
+        hidden.append(hidden_goal(mdp, best).count)
         for label, solver in SOLVERS.items():
             sol, t = timed(lambda: solver.solve(mdp), config.repeats)  # noqa: B023 - called at once
             cost["iterations"][label].append(sol.iterations)
@@ -64,12 +68,15 @@ def convergence(config: PaperConfig) -> Section:
         ax = plot_against_gamma(config.gammas, series, ylabel)
         ax.set_title(f"{name} against gamma")
         figures.append((f"convergence_{name}_vs_gamma", ax.figure, f"{ylabel} against gamma"))
-    s = Section("convergence", "Convergence of policy iteration and value iteration", _text(config, cost),
-                tables=[table], figures=figures)  # type: ignore[arg-type]
+    scaling = _scaling(config)
+    walled = int(np.sum(SOLVERS[EXACT].solve(GridMDP(maze, RewardPolicy.high_penalty(), dynamics, 0.99)).unreachable))
+    s = Section("convergence", "Convergence of policy iteration and value iteration",
+                _text(config, cost, walled, scaling, hidden), tables=[table], figures=figures)  # type: ignore[arg-type]
     s.data.update({"residuals": {c.label: c.residuals.tolist() for c in curves}, "gammas": list(config.gammas),
                    "iterations": cost["iterations"], "sweeps": cost["sweeps"], "oil_slip": OIL_SLIP,
                    "seconds": {label: [t.to_dict() for t in ts] for label, ts in seconds.items()},
-                   "max_value_gap_to_exact": gap, "scaling": _scaling(config)})
+                   "max_value_gap_to_exact": gap, "scaling": scaling, "walled off": walled,
+                   "goal hidden by the discount": hidden})
     return s
 
 
@@ -80,36 +87,71 @@ def _gap(values: np.ndarray, exact: np.ndarray) -> float:
 
 
 def _scaling(config: PaperConfig) -> dict[str, Any]:
-    """Wall time of the paper's policy iteration (Figures 4-8's settings) on multi-modal mazes of
+    """Wall time (and sweeps) of the paper's policy iteration (Figures 4-8's settings) on multi-modal mazes of
     once, twice and four times the complex maze's side, and the exponent k of time ~ states^k."""
     rows, cols = config.complex_shape
-    states, times = [], []
+    states, times, sweeps, walled = [], [], [], []
     for f in (1, 2, 4):
         maze = multi_modal(rows=rows * f, cols=cols * f, seed=config.seed)
         mdp = GridMDP(maze, RewardPolicy.high_penalty(), Dynamics.deterministic(), PAPER_GAMMA)
-        _, t = timed(lambda: PAPER_SOLVER.solve(mdp), config.repeats)  # noqa: B023 - called at once
+        sol, t = timed(lambda: PAPER_SOLVER.solve(mdp), config.repeats)  # noqa: B023 - called at once
         states.append(mdp.n_states)
         times.append(t.seconds.median)
+        sweeps.append(sol.sweeps)
+        walled.append(int(np.sum(sol.unreachable)))
     k = float(np.polyfit(np.log(states), np.log(times), 1)[0])
-    return {"states": states, "seconds": times, "exponent": k}
+    # the same exponent of the work (sweeps x states, each sweep visits every state): free of timing noise
+    work = float(np.polyfit(np.log(states), np.log(np.multiply(sweeps, states)), 1)[0])
+    return {"states": states, "seconds": times, "sweeps": sweeps, "walled off": walled, "exponent": k,
+            "work exponent": work}
 
 
 def _span(xs: list[Any]) -> str:
     return fmt(min(xs)) if min(xs) == max(xs) else f"{fmt(min(xs))}-{fmt(max(xs))}"
 
 
-def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]]) -> str:
+def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]], walled: int,
+          scaling: dict[str, Any], hidden: list[int]) -> str:
     g0, g1 = config.gammas[0], config.gammas[-1]
     it, sw = cost["iterations"], cost["sweeps"]
     horizon = (1 - g0) / (1 - g1)
-    vi_growth = sw["VI (index order)"][-1] / sw["VI (index order)"][0]
+    growth = {label: max(xs) / xs[0] for label, xs in sw.items()}  # the most above the count at the first gamma
+    most = max(growth, key=growth.__getitem__)
+    peak = config.gammas[sw[most].index(max(sw[most]))]
+    n, secs = scaling["states"], scaling["seconds"]
     return (f"The complex maze with oil that slips with probability {OIL_SLIP} and the high-penalty rewards (our "
             "choices); every solver to the tolerance 1e-8 (the paper's theta of the other sections, 0.01, would "
             "stop its evaluations early). First the residual after each iteration at gamma 0.99, then the cost "
-            f"at each gamma from {g0} to {g1}, over which 1 / (1 - gamma) grows {fmt(horizon)}x.\n\n"
-            f"What the table shows: the paper's policy iteration needs {_span(it[PAPER])} improvement steps at "
-            f"every gamma, but its evaluation sweeps grow from {fmt(sw[PAPER][0])} at gamma {g0} to "
-            f"{fmt(sw[PAPER][-1])} at {g1}. Value iteration in index order (the textbook sweep) needs "
-            f"{fmt(sw['VI (index order)'][0])} to {fmt(sw['VI (index order)'][-1])} sweeps ({fmt(vi_growth)}x); "
-            f"in goal order (blocks nearest the goal first, mazeplan's default) it needs {_span(sw['VI (goal order)'])}"
-            f" sweeps, and exact policy evaluation {_span(it[EXACT])} improvement steps.")
+            f"at each gamma from {g0} to {g1}, over which 1 / (1 - gamma) grows {fmt(horizon)}x. "
+            + (f"{walled} of the maze's cells cannot reach the goal (grey in Figure 5)" if walled else
+               "None of the maze's cells is walled off from the goal here")
+            + "; every solver settles such cells apart, exactly (their "
+            "value is the discounted sum of their own rewards, independent of the rest), and sweeps only the cells "
+            "that reach the goal; otherwise such a pocket, which settles only at rate gamma, would dominate every "
+            "sweep count near gamma 1 and the table would measure the pocket.\n\n"
+            f"What the table shows: the paper's policy iteration needs {_span(it[PAPER])} improvement steps and "
+            f"{_span(sw[PAPER])} evaluation sweeps over the gammas; value iteration in index order (the textbook "
+            f"sweep) {_span(sw['VI (index order)'])} sweeps, in goal order (blocks nearest the goal first, "
+            f"mazeplan's default) {_span(sw['VI (goal order)'])}, modified policy iteration "
+            f"{_span(sw['modified PI (goal order)'])}, and exact policy evaluation {_span(it[EXACT])} improvement "
+            f"steps ({_span(sw[EXACT])} sweeps). No solver's sweeps rise more than {fmt(growth[most])}x above "
+            f"their count at gamma {g0} ({most}, at gamma {peak}), against the {fmt(horizon)}x of 1 / (1 - gamma)"
+            + (": with the pockets settled apart, the sweep counts do not follow the horizon 1 / (1 - gamma)."
+               if growth[most] < 0.1 * horizon else ".")
+            + (" The discount hides the goal from cells that could reach it (their optimal policy circles: the "
+               "goal, discounted over the way, is worth less than the way costs) at gamma "
+               + ", ".join(f"{g} ({n} cells)" for g, n in zip(config.gammas, hidden) if n)
+               + "; such cells settle only at rate gamma (ln 1e-8 / ln gamma = "
+               + ", ".join(f"{np.log(1e-8) / np.log(g):.0f}" for g, n in zip(config.gammas, hidden) if n)
+               + " sweeps there)." if any(hidden) else "") + "\n\n"
+            f"Scaling: the paper's policy iteration (deterministic moves, gamma {PAPER_GAMMA}, theta "
+            f"{PAPER_SOLVER.theta}) on multi-modal mazes of {', '.join(map(str, n))} states (of which "
+            f"{', '.join(map(str, scaling['walled off']))} walled off, settled apart) takes "
+            f"{', '.join(fmt(x) for x in scaling['sweeps'])} sweeps and {', '.join(fmt(1e3 * x) for x in secs)} ms "
+            f"(median of {config.repeats} runs): from the smallest to the largest maze the states grow "
+            f"{fmt(n[-1] / n[0])}x, the sweeps {fmt(scaling['sweeps'][-1] / scaling['sweeps'][0])}x and the time "
+            f"{fmt(secs[-1] / secs[0])}x, time ~ states^{scaling['exponent']:.2f}"
+            + (" (on the milliseconds of a quick run's small mazes fixed costs and a shared machine's noise weigh "
+               "in)" if config.quick_mode else "")
+            + f"; the work, sweeps x states, grows as states^{scaling['work exponent']:.2f}, the exponent the "
+            "agreement section judges (it does not vary from run to run).")
