@@ -116,8 +116,8 @@ class FactoredPolicies:
                                                               values, policy, k, self.states, self.local)
         data = np.zeros_like(self.pattern.data)
         pattern.scatter(ptr, idx, vals, self.pattern.indptr, self.pattern.indices, data)
-        if gamma[k] >= 1.0 and exit_mass <= 1e-12:
-            return np.full(self.states.size, -np.inf)
+        if gamma[k] >= 1.0 and exit_mass <= 1e-12:  # closed: worth 0 if it earns nothing, else -inf
+            return np.zeros(self.states.size) if not np.any(rhs) else np.full(self.states.size, -np.inf)
         if self.factored is not None:
             changed = np.flatnonzero(np.add.reduceat(data != self.factored, self.pattern.indptr[:-1]))
             if changed.size <= self.woodbury_max:

@@ -1,7 +1,9 @@
 """Which states can reach a terminal state, and a policy that gets them there.
 
-With gamma = 1 only states that reach a terminal state with probability 1 under some policy
-have finite values; they are found here first (the rest get value -inf). The same pass gives
+With gamma = 1 only states that reach, with probability 1 under some policy, a terminal state or a
+place to rest (a zero-reward end component, where a policy can stay forever at value 0: the
+gambler's stake of 0, FrozenLake's absorbing holes when they are not marked terminal) have finite
+values; they are found here first (the rest get value -inf). The same pass gives
 a goal-directed initial policy for policy iteration: from every such state it moves, with
 positive probability, to a state strictly closer to the goal, and never leaves the set; and
 the order in which Dijkstra settles the states (nearest the goal first), which is the order
@@ -15,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazeplan.mdp.compact import CompactMDP
+from mazeplan.solve._engine.endcomponents import end_component_rows, staying_rows
 from mazeplan.solve._kernels import graph, upstream
 
 
@@ -29,12 +32,15 @@ class Reach:
             0 elsewhere.  # [S] int64
         reaches: States that reach a terminal state with positive probability under some policy;
             the others form a closed set.  # [S] bool
+        resting: States of zero-reward end components (gamma = 1; else none): they count as goals
+            here, and ``policy`` there stays in the component.  # [S] bool
     """
 
     proper: np.ndarray  # [S]
     distance: np.ndarray  # [S]
     policy: np.ndarray  # [S]
     reaches: np.ndarray  # [S]
+    resting: np.ndarray  # [S]
 
 
 def analyse(mdp: CompactMDP, row_reward: np.ndarray | None = None) -> Reach:
@@ -47,20 +53,37 @@ def analyse(mdp: CompactMDP, row_reward: np.ndarray | None = None) -> Reach:
     """
     n_states, n_actions = mdp.n_states, mdp.n_actions
     reward = (mdp.reward if row_reward is None else row_reward).reshape(-1)
-    safe_row = np.repeat(~mdp.terminal, n_actions)
+    rest_rows = resting_rows(mdp, reward)
+    resting = np.zeros(n_states, dtype=bool)
+    resting[np.flatnonzero(rest_rows) // n_actions] = True
+    goal = mdp.terminal | resting
+    safe_row = np.repeat(~goal, n_actions)
     scratch = np.empty(mdp.succ.shape[0], dtype=np.int32 if n_states * n_actions < 2**31 - 1 else np.int64)
-    distance, _ = graph.dijkstra_to_terminal(mdp.indptr, mdp.succ, reward, safe_row, mdp.terminal,
-                                                   n_actions, scratch)
+    distance, _ = graph.dijkstra_to_terminal(mdp.indptr, mdp.succ, reward, safe_row, goal, n_actions, scratch)
     reaches = np.isfinite(distance)
     proper = reaches
     while graph.drop_unsafe_rows(mdp.indptr, mdp.succ, proper, safe_row, n_actions) > 0:
-        distance, _ = graph.dijkstra_to_terminal(mdp.indptr, mdp.succ, reward, safe_row, mdp.terminal,
-                                                  n_actions, scratch)
+        distance, _ = graph.dijkstra_to_terminal(mdp.indptr, mdp.succ, reward, safe_row, goal, n_actions, scratch)
         proper = np.isfinite(distance)
     del scratch
-    policy = graph.descending_policy(mdp.indptr, mdp.succ, mdp.prob, reward, safe_row, distance, mdp.terminal,
-                                      n_actions)
-    return Reach(proper, distance, policy, reaches)
+    policy = graph.descending_policy(mdp.indptr, mdp.succ, mdp.prob, reward, safe_row, distance, goal, n_actions)
+    if resting.any():
+        stay = np.flatnonzero(rest_rows)
+        first = np.unique(stay // n_actions, return_index=True)[1]
+        policy[stay[first] // n_actions] = stay[first] % n_actions  # the first row that rests
+    return Reach(proper, distance, policy, reaches, resting)
+
+
+def resting_rows(mdp: CompactMDP, reward: np.ndarray | None = None) -> np.ndarray:
+    """The rows of zero-reward end components at gamma = 1 (none at gamma < 1): following any of them
+    forever earns 0 and never leaves them.  # [S * A] bool"""
+    reward = (mdp.reward if reward is None else reward).reshape(-1)
+    if mdp.gamma < 1.0:
+        return np.zeros(reward.size, dtype=bool)
+    zero = staying_rows(mdp) & (reward == 0)
+    if not zero.any():
+        return zero
+    return end_component_rows(mdp, zero, incoming(mdp))[0]
 
 
 def incoming(m: CompactMDP) -> tuple[np.ndarray, np.ndarray]:

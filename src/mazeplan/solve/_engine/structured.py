@@ -69,8 +69,8 @@ def _solve_sparse(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward
 
     ptr, idx, data, rhs, exit_mass = blocks.block_system(indptr, succ, prob, reward, gamma, values, policy, k, block,
                                                           local)
-    if gamma[k] >= 1.0 and exit_mass <= 1e-12:
-        return np.full(block.size, -np.inf)
+    if gamma[k] >= 1.0 and exit_mass <= 1e-12:  # closed: worth 0 if it earns nothing, else -inf
+        return np.zeros(block.size) if not np.any(rhs) else np.full(block.size, -np.inf)
     n = block.size
     system = sp.csr_matrix((data, idx, ptr), shape=(n, n))
     system.sum_duplicates()

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import NoReturn
 
 import numpy as np
 
 from mazeplan.errors import IllPosedError
 from mazeplan.mdp.compact import CompactMDP
+from mazeplan.solve._engine.endcomponents import cycle_through, end_component_rows, staying_rows
 from mazeplan.solve._engine.reachability import incoming
-from mazeplan.solve._kernels import upstream
 
 #: Largest magnitude a value may reach (leaves room below the largest float, 1.8e308, for sums).
 VALUE_LIMIT = 1e300
@@ -22,9 +23,15 @@ NAMED = 8
 def check_well_posed(mdp: CompactMDP, label: Callable[[int], object] | None = None) -> None:
     """Raise :class:`IllPosedError` unless the values of ``mdp`` are finite and well defined.
 
+    At gamma = 1 that is the total-reward criterion's class: every cycle a policy can repeat forever
+    (every end component, :mod:`mazeplan.solve._engine.endcomponents`) either earns nothing on any of its
+    moves or loses reward per round. Zero-reward cycles are allowed (staying there is worth 0), so are
+    positive models whose rewards cannot repeat and negative models.
+
     Args:
         mdp: The compact MDP.
-        label: Names a state in the message (e.g. ``GridMDP.cell_of``); default ``state N``.
+        label: Names a state in the message, and says the MDP is a maze of cells (e.g.
+            ``GridMDP.cell_of``); default ``state N`` and its actions by number.
 
     Example:
         >>> from mazeplan import GridMDP, RewardPolicy, parse_text
@@ -32,49 +39,111 @@ def check_well_posed(mdp: CompactMDP, label: Callable[[int], object] | None = No
         >>> check_well_posed(grid.compact(), grid.cell_of)  # doctest: +ELLIPSIS
         Traceback (most recent call last):
         ...
-        mazeplan.errors.IllPosedError: with gamma = 1, the move that stays at (0, 0) (into a wall) earns 0 ...
+        mazeplan.errors.IllPosedError: with gamma = 1, the moves (0, 0) -> (0, 1) -> (0, 0) earn 2 a round ...
     """
-    name = label or (lambda s: f"state {s}")
     _check_magnitude(mdp)
     if mdp.gamma < 1.0:
         return
-    n_actions = mdp.n_actions
     reward = mdp.reward.reshape(-1)
-    may_stay = ~np.repeat(mdp.terminal, n_actions)
-    candidates = np.flatnonzero(may_stay & (reward >= 0))
-    if candidates.size == 0:
-        return  # every action that does not end at a terminal state loses reward
-    stays = _rows_without(mdp.indptr, mdp.succ, mdp.terminal, may_stay.copy())
-    if not stays[candidates].any():
+    stays = staying_rows(mdp)
+    if not (stays & (reward > 0)).any():
+        return  # no gain can repeat: every cycle earns 0 on each move or loses
+    inc = incoming(mdp)
+    cyclic, _ = end_component_rows(mdp, stays, inc)
+    if not (cyclic & (reward > 0)).any():
+        return  # what gains can be taken only finitely often
+    gaining, _ = end_component_rows(mdp, cyclic & (reward >= 0), inc)
+    hit = np.flatnonzero(gaining & (reward > 0))
+    if hit.size:
+        cycle = cycle_through(mdp, gaining, int(hit[0]))
+        _refuse(mdp, label, cycle, "and can repeat forever, so the values are infinite")
+    found = _unproven(mdp, cyclic, reward)
+    if found is None:
         return
-    # only now the O(S * A) integer arrays (1.2 GB at 4096 x 4096, the peak of a solve there)
-    counts = np.diff(mdp.indptr)
-    row_state = np.arange(reward.size) // n_actions
-    # A class of two or more states never uses an action that surely stays put (its state would be a
-    # class alone): such actions are checked on their own, and left out of the pairs.
-    first = mdp.succ[np.minimum(mdp.indptr[:-1], max(mdp.succ.size - 1, 0))]
-    loop = stays & (counts == 1) & (first == row_state)
-    moves = stays & ~loop
-    best = np.full(mdp.n_states, -np.inf)
-    np.maximum.at(best, row_state[moves], reward[moves])
-    pair = np.repeat(np.where(moves, reward, -np.inf), counts) + best[mdp.succ]
-    if pair.max(initial=-np.inf) < 0 and not (reward[loop] >= 0).any():
-        return
-    found = _witness(mdp, stays, reward, first, moves & (counts == 1))
-    if found is not None:
-        cycle, earned = found
-        if len(cycle) == 2:
-            what = f"the move that stays at {name(cycle[0])} (into a wall) earns {earned:g}"
-        else:
-            more = f" ... ({len(cycle) - 1} moves)" if len(cycle) > NAMED + 1 else ""
-            what = f"the moves {' -> '.join(str(name(s)) for s in cycle[:NAMED + 1])}{more} earn {earned:g} a round"
-        raise IllPosedError(f"with gamma = 1, {what} and can repeat forever, so the values are infinite or undefined; "
-                            "make every move's reward negative or use gamma < 1")
-    e = int(np.argmax(pair))
-    x, y = int(row_state[np.searchsorted(mdp.indptr, e, side="right") - 1]), int(mdp.succ[e])
-    raise IllPosedError(f"with gamma = 1, the moves from {name(x)} to {name(y)} and on earn {pair[e] / 2:g} or more "
+    e, pair, x, y = found
+    if pair is not None:
+        _refuse(mdp, label, pair, "with rewards of both signs and can repeat forever, so the total is undefined"
+                if sum(float(reward[s * mdp.n_actions + a]) for s, a in pair) <= 0 else
+                "and can repeat forever, so the values are infinite")
+    name = label or (lambda s: f"state {s}")
+    raise IllPosedError(f"with gamma = 1, the moves from {name(x)} to {name(y)} and on earn {e / 2:g} or more "
                         "per move on average and mazeplan cannot show that no policy repeats them forever; "
                         "make every move's reward negative or use gamma < 1")
+
+
+def _refuse(mdp: CompactMDP, label: Callable[[int], object] | None, cycle: list[tuple[int, int]], why: str) -> NoReturn:
+    """Raise the error that names ``cycle`` [(state, action)] and what it earns a round."""
+    n_actions = mdp.n_actions
+    earned = sum(float(mdp.reward.reshape(-1)[s * n_actions + a]) for s, a in cycle)
+    row = cycle[0][0] * n_actions + cycle[0][1]
+    sure = len(cycle) == 1 and mdp.indptr[row + 1] - mdp.indptr[row] == 1
+    if label is not None:  # a maze: cells and moves
+        if sure:
+            what = f"the move that stays at {label(cycle[0][0])} (into a wall) earns {earned:g}"
+        else:
+            cells = [str(label(s)) for s, _ in cycle[:NAMED]] + [str(label(cycle[0][0]))]
+            more = f" ... ({len(cycle)} moves)" if len(cycle) > NAMED else ""
+            what = f"the moves {' -> '.join(cells)}{more} earn {earned:g} a round"
+    elif sure:
+        what = f"action {cycle[0][1]} at state {cycle[0][0]}, which stays there, earns {earned:g}"
+    else:
+        steps = [f"state {s} (action {a})" for s, a in cycle[:NAMED]] + [f"state {cycle[0][0]}"]
+        more = f" ... ({len(cycle)} actions)" if len(cycle) > NAMED else ""
+        what = f"the actions {' -> '.join(steps)}{more} earn {earned:g} a round"
+    raise IllPosedError(f"with gamma = 1, {what} {why}; make every move's reward negative or use gamma < 1")
+
+
+def _unproven(mdp: CompactMDP, cyclic: np.ndarray, reward: np.ndarray,
+              ) -> tuple[float, list[tuple[int, int]] | None, int, int] | None:
+    """None when every cycle of ``cyclic`` rows (end components with a gain and a loss) either earns 0 on
+    each move or loses on average; else (the largest pair bound, two sure moves there and back that gain or
+    earn 0 with rewards of both signs or None, the states of the pair bound).
+
+    Certificate: a policy's closed class of two or more states uses no move that surely stays put, and
+    its mean reward is a mean over its transitions of the half-sums of the two moves' rewards; so if each
+    move's reward plus the best reward of the next state is negative, or both are 0, every class loses or
+    earns nothing at all. A move that surely stays put and earns 0 is a class of its own worth 0."""
+    n_actions, n_states = mdp.n_actions, mdp.n_states
+    counts = np.diff(mdp.indptr)
+    row_state = np.arange(reward.size) // n_actions
+    first = mdp.succ[np.minimum(mdp.indptr[:-1], max(mdp.succ.size - 1, 0))]
+    loop = cyclic & (counts == 1) & (first == row_state)
+    moves = cyclic & ~loop
+    best = np.full(n_states, -np.inf)
+    np.maximum.at(best, row_state[moves], reward[moves])
+    own = np.repeat(np.where(moves, reward, -np.inf), counts)
+    pair = own + best[mdp.succ]
+    bad = (pair > 0) | ((pair == 0) & (own != 0))
+    if not bad.any():
+        return None
+    e = int(np.flatnonzero(bad)[np.argmax(pair[bad])])
+    x, y = int(row_state[np.searchsorted(mdp.indptr, e, side="right") - 1]), int(mdp.succ[e])
+    return float(pair[e]), _sure_pair(mdp, moves & (counts == 1), first, reward), x, y
+
+
+def _sure_pair(mdp: CompactMDP, sure: np.ndarray, first: np.ndarray, reward: np.ndarray,
+               ) -> list[tuple[int, int]] | None:
+    """Two sure moves u -> v -> u of ``sure`` rows that gain together, or earn 0 with a move that is not 0
+    (exact on 4-connected deterministic grids, whose cycles' means are means of such pairs), or None."""
+    n_actions, n_states = mdp.n_actions, mdp.n_states
+    rows = np.flatnonzero(sure)
+    u, v = rows // n_actions, first[rows].astype(np.int64)
+    key = u * n_states + v
+    order = np.argsort(key, kind="stable")
+    keys, starts = np.unique(key[order], return_index=True)
+    if not keys.size:
+        return None
+    top = np.maximum.reduceat(reward[rows][order], starts)  # best move u -> v
+    back = np.minimum(np.searchsorted(keys, v * n_states + u), keys.size - 1)
+    found = keys[back] == v * n_states + u
+    total = np.where(found, reward[rows] + top[back], -np.inf)
+    bad = (total > 0) | ((total == 0) & (reward[rows] != 0))
+    if not bad.any():
+        return None
+    i = int(np.flatnonzero(bad)[np.argmax(total[bad])])
+    back_rows = rows[(u == v[i]) & (v == u[i])]
+    j = int(back_rows[np.argmax(reward[back_rows])])
+    return [(int(u[i]), int(rows[i] % n_actions)), (j // n_actions, j % n_actions)]
 
 
 def _check_magnitude(mdp: CompactMDP) -> None:
@@ -87,58 +156,6 @@ def _check_magnitude(mdp: CompactMDP) -> None:
             f"{mdp.gamma:g}"
         raise IllPosedError(f"rewards as large as {largest:g} in magnitude can sum past the largest float over the "
                             f"horizon ({steps}); keep every reward below {VALUE_LIMIT / horizon:.3g} in magnitude")
-
-
-def _rows_without(indptr: np.ndarray, succ: np.ndarray, banned: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """``rows`` (bool per row) minus the rows with an outcome in ``banned``."""
-    hit = np.zeros(rows.size, dtype=bool)
-    counts = np.diff(indptr)
-    nonempty = counts > 0
-    hit[nonempty] = np.logical_or.reduceat(banned[succ], indptr[:-1][nonempty])
-    return rows & ~hit
-
-
-def _witness(mdp: CompactMDP, stays: np.ndarray, reward: np.ndarray, first: np.ndarray,
-             sure: np.ndarray) -> tuple[list[int], float] | None:
-    """(states of a cycle, first repeated at the end; its expected reward a round) whose moves earn
-    0 or more and can repeat forever, or None: a closed class of actions earning 0 or more each,
-    else two deterministic moves there and back (``sure``: the rows with one outcome, ``first``,
-    that is not their own state)."""
-    n_actions, n_states = mdp.n_actions, mdp.n_states
-    alive = stays & (reward >= 0)
-    upstream.prune(*incoming(mdp), alive, n_actions, n_states)
-    if alive.any():
-        return _follow(mdp.indptr, mdp.succ, alive, reward, n_actions, int(np.flatnonzero(alive)[0]) // n_actions)
-    rows = np.flatnonzero(sure)
-    u, v = rows // n_actions, first[rows].astype(np.int64)
-    key = u * n_states + v
-    order = np.argsort(key, kind="stable")
-    keys, starts = np.unique(key[order], return_index=True)
-    top = np.maximum.reduceat(reward[rows][order], starts) if starts.size else np.zeros(0)  # best move u -> v
-    back = np.searchsorted(keys, v * n_states + u)
-    found = back < keys.size
-    found[found] = keys[back[found]] == (v * n_states + u)[found]
-    total = np.where(found, reward[rows] + top[np.minimum(back, max(keys.size - 1, 0))], -np.inf)
-    if total.size and total.max() >= 0:
-        i = int(np.argmax(total))
-        return [int(u[i]), int(v[i]), int(u[i])], float(total[i])
-    return None
-
-
-def _follow(indptr: np.ndarray, succ: np.ndarray, alive: np.ndarray, reward: np.ndarray, n_actions: int,
-            start: int) -> tuple[list[int], float]:
-    """From ``start``, take each state's first alive row and its first outcome until a state repeats."""
-    seen: dict[int, int] = {}
-    path: list[int] = []
-    earned: list[float] = []
-    s = start
-    while s not in seen:
-        seen[s] = len(path)
-        path.append(s)
-        row = s * n_actions + int(np.flatnonzero(alive[s * n_actions:(s + 1) * n_actions])[0])
-        earned.append(float(reward[row]))
-        s = int(succ[indptr[row]])
-    return [*path[seen[s]:], s], sum(earned[seen[s]:])
 
 
 __all__ = ["NAMED", "UNDISCOUNTED_HORIZON", "VALUE_LIMIT", "check_well_posed"]

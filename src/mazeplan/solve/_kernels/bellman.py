@@ -173,15 +173,16 @@ def _finish(r, g, acc, own, solved):  # type: ignore[no-untyped-def]
     if not solved:
         return r + g * acc
     denom = 1.0 - g * own
-    if denom <= _SURE_LOOP:
-        return -np.inf
+    if denom <= _SURE_LOOP:  # stays put forever: worth 0 if it earns nothing (a place to rest), else -inf
+        return 0.0 if r == 0.0 else -np.inf
     return (r + g * acc) / denom
 
 
 @njit(cache=True, inline="always")
 def _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, k, solved, greedy):  # type: ignore[no-untyped-def]
     """One backup of action ``a`` (self-loop solved if ``solved``). An action that surely stays put
-    has no finite fixed point: -inf in a greedy backup (never the best), the plain backup in a
+    has no finite fixed point unless it earns 0 (then staying is worth 0): -inf in a greedy backup (never
+    the best), the plain backup in a
     policy's (a sweep of modified PI from start values may meet such a policy; -inf would spread
     and never recover)."""
     row = s * n_actions + a
@@ -257,7 +258,7 @@ def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  
     Every policy row must have exactly one outcome. Each state has one successor, so the
     policy graph is a forest hanging off terminal (or fixed) states plus cycles: values are
     filled back along each path from where it joins known values, and a cycle of length L gets
-    ``sum_i gamma^i r_i / (1 - gamma^L)`` (-inf or +inf at gamma = 1). States not in ``active``
+    ``sum_i gamma^i r_i / (1 - gamma^L)`` (at gamma = 1: 0 if every r_i is 0, else -inf or +inf). States not in ``active``
     keep their value. O(len(active)) per column, on contiguous scratch (the walk jumps around
     the states, and a row of a [S, K] array is K values apart).
     """
@@ -294,10 +295,17 @@ def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  
                 start = pos[s]
                 total = 0.0
                 disc = 1.0
+                idle = True
                 for j in range(start, n):
                     total += disc * gain[path[j]]
                     disc *= g
-                head = (-np.inf if total <= 0.0 else np.inf) if disc >= 1.0 else total / (1.0 - disc)
+                    idle = idle and gain[path[j]] == 0.0
+                if disc < 1.0:
+                    head = total / (1.0 - disc)
+                elif idle:
+                    head = 0.0  # a cycle that earns nothing on any move: staying on it is worth 0
+                else:
+                    head = -np.inf if total <= 0.0 else np.inf
                 v[path[start]] = head
                 nxt = head
                 for j in range(n - 1, start, -1):

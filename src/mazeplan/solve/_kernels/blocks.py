@@ -55,7 +55,8 @@ def tarjan(indptr, succ, prob, reward, gamma, values, policy, k, row_ok, inside,
     ``local`` is [S] int32 (int64 past 2**31 states) scratch filled with -1 (left so); the
     component ids have its dtype. ``matrix`` [dense_max, dense_max],
     ``rhs`` [2, dense_max] and ``profile`` [2, dense_max] int64 are scratch. A block with no way
-    out at gamma = 1 (no outcome leaves it) gets -inf, as does a state that surely stays put.
+    out at gamma = 1 (no outcome leaves it) gets -inf, as does a state that surely stays put, unless
+    it earns nothing: then 0 (staying there forever is worth 0).
     """
     n_states = inside.shape[0]
     ids = local.dtype  # int32 below 2**31 states: a third less memory at 16 M cells
@@ -155,7 +156,9 @@ def _single(indptr, succ, prob, reward, g, values, policy, k, s, n_actions):  # 
             acc += prob[e] * values[t, k]
             leave += prob[e]
     denom = (1.0 - g) + g * leave  # 1 - g p(self) without the cancellation
-    return -np.inf if denom <= _SURE_LOOP else (reward[s, a, k] + g * acc) / denom
+    if denom <= _SURE_LOOP:  # stays put forever: worth 0 if it earns nothing, else -inf
+        return 0.0 if reward[s, a, k] == 0.0 else -np.inf
+    return (reward[s, a, k] + g * acc) / denom
 
 
 @njit(cache=True, nogil=True)
@@ -171,6 +174,7 @@ def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, l
     for i in range(n):
         local[members[lo + i]] = i
     exit_mass = 0.0
+    idle = True  # every reward of the block is 0
     last = profile[0]  # last nonzero column of each row
     lowest = profile[1]  # last nonzero row of each column
     b = rhs[0]
@@ -185,6 +189,7 @@ def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, l
         for j in range(n):
             matrix[i, j] = 0.0
         acc = reward[s, a, k]
+        idle = idle and acc == 0.0
         out = 0.0
         for e in range(indptr[row], indptr[row + 1]):
             t = succ[e]
@@ -203,9 +208,9 @@ def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, l
         exit_mass += out
     for i in range(n):
         local[members[lo + i]] = -1
-    if g >= 1.0 and exit_mass <= _SURE_LOOP:
+    if g >= 1.0 and exit_mass <= _SURE_LOOP:  # closed: worth 0 if it earns nothing, else -inf
         for i in range(n):
-            values[members[lo + i], k] = -np.inf
+            values[members[lo + i], k] = 0.0 if idle else -np.inf
         return
     _skyline_solve(matrix, rhs, n, profile)
     for i in range(n):
