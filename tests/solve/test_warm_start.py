@@ -56,3 +56,28 @@ def test_warm_start_from_the_answer_is_cheap(solver) -> None:  # type: ignore[no
     warm = solver.solve(mdp, initial_policy=cold.policy, initial_values=cold.values)
     np.testing.assert_allclose(warm.values, cold.values, atol=1e-6)
     assert warm.iterations <= cold.iterations
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("solver", SOLVERS, ids=lambda s: s.name)
+def test_start_values_that_are_not_finite_are_refused(solver, bad) -> None:  # type: ignore[no-untyped-def]
+    from mazeplan import MazeplanError, parse_text
+    from mazeplan.solve import solve_batch
+
+    mdp = GridMDP(parse_text("S..\n..G"), gamma=0.9)
+    start = np.zeros(mdp.n_states)
+    start[1] = bad
+    with pytest.raises(MazeplanError, match=rf"^initial_values must be finite numbers: cell \(0, 1\) has {bad}"):
+        solver.solve(mdp, initial_values=start)
+    with pytest.raises(MazeplanError, match=rf"^initial_values\[1\] must be finite numbers: cell \(0, 1\) has {bad}"):
+        solve_batch(mdp, gammas=[0.9, 0.5], solver=solver, initial_values=np.stack([np.zeros(mdp.n_states), start]))
+
+
+def test_a_solution_with_unreachable_cells_is_a_valid_start() -> None:
+    from mazeplan import parse_text
+
+    mdp = GridMDP(parse_text("S.#.\n..#G\n####"), gamma=1.0)  # the left-hand cells cannot reach the goal
+    first = ValueIteration().solve(mdp)
+    assert np.isinf(first.values).any()
+    again = ValueIteration().solve(mdp, initial_values=first.values)
+    np.testing.assert_array_equal(again.values, first.values)

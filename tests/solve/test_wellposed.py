@@ -1,7 +1,9 @@
 """The well-posedness check against an independent one: Floyd-Warshall over the moves' rewards.
 
 At gamma = 1 a deterministic maze is ill posed exactly when some cycle of moves (not through the
-goal) earns 0 or more; Floyd-Warshall with max-plus finds the best closed walk through each cell.
+goal) earns more than 0, or earns 0 with a move that does not (its running total never settles);
+a cycle of moves that each earn 0 is a place to rest, worth 0 (the total-reward criterion).
+Floyd-Warshall with max-plus finds the best walk between any two cells.
 """
 
 from __future__ import annotations
@@ -17,8 +19,9 @@ from mazeplan import Dynamics, GridMDP, Maze, PolicyIteration, RewardPolicy, Tab
 from mazeplan.solve.wellposed import IllPosedError, check_well_posed
 
 
-def best_closed_walk(mdp: GridMDP) -> float:
-    """The largest reward of a closed walk of moves that avoids the goal (Floyd-Warshall, max-plus)."""
+def best_walks(mdp: GridMDP) -> np.ndarray:
+    """The largest reward of a walk of one or more moves from each cell to each, avoiding the goal
+    (Floyd-Warshall, max-plus).  # [S, S]"""
     s = mdp.n_states
     d = np.full((s, s), -np.inf)
     reward, target = mdp.move_rewards(), mdp.moves.target
@@ -31,7 +34,25 @@ def best_closed_walk(mdp: GridMDP) -> float:
                 d[x, y] = max(d[x, y], reward[x, a])
     for k in range(s):
         d = np.maximum(d, d[:, k:k + 1] + d[k:k + 1, :])
-    return float(np.diag(d).max())
+    return d
+
+
+def best_closed_walk(mdp: GridMDP) -> float:
+    """The largest reward of a closed walk of moves that avoids the goal."""
+    return float(np.diag(best_walks(mdp)).max())
+
+
+def ill_posed(mdp: GridMDP) -> bool:
+    """A closed walk earns more than 0, or a move that does not earn 0 closes a walk that earns 0."""
+    d = best_walks(mdp)
+    back = np.maximum(d, np.where(np.eye(d.shape[0], dtype=bool), 0.0, -np.inf))  # or no move at all
+    reward, target = mdp.move_rewards(), mdp.moves.target
+    for x in range(mdp.n_states):
+        for a in range(mdp.n_actions):
+            y = int(target[x, a])
+            if x != mdp.goal_state and y != mdp.goal_state and reward[x, a] != 0 and reward[x, a] + back[y, x] >= 0:
+                return True
+    return float(np.diag(d).max()) > 0
 
 
 @st.composite
@@ -52,7 +73,7 @@ def grid_problems(draw):  # type: ignore[no-untyped-def]
 def test_agrees_with_floyd_warshall_on_deterministic_grids(problem):
     maze, rewards, connectivity = problem
     mdp = GridMDP(maze, rewards, Dynamics.deterministic(connectivity), gamma=1.0)
-    ill = best_closed_walk(mdp) >= 0
+    ill = ill_posed(mdp)
     try:
         check_well_posed(mdp.compact(), mdp.cell_of)
         refused = False
@@ -83,13 +104,14 @@ def test_slippery_closed_class_is_refused_and_a_negative_one_accepted():
 
 
 def test_tabular_states_are_named_by_number():
-    # state 0 can stay (reward 0) or go to the terminal state 1
+    # state 0 can stay (reward R[0, 0]) or go to the terminal state 1
     P = np.array([[[1.0, 0.0], [0.0, 1.0]], [[0.0, 1.0], [0.0, 1.0]]])
-    R = np.array([[0.0, -1.0], [0.0, 0.0]])
+    R = np.array([[0.5, -1.0], [0.0, 0.0]])
     mdp = TabularMDP(P, R, 1.0, terminal=np.array([False, True]))
-    with pytest.raises(IllPosedError, match="stays at state 0"):
+    with pytest.raises(IllPosedError, match="action 0 at state 0, which stays there, earns 0.5"):
         PolicyIteration().solve(mdp)
-    check_well_posed(TabularMDP(P, R - 0.5, 1.0, terminal=np.array([False, True])).compact())
+    check_well_posed(TabularMDP(P, R - 0.5, 1.0, terminal=np.array([False, True])).compact())  # stays for 0
+    check_well_posed(TabularMDP(P, R - 1.0, 1.0, terminal=np.array([False, True])).compact())
 
 
 @pytest.mark.parametrize(("step", "gamma", "message"), [

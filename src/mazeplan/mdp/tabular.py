@@ -149,13 +149,14 @@ class TabularMDP:
 
     @classmethod
     @renamed(discount="gamma")
-    def from_pymdptoolbox(cls, P: Any, R: Any, gamma: float) -> TabularMDP:  # noqa: N803
+    def from_pymdptoolbox(cls, P: Any, R: Any, gamma: float, terminal: Any = None) -> TabularMDP:  # noqa: N803
         """Build from the arrays pymdptoolbox and mdptoolbox-hiive solvers take.
 
         Accepts every layout ``mdptoolbox.util.check`` accepts: ``P`` as a dense [A, S, S]
         array or a sequence (list, tuple, object array) of A dense or sparse S x S matrices;
         ``R`` as [S], [S, A] (dense or sparse) or [A, S, S] (an array or A matrices). A
-        pymdptoolbox MDP has no terminal states. The switch is one line::
+        pymdptoolbox MDP has no terminal states; ``terminal`` [S] bool marks them (the absorbing
+        states of an episodic task, e.g. for gamma = 1), as for the constructor. The switch is one line::
 
             mdptoolbox.mdp.PolicyIteration(P, R, 0.9).run()                   # before
             PolicyIteration().solve(TabularMDP.from_pymdptoolbox(P, R, 0.9))  # after
@@ -179,7 +180,7 @@ class TabularMDP:
             rewards = list(rewards)
         if isinstance(rewards, (list, tuple)) and rewards and all(np.ndim(r) == 0 for r in rewards):
             rewards = np.asarray(rewards, dtype=np.float64)  # a plain list of numbers: [S]
-        return cls(transitions, rewards, gamma)
+        return cls(transitions, rewards, gamma, terminal=terminal)
 
     def to_arrays(self, sparse: bool = False) -> tuple[Any, np.ndarray, float]:
         """``(P, R, gamma)`` in pymdptoolbox's layout, for its solvers or another toolbox.

@@ -85,6 +85,8 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
         prep = prepare(first, chosen.order)
         for j in group[1:]:  # prepare checked the first column's rewards and gamma: the others too
             check_well_posed(base.with_rewards(arrays[j], float(discounts[j])), state_label(mdp))
+        if val is not None:
+            cl.check_values(prep, val[group].T, group, state_label(mdp))
         def run_tile(tile: np.ndarray, prep: Prepared = prep) -> list[Solution]:
             reward = np.stack([arrays[j] for j in tile], axis=2)
             start = pol[tile] if pol is not None else _own_starts(prep, [arrays[j] for j in tile])

@@ -8,6 +8,7 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.solve._engine import columns as cl
+from mazeplan.solve._engine import resting
 from mazeplan.solve._engine.factored import FactoredPolicies
 from mazeplan.solve._engine.prepare import Prepared, warn_not_converged
 from mazeplan.solve._kernels import upstream
@@ -150,7 +151,9 @@ class PolicyIteration(DynamicProgramming):
         factored = None if prep.deterministic else FactoredPolicies(m.indptr, m.succ, m.prob, everything,
                                                                     m.n_actions)
         backups = 0
-        sweeping = not prep.deterministic  # deterministic PI takes one or two improvements anyway
+        # deterministic PI takes one or two improvements anyway; where a policy can rest at 0, a greedy policy of
+        # swept values may tie on resting short of its values, so improve only from exact values
+        sweeping = not prep.deterministic and not resting.may_rest(m, cols.reward[:, :, k], float(cols.gamma[k]))
         try:
             for it in range(1, int(self.max_iter) + 1):
                 cl.evaluate_exact(prep, cols, dirty, only, factored)

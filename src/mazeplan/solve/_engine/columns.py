@@ -8,6 +8,7 @@ gets the same numbers as a solve of that column alone.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
 from typing import TYPE_CHECKING, Any, Protocol
@@ -15,8 +16,8 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.mdp.protocol import MDPLike
-from mazeplan.solve._engine import structured, threads
+from mazeplan.mdp.protocol import MDPLike, state_label
+from mazeplan.solve._engine import resting, structured, threads
 from mazeplan.solve._engine.prepare import Prepared, prepare
 from mazeplan.solve._kernels import bellman
 from mazeplan.solve.solution import Solution
@@ -69,6 +70,24 @@ def make_columns(prep: Prepared, reward: np.ndarray, gamma: np.ndarray, initial_
         if prep.closed.size:
             values[prep.closed] = initial_values[prep.closed]
     return Columns(reward, gamma, values, policy)
+
+
+def check_values(prep: Prepared, values: np.ndarray, points: np.ndarray | None = None,
+                 label: Callable[[int], object] | None = None) -> None:
+    """A clear error unless start ``values`` [S, K] are numbers, finite on the states the solvers update
+    (elsewhere they are not used: a solution's -inf on unreachable states may come back as a warm start).
+    ``points``: each column's design point in a batch, and ``label`` the state's name (a maze's cell), for
+    the message."""
+    used = np.zeros(values.shape[0], dtype=bool)
+    used[prep.active] = True
+    used[prep.closed] = True
+    bad = np.isnan(values) | (used[:, None] & ~np.isfinite(values))
+    if bad.any():
+        s, k = (int(i) for i in np.argwhere(bad)[0])
+        what = "initial_values" if points is None else f"initial_values[{int(points[k])}]"
+        where = f"cell {label(s)}" if label is not None else f"state {s}"
+        raise MazeplanError(f"{what} must be finite numbers: {where} has {values[s, k]} "
+                            f"({int(bad.sum())} such entries)")
 
 
 def proper_start(prep: Prepared, policy: np.ndarray) -> np.ndarray:
@@ -198,7 +217,13 @@ class ColumnSolver(Protocol):
 
 def solutions(prep: Prepared, cols: Columns, iterations: np.ndarray, backups: np.ndarray,
               residuals: list[list[float]], converged: np.ndarray, t0: float, algorithm: str) -> list[Solution]:
-    """One :class:`Solution` per column (``seconds`` is the wall time of the whole run)."""
+    """One :class:`Solution` per column (``seconds`` is the wall time of the whole run). Where a column can
+    rest on zero-reward rows (gamma = 1), its policy is made to attain its values (:mod:`.resting`)."""
+    for k in range(cols.k):
+        if resting.may_rest(prep.mdp, cols.reward[:, :, k], float(cols.gamma[k])):
+            last = residuals[k][-1] if residuals[k] else 0.0
+            resting.settle(prep.mdp, cols.reward[:, :, k], cols.values[:, k], cols.policy[:, k],
+                           2.0 * last if np.isfinite(last) else 0.0)
     seconds = time.perf_counter() - t0
     n = max(prep.active.size + prep.closed.size, 1)
     return [Solution(cols.values[:, k].copy(), prep.finish_policy(cols.policy[:, k]), int(iterations[k]),
@@ -212,9 +237,11 @@ def solve_one(solver: ColumnSolver, mdp: MDPLike, initial_policy: np.ndarray | N
     column, the warm start (start values given: no seed values)."""
     t0 = time.perf_counter()
     prep = prepare(mdp, solver.order)
+    start = as_column(initial_values, prep.mdp.n_states, "initial values", np.float64)
+    if start is not None:
+        check_values(prep, start, label=state_label(mdp))
     cols = make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.gamma]),
-                        as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64),
-                        as_column(initial_values, prep.mdp.n_states, "initial values", np.float64))
+                        as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64), start)
     return solver.run(prep, cols, t0, seed_values=initial_values is None)[0]
 
 

@@ -181,10 +181,9 @@ def _finish(r, g, acc, own, solved):  # type: ignore[no-untyped-def]
 @njit(cache=True, inline="always")
 def _backup(indptr, succ, prob, reward, values, g, s, a, n_actions, k, solved, greedy):  # type: ignore[no-untyped-def]
     """One backup of action ``a`` (self-loop solved if ``solved``). An action that surely stays put
-    has no finite fixed point unless it earns 0 (then staying is worth 0): -inf in a greedy backup (never
-    the best), the plain backup in a
-    policy's (a sweep of modified PI from start values may meet such a policy; -inf would spread
-    and never recover)."""
+    has no finite fixed point unless it earns 0 (then staying is worth 0): -inf in a greedy backup
+    (never the best), the plain backup in a policy's (a sweep of modified PI from start values may
+    meet such a policy; -inf would spread and never recover)."""
     row = s * n_actions + a
     acc = 0.0
     own = 0.0
@@ -258,8 +257,8 @@ def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  
     Every policy row must have exactly one outcome. Each state has one successor, so the
     policy graph is a forest hanging off terminal (or fixed) states plus cycles: values are
     filled back along each path from where it joins known values, and a cycle of length L gets
-    ``sum_i gamma^i r_i / (1 - gamma^L)`` (at gamma = 1: 0 if every r_i is 0, else -inf or +inf). States not in ``active``
-    keep their value. O(len(active)) per column, on contiguous scratch (the walk jumps around
+    ``sum_i gamma^i r_i / (1 - gamma^L)`` (at gamma = 1: 0 if every r_i is 0, else -inf or +inf).
+    States not in ``active`` keep their value. O(len(active)) per column, on contiguous scratch (the walk jumps around
     the states, and a row of a [S, K] array is K values apart).
     """
     n_actions = reward.shape[1]
