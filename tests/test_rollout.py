@@ -134,3 +134,71 @@ def test_propagation_kernel_matches_its_numpy_twin(seed):
         got, want = propagate(*args, horizon, gamma), _propagate_reference(*args, horizon, gamma)
         np.testing.assert_allclose(got[:3], want[:3], rtol=1e-10, atol=1e-12)
         np.testing.assert_allclose(got[3], want[3], rtol=1e-10, atol=1e-12)
+
+
+SLIPS_ON = "#####\n#S..#\n#.#.#\n#.ooG\n#####"  # issue 20: sure slips on oil; the intended moves loop
+
+
+def _chain(mdp: GridMDP, policy: np.ndarray) -> np.ndarray:
+    """The policy's transition matrix [S, S], written out here from the MDP's outcome table (goal and
+    states without an action absorb)."""
+    p = np.zeros((mdp.n_states, mdp.n_states))
+    for s in range(mdp.n_states):
+        if s == mdp.goal_state or policy[s] < 0:
+            p[s, s] = 1.0
+            continue
+        for b in range(mdp.n_actions):
+            p[s, mdp.moves.target[s, b]] += mdp.outcome_probs[s, policy[s], b]
+    return p
+
+
+@pytest.mark.parametrize(("text", "slip", "cut"), [(SLIPS_ON, {"oil": 1.0}, None), (SLIPS_ON, {"oil": 0.7}, None),
+                                                  ("S...\n....\n...G", {"free": 0.4}, (1, 1))])
+def test_arrival_and_the_most_likely_trajectory_against_numpy(text, slip, cut):
+    from mazeplan.rollout import arrival, likely_path, traced_path
+
+    mdp = GridMDP(parse_text(text), dynamics=Dynamics(slip=slip), gamma=1.0)
+    policy = PolicyIteration.fast().solve(mdp).policy
+    if cut is not None:
+        policy[mdp.state_of(cut)] = -1  # a cell where the robot stops: some trajectories never arrive
+    p, goal, s0 = _chain(mdp, policy), mdp.goal_state, mdp.start_state
+    # absorption by the fundamental matrix: iterate the distribution until nothing moves
+    dist = np.zeros(mdp.n_states)
+    dist[s0] = 1.0
+    moves = 0.0
+    for _ in range(20_000):
+        moving = dist.copy()
+        moving[goal] = 0.0
+        if cut is not None:
+            moving[mdp.state_of(cut)] = 0.0
+        moves += moving.sum()
+        dist = dist @ p
+    got = arrival(mdp, policy)
+    assert got.success_probability == pytest.approx(dist[goal], abs=1e-9)
+    if cut is None:
+        assert got.sure and got.expected_steps == pytest.approx(moves, rel=1e-9)
+    else:
+        assert 0 < got.success_probability < 1 and not got.sure and math.isinf(got.expected_steps)
+    # the most likely trajectory: max-product path by Bellman-Ford on log probabilities
+    logp = np.where(p > 0, np.log(np.where(p > 0, p, 1.0)), -np.inf)
+    np.fill_diagonal(logp, -np.inf)
+    best = np.full(mdp.n_states, -np.inf)
+    best[goal] = 0.0
+    for _ in range(mdp.n_states):
+        best = np.maximum(best, (logp + best[None, :]).max(axis=1))
+        best[goal] = 0.0
+    path = likely_path(mdp, policy)
+    states = [mdp.state_of(c) for c in path.cells]
+    assert states[0] == s0 and states[-1] == goal and path.reached
+    assert sum(logp[x, y] for x, y in zip(states, states[1:])) == pytest.approx(best[s0], abs=1e-9)
+    if slip == {"oil": 1.0}:
+        assert not greedy_path(mdp, policy).reached and traced_path(mdp, policy) == path
+
+
+def test_tune_reports_the_path_the_dynamics_make():
+    from mazeplan.tune.scenario import Design, Scenario
+
+    maze = parse_text(SLIPS_ON)
+    scenario = Scenario(maze, true_dynamics=Dynamics(slip={"oil": 1.0}))
+    outcome = scenario.evaluate(Design(RewardPolicy(), 1.0, Dynamics(slip={"oil": 1.0})))
+    assert outcome.reached and outcome.path_steps == 5

@@ -11,13 +11,15 @@ from mazeplan.limits import check_memory
 from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
-from mazeplan.rollout import GridPath, greedy_path, path_reward
+from mazeplan.rollout import Arrival, GridPath, arrival, path_reward, traced_path
 from mazeplan.solve import PolicyIteration, Solution, Solver
 
 
 @dataclass(frozen=True, eq=False)
 class Plan(NotebookPNG):
-    """A solved maze: the MDP, the solver's result and the greedy path from the start."""
+    """A solved maze: the MDP, the solver's result and the path from the start
+    (:func:`~mazeplan.rollout.traced_path`: the intended moves, or the most likely trajectory where
+    slips carry the policy to the goal and its intended moves do not)."""
 
     mdp: GridMDP
     solution: Solution
@@ -28,6 +30,11 @@ class Plan(NotebookPNG):
     def value_at_start(self) -> float:
         """Value of the start state."""
         return float(self.solution.values[self.mdp.start_state])
+
+    @property
+    def arrival(self) -> Arrival:
+        """Success probability and expected moves of the policy from the start, exactly (the planner's own model)."""
+        return arrival(self.mdp, self.solution.policy)
 
     def accumulated_reward(self, rewards: RewardPolicy | None = None, discounted: bool = False) -> float:
         """Reward along the path under ``rewards`` (default: the planner's own)."""
@@ -56,4 +63,4 @@ def plan(maze: Maze, rewards: RewardPolicy | None = None, dynamics: Dynamics | N
     solution = chosen.solve(mdp)
     if solution.unreachable[mdp.start_state]:
         raise MazeplanError(f"maze {maze.name!r}: the goal {maze.goal} cannot be reached from the start {maze.start}")
-    return Plan(mdp, solution, greedy_path(mdp, solution.policy), chosen)
+    return Plan(mdp, solution, traced_path(mdp, solution.policy), chosen)

@@ -75,6 +75,11 @@ def greedy_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None, max
             reason = "loop"
             break
         seen.add(s)
+    return _traced(mdp, states, actions, reason)
+
+
+def _traced(mdp: GridMDP, states: list[int], moves: list[int], reason: str) -> GridPath:
+    """The :class:`GridPath` of ``states`` reached by ``moves``."""
     cells = [mdp.cell_of(x) for x in states]
     lengths = mdp.dynamics.lengths
     hits: dict[str, int] = {}
@@ -82,7 +87,122 @@ def greedy_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None, max
         name = mdp.maze.terrain_name(cell)
         if name != "free":
             hits[name] = hits.get(name, 0) + 1
-    return GridPath(cells, actions, reason == "goal", reason, float(sum(lengths[a] for a in actions)), hits)
+    return GridPath(cells, moves, reason == "goal", reason, float(sum(lengths[a] for a in moves)), hits)
+
+
+def likely_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None) -> GridPath | None:
+    """The most likely trajectory of ``policy`` from ``start`` to the goal under the MDP's own dynamics
+    (slips included; ``actions`` are the moves made), or None when the goal cannot be reached.
+
+    A policy may aim into a wall so that a sure slip carries it on: its intended moves loop while every
+    trajectory arrives. Found by Dijkstra on ``-log p`` of the policy's chain (a tiny cost per move
+    breaks ties toward fewer moves).
+
+    Example:
+        >>> from mazeplan import Dynamics, GridMDP, PolicyIteration, parse_text
+        >>> mdp = GridMDP(parse_text("S..G"), dynamics=Dynamics(slip={"free": 0.2}), gamma=0.9)
+        >>> likely_path(mdp, PolicyIteration().solve(mdp).policy).cells
+        [(0, 0), (0, 1), (0, 2), (0, 3)]
+    """
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import dijkstra
+
+    target, weights, _, _ = policy_chain(mdp, policy)
+    n = mdp.n_states
+    rows = np.repeat(np.arange(n), target.shape[1])
+    moving = (weights.ravel() > 0) & (target.ravel() != rows)
+    chain = sp.csr_matrix((weights.ravel()[moving], (rows[moving], target.ravel()[moving])), shape=(n, n))
+    chain.sum_duplicates()
+    chain.data = -np.log(np.minimum(chain.data, 1.0)) + 1e-12
+    s0, goal = mdp.state_of(start or mdp.maze.start), mdp.goal_state
+    _, came = dijkstra(chain, indices=s0, return_predecessors=True)
+    if goal != s0 and came[goal] < 0:
+        return None
+    states = [goal]
+    while states[-1] != s0:
+        states.append(int(came[states[-1]]))
+    states.reverse()
+    moves = [int(np.argmax(np.where(target[x] == y, weights[x], -1.0))) for x, y in zip(states, states[1:])]
+    return _traced(mdp, states, moves, "goal")
+
+
+def traced_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None) -> GridPath:
+    """The path to show for ``policy``: the intended moves (:func:`greedy_path`) when they reach the goal,
+    else the most likely trajectory (:func:`likely_path`) when one does, else the intended moves and where
+    they stop.
+
+    Example:
+        >>> from mazeplan import Dynamics, GridMDP, PolicyIteration, parse_text
+        >>> mdp = GridMDP(parse_text("#####\\n#S..#\\n#.#.#\\n#.ooG\\n#####"), dynamics=Dynamics(slip={"oil": 1.0}),
+        ...               gamma=1.0)
+        >>> policy = PolicyIteration().solve(mdp).policy
+        >>> greedy_path(mdp, policy).reason, traced_path(mdp, policy).reached
+        ('loop', True)
+    """
+    intended = greedy_path(mdp, policy, start)
+    if intended.reached:
+        return intended
+    return likely_path(mdp, policy, start) or intended
+
+
+@dataclass(frozen=True)
+class Arrival:
+    """Whether a policy arrives, from the exact evaluation of its Markov chain (no horizon).
+
+    Attributes:
+        success_probability: Probability of ever reaching the goal.
+        expected_steps: Expected moves to the goal when it arrives surely (probability 1 within
+            :data:`SURE`), else inf.
+    """
+
+    success_probability: float
+    expected_steps: float
+
+    @property
+    def sure(self) -> bool:
+        """The policy reaches the goal with probability 1 (within :data:`SURE`)."""
+        return self.success_probability >= 1.0 - SURE
+
+
+#: Tolerance on a success probability of 1.
+SURE = 1e-9
+
+
+def arrival(world: GridMDP, policy: np.ndarray, start: Cell | None = None) -> Arrival:
+    """Success probability and expected moves of ``policy`` from ``start`` in ``world``: the absorbing
+    chain's linear systems on the states that may reach the goal, solved exactly (scipy's sparse LU).
+
+    Example:
+        >>> from mazeplan import Dynamics, GridMDP, PolicyIteration, parse_text
+        >>> mdp = GridMDP(parse_text("#####\\n#S..#\\n#.#.#\\n#.ooG\\n#####"), dynamics=Dynamics(slip={"oil": 1.0}),
+        ...               gamma=1.0)
+        >>> arrival(mdp, PolicyIteration().solve(mdp).policy).sure
+        True
+    """
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import breadth_first_order
+    from scipy.sparse.linalg import spsolve
+
+    target, weights, _, _ = policy_chain(world, policy)
+    n, goal = world.n_states, world.goal_state
+    s0 = world.state_of(start or world.maze.start)
+    if s0 == goal:
+        return Arrival(1.0, 0.0)
+    rows = np.repeat(np.arange(n), target.shape[1])
+    chain = sp.csr_matrix((weights.ravel(), (rows, target.ravel())), shape=(n, n))
+    chain.sum_duplicates()
+    chain.eliminate_zeros()  # a stored zero would count as an edge below
+    may = np.zeros(n, dtype=bool)
+    may[breadth_first_order(chain.T.tocsr(), goal, directed=True, return_predecessors=False)] = True
+    if not may[s0]:
+        return Arrival(0.0, float("inf"))
+    inner = np.flatnonzero(may & (np.arange(n) != goal))
+    system = (sp.identity(inner.size, format="csc") - chain[inner][:, inner]).tocsc()
+    into_goal = np.asarray(chain[inner][:, [goal]].todense()).ravel()
+    at = int(np.searchsorted(inner, s0))
+    p = float(np.clip(np.atleast_1d(spsolve(system, into_goal))[at], 0.0, 1.0))
+    steps = float(np.atleast_1d(spsolve(system, np.ones(inner.size)))[at]) if p >= 1.0 - SURE else float("inf")
+    return Arrival(p, steps)
 
 
 def path_reward(mdp: GridMDP, path: GridPath, rewards: RewardPolicy | None = None,

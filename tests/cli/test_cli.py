@@ -243,3 +243,19 @@ def test_generate_writes_into_a_pipe_without_replacing_it(capsys, tmp_path):
     assert code == 0, err
     assert received and received[0].decode().splitlines()[1].startswith("#S")
     assert stat.S_ISFIFO(fifo.stat().st_mode) and sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]
+
+
+def test_a_policy_that_slips_to_the_goal_is_reported_as_arriving(capsys, tmp_path):
+    """Issue 20: with sure slips on oil the policy aims at walls and slips on; its intended moves loop,
+    yet it always arrives (the start's value is 175 = 200 minus the expected moves and penalties)."""
+    maze = tmp_path / "oil.txt"
+    maze.write_text("#####\n#S..#\n#.#.#\n#.ooG\n#####\n")
+    code, out, err = call(capsys, "solve", maze, "--slip", "oil=1", "--gamma", "1", "--json")
+    report = json.loads(out)
+    assert code == 0 and err == ""
+    assert report["value_at_start"] == pytest.approx(175.0)
+    assert report["reached_goal"] and report["path_kind"] == "most_likely" and report["path"][-1] == [3, 4]
+    assert report["success_probability"] == pytest.approx(1.0) and report["expected_steps"] == pytest.approx(10.0)
+    code, out, _ = call(capsys, "solve", maze, "--slip", "oil=1", "--gamma", "1")
+    assert code == 0 and "the policy arrives with probability 1, in 10 moves on average" in out
+    assert "most likely trajectory" in out

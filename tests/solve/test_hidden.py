@@ -125,3 +125,22 @@ def test_saved_plan_figure_hatches_the_hidden_cells(tmp_path, monkeypatch) -> No
     assert hidden_goal_grid(p).any()
     assert output.save_plan_figure(p, tmp_path / "plan.png").stat().st_size > 0
     assert "goal hidden by discount" in drawn[0]
+
+
+def test_the_suggested_discount_is_above_the_current_one() -> None:
+    """Issue 20: a -1000 bump in the only lane at gamma 0.95: circling costs about 20, the bump 1000; the
+    goal is 4 moves away, whose horizon alone would say gamma 0.9, which hides it even more."""
+    mdp = GridMDP(parse_text("S.b.G"), RewardPolicy(penalty={"speed_bump": -1000.0}), Dynamics.deterministic(), 0.95)
+    hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))
+    assert hidden.count > 0 and hidden.reward_loop is None
+    assert hidden.suggested_gamma is not None and hidden.suggested_gamma > 0.95
+    assert f"try --gamma {hidden.suggested_gamma:g}" in hidden.summary()
+
+
+def test_a_reward_loop_is_named_as_the_cause_not_the_discount() -> None:
+    """Entering oil pays 50: the policy goes back and forth across it at any discount."""
+    mdp = GridMDP(parse_text("S.o......G"), RewardPolicy(penalty={"oil": 50.0}), Dynamics.deterministic(), 0.95)
+    hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))
+    assert hidden.count > 0 and hidden.suggested_gamma is None
+    assert hidden.reward_loop == "the moves (0, 1) -> (0, 2) -> (0, 1) earn 48 a round"  # 50 - 1, then -1
+    assert "discounting" not in hidden.summary() and "--gamma" not in hidden.summary()

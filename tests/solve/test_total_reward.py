@@ -165,3 +165,27 @@ def test_a_maze_cycle_is_named_by_cells():
                   gamma=1.0)
     with pytest.raises(IllPosedError, match=r"the moves \(0, 1\) -> \(0, 2\) -> \(0, 1\) earn 0.5 a round"):
         PolicyIteration().solve(mdp)
+
+
+@pytest.mark.parametrize("method", ["exact", "iterative"])
+def test_policy_evaluation_settles_a_zero_reward_closed_class(method):
+    """States 0, 1, 2 wander among themselves for 0 (action 0) or end at 3 for +1 (action 1). A policy
+    that wanders in a closed class earns 0 there (its linear system is singular); the rest is the
+    transient system, solved here with scipy's dense solver."""
+    from scipy.linalg import solve
+
+    from mazeplan import evaluate_policy
+
+    P = np.zeros((2, 4, 4))
+    P[0, 0, [1, 2]] = P[0, 1, [0, 2]] = P[0, 2, [0, 1]] = 0.5
+    P[1, :3, 3] = P[:, 3, 3] = 1.0
+    R = np.zeros((4, 2))
+    R[:3, 1] = 1.0
+    mdp = TabularMDP(P, R, 1.0, terminal=np.array([False, False, False, True]))
+    np.testing.assert_array_equal(evaluate_policy(mdp, np.zeros(4, dtype=int), method=method), 0.0)
+    policy = np.array([0, 0, 1, 0])
+    transient = P[policy, np.arange(4)][:3, :3]
+    reference = solve(np.eye(3) - transient, R[np.arange(3), policy[:3]])
+    np.testing.assert_allclose(evaluate_policy(mdp, policy, method=method)[:3], reference, atol=1e-6)
+    sol = PolicyIteration(evaluation="exact").solve(mdp, initial_policy=np.zeros(4, dtype=int))
+    np.testing.assert_allclose(sol.values, [1.0, 1.0, 1.0, 0.0], atol=1e-12)

@@ -94,11 +94,13 @@ STOPS = {"loop": "it comes back to a cell it visited (a loop)", "dead_end": "it 
 
 
 def solve(args: argparse.Namespace) -> int:
-    """Solve, print the summary or JSON, draw the plot; exit code 1 if the path does not reach the goal."""
+    """Solve, print the summary or JSON, draw the plot; exit code 1 unless the intended moves reach the goal or
+    the policy arrives surely (slips carrying it, the path shown is then its most likely trajectory)."""
     import numpy as np
 
     from mazeplan.files import check_writable
     from mazeplan.planning import plan
+    from mazeplan.rollout import greedy_path
     from mazeplan.solve.hidden import hidden_goal
 
     check_gamma(args.gamma)
@@ -109,7 +111,8 @@ def solve(args: argparse.Namespace) -> int:
     connectivity, why = connectivity_of(args)
     with elapsed(f"solving {maze.shape[0]} x {maze.shape[1]}", enabled=not args.json):
         result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
-    sol, path = result.solution, result.path
+    sol, path, arrives = result.solution, result.path, result.arrival
+    likely = path.reached and not greedy_path(result.mdp, sol.policy).reached  # slips carry it, intended moves do not
     report = {
         "maze": args.maze,
         "algorithm": args.algorithm,
@@ -124,6 +127,9 @@ def solve(args: argparse.Namespace) -> int:
         "goal": list(maze.goal),
         "value_at_start": result.value_at_start,
         "reached_goal": path.reached,
+        "success_probability": arrives.success_probability,
+        "expected_steps": arrives.expected_steps if math.isfinite(arrives.expected_steps) else None,
+        "path_kind": "most_likely" if likely else "intended",
         "path": [list(c) for c in path.cells],
         "path_steps": path.steps,
         "path_length": path.length,
@@ -133,6 +139,7 @@ def solve(args: argparse.Namespace) -> int:
     }
     hidden = hidden_goal(result.mdp, sol)
     report["hidden_goal"] = {"cells": hidden.count, "suggested_gamma": hidden.suggested_gamma,
+                             "reward_loop": hidden.reward_loop,
                              **({"min_moves": int(hidden.steps.min()), "median_moves": float(np.median(hidden.steps)),
                                  "max_moves": int(hidden.steps.max())} if hidden.count else {})}
     if args.plot:
@@ -149,8 +156,11 @@ def solve(args: argparse.Namespace) -> int:
         print(f"{describe(args)}, gamma {args.gamma:g}: {'converged' if sol.converged else 'NOT converged'} after "
               f"{sol.iterations} iterations, {sol.sweeps} sweeps, {sol.seconds:.3f} s")
         print(f"value at start {number(result.value_at_start)}")
-        print(f"path: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}, "
-              f"{path.steps} steps, length {number(path.length)}, terrain entered: {hits}")
+        kind = " (the most likely trajectory: the intended moves alone do not reach the goal)" if likely else ""
+        print(f"path{kind}: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}"
+              f", {path.steps} steps, length {number(path.length)}, terrain entered: {hits}")
+        print(f"the policy arrives with probability {arrives.success_probability:.6g}"
+              + (f", in {number(arrives.expected_steps)} moves on average" if arrives.sure else ""))
         print(f"accumulated reward {number(report['accumulated_reward'])} "
               f"(discounted {number(report['discounted_reward'])})")
         if hidden.count:
@@ -158,12 +168,15 @@ def solve(args: argparse.Namespace) -> int:
         for out in (args.plot, args.path_out):
             if out:
                 print(f"wrote {out}")
-    if not path.reached:
+    if not (path.reached and (arrives.sure or not likely)):
         import sys
 
-        last = path.cells[-1]
-        print(f"mazeplan: the greedy path from the start does not reach the goal: after {path.steps} steps at "
-              f"{last} {STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
+        if path.reached:
+            print(f"mazeplan: the policy reaches the goal only with probability {arrives.success_probability:.6g} "
+                  "and its intended moves do not; exit code 1", file=sys.stderr)
+        else:
+            print(f"mazeplan: the greedy path from the start does not reach the goal: after {path.steps} steps at "
+                  f"{path.cells[-1]} {STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
         return 1
     return 0
 

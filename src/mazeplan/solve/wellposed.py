@@ -5,19 +5,19 @@ Two checks, both O(nnz) (no S x S matrix):
 - **Overflow** (any gamma): every reward must be finite, and the largest magnitude times the
   horizon (1 / (1 - gamma) steps, or 2**53 at gamma = 1, the most steps a float counts exactly)
   must stay below :data:`VALUE_LIMIT`; else sums of rewards could overflow.
-- **Gamma = 1**: the problem must be a stochastic shortest path problem: no policy may stay away
-  from the terminal states forever without losing reward every round. A policy that stays away
-  forever has a closed class (a set of states whose chosen actions only lead within it); if the
-  class earns 0 or more per round on average, the values are +inf, or the optimum is a policy that
-  never arrives. Certificate: every action that surely stays put loses reward, and for every other
-  action that may stay away (no terminal outcome), its reward plus the best such reward of each
-  state it may lead to is negative; then every closed class loses on average (a class of one state
-  uses an action that stays put; a larger one none, and its mean reward is a mean over its
-  transitions of that pair's half-sum). When the certificate fails, a witness is sought: a closed
-  class of actions earning 0 or more each (exact when no reward is positive), or two deterministic
-  moves there and back earning 0 or more together (exact on 4-connected deterministic grids, whose
-  cycles' means are means of such pairs). When neither is found the problem is refused too, as
-  unproven.
+- **Gamma = 1**: the total reward must be defined (Puterman ch. 7; Bertsekas' stochastic shortest
+  paths). A policy can repeat forever only the moves of an end component (a set of states and moves
+  that a policy can stay in, visiting them all); moves in none are taken finitely often. So the
+  values are finite and defined when no repeatable cycle earns more than 0, and a cycle earning 0
+  does so on every move: a zero-reward end component is a place to rest, worth 0 (the gambler's
+  stake of 0, FrozenLake's holes when they are not marked terminal), and positive models (gains
+  taken finitely often), negative models and stochastic shortest paths pass. Refused: a repeatable
+  cycle whose moves each earn 0 or more and one more than 0 (the values are infinite), two sure moves
+  there and back that gain together, or earn 0 with rewards of both signs (the total never settles);
+  and, when a certificate fails, what mazeplan cannot show bounded. Certificate: in every end
+  component with a gain and a loss, each move's reward plus the best reward of the state it leads
+  to is negative, or both are 0 (a closed class's mean reward is a mean of such half-sums; exact on
+  4-connected deterministic grids).
 
 The error names the cells (or states) of the cycle in one line.
 """

@@ -31,8 +31,9 @@ class Outcome:
         expected_true_return: Expected reference reward accumulated within the horizon (undiscounted).
         expected_steps: Expected moves until the goal or the horizon.
         terrain_hits: Expected cells entered, by terrain name (free not counted).
-        path_steps: Moves of the planner's greedy path (its own, intended moves).
-        reached: Whether that greedy path reaches the goal.
+        path_steps: Moves of the planner's path in its own model (:func:`~mazeplan.rollout.traced_path`: the
+            intended moves, or the most likely trajectory where only slips carry the policy to the goal).
+        reached: Whether that path reaches the goal.
         iterations: Policy-iteration improvement steps of the planner.
         sweeps: Bellman sweeps (or exact evaluations) of the planner.
         seconds: Planning wall time (a batched solve's time shared equally by its points).

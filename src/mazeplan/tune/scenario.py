@@ -39,7 +39,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
-from mazeplan.rollout import greedy_path, policy_outcome
+from mazeplan.rollout import policy_outcome, traced_path
 from mazeplan.solve import ConvergenceWarning, PolicyIteration, goal_directed_policy
 from mazeplan.solve.batch import solve_batch
 from mazeplan.solve.solution import Solution
@@ -183,7 +183,7 @@ class Scenario:
         share = (time.perf_counter() - t0) / len(designs)
         out = []
         for solution, mdp in planned:
-            path = greedy_path(mdp, solution.policy)
+            path = traced_path(mdp, solution.policy)
             sp, ret, steps, hits = self.judge(solution.policy)
             seconds = solution.seconds if self.planner == "paper" else share
             out.append(Outcome(sp, ret, steps, dict(hits), path.steps, path.reached, int(solution.iterations),

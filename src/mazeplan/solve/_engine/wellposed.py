@@ -45,34 +45,65 @@ def check_well_posed(mdp: CompactMDP, label: Callable[[int], object] | None = No
     if mdp.gamma < 1.0:
         return
     reward = mdp.reward.reshape(-1)
-    stays = staying_rows(mdp)
-    if not (stays & (reward > 0)).any():
-        return  # no gain can repeat: every cycle earns 0 on each move or loses
-    inc = incoming(mdp)
-    cyclic, _ = end_component_rows(mdp, stays, inc)
-    if not (cyclic & (reward > 0)).any():
-        return  # what gains can be taken only finitely often
-    gaining, _ = end_component_rows(mdp, cyclic & (reward >= 0), inc)
-    hit = np.flatnonzero(gaining & (reward > 0))
-    if hit.size:
-        cycle = cycle_through(mdp, gaining, int(hit[0]))
-        _refuse(mdp, label, cycle, "and can repeat forever, so the values are infinite")
+    cyclic = _cyclic_gains(mdp)
+    if cyclic is None:
+        return
+    gain = gaining_cycle(mdp, label, cyclic)
+    if gain is not None:
+        raise IllPosedError(f"with gamma = 1, {gain} and can repeat forever, so the values are infinite; "
+                            "make every move's reward negative or use gamma < 1")
     found = _unproven(mdp, cyclic, reward)
     if found is None:
         return
     e, pair, x, y = found
-    if pair is not None:
-        _refuse(mdp, label, pair, "with rewards of both signs and can repeat forever, so the total is undefined"
-                if sum(float(reward[s * mdp.n_actions + a]) for s, a in pair) <= 0 else
-                "and can repeat forever, so the values are infinite")
+    if pair is not None:  # it earns 0 a round (a pair that gains is a gaining cycle, refused above)
+        _refuse(mdp, label, pair, "with rewards of both signs and can repeat forever, so the total is undefined")
     name = label or (lambda s: f"state {s}")
     raise IllPosedError(f"with gamma = 1, the moves from {name(x)} to {name(y)} and on earn {e / 2:g} or more "
                         "per move on average and mazeplan cannot show that no policy repeats them forever; "
                         "make every move's reward negative or use gamma < 1")
 
 
+def _cyclic_gains(mdp: CompactMDP) -> np.ndarray | None:
+    """The rows of end components [S * A] (rows a policy can repeat forever), or None when none of them
+    gains (at gamma = 1: no gain can repeat)."""
+    reward = mdp.reward.reshape(-1)
+    stays = staying_rows(mdp)
+    if not (stays & (reward > 0)).any():
+        return None  # every cycle earns 0 on each move or loses
+    cyclic, _ = end_component_rows(mdp, stays, incoming(mdp))
+    return cyclic if (cyclic & (reward > 0)).any() else None  # else gains are taken only finitely often
+
+
+def gaining_cycle(mdp: CompactMDP, label: Callable[[int], object] | None = None,
+                  cyclic: np.ndarray | None = None) -> str | None:
+    """A cycle of moves that a policy can repeat forever and that gains (its moves each earn 0 or more, or
+    two sure moves there and back), in words ("the moves (0, 1) -> (0, 2) -> (0, 1) earn 0.5 a round"),
+    or None; the rewards are taken
+    as undiscounted whatever ``mdp.gamma`` is. ``cyclic``: the end components' rows, if known."""
+    reward = mdp.reward.reshape(-1)
+    rows = _cyclic_gains(mdp) if cyclic is None else cyclic
+    if rows is None:
+        return None
+    gaining, _ = end_component_rows(mdp, rows & (reward >= 0), incoming(mdp))
+    hit = np.flatnonzero(gaining & (reward > 0))
+    if hit.size:
+        return _describe(mdp, label, cycle_through(mdp, gaining, int(hit[0])))
+    found = _unproven(mdp, rows, reward)
+    pair = None if found is None else found[1]
+    if pair is not None and sum(float(reward[s * mdp.n_actions + a]) for s, a in pair) > 0:
+        return _describe(mdp, label, pair)  # two sure moves there and back that gain together
+    return None
+
+
 def _refuse(mdp: CompactMDP, label: Callable[[int], object] | None, cycle: list[tuple[int, int]], why: str) -> NoReturn:
     """Raise the error that names ``cycle`` [(state, action)] and what it earns a round."""
+    raise IllPosedError(f"with gamma = 1, {_describe(mdp, label, cycle)} {why}; "
+                        "make every move's reward negative or use gamma < 1")
+
+
+def _describe(mdp: CompactMDP, label: Callable[[int], object] | None, cycle: list[tuple[int, int]]) -> str:
+    """``cycle`` [(state, action)] and what it earns a round, in the MDP's own terms."""
     n_actions = mdp.n_actions
     earned = sum(float(mdp.reward.reshape(-1)[s * n_actions + a]) for s, a in cycle)
     row = cycle[0][0] * n_actions + cycle[0][1]
@@ -90,7 +121,7 @@ def _refuse(mdp: CompactMDP, label: Callable[[int], object] | None, cycle: list[
         steps = [f"state {s} (action {a})" for s, a in cycle[:NAMED]] + [f"state {cycle[0][0]}"]
         more = f" ... ({len(cycle)} actions)" if len(cycle) > NAMED else ""
         what = f"the actions {' -> '.join(steps)}{more} earn {earned:g} a round"
-    raise IllPosedError(f"with gamma = 1, {what} {why}; make every move's reward negative or use gamma < 1")
+    return what
 
 
 def _unproven(mdp: CompactMDP, cyclic: np.ndarray, reward: np.ndarray,
@@ -158,4 +189,4 @@ def _check_magnitude(mdp: CompactMDP) -> None:
                             f"horizon ({steps}); keep every reward below {VALUE_LIMIT / horizon:.3g} in magnitude")
 
 
-__all__ = ["NAMED", "UNDISCOUNTED_HORIZON", "VALUE_LIMIT", "check_well_posed"]
+__all__ = ["NAMED", "UNDISCOUNTED_HORIZON", "VALUE_LIMIT", "check_well_posed", "gaining_cycle"]
