@@ -24,8 +24,12 @@ MARGIN = 1e-9
 
 
 def may_rest(mdp: CompactMDP, reward: np.ndarray, gamma: float) -> bool:
-    """Whether a policy can stay forever on zero-reward rows (gamma = 1, ``reward`` [S, A])."""
-    return gamma >= 1.0 and bool((staying_rows(mdp) & (reward.reshape(-1) == 0)).any())
+    """Whether a policy can stay forever on zero-reward rows (gamma = 1, ``reward`` [S, A]). O(S A) where no
+    move of a non-terminal state earns exactly 0 (the usual maze, with a cost per step), else O(nnz)."""
+    if gamma < 1.0:
+        return False
+    zero = (reward.reshape(-1) == 0) & np.repeat(~mdp.terminal, mdp.n_actions)
+    return bool(zero.any() and (staying_rows(mdp) & zero).any())
 
 
 def settle(mdp: CompactMDP, reward: np.ndarray, values: np.ndarray, policy: np.ndarray, slack: float) -> None:
