@@ -189,3 +189,13 @@ def test_policy_evaluation_settles_a_zero_reward_closed_class(method):
     np.testing.assert_allclose(evaluate_policy(mdp, policy, method=method)[:3], reference, atol=1e-6)
     sol = PolicyIteration(evaluation="exact").solve(mdp, initial_policy=np.zeros(4, dtype=int))
     np.testing.assert_allclose(sol.values, [1.0, 1.0, 1.0, 0.0], atol=1e-12)
+
+
+@pytest.mark.parametrize("solver", SOLVERS, ids=IDS)
+def test_the_start_value_guard_accepts_the_textbook_answers(solver):
+    """The guard on start values, run on the textbook cases: their own answers are a valid warm start."""
+    for P, R, _ in (gambler_arrays(), frozen_lake_arrays("4x4")):
+        mdp = TabularMDP(P, R, 1.0)
+        reference = plain_value_iteration(P, R)
+        sol = solver.solve(mdp, initial_values=reference)
+        np.testing.assert_allclose(sol.values, reference, atol=1e-4 if solver.name == "pi-iterative" else 1e-9)
