@@ -26,21 +26,19 @@ class Reach:
     """Result of the reachability analysis.
 
     Attributes:
-        proper: States that reach a terminal state with probability 1 under some policy.  # [S] bool
+        proper: States that reach, with probability 1 under some policy, a terminal state or (gamma = 1) a
+            zero-reward end component, where ``policy`` stays.  # [S] bool
         distance: Shortest expected-cost distance to a terminal state along possible moves (inf if none).  # [S]
         policy: Goal-directed proper policy on ``proper`` states, -1 on terminal states and
             0 elsewhere.  # [S] int64
         reaches: States that reach a terminal state with positive probability under some policy;
             the others form a closed set.  # [S] bool
-        resting: States of zero-reward end components (gamma = 1; else none): they count as goals
-            here, and ``policy`` there stays in the component.  # [S] bool
     """
 
     proper: np.ndarray  # [S]
     distance: np.ndarray  # [S]
     policy: np.ndarray  # [S]
     reaches: np.ndarray  # [S]
-    resting: np.ndarray  # [S]
 
 
 def analyse(mdp: CompactMDP, row_reward: np.ndarray | None = None) -> Reach:
@@ -71,7 +69,7 @@ def analyse(mdp: CompactMDP, row_reward: np.ndarray | None = None) -> Reach:
         stay = np.flatnonzero(rest_rows)
         first = np.unique(stay // n_actions, return_index=True)[1]
         policy[stay[first] // n_actions] = stay[first] % n_actions  # the first row that rests
-    return Reach(proper, distance, policy, reaches, resting)
+    return Reach(proper, distance, policy, reaches)
 
 
 def resting_rows(mdp: CompactMDP, reward: np.ndarray | None = None) -> np.ndarray:
