@@ -109,7 +109,7 @@ def test_frozen_lake_matches_gymnasiums_table(solver, map_name, marked):
     P, R, terminal = frozen_lake_arrays(map_name)
     sol = solver.solve(TabularMDP(P, R, 1.0, terminal=terminal if marked else None))
     reference = plain_value_iteration(P, R)
-    tol = 1e-4 if solver.name == "pi-iterative" else 1e-7  # the paper's PI stops its evaluation at theta
+    tol = 1e-8
     np.testing.assert_allclose(sol.values, reference, atol=tol)
     np.testing.assert_allclose(policy_total(P, R, sol.policy), reference, atol=tol)
     if map_name == "4x4":
@@ -198,4 +198,4 @@ def test_the_start_value_guard_accepts_the_textbook_answers(solver):
         mdp = TabularMDP(P, R, 1.0)
         reference = plain_value_iteration(P, R)
         sol = solver.solve(mdp, initial_values=reference)
-        np.testing.assert_allclose(sol.values, reference, atol=1e-4 if solver.name == "pi-iterative" else 1e-9)
+        np.testing.assert_allclose(sol.values, reference, atol=1e-9)
