@@ -8,7 +8,7 @@ from dataclasses import replace
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell
 from mazeplan.planning import Plan
-from mazeplan.rollout import greedy_path
+from mazeplan.rollout import traced_path
 from mazeplan.solve.replan import Replanner, ReplanReport
 
 
@@ -40,5 +40,5 @@ def replan(plan: Plan, changes: Mapping[Cell, str]) -> tuple[Plan, ReplanReport]
         maze = mdp.maze
         raise MazeplanError(f"maze {maze.name!r}: after the change the goal {maze.goal} cannot be reached from the "
                             f"start {maze.start}")
-    return replace(plan, mdp=mdp, solution=solution, path=greedy_path(mdp, solution.policy),
+    return replace(plan, mdp=mdp, solution=solution, path=traced_path(mdp, solution.policy),
                    replanner=replanner), report
