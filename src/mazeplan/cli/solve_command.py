@@ -49,6 +49,10 @@ def add_output_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("output")
     g.add_argument("--plot", metavar="OUT", help="write the value heatmap with the path (.png or .svg)")
     g.add_argument("--json", action="store_true", help="print one JSON object")
+    g.add_argument("--changes", metavar="FILE",
+                   help="replay terrain changes after the solve, one replan per batch (lines 'ROW,COL TERRAIN', "
+                        "batches ended by '---'), printing each replan's time and touched states; the path, "
+                        "value and plot are the last maze's")
 
 
 def solver_from(args: argparse.Namespace) -> Any:
@@ -94,36 +98,56 @@ STOPS = {"loop": "it comes back to a cell it visited (a loop)", "dead_end": "it 
 
 
 def solve(args: argparse.Namespace) -> int:
-    """Solve, print the summary or JSON, draw the plot; exit code 1 if the path does not reach the goal."""
+    """Solve, print the summary or JSON, draw the plot; exit code 1 unless the intended moves reach the goal or
+    the policy arrives surely (slips carrying it, the path shown is then its most likely trajectory)."""
     import numpy as np
 
+    from mazeplan.errors import MazeplanError
     from mazeplan.files import check_writable
+    from mazeplan.formats.changes import load_changes
     from mazeplan.planning import plan
+    from mazeplan.replanning import replan
+    from mazeplan.rollout import greedy_path
     from mazeplan.solve.hidden import hidden_goal
 
     check_gamma(args.gamma)
     if args.plot:
         check_writable(args.plot, "--plot", suffixes=(".png", ".svg"))
     maze, frame = load_for_solve(args)
+    batches = load_changes(args.changes, maze) if args.changes else []
     check_terrain_options(args, maze)
     connectivity, why = connectivity_of(args)
     with elapsed(f"solving {maze.shape[0]} x {maze.shape[1]}", enabled=not args.json):
         result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
-    sol, path = result.solution, result.path
+    solved, replans = result.solution, []  # the first solve's figures; the replans report their own
+    for number_of, changes in enumerate(batches, start=1):
+        try:
+            result, done = replan(result, changes)
+        except MazeplanError as err:
+            raise MazeplanError(f"{args.changes}, batch {number_of}: {err}") from None
+        replans.append({"changed": done.changed, "touched": done.touched, "solved": done.solved,
+                        "regions": done.regions, "seconds": round(done.seconds, 6),
+                        "value_at_start": result.value_at_start, "path_steps": result.path.steps})
+    sol, path, arrives = result.solution, result.path, result.arrival
+    likely = path.reached and not greedy_path(result.mdp, sol.policy).reached  # slips carry it, intended moves do not
     report = {
         "maze": args.maze,
         "algorithm": args.algorithm,
         "evaluation": args.evaluation if args.algorithm == "pi" else None,
         "gamma": args.gamma,
         "connectivity": connectivity,
-        "converged": bool(sol.converged),
-        "iterations": sol.iterations,
-        "sweeps": sol.sweeps,
-        "seconds": round(sol.seconds, 6),
+        "converged": bool(solved.converged),
+        "iterations": solved.iterations,
+        "sweeps": solved.sweeps,
+        "seconds": round(solved.seconds, 6),
+        **({"changes": args.changes, "replans": replans} if args.changes else {}),
         "start": list(maze.start),
         "goal": list(maze.goal),
         "value_at_start": result.value_at_start,
         "reached_goal": path.reached,
+        "success_probability": arrives.success_probability,
+        "expected_steps": arrives.expected_steps if math.isfinite(arrives.expected_steps) else None,
+        "path_kind": "most_likely" if likely else "intended",
         "path": [list(c) for c in path.cells],
         "path_steps": path.steps,
         "path_length": path.length,
@@ -133,6 +157,7 @@ def solve(args: argparse.Namespace) -> int:
     }
     hidden = hidden_goal(result.mdp, sol)
     report["hidden_goal"] = {"cells": hidden.count, "suggested_gamma": hidden.suggested_gamma,
+                             "reward_loop": hidden.reward_loop,
                              **({"min_moves": int(hidden.steps.min()), "median_moves": float(np.median(hidden.steps)),
                                  "max_moves": int(hidden.steps.max())} if hidden.count else {})}
     if args.plot:
@@ -146,11 +171,18 @@ def solve(args: argparse.Namespace) -> int:
         hits = ", ".join(f"{k} {v}" for k, v in path.terrain_hits.items()) or "none"
         print(f"{maze.name}: {maze.shape[0]} x {maze.shape[1]}, start {maze.start}, goal {maze.goal}, "
               f"{connectivity}-connected ({why})")
-        print(f"{describe(args)}, gamma {args.gamma:g}: {'converged' if sol.converged else 'NOT converged'} after "
-              f"{sol.iterations} iterations, {sol.sweeps} sweeps, {sol.seconds:.3f} s")
+        print(f"{describe(args)}, gamma {args.gamma:g}: {'converged' if solved.converged else 'NOT converged'} "
+              f"after {solved.iterations} iterations, {solved.sweeps} sweeps, {solved.seconds:.3f} s")
+        for k, r in enumerate(replans, start=1):
+            print(f"replan {k}: {r['changed']} cells changed, {r['touched']} states touched ({r['solved']} re-solved "
+                  f"in {r['regions']} regions), {1000 * r['seconds']:.2f} ms; value at start "
+                  f"{number(r['value_at_start'])}, path {r['path_steps']} steps")
         print(f"value at start {number(result.value_at_start)}")
-        print(f"path: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}, "
-              f"{path.steps} steps, length {number(path.length)}, terrain entered: {hits}")
+        kind = " (the most likely trajectory: the intended moves alone do not reach the goal)" if likely else ""
+        print(f"path{kind}: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}"
+              f", {path.steps} steps, length {number(path.length)}, terrain entered: {hits}")
+        print(f"the policy arrives with probability {arrives.success_probability:.6g}"
+              + (f", in {number(arrives.expected_steps)} moves on average" if arrives.sure else ""))
         print(f"accumulated reward {number(report['accumulated_reward'])} "
               f"(discounted {number(report['discounted_reward'])})")
         if hidden.count:
@@ -158,12 +190,15 @@ def solve(args: argparse.Namespace) -> int:
         for out in (args.plot, args.path_out):
             if out:
                 print(f"wrote {out}")
-    if not path.reached:
+    if not (path.reached and (arrives.sure or not likely)):
         import sys
 
-        last = path.cells[-1]
-        print(f"mazeplan: the greedy path from the start does not reach the goal: after {path.steps} steps at "
-              f"{last} {STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
+        if path.reached:
+            print(f"mazeplan: the policy reaches the goal only with probability {arrives.success_probability:.6g} "
+                  "and its intended moves do not; exit code 1", file=sys.stderr)
+        else:
+            print(f"mazeplan: the greedy path from the start does not reach the goal: after {path.steps} steps at "
+                  f"{path.cells[-1]} {STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
         return 1
     return 0
 

@@ -8,6 +8,7 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.solve._engine import columns as cl
+from mazeplan.solve._engine import resting
 from mazeplan.solve._engine.factored import FactoredPolicies
 from mazeplan.solve._engine.prepare import Prepared, warn_not_converged
 from mazeplan.solve._kernels import pick
@@ -36,8 +37,11 @@ class PolicyIteration(DynamicProgramming):
     topological order from the goal (:mod:`mazeplan.solve._engine.structured`), after the first step only
     upstream of the changed actions, with the tie margin capped at ``theta / 2`` so that the
     stable policy's Bellman residual is below ``theta``. :meth:`fast` is that choice.
-    (So ``PolicyIteration()`` sweeps in ``"index"`` order, the paper's, where :class:`~mazeplan.solve.ValueIteration`
-    and :class:`~mazeplan.solve.ModifiedPolicyIteration`, which are not the paper's, default to the faster ``"goal"``.)
+    In every variant, states that reach no terminal state (gamma < 1: walled-off pockets) are solved apart first
+    by exact policy iteration (their values do not depend on the rest), so that sweeps and improvement steps count
+    the reachable part. (So ``PolicyIteration()`` sweeps in ``"index"`` order, the paper's, where
+    :class:`~mazeplan.solve.ValueIteration` and :class:`~mazeplan.solve.ModifiedPolicyIteration`, which are not the
+    paper's, default to the faster ``"goal"``.)
 
     Attributes:
         evaluation: ``"iterative"`` (Gauss-Seidel sweeps to ``theta``, alternating forward and
@@ -148,7 +152,9 @@ class PolicyIteration(DynamicProgramming):
                                                                     m.n_actions)
         backups = 0
         upstream = pick("upstream", m.n_states)
-        sweeping = not prep.deterministic  # deterministic PI takes one or two improvements anyway
+        # deterministic PI takes one or two improvements anyway; where a policy can rest at 0, a greedy policy of
+        # swept values may tie on resting short of its values, so improve only from exact values
+        sweeping = not prep.deterministic and not resting.may_rest(m, cols.reward[:, :, k], float(cols.gamma[k]))
         try:
             for it in range(1, int(self.max_iter) + 1):
                 cl.evaluate_exact(prep, cols, dirty, only, factored)

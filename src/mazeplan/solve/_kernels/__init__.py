@@ -4,7 +4,8 @@
 :mod:`~mazeplan.solve._kernels.blocks` (strong components and block-exact evaluation),
 :mod:`~mazeplan.solve._kernels.graph` (Dijkstra to the terminals, goal-directed policies),
 :mod:`~mazeplan.solve._kernels.upstream` (reverse adjacency, states upstream of a change),
-:mod:`~mazeplan.solve._kernels.pattern` (the sparsity pattern of the kept factorization);
+:mod:`~mazeplan.solve._kernels.pattern` (the sparsity pattern of the kept factorization),
+:mod:`~mazeplan.solve._kernels.local` (searches over a grid's neighbourhoods for replanning);
 each ``NAME_np`` beside them is the numpy twin of ``NAME``: the same functions with the same
 arguments and results, run by the same tests. :func:`pick` chooses between them, so a small
 problem never imports numba (:mod:`mazeplan.kernel_choice` holds the rule). Kernels import nothing from

@@ -42,7 +42,9 @@ def _backup(ptr, out, pr, v, r, g, s, row, solved, greedy):  # type: ignore[no-u
     denom = 1.0 - g * own
     if not greedy and denom <= _SURE_LOOP:
         return r + g * (acc + own * v[s])
-    return -np.inf if denom <= _SURE_LOOP else (r + g * acc) / denom
+    if denom <= _SURE_LOOP:  # stays put forever: worth 0 if it earns nothing (a place to rest), else -inf
+        return 0.0 if r == 0.0 else -np.inf
+    return (r + g * acc) / denom
 
 
 def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, order, block_ptr, tol,  # type: ignore[no-untyped-def]
@@ -140,11 +142,17 @@ def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  
                 s = nxt[s]
             if mark.get(s, 0) == 2:  # a cycle: path[pos[s]:]
                 start = pos[s]
-                total, disc = 0.0, 1.0
+                total, disc, idle = 0.0, 1.0, True
                 for u in path[start:]:
                     total += disc * gain[u]
                     disc *= g
-                head = (-np.inf if total <= 0.0 else np.inf) if disc >= 1.0 else total / (1.0 - disc)
+                    idle = idle and gain[u] == 0.0
+                if disc < 1.0:
+                    head = total / (1.0 - disc)
+                elif idle:
+                    head = 0.0  # a cycle that earns nothing on any move: staying on it is worth 0
+                else:
+                    head = -np.inf if total <= 0.0 else np.inf
                 v[path[start]] = nxt_v = head
                 for u in path[:start:-1]:
                     nxt_v = gain[u] + g * nxt_v

@@ -129,7 +129,9 @@ def _single(ptr, out, pr, v, r, g, s, row):  # type: ignore[no-untyped-def]
             acc += pr[e] * v[t]
             leave += pr[e]
     denom = (1.0 - g) + g * leave
-    return -np.inf if denom <= _SURE_LOOP else (r + g * acc) / denom
+    if denom <= _SURE_LOOP:  # stays put forever: worth 0 if it earns nothing, else -inf
+        return 0.0 if r == 0.0 else -np.inf
+    return (r + g * acc) / denom
 
 
 def _block_values(indptr, succ, prob, reward, g, values, policy, members, n_actions):  # type: ignore[no-untyped-def]
@@ -149,11 +151,12 @@ def _block_values(indptr, succ, prob, reward, g, values, policy, members, n_acti
     matrix = np.zeros((n, n))
     np.add.at(matrix, (owner[off], j[off]), -g * p[off])
     b = reward[members, policy[members]].astype(float)
+    idle = not b.any()  # every reward of the block is 0
     np.add.at(b, owner[away], g * p[away] * values[t[away]])
     out = np.zeros(n)
     np.add.at(out, owner[away], p[away])
-    if g >= 1.0 and out.sum() <= _SURE_LOOP:
-        return np.full(n, -np.inf)
+    if g >= 1.0 and out.sum() <= _SURE_LOOP:  # closed: worth 0 if it earns nothing, else -inf
+        return np.zeros(n) if idle else np.full(n, -np.inf)
     return _gth_solve(matrix, (1.0 - g) + g * out, b)
 
 

@@ -1,0 +1,111 @@
+"""Numpy twins of :mod:`mazeplan.solve._kernels.local` (same arguments, same results; no numba).
+
+The grid store as there: each row ``g * A + a`` of an H x W grid has ``width`` outcome slots, and a
+move lands only in its cell's 3 x 3 neighbourhood. :func:`upstream` and :func:`touching` look at the
+neighbourhoods of a whole frontier per numpy call (O(the cells found), not O(the grid));
+:func:`certify` is the compiled kernel's queue over Python lists, in its order.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _around(cells: np.ndarray, n_cells: int, n_cols: int) -> np.ndarray:
+    """The cells of the 3 x 3 neighbourhoods of ``cells`` (within the grid), ascending, each once."""
+    n_rows = n_cells // n_cols
+    r, c = cells // n_cols, cells % n_cols
+    d = np.arange(-1, 2)
+    rr = (r[:, None, None] + d[None, :, None]) + 0 * d[None, None, :]
+    cc = (c[:, None, None] + 0 * d[None, :, None]) + d[None, None, :]
+    ok = (rr >= 0) & (rr < n_rows) & (cc >= 0) & (cc < n_cols)
+    return np.unique(rr[ok] * n_cols + cc[ok]).astype(np.int64)
+
+
+def _hits(succ, prob, width, rows, target):  # type: ignore[no-untyped-def]
+    """Per row of ``rows``: whether it has an outcome of positive probability in a ``target`` cell.  # [n] bool"""
+    slots = rows[:, None] * width + np.arange(width)
+    return ((prob[slots] > 0.0) & target[succ[slots]]).any(axis=1)
+
+
+def upstream(succ, prob, width, n_actions, n_cols, policy, inside, loose, seeds, mark):  # type: ignore[no-untyped-def]
+    """Twin of :func:`mazeplan.solve._kernels.local.upstream` (a frontier at a time; ``mark`` unused, left
+    False)."""
+    n = inside.shape[0]
+    found = np.zeros(n, dtype=bool)
+    front = np.unique(np.asarray(seeds, dtype=np.int64))
+    found[front] = True
+    while front.size:
+        cand = _around(front, n, n_cols)
+        cand = cand[~found[cand] & (inside[cand] | loose[cand])]
+        if not cand.size:
+            break
+        hit = np.zeros(cand.size, dtype=bool)
+        own = cand[inside[cand]]
+        hit[inside[cand]] = _hits(succ, prob, width, own * n_actions + policy[own], found)
+        free = loose[cand] & ~hit
+        if free.any():
+            rows = (cand[free][:, None] * n_actions + np.arange(n_actions)).ravel()
+            hit[free] = _hits(succ, prob, width, rows, found).reshape(-1, n_actions).any(axis=1)
+        front = cand[hit]
+        found[front] = True
+    return np.flatnonzero(found).astype(np.int64)
+
+
+def touching(succ, prob, width, n_actions, n_cols, inside, states, mark):  # type: ignore[no-untyped-def]
+    """Twin of :func:`mazeplan.solve._kernels.local.touching` (``mark`` unused, left False)."""
+    n = inside.shape[0]
+    member = np.zeros(n, dtype=bool)
+    member[states] = True
+    cand = _around(np.asarray(states, dtype=np.int64), n, n_cols)
+    cand = cand[inside[cand] & ~member[cand]]
+    rows = (cand[:, None] * n_actions + np.arange(n_actions)).ravel()
+    return cand[_hits(succ, prob, width, rows, member).reshape(-1, n_actions).any(axis=1)]
+
+
+def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, tie_tol,  # type: ignore[no-untyped-def]
+            tie_cap):
+    """Twin of :func:`mazeplan.solve._kernels.local.certify`: the same queue, in the same order (so the same
+    states, actions and order found)."""
+    n_rows = in_region.shape[0] // n_cols
+    queue = region.tolist()
+    cap = 9 * len(queue) + 1
+    found: list[int] = []
+    head = 0
+    g = float(gamma)
+    while head < len(queue):
+        s = queue[head]
+        head += 1
+        if not in_region[s]:
+            continue
+        v_old = float(values[s, 0])
+        margin = min(tie_tol * max(1.0, abs(v_old)), tie_cap)
+        cur = int(policy[s, 0])
+        for i in range(n_actions):
+            a = cur if i == 0 else (i - 1 if i - 1 < cur else i)
+            lo = (s * n_actions + a) * width
+            q, p_self, ok = float(reward[s, a]), 0.0, True
+            for t, p in zip(succ[lo:lo + width].tolist(), prob[lo:lo + width].tolist()):
+                if p == 0.0:
+                    continue
+                if t == s:
+                    p_self += p
+                elif in_region[t]:
+                    ok = False
+                    break
+                else:
+                    q += g * p * float(values[t, 0])
+            if not ok or 1.0 - g * p_self <= 1e-12:
+                continue
+            if abs(q / (1.0 - g * p_self) - v_old) <= margin:
+                in_region[s] = False
+                policy[s, 0] = a
+                found.append(s)
+                r, c = s // n_cols, s % n_cols
+                for dr in (-1, 0, 1):
+                    for dc in (-1, 0, 1):
+                        rr, cc = r + dr, c + dc
+                        if 0 <= rr < n_rows and 0 <= cc < n_cols and in_region[rr * n_cols + cc] and len(queue) < cap:
+                            queue.append(rr * n_cols + cc)
+                break
+    return np.array(found, dtype=np.int64)

@@ -1,0 +1,141 @@
+"""The replanning searches (upstream, touching, certify of :mod:`mazeplan.solve._kernels.local`): compiled and
+numpy twin, on a solved maze's grid store with a few cells' values perturbed as a change would, against plain
+edge relaxation over every row and a sweep to the fixed point (independent of both) and each other."""
+
+from __future__ import annotations
+
+from types import ModuleType
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mazeplan import GridMDP, PolicyIteration
+from mazeplan.solve._engine.gridstore import GridStore
+from mazeplan.solve._kernels import local, local_np
+
+from ..strategies import grid_mdps
+from .inputs import pair
+
+SETTINGS = settings(max_examples=40, deadline=None)
+
+
+def _edges(succ, prob, width, n_actions, rows):  # type: ignore[no-untyped-def]
+    """(row's cell, outcome cell) of every positive outcome of the rows ``rows`` (global row indices)."""
+    slots = (rows[:, None] * width + np.arange(width)).ravel()
+    keep = prob[slots] > 0
+    return np.repeat(rows // n_actions, width)[keep], succ[slots][keep].astype(np.int64)
+
+
+def _upstream(succ, prob, width, n_actions, policy, inside, loose, seeds):  # type: ignore[no-untyped-def]
+    """Backward reachability from ``seeds`` over the policy rows of ``inside`` cells and every row of ``loose``
+    ones, by repeated relaxation over all edges."""
+    n, cells = inside.shape[0], np.arange(inside.shape[0])
+    rows = np.concatenate([cells[inside] * n_actions + policy[inside],
+                           (cells[loose][:, None] * n_actions + np.arange(n_actions)).ravel()])
+    src, dst = _edges(succ, prob, width, n_actions, rows.astype(np.int64))
+    reached = np.zeros(n, dtype=bool)
+    reached[seeds] = True
+    while True:
+        new = reached[dst] & ~reached[src]
+        if not new.any():
+            return np.flatnonzero(reached)
+        reached[src[new]] = True
+
+
+def _touching(succ, prob, width, n_actions, inside, states):  # type: ignore[no-untyped-def]
+    """The ``inside`` cells outside ``states`` with a positive outcome in them, over all edges."""
+    rows = (np.flatnonzero(inside)[:, None] * n_actions + np.arange(n_actions)).ravel()
+    src, dst = _edges(succ, prob, width, n_actions, rows)
+    member = np.zeros(inside.shape[0], dtype=bool)
+    member[states] = True
+    return np.unique(src[member[dst] & ~member[src]])
+
+
+def _certify(succ, prob, reward, gamma, width, n_actions, values, policy, region, in_region, tie_tol,  # type: ignore[no-untyped-def]
+             tie_cap):
+    """Sweeps over the region until no state is added (the set is the least fixed point, so it is the kernels'
+    whatever the order; the actions may differ among those that qualify). Returns the states ascending."""
+    out = []
+    while True:
+        added = False
+        for s in region[in_region[region]]:
+            margin = min(tie_tol * max(1.0, abs(values[s, 0])), tie_cap)
+            for a in [int(policy[s, 0])] + [b for b in range(n_actions) if b != policy[s, 0]]:
+                slots = np.arange((s * n_actions + a) * width, (s * n_actions + a + 1) * width)
+                slots = slots[prob[slots] > 0]
+                t, p = succ[slots], prob[slots]
+                other = t != s
+                if in_region[t[other]].any() or 1.0 - gamma * p[~other].sum() <= 1e-12:
+                    continue
+                v = (reward[s, a] + gamma * np.dot(p[other], values[t[other], 0])) / (1.0 - gamma * p[~other].sum())
+                if abs(v - values[s, 0]) <= margin:
+                    in_region[s], policy[s, 0], added = False, a, True
+                    out.append(s)
+                    break
+        if not added:
+            return np.array(sorted(out), dtype=np.int64)
+
+
+def _store(mdp: GridMDP, seed: int) -> tuple[GridStore, np.ndarray, np.ndarray] | None:
+    """A solved maze's grid store, a few seed cells and values with some of the seeds perturbed."""
+    s = GridStore(mdp, PolicyIteration.fast().solve(mdp))
+    rng = np.random.default_rng(seed)
+    live = np.flatnonzero(s.inside)
+    if live.size == 0:
+        return None
+    seeds = np.unique(rng.choice(live, size=min(3, live.size)))
+    values = s.values.copy()
+    values[seeds] -= rng.uniform(0, 3, size=(seeds.size, 1)) * (seeds % 2)[:, None]  # some seeds changed
+    return s, seeds, values
+
+
+@pytest.mark.parametrize("impl", pair("local"))
+@SETTINGS
+@given(mdp=grid_mdps(gammas=(0.9, 1.0)), seed=st.integers(0, 99))
+def test_searches_match_plain_relaxation(impl: ModuleType, mdp: GridMDP, seed: int) -> None:
+    made = _store(mdp, seed)
+    if made is None:
+        return
+    s, seeds, values = made
+    args = (s.succ, s.prob, s.width, s.n_actions, s.shape[1])
+    up = impl.upstream(*args, s.policy[:, 0], s.inside, s.improper, seeds, s.mark)
+    np.testing.assert_array_equal(up, _upstream(s.succ, s.prob, s.width, s.n_actions, s.policy[:, 0], s.inside,
+                                                s.improper, seeds))
+    np.testing.assert_array_equal(impl.touching(*args, s.inside, up, s.mark),
+                                  _touching(s.succ, s.prob, s.width, s.n_actions, s.inside, up))
+    assert not s.mark.any()  # the scratch is left clean
+    found = []
+    for certify in (impl.certify, None):
+        in_region, policy = s.mark.copy(), s.policy.copy()
+        in_region[up] = True
+        if certify is None:
+            kept = _certify(s.succ, s.prob, s.reward[:, :, 0], s.gamma, s.width, s.n_actions, values, policy, up,
+                            in_region, 1e-9, 5e-7)
+        else:
+            kept = certify(*args[:2], s.reward[:, :, 0], s.gamma, *args[2:], values, policy, up, in_region, 1e-9,
+                           5e-7)
+        found.append(np.sort(kept))
+        np.testing.assert_array_equal(in_region[up], ~np.isin(up, kept))
+    np.testing.assert_array_equal(found[0], found[1])
+
+
+@SETTINGS
+@given(mdp=grid_mdps(gammas=(0.9, 1.0)), seed=st.integers(0, 99))
+def test_twin_certifies_as_the_compiled_kernel(mdp: GridMDP, seed: int) -> None:
+    """The same queue: the same states in the same order, given the same actions."""
+    made = _store(mdp, seed)
+    if made is None:
+        return
+    s, seeds, values = made
+    up = local.upstream(s.succ, s.prob, s.width, s.n_actions, s.shape[1], s.policy[:, 0], s.inside, s.improper,
+                        seeds, s.mark)
+    out = []
+    for impl in (local, local_np):
+        in_region, policy = s.mark.copy(), s.policy.copy()
+        in_region[up] = True
+        kept = impl.certify(s.succ, s.prob, s.reward[:, :, 0], s.gamma, s.width, s.n_actions, s.shape[1], values,
+                            policy, up, in_region, 1e-9, 5e-7)
+        out.append((kept.tolist(), policy[:, 0].tolist(), in_region.tolist()))
+    assert out[0] == out[1]
