@@ -140,6 +140,8 @@ class PolicyIteration(DynamicProgramming):
         inside = np.zeros(m.n_states, dtype=bool)
         inside[prep.active] = True
         mark = np.zeros(m.n_states, dtype=bool)
+        queued = np.zeros(m.n_states, dtype=bool)
+        tie_cap = 0.5 * self.theta
         only = np.zeros(cols.k, dtype=bool)
         only[k] = True
         dirty = recheck = everything = prep.active
@@ -154,13 +156,13 @@ class PolicyIteration(DynamicProgramming):
                 recheck = everything if dirty is everything else upstream.touching(*prep.incoming, inside, dirty,
                                                                                    m.n_actions, mark)
                 before = cols.policy[recheck, k].copy()
-                _, residual = cl.improve(prep, cols, recheck, self.tie_tol, only, tie_cap=0.5 * self.theta)
+                _, residual = cl.improve(prep, cols, recheck, self.tie_tol, only, tie_cap=tie_cap)
                 backups += recheck.size
                 changed = recheck[cols.policy[recheck, k] != before]
                 many = changed.size * FEW > everything.size
                 if sweeping and many:  # sweep from the improved policy's start, then improve again
                     backups += int(cl.sweep(prep, cols, True, 0.0, 2, only, whole)[2][k])
-                    cl.improve(prep, cols, everything, self.tie_tol, only, tie_cap=0.5 * self.theta)
+                    cl.improve(prep, cols, everything, self.tie_tol, only, tie_cap=tie_cap)
                     backups += everything.size
                     residuals.append(float(residual[k]))
                     continue
@@ -168,9 +170,15 @@ class PolicyIteration(DynamicProgramming):
                 residuals.append(float(residual[k]))
                 if changed.size == 0:
                     return it, backups, True
-                # a search upstream costs about as much as evaluating everything: only when few changed
-                dirty = everything if many else upstream.upstream(*prep.incoming, cols.policy, k, inside, changed,
-                                                                   m.n_actions, mark)
+                if many:  # a search upstream costs about as much as evaluating everything
+                    dirty = everything
+                    continue
+                if not prep.deterministic:  # let the better routes cross the maze before evaluating
+                    changed = upstream.propagate(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values,
+                                                 cols.policy, k, *prep.incoming, inside, changed, self.tie_tol,
+                                                 tie_cap, 0.1 * min(self.tie_tol, tie_cap), everything.size,
+                                                 queued, mark)
+                dirty = upstream.upstream(*prep.incoming, cols.policy, k, inside, changed, m.n_actions, mark)
             return int(self.max_iter), backups, False
         finally:
             if factored is not None:

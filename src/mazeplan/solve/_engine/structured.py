@@ -26,6 +26,13 @@ if TYPE_CHECKING:
 DENSE_MAX = 512
 
 
+#: A set of fewer than 1 / SUBSET of the states is evaluated on its own subsystem
+#: (:func:`~mazeplan.solve._kernels.blocks.policy_subsystem`), in time and memory of its size: policy
+#: iteration's late steps re-evaluate a few thousand states of millions, where scratch arrays over
+#: every state cost more than the evaluation (4096 x 4096 with oil at gamma 0.99: 1,324 such steps).
+SUBSET = 16
+
+
 def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.ndarray, gamma: np.ndarray,
              values: np.ndarray, policy: np.ndarray, states: np.ndarray, live: np.ndarray,
              factored: FactoredPolicies | None = None) -> None:
@@ -41,24 +48,60 @@ def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.
             and so is every later call once it was (the large block stays, as where cells loiter).
     """
     n_states, n_actions = reward.shape[0], reward.shape[1]
+    if states.size * SUBSET < n_states:
+        _evaluate_subsets(indptr, succ, prob, reward, gamma, values, policy, np.sort(states), live, factored)
+        return
     inside = np.zeros(n_states, dtype=bool)
     inside[states] = True
     local = blocks.state_ids(n_states, n_states)
-    matrix = np.empty((DENSE_MAX, DENSE_MAX))
-    rhs = np.empty((2, DENSE_MAX))
-    profile = np.empty((2, DENSE_MAX), dtype=np.int64)
-    no_rows = np.zeros(1, dtype=bool)  # the policy's rows only
+    for k in np.flatnonzero(live):
+        if factored is not None and factored.engaged:
+            values[factored.states, k] = factored.solve(reward, gamma, values, policy, int(k))
+        elif _by_blocks(indptr, succ, prob, reward, gamma, values, policy, int(k), inside, states, local,
+                        factored is not None):
+            values[factored.states, k] = factored.solve(reward, gamma, values, policy, int(k))  # type: ignore[union-attr]
+
+
+def _evaluate_subsets(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.ndarray,
+                      gamma: np.ndarray, values: np.ndarray, policy: np.ndarray, states: np.ndarray,
+                      live: np.ndarray, factored: FactoredPolicies | None) -> None:
+    """:func:`evaluate` on a few ``states`` (ascending): each column on its policy's subsystem."""
+    n = states.size
+    inside = np.ones(n + 1, dtype=bool)
+    inside[n] = False
+    order = np.arange(n, dtype=np.int64)
+    local = blocks.state_ids(n + 1, n + 1)
     for k in np.flatnonzero(live):
         if factored is not None and factored.engaged:
             values[factored.states, k] = factored.solve(reward, gamma, values, policy, int(k))
             continue
-        comp, n_comp, first = blocks.tarjan(indptr, succ, prob, reward, gamma, values, policy, int(k), no_rows,
-                                             inside, states, n_actions, DENSE_MAX, local, matrix, rhs, profile)
-        if first < n_comp and factored is not None:
-            values[factored.states, k] = factored.solve(reward, gamma, values, policy, int(k))
-        elif first < n_comp:  # a large block: it and the blocks upstream of it in one sparse solve
-            rest = states[comp[states] >= first]
-            values[rest, k] = _solve_sparse(indptr, succ, prob, reward, gamma, values, policy, int(k), rest, local)
+        sub_ptr, sub_succ, sub_prob, sub_reward = blocks.policy_subsystem(indptr, succ, prob, reward, gamma, values,
+                                                                          policy, int(k), states)
+        sub_values = np.zeros((n + 1, 1))
+        if _by_blocks(sub_ptr, sub_succ, sub_prob, sub_reward[:, None, None], gamma[k:k + 1], sub_values,
+                      np.zeros((n + 1, 1), dtype=np.int64), 0, inside, order, local, factored is not None):
+            values[factored.states, k] = factored.solve(reward, gamma, values, policy, int(k))  # type: ignore[union-attr]
+        else:
+            values[states, k] = sub_values[:n, 0]
+
+
+def _by_blocks(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.ndarray, gamma: np.ndarray,
+               values: np.ndarray, policy: np.ndarray, k: int, inside: np.ndarray, states: np.ndarray,
+               local: np.ndarray, defer: bool) -> bool:
+    """Column ``k`` on ``states`` block by block, a large block (and what is upstream of it) by one
+    sparse solve; with ``defer``, a large block is left to the caller instead. Returns whether it was."""
+    matrix = np.empty((DENSE_MAX, DENSE_MAX))
+    rhs = np.empty((2, DENSE_MAX))
+    profile = np.empty((2, DENSE_MAX), dtype=np.int64)
+    comp, n_comp, first = blocks.tarjan(indptr, succ, prob, reward, gamma, values, policy, k, np.zeros(1, dtype=bool),
+                                         inside, states, reward.shape[1], DENSE_MAX, local, matrix, rhs, profile)
+    if first == n_comp:
+        return False
+    if defer:
+        return True
+    rest = states[comp[states] >= first]
+    values[rest, k] = _solve_sparse(indptr, succ, prob, reward, gamma, values, policy, k, rest, local)
+    return False
 
 
 def _solve_sparse(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.ndarray, gamma: np.ndarray,

@@ -309,3 +309,48 @@ def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, l
     for i in range(n):
         local[states[i]] = -1
     return ptr, idx[:pos], data[:pos], rhs, exit_mass
+
+
+@njit(cache=True, nogil=True)
+def policy_subsystem(indptr, succ, prob, reward, gamma, values, policy, k, states):  # type: ignore[no-untyped-def]
+    """Column ``k``'s policy on ``states`` (ascending) as a one-action MDP of n + 1 states: state i is
+    ``states[i]``, and state n, with no outcomes, stands for everything outside, its probability summed
+    per row and its values folded into the row's reward (r + gamma sum p v_out). Evaluating that MDP
+    with state n held at 0 gives the values on ``states`` with the others held fixed, in O(nnz log n)
+    and nothing of size S. Returns (indptr [n + 2], succ, prob, reward [n + 1])."""
+    n_actions = reward.shape[1]
+    g = gamma[k]
+    n = states.shape[0]
+    nnz = 0
+    for i in range(n):
+        row = states[i] * n_actions + policy[states[i], k]
+        nnz += indptr[row + 1] - indptr[row]
+    ptr = np.zeros(n + 2, dtype=np.int64)
+    idx = np.empty(nnz, dtype=succ.dtype)
+    p = np.empty(nnz)
+    r = np.zeros(n + 1)
+    pos = 0
+    for i in range(n):
+        s = states[i]
+        a = policy[s, k]
+        row = s * n_actions + a
+        acc = 0.0
+        out = 0.0
+        for e in range(indptr[row], indptr[row + 1]):
+            t = succ[e]
+            j = np.searchsorted(states, t)
+            if j < n and states[j] == t:
+                idx[pos] = j
+                p[pos] = prob[e]
+                pos += 1
+            else:
+                acc += prob[e] * values[t, k]
+                out += prob[e]
+        if out > 0.0:
+            idx[pos] = n
+            p[pos] = out
+            pos += 1
+        r[i] = reward[s, a, k] + g * acc
+        ptr[i + 1] = pos
+    ptr[n + 1] = pos
+    return ptr, idx[:pos], p[:pos], r

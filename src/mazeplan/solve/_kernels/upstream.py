@@ -48,7 +48,7 @@ def upstream(in_ptr, in_rows, policy, k, inside, changed, n_actions, mark):  # t
             s = r // n_actions
             if policy[s, k] == r - s * n_actions:
                 n = _add(s, inside, mark, queue, n)
-    return _collect(mark, n)
+    return _collect(mark, queue, n)
 
 
 @njit(cache=True, nogil=True)
@@ -63,7 +63,7 @@ def touching(in_ptr, in_rows, inside, states, n_actions, mark):  # type: ignore[
         n = _add(t, inside, mark, found, n)
         for j in range(in_ptr[t], in_ptr[t + 1]):
             n = _add(in_rows[j] // n_actions, inside, mark, found, n)
-    return _collect(mark, n)
+    return _collect(mark, found, n)
 
 
 @njit(cache=True, inline="always")
@@ -77,8 +77,15 @@ def _add(s, inside, mark, found, n):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def _collect(mark, n):  # type: ignore[no-untyped-def]
-    """The ``n`` marked states in ascending order, unmarked (a scan: cheaper than sorting)."""
+def _collect(mark, found, n):  # type: ignore[no-untyped-def]
+    """The ``n`` marked states ``found[:n]`` in ascending order, unmarked: sorted when they are few,
+    else by a scan of ``mark`` (cheaper than sorting many; a scan of every state each time is what
+    made policy iteration's late steps, a few thousand states of millions, cost O(S) each)."""
+    if n * 64 < mark.shape[0]:
+        out = np.sort(found[:n])
+        for i in range(n):
+            mark[out[i]] = False
+        return out
     out = np.empty(n, dtype=np.int64)
     j = 0
     for s in range(mark.shape[0]):
@@ -146,3 +153,85 @@ def prune(in_ptr, in_rows, alive, n_actions, n_states):  # type: ignore[no-untyp
                     gone[p] = True
                     queue[size] = p
                     size += 1
+
+
+@njit(cache=True, nogil=True)
+def propagate(indptr, succ, prob, reward, gamma, values, policy, k, in_ptr, in_rows, inside, seeds,  # type: ignore[no-untyped-def]
+              tie_tol, tie_cap, rise, budget, queued, mark):
+    """Greedy Gauss-Seidel backups of column ``k``, spreading upstream from ``seeds`` (states whose
+    action was just improved) through a first-in first-out worklist: a state whose value rises by
+    more than ``rise`` queues the ``inside`` states with an outcome at it, and each popped state
+    takes the greedy action (the tie rule of :func:`mazeplan.solve._kernels.bellman.improve`) and
+    its backup with the self-loop divided out when that is higher. From a policy's exact values
+    (a lower bound of the optimal ones) values only rise and stay lower bounds; a better route
+    crosses the maze in one call instead of one policy-iteration step per few states. Stops after
+    ``budget`` backups. Returns the states whose action changed, ``seeds`` included, ascending;
+    every state whose value rose is upstream of them in the new policy graph. ``queued`` and
+    ``mark`` are [S] bool scratch, all False (left so)."""
+    n_actions = reward.shape[1]
+    n_states = inside.shape[0]
+    g = gamma[k]
+    queue = np.empty(n_states, dtype=np.int64)  # a ring: each state is in it at most once
+    found = np.empty(n_states, dtype=np.int64)
+    q = np.empty(n_actions)
+    head = 0
+    count = 0
+    n_found = 0
+    for i in range(seeds.shape[0]):
+        s = seeds[i]
+        n_found = _add(s, inside, mark, found, n_found)
+        if not queued[s]:
+            queued[s] = True
+            queue[(head + count) % n_states] = s
+            count += 1
+    pops = 0
+    while count > 0 and pops < budget:
+        s = queue[head]
+        head = (head + 1) % n_states
+        count -= 1
+        queued[s] = False
+        pops += 1
+        best = -np.inf
+        for a in range(n_actions):
+            row = s * n_actions + a
+            acc = 0.0
+            for e in range(indptr[row], indptr[row + 1]):
+                acc += prob[e] * values[succ[e], k]
+            q[a] = reward[s, a, k] + g * acc
+            if q[a] > best:
+                best = q[a]
+        cur = policy[s, k]
+        tol = min(tie_tol * max(1.0, abs(best)), tie_cap)
+        if cur < 0 or q[cur] < best - tol:
+            for a in range(n_actions):
+                if q[a] >= best - tol:
+                    cur = a
+                    break
+            if cur != policy[s, k]:
+                policy[s, k] = cur
+                n_found = _add(s, inside, mark, found, n_found)
+        row = s * n_actions + cur
+        acc = 0.0
+        own = 0.0
+        for e in range(indptr[row], indptr[row + 1]):
+            if succ[e] == s:
+                own += prob[e]
+            else:
+                acc += prob[e] * values[succ[e], k]
+        denom = 1.0 - g * own
+        if denom <= 1e-12:
+            continue
+        v = (reward[s, cur, k] + g * acc) / denom
+        if v > values[s, k] + rise:
+            values[s, k] = v
+            for j in range(in_ptr[s], in_ptr[s + 1]):
+                p = in_rows[j] // n_actions
+                if inside[p] and not queued[p]:
+                    queued[p] = True
+                    queue[(head + count) % n_states] = p
+                    count += 1
+    while count > 0:  # the budget ran out: unqueue the rest
+        queued[queue[head]] = False
+        head = (head + 1) % n_states
+        count -= 1
+    return _collect(mark, found, n_found)
