@@ -8,6 +8,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from mazeplan import Dynamics, GridMDP, Maze, PolicyIteration, RewardPolicy
+from mazeplan.solve import policy_iteration
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import structured
 from mazeplan.solve._engine.prepare import prepare
@@ -38,12 +39,14 @@ def _slow_maze() -> GridMDP:
 
 
 @settings(max_examples=60, deadline=None)
-@given(grid_mdps(max_side=9, gammas=(0.5, 0.95, 1.0)), st.sampled_from([1, 2, 3, 8, 512]), st.integers(0, 999))
-@example(_slow_maze(), 512, 0)
-@example(_slow_maze(), 1, 0)
-def test_blocks_equal_exact_values(mdp: GridMDP, dense_max: int, seed: int) -> None:
+@given(grid_mdps(max_side=9, gammas=(0.5, 0.95, 1.0)), st.sampled_from([1, 2, 3, 8, 512]), st.integers(0, 999),
+       st.booleans())
+@example(_slow_maze(), 512, 0, False)
+@example(_slow_maze(), 1, 0, True)
+def test_blocks_equal_exact_values(mdp: GridMDP, dense_max: int, seed: int, subset: bool) -> None:
     """Blocks of every size: dense_max 1 sends every block of two or more states (with everything
-    upstream of it) to the sparse solve, 512 solves every block of these mazes densely.
+    upstream of it) to the sparse solve, 512 solves every block of these mazes densely; ``subset``
+    evaluates on the policy's subsystem of the states (as for a few states of many).
 
     Against the exact (rational) solution. The dense blocks and single states are accurate entry by
     entry, relative to the values of the same policy with every reward made negative (``magnitude``),
@@ -56,6 +59,7 @@ def test_blocks_equal_exact_values(mdp: GridMDP, dense_max: int, seed: int) -> N
     values = np.zeros((c.n_states, 1))
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(structured, "DENSE_MAX", dense_max)
+        mp.setattr(structured, "SUBSET", 0 if subset else structured.SUBSET)
         structured.evaluate(c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.gamma]), values,
                             policy[:, None].copy(), states, np.ones(1, dtype=bool))
     expect = policy_values(mdp, policy, states)
@@ -86,10 +90,16 @@ def test_one_large_block_and_its_upstream() -> None:
 
 
 @settings(max_examples=40, deadline=None)
-@given(grid_mdps(max_side=8, gammas=(0.9, 0.99, 1.0)))
-def test_policy_iteration_is_exact_and_greedy(mdp: GridMDP) -> None:
-    """Exact PI's values are its policy's exact values, and the policy is greedy within theta."""
-    sol = PolicyIteration(evaluation="exact", order="goal", theta=1e-9).solve(mdp)
+@given(grid_mdps(max_side=8, gammas=(0.9, 0.99, 1.0)), st.booleans())
+def test_policy_iteration_is_exact_and_greedy(mdp: GridMDP, few: bool) -> None:
+    """Exact PI's values are its policy's exact values, and the policy is greedy within theta; with
+    ``few``, every improvement counts as few changes (greedy propagation upstream, then re-evaluation
+    upstream only, each on its subsystem), as in the late steps on large mazes."""
+    with pytest.MonkeyPatch.context() as mp:
+        if few:
+            mp.setattr(policy_iteration, "FEW", 0)
+            mp.setattr(structured, "SUBSET", 0)
+        sol = PolicyIteration(evaluation="exact", order="goal", theta=1e-9).solve(mdp)
     assert sol.converged
     live = sol.policy >= 0
     states = np.flatnonzero(live)

@@ -47,7 +47,7 @@ def evaluate(indptr: np.ndarray, succ: np.ndarray, prob: np.ndarray, reward: np.
             solved with everything else by its kept factorization (:mod:`mazeplan.solve._engine.factored`),
             and so is every later call once it was (the large block stays, as where cells loiter).
     """
-    n_states, n_actions = reward.shape[0], reward.shape[1]
+    n_states = reward.shape[0]
     if states.size * SUBSET < n_states:
         _evaluate_subsets(indptr, succ, prob, reward, gamma, values, policy, np.sort(states), live, factored)
         return
