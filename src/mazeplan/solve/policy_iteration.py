@@ -131,8 +131,11 @@ class PolicyIteration(DynamicProgramming):
         sweep costing about half an improvement; sweeping in the policy graph's topological order
         instead saves fewer steps and costs 4 times as much, a cache miss per state); the next
         evaluation makes the values exact again. Once few actions change, and the states upstream
-        of them are not most of the maze, only those are re-evaluated and only the states with an
-        outcome among them re-improved (the others keep their values and Q-values). A large block
+        of them are not most of the maze, greedy backups spread upstream from the changed states
+        first (:func:`~mazeplan.solve._kernels.upstream.propagate`: 4096 x 4096 with oil at gamma 0.99
+        takes 5 improvements instead of 1,324), then only the states upstream of the changed actions
+        are re-evaluated and only the states with an outcome among them re-improved (the others keep
+        their values and Q-values). A large block
         of the policy graph (cells that loiter) is solved with a factorization kept across steps
         (:mod:`mazeplan.solve._engine.factored`). The tie margin is capped at ``theta / 2``, so a stable
         policy has a Bellman residual below ``theta``. Returns (iterations, backups, converged)."""
