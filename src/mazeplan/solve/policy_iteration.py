@@ -157,8 +157,9 @@ class PolicyIteration(DynamicProgramming):
                                                                     m.n_actions)
         backups = 0
         # deterministic PI takes one or two improvements anyway; where a policy can rest at 0, a greedy policy of
-        # swept values may tie on resting short of its values, so improve only from exact values
-        sweeping = not prep.deterministic and not resting.may_rest(m, cols.reward[:, :, k], float(cols.gamma[k]))
+        # swept (or propagated) values may tie on resting short of its values, so improve only from exact values
+        greedy = not prep.deterministic and not resting.may_rest(m, cols.reward[:, :, k], float(cols.gamma[k]))
+        sweeping = greedy
         try:
             for it in range(1, int(self.max_iter) + 1):
                 cl.evaluate_exact(prep, cols, dirty, only, factored)
@@ -182,7 +183,7 @@ class PolicyIteration(DynamicProgramming):
                 if many:  # a search upstream costs about as much as evaluating everything
                     dirty = everything
                     continue
-                if not prep.deterministic:  # let the better routes cross the maze before evaluating
+                if greedy:  # let the better routes cross the maze before evaluating
                     changed = upstream.propagate(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values,
                                                  cols.policy, k, *prep.incoming, inside, changed, self.tie_tol,
                                                  tie_cap, 0.1 * min(self.tie_tol, tie_cap), everything.size,
