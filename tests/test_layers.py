@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("foundation", ("mazeplan.errors", "mazeplan.frozen", "mazeplan.jitcache", "mazeplan.horizon",
                     "mazeplan.provenance", "mazeplan.limits", "mazeplan.files", "mazeplan.jsonfile",
-                    "mazeplan.jupyter", "mazeplan.deprecation")),
+                    "mazeplan.jupyter", "mazeplan.deprecation", "mazeplan.values")),
     ("grid", ("mazeplan.terrain", "mazeplan.maze", "mazeplan.distances", "mazeplan.dynamics", "mazeplan.rewards")),
     ("maps", ("mazeplan.formats", "mazeplan.generate")),
     ("models", ("mazeplan.mdp",)),

@@ -11,6 +11,7 @@ import numpy as np
 from mazeplan.errors import MazeplanError
 from mazeplan.frozen import FrozenDict
 from mazeplan.terrain import Legend
+from mazeplan.values import flag, weights
 
 #: 4-connected moves (d_row, d_col) in action order: up, right, down, left.
 MOVES_4 = ((-1, 0), (0, 1), (1, 0), (0, -1))
@@ -44,14 +45,19 @@ class Dynamics:
     deterministic_all: bool = False
 
     def __post_init__(self) -> None:
-        if self.connectivity not in (4, 8):
-            raise MazeplanError(f"connectivity must be 4 or 8, got {self.connectivity}")
-        if self.slip_model not in ("sideways", "uniform"):
-            raise MazeplanError(f"slip model must be 'sideways' or 'uniform', got {self.slip_model!r}")
-        for name, p in self.slip.items():
-            if not (isinstance(p, (int, float)) and math.isfinite(p) and 0.0 <= p <= 1.0):
+        if not (isinstance(self.connectivity, (int, np.integer)) and not isinstance(self.connectivity, bool)
+                and self.connectivity in (4, 8)):
+            raise MazeplanError(f"connectivity must be 4 or 8, got {self.connectivity!r}")
+        if not (isinstance(self.slip_model, str) and self.slip_model in ("sideways", "uniform")):
+            raise MazeplanError(f"slip_model must be 'sideways' or 'uniform', got {self.slip_model!r}")
+        flag("deterministic_all", self.deterministic_all)
+        slip = weights("slip", self.slip)
+        for name, p in slip.items():
+            if not 0.0 <= p <= 1.0:
                 raise MazeplanError(f"slip for {name!r} must be a probability in [0, 1], got {p}")
-        object.__setattr__(self, "slip", FrozenDict(self.slip))
+        object.__setattr__(self, "connectivity", int(self.connectivity))
+        object.__setattr__(self, "deterministic_all", bool(self.deterministic_all))
+        object.__setattr__(self, "slip", FrozenDict(slip))
 
     def __hash__(self) -> int:
         return hash((self.connectivity, tuple(sorted(self.slip.items())), self.slip_model, self.deterministic_all))

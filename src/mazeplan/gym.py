@@ -126,6 +126,8 @@ def _as_model(kind: type, value: Any) -> Any:
             return kind(**value)
         except TypeError as err:
             raise MazeplanError(f"bad {kind.__name__} fields {sorted(value)}: {err}") from None
+        except MazeplanError as err:
+            raise MazeplanError(f"{kind.__name__}: {err}") from None
     raise MazeplanError(f"expected a {kind.__name__} or a mapping of its fields, got {type(value).__name__}")
 
 
@@ -225,7 +227,10 @@ class MazeEnv(gymnasium.Env[Any, np.int64]):
         """Start an episode at the maze's start, or at ``options["start"]`` (a passable cell)."""
         super().reset(seed=seed)
         start: Cell | None = (options or {}).get("start")
-        self._state = self.mdp.start_state if start is None else self.mdp.state_of(tuple(start))  # type: ignore[arg-type]
+        try:
+            self._state = self.mdp.start_state if start is None else self.mdp.state_of(start)
+        except MazeplanError as err:
+            raise MazeplanError(f"reset: options['start']: {err}") from None
         if self._state == self.mdp.goal_state:
             raise MazeplanError(f"cannot start an episode at the goal {self.mdp.maze.goal}")
         self._steps = 0

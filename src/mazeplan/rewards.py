@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from mazeplan.errors import MazeplanError
 from mazeplan.frozen import FrozenDict
 from mazeplan.terrain import Legend
+from mazeplan.values import real, weights
 
 
 @dataclass(frozen=True)
@@ -35,13 +35,9 @@ class RewardPolicy:
     name: str = "custom"
 
     def __post_init__(self) -> None:
-        for what, value in (("step", self.step), ("goal", self.goal), ("wall_bump", self.wall_bump)):
-            if not math.isfinite(value):
-                raise MazeplanError(f"reward {what} must be a finite number, got {value}")
-        for terrain, value in self.penalty.items():
-            if not math.isfinite(value):
-                raise MazeplanError(f"penalty for {terrain!r} must be a finite number, got {value}")
-        object.__setattr__(self, "penalty", FrozenDict(self.penalty))
+        for what in ("step", "goal", "wall_bump"):
+            object.__setattr__(self, what, real(f"reward {what}", getattr(self, what)))
+        object.__setattr__(self, "penalty", FrozenDict(weights("penalty", self.penalty)))
 
     def __hash__(self) -> int:
         return hash((self.step, self.goal, self.wall_bump, tuple(sorted(self.penalty.items()))))

@@ -12,6 +12,7 @@ import numpy as np
 
 from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
+from mazeplan.values import is_number
 
 
 @renamed(discount="gamma")
@@ -76,10 +77,11 @@ class CompactMDP:
 
 def check_gamma(gamma: float) -> float:
     """Return gamma as a float, or raise a clear error if it is not in (0, 1]."""
-    try:
-        g = float(gamma)
-    except (TypeError, ValueError):
-        raise MazeplanError(f"gamma must be a number in (0, 1], got {gamma!r}") from None
+    if isinstance(gamma, np.ndarray) and gamma.ndim == 0:
+        gamma = gamma.item()
+    if not is_number(gamma):
+        raise MazeplanError(f"gamma must be a number in (0, 1], got {gamma!r} ({type(gamma).__name__})")
+    g = float(gamma)
     if not (0.0 < g <= 1.0):
         raise MazeplanError(f"gamma must be in (0, 1], got {gamma}")
     return g

@@ -16,6 +16,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.compact import CompactMDP, check_gamma
 from mazeplan.rewards import RewardPolicy
+from mazeplan.values import is_number
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,10 +83,18 @@ class GridMDP:
         return int(np.count_nonzero(self.maze.passable))
 
     def state_of(self, cell: Cell) -> int:
-        """State index of a passable cell."""
-        s = int(self.state_index[cell])
+        """State index of a passable cell (row, col), or a clear error for any other value."""
+        h, w = self.state_index.shape
+        try:
+            r, c = cell
+            inside = is_number(r) and is_number(c) and r == int(r) and c == int(c) and 0 <= r < h and 0 <= c < w
+        except (TypeError, ValueError):
+            inside = False
+        if not inside:
+            raise MazeplanError(f"cell {cell!r} is not a (row, col) inside the {h} x {w} maze")
+        s = int(self.state_index[int(r), int(c)])
         if s < 0:
-            raise MazeplanError(f"cell {tuple(cell)} is not passable")
+            raise MazeplanError(f"cell {(int(r), int(c))} is not passable")
         return s
 
     def cell_of(self, state: int) -> Cell:

@@ -29,17 +29,20 @@ def _convert_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
     if isinstance(transitions, np.ndarray) and transitions.dtype != object:
         if transitions.ndim != 3 or transitions.shape[1] != transitions.shape[2]:
             raise MazeplanError(f"transitions must have shape [A, S, S], got {transitions.shape}")
-        return [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
-    if isinstance(transitions, (Sequence, np.ndarray)):
         mats = [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
-        if not mats:
-            raise MazeplanError("transitions must hold at least one action")
+    elif isinstance(transitions, (Sequence, np.ndarray)):
+        mats = [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
         shapes = {m.shape for m in mats}
-        if len(shapes) != 1 or mats[0].shape[0] != mats[0].shape[1]:
+        if len(shapes) > 1 or (mats and mats[0].shape[0] != mats[0].shape[1]):
             raise MazeplanError(f"every action's transition matrix must be the same S x S, got {sorted(shapes)}")
-        return mats
-    raise MazeplanError("transitions must be an [A, S, S] array or a list of matrices, "
-                        f"got {type(transitions).__name__}")
+    else:
+        raise MazeplanError("transitions must be an [A, S, S] array or a list of matrices, "
+                            f"got {type(transitions).__name__}")
+    if not mats:
+        raise MazeplanError("transitions must hold at least one action, got 0 (shape [0, S, S])")
+    if not mats[0].shape[0]:
+        raise MazeplanError("transitions must hold at least one state, got 0 (shape [A, 0, 0])")
+    return mats
 
 
 @renamed(discount="gamma")

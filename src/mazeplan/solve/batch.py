@@ -30,6 +30,7 @@ from mazeplan.solve.protocol import DynamicProgramming
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
 from mazeplan.solve.wellposed import check_well_posed
+from mazeplan.values import is_number
 
 #: Columns swept together: measured on 256 x 256 mazes with K = 64, 8 beats 4, 16 and all 64
 #: (64 columns of values and rewards, 100 MB, no longer fit in cache).
@@ -139,8 +140,11 @@ def _reward_arrays(mdp: Any, base: CompactMDP, rewards: Sequence[Any] | None) ->
 def _discounts(base: CompactMDP, gammas: float | Sequence[float] | None, k: int) -> list[float]:
     if gammas is None:
         return [base.gamma] * k
-    if isinstance(gammas, (int, float)):
-        return [check_gamma(gammas)] * k
+    if is_number(gammas) or (isinstance(gammas, np.ndarray) and gammas.ndim == 0):
+        return [check_gamma(gammas)] * k  # type: ignore[arg-type]
+    if isinstance(gammas, (str, bytes)) or not isinstance(gammas, (Sequence, np.ndarray)):
+        raise MazeplanError(f"gammas must be a number or a sequence of numbers, got {gammas!r} "
+                            f"({type(gammas).__name__})")
     return [check_gamma(g) for g in gammas]
 
 

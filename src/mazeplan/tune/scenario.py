@@ -21,12 +21,13 @@ iteration (Gauss-Seidel evaluation to the design's ``theta`` in index order), on
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import time
 import warnings
 from collections import OrderedDict
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
@@ -44,6 +45,7 @@ from mazeplan.solve import ConvergenceWarning, PolicyIteration, goal_directed_po
 from mazeplan.solve.batch import solve_batch
 from mazeplan.solve.solution import Solution
 from mazeplan.tune.outcome import Outcome
+from mazeplan.values import is_number
 
 DEFAULT_TRUE_DYNAMICS = Dynamics(connectivity=4, slip={"oil": 0.3}, slip_model="sideways", deterministic_all=True)
 DEFAULT_REFERENCE = RewardPolicy(step=-1.0, goal=0.0, wall_bump=-2.0, penalty={"speed_bump": -5.0, "oil": 0.0},
@@ -212,28 +214,50 @@ def world_to_dict(dynamics: Dynamics, reference: RewardPolicy, horizon: int | No
 
 def scenario_from_dict(data: Mapping[str, Any], maze: Maze, source: str = "<scenario>",
                        planner: str = "fast") -> Scenario:
-    """A Scenario on ``maze`` from ``--scenario`` JSON; missing parts take the defaults.
+    """A Scenario on ``maze`` from ``--scenario`` JSON, merged field by field over the documented default
+    world (:data:`DEFAULT_TRUE_DYNAMICS`, :data:`DEFAULT_REFERENCE`; the ``slip`` and ``penalty`` maps
+    key by key), so that a file naming one field changes that field only. Types are strict: a bool must
+    be a JSON bool, a number a JSON number; any other value is one error naming the field.
 
     Example:
         >>> from mazeplan import parse_text
-        >>> scenario_from_dict({"horizon": 12}, parse_text("S..G")).horizon
-        12
+        >>> sc = scenario_from_dict({"horizon": 12, "true_dynamics": {"slip": {"speed_bump": 0.1}}}, parse_text("S..G"))
+        >>> sc.horizon, dict(sc.true_dynamics.slip) == {**DEFAULT_TRUE_DYNAMICS.slip, "speed_bump": 0.1}
+        (12, True)
     """
     if not isinstance(data, Mapping):
         raise MazeplanError(f"{source}: a scenario must be a JSON object")
-    unknown = set(data) - {"true_dynamics", "reference", "horizon"}
+    default = world_to_dict(DEFAULT_TRUE_DYNAMICS, DEFAULT_REFERENCE, None)
+    unknown = set(data) - set(default)
     if unknown:
         raise MazeplanError(f"{source}: unknown scenario keys {sorted(unknown)}; "
-                            "expected true_dynamics, reference, horizon")
+                            f"expected {', '.join(default)}")
+    dynamics = _part("true_dynamics", Dynamics, data, default, source)
+    reference = _part("reference", functools.partial(RewardPolicy, name="reference"), data, default, source)
+    horizon = data.get("horizon")
+    if horizon is not None and not (is_number(horizon) and float(horizon).is_integer()):
+        raise MazeplanError(f"{source}: horizon must be a whole number of steps (or null: the default), "
+                            f"got {horizon!r}")
     try:
-        dyn = data.get("true_dynamics")
-        dynamics = DEFAULT_TRUE_DYNAMICS if dyn is None else Dynamics(**dyn)
-        ref = data.get("reference")
-        reference = DEFAULT_REFERENCE if ref is None else RewardPolicy(**{**ref, "name": "reference"})
-    except TypeError as err:
-        raise MazeplanError(f"{source}: {err}") from None
-    horizon = data.get("horizon") or 0
-    try:
-        return Scenario(maze, dynamics, reference, horizon, planner)
+        return Scenario(maze, dynamics, reference, 0 if horizon is None else int(horizon), planner)
     except MazeplanError as err:
         raise MazeplanError(f"{source}: {err}") from None
+
+
+def _part(part: str, make: Callable[..., Any], data: Mapping[str, Any], default: Mapping[str, Any],
+          source: str) -> Any:
+    """``make(**fields)``: the fields of ``data[part]`` over ``default[part]`` (maps merged key by key)."""
+    given = data.get(part)
+    fields = dict(default[part])
+    if given is not None and not isinstance(given, Mapping):
+        raise MazeplanError(f"{source}: {part} must be a JSON object with fields {', '.join(fields)}, "
+                            f"got {type(given).__name__}")
+    for key, value in (given or {}).items():
+        if key not in fields:
+            raise MazeplanError(f"{source}: {part}: unknown field {key!r}; expected {', '.join(fields)}")
+        fields[key] = {**fields[key], **value} if isinstance(fields[key], Mapping) and isinstance(value, Mapping) \
+            else value
+    try:
+        return make(**fields)
+    except MazeplanError as err:
+        raise MazeplanError(f"{source}: {part}: {err}") from None
