@@ -194,3 +194,24 @@ def test_rgb_array_and_ansi_rendering() -> None:
     text = MazeEnv("tiny", render_mode="ansi")
     text.reset(seed=0)
     assert text.render().splitlines()[0] == "S.o"
+
+
+@pytest.mark.parametrize("start, message", [((99, 99), "inside the 2 x 4 maze"), ((-1, -1), "inside the 2 x 4 maze"),
+                                            ("ab", "inside"), ((0, 2), "not passable")])
+def test_reset_start_outside_the_maze_is_a_clear_error(start, message):
+    """Issue 20 section 4: (99, 99) was an IndexError, (-1, -1) 'not passable' (numpy's negative index)."""
+    from mazeplan import MazeplanError, parse_text
+    from mazeplan.gym import MazeEnv
+
+    env = MazeEnv(parse_text("S.#.\n...G"))
+    with pytest.raises(MazeplanError, match=r"options\['start'\]: .*" + message):
+        env.reset(options={"start": start})
+
+
+@pytest.mark.parametrize("dynamics", [{"slip": [0.3]}, {"connectivity": 4.0}, {"deterministic_all": "no"}])
+def test_dynamics_fields_of_the_wrong_type_are_refused(dynamics):
+    from mazeplan import MazeplanError, parse_text
+    from mazeplan.gym import MazeEnv
+
+    with pytest.raises(MazeplanError, match="^Dynamics: "):
+        MazeEnv(parse_text("S.G"), dynamics=dynamics)

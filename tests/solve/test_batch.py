@@ -82,3 +82,17 @@ def test_batch_defaults_and_errors() -> None:
         solve_batch(mdp, [np.zeros((2, 2))])
     with pytest.raises(MazeplanError, match="initial_values"):
         solve_batch(mdp, initial_values=np.zeros(3))
+
+
+def test_gammas_take_numpy_scalars_and_refuse_strings() -> None:
+    """Issue 20 section 4: np.float32(0.9) was a TypeError, "0.9" said "got 0"."""
+    from mazeplan import Dynamics, parse_text
+
+    mdp = GridMDP(parse_text("S..G"), RewardPolicy(step=-1.0, goal=0.0), Dynamics.deterministic(), 0.5)
+    for g in (np.float32(0.5), np.float64(0.5), np.array(0.5), [np.float32(0.5)]):
+        (sol,) = solve_batch(mdp, [RewardPolicy(step=-1.0, goal=0.0)], gammas=g)
+        assert sol.values[mdp.start_state] == pytest.approx(-1.75)  # -1 - 0.5 - 0.25: three steps at gamma 0.5
+    with pytest.raises(MazeplanError, match=r"gammas must be a number or a sequence of numbers, got '0\.9' \(str\)"):
+        solve_batch(mdp, [RewardPolicy()], gammas="0.9")
+    with pytest.raises(MazeplanError, match=r"gamma must be a number in \(0, 1\], got '0\.9' \(str\)"):
+        solve_batch(mdp, [RewardPolicy()], gammas=["0.9"])

@@ -66,3 +66,39 @@ def test_bad_scenarios_error_clearly(data, message):
 def test_unreachable_goal_errors():
     with pytest.raises(MazeplanError, match="cannot be reached"):
         Scenario.default(parse_text("S#G"))
+
+
+@pytest.mark.parametrize("data, message", [
+    ({"true_dynamics": {"connectivity": 4.0}}, "true_dynamics: connectivity must be 4 or 8, got 4.0"),
+    ({"true_dynamics": {"slip": [0.3]}}, "true_dynamics: slip must map terrain names to numbers"),
+    ({"reference": {"penalty": [1, 2]}}, "reference: penalty must map terrain names to numbers"),
+    ({"true_dynamics": {"deterministic_all": "false"}}, "deterministic_all must be true or false, got 'false'"),
+    ({"true_dynamics": {"slip_model": 1}}, "slip_model must be"),
+    ({"reference": {"step": "1"}}, "reward step must be a finite number, got '1'"),
+    ({"reference": {"goal": True}}, "reward goal must be a finite number, got True"),
+    ({"reference": 3}, "reference must be a JSON object"),
+    ({"horizon": "12"}, "horizon must be a whole number"),
+    ({"horizon": 1.5}, "horizon must be a whole number"),
+])
+def test_scenario_types_are_strict_and_name_the_field(data, message):
+    """Issue 20 section 4 and issue 18 item 5: one line naming the field, never a TypeError from a worker."""
+    with pytest.raises(MazeplanError, match="^sc.json: .*" + message.replace("(", r"\(").replace(")", r"\)")
+                       .replace("[", r"\[")):
+        scenario_from_dict(data, MAZE, "sc.json")
+
+
+def test_a_partial_scenario_merges_over_the_documented_default():
+    """Issue 18 item 5: a file with one field changes that field only (maps merge key by key)."""
+    from mazeplan.tune.scenario import DEFAULT_REFERENCE, DEFAULT_TRUE_DYNAMICS
+
+    sc = scenario_from_dict({"true_dynamics": {"slip_model": "uniform"}, "reference": {"penalty": {"oil": -1.0}}},
+                            MAZE)
+    default = Scenario.default(MAZE)
+    assert sc.true_dynamics.slip_model == "uniform"
+    assert dict(sc.true_dynamics.slip) == dict(DEFAULT_TRUE_DYNAMICS.slip)
+    assert sc.true_dynamics.deterministic_all == DEFAULT_TRUE_DYNAMICS.deterministic_all
+    assert dict(sc.reference.penalty) == {**DEFAULT_REFERENCE.penalty, "oil": -1.0}
+    assert (sc.reference.step, sc.reference.wall_bump) == (DEFAULT_REFERENCE.step, DEFAULT_REFERENCE.wall_bump)
+    assert sc.horizon == default.horizon
+    assert scenario_from_dict({}, MAZE).to_dict() == default.to_dict()
+    assert scenario_from_dict({"horizon": None}, MAZE).horizon == default.horizon
