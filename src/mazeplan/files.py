@@ -6,7 +6,7 @@ import contextlib
 import os
 import re
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
 from mazeplan.errors import FormatError, MazeplanError
@@ -71,6 +71,66 @@ def check_writable(path: str | Path, what: str, suffixes: Sequence[str] | None =
     if not os.access(p.parent, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
         raise MazeplanError(f"{what} {p}: cannot be written (permission denied)")
     return p
+
+
+def check_output(path: str | Path, what: str, kind: str, is_kind: Callable[[Path], bool], *,
+                 inputs: Iterable[str | Path | None] = (), siblings: Sequence[Path] = (),
+                 sibling_kind: tuple[str, Callable[[Path], bool]] | None = None, force: bool = False,
+                 suffixes: Sequence[str] | None = None) -> Path:
+    """The one rule for a command's output files, checked before any work (see :func:`check_writable`):
+
+    - an output (``path`` or one of the ``siblings`` written with it) is never one of the command's
+      ``inputs`` (the same file under any name: symbolic links and hard links included);
+    - an existing regular file that is not this command's kind of output (``is_kind`` reads its content)
+      is kept, unless ``force``; a pipe or a device is written to, never replaced.
+
+    Write the outputs with :func:`write_atomic`.
+
+    Args:
+        path: The output file.
+        what: How the user named it (``"-o"``, ``"--path-out"``), for the message.
+        kind: The kind of file the command writes, in words (``"a path"``), for the message.
+        is_kind: Whether an existing file holds that kind of output (a sibling: is an image of a map).
+        inputs: The files the command reads (None entries are skipped).
+        siblings: Files written beside ``path`` (a ROS map's image and terrain layer).
+        sibling_kind: Their kind in words and its test (default: ``kind`` and ``is_kind``).
+        force: Replace an existing file of another kind.
+        suffixes: The suffixes accepted for ``path`` (lower case), or None for any.
+
+    Example:
+        >>> import tempfile, pathlib
+        >>> notes = pathlib.Path(tempfile.mkdtemp()) / "notes.json"; _ = notes.write_text("{}")
+        >>> check_output(notes, "-o", "a model", lambda p: False)  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        mazeplan.errors.MazeplanError: -o .../notes.json: the file exists and is not a model; --force overwrites it
+    """
+    p = check_writable(path, what, suffixes)
+    read = [Path(i) for i in inputs if i is not None and str(i) != "-"]
+    for out in (p, *siblings):
+        name, test = (kind, is_kind) if out == p or sibling_kind is None else sibling_kind
+        which = "the file" if out == p else f"{out}, written beside it,"
+        for source in read:
+            if _same_file(out, source):
+                raise MazeplanError(f"{what} {p}: {which} is an input of this command ({source}); write to "
+                                    "another file")
+        if out.is_file() and not force and not _holds(test, out):
+            raise MazeplanError(f"{what} {p}: {which} exists and is not {name}; --force overwrites it")
+    return p
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return a.resolve() == b.resolve() or (a.exists() and b.exists() and os.path.samefile(a, b))
+    except (OSError, RuntimeError):  # a symlink loop, a file gone meanwhile
+        return False
+
+
+def _holds(is_kind: Callable[[Path], bool], path: Path) -> bool:
+    try:
+        return bool(is_kind(path))
+    except (OSError, ValueError):  # unreadable or unparsable: not this command's output
+        return False
 
 
 def write_atomic(path: str | Path, data: str | bytes) -> None:

@@ -52,11 +52,8 @@ def load_for_solve(args: argparse.Namespace) -> tuple[Maze, MapFrame]:
     """The maze the options name and its metric frame (1 m cells for files that are not ROS maps)."""
     from mazeplan.formats import load_maze
     from mazeplan.formats.frame import MapFrame
-    from mazeplan.formats.paths import check_path_file
     from mazeplan.formats.ros import SUFFIXES, read_ros_map
 
-    if args.path_out:
-        check_path_file(args.path_out)
     if str(args.maze).endswith(SUFFIXES):
         ros = read_ros_map(args.maze, unknown=args.unknown, terrain_image=args.terrain_layer,
                            colors=dict(args.terrain_color), cell_size=args.cell_size)

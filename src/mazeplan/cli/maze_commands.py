@@ -50,21 +50,25 @@ def _generate_options(g: argparse.ArgumentParser) -> None:
                        help=f"{name.replace('_', ' ')} (default: {shown(name)})")
     g.add_argument("-o", "--output", required=True, help="file to write; its suffix picks the format: .txt (or "
                    "any other) mazeplan text, .json, .map Moving AI (no start or goal kept), .yaml a ROS map")
-    g.add_argument("--force", action="store_true", help="overwrite an existing file that is not a maze")
+    g.add_argument("--force", action="store_true", help="overwrite an existing file that is not a maze (or, "
+                   "beside a .yaml, not an image)")
 
 
 def generate(args: argparse.Namespace) -> int:
     """Write a generated maze."""
     import inspect
+    from pathlib import Path
 
     from mazeplan.errors import MazeplanError
-    from mazeplan.files import check_writable
+    from mazeplan.files import check_output
     from mazeplan.formats import is_maze_file, save_maze
+    from mazeplan.formats.ros import SUFFIXES
+    from mazeplan.formats.ros.maps import is_map_image, written_beside
     from mazeplan.generate import GENERATORS
 
-    out = check_writable(args.output, "-o")
-    if out.is_file() and not args.force and not is_maze_file(out):  # a pipe or device is written to, not replaced
-        raise MazeplanError(f"-o {out}: the file exists and is not a maze; --force overwrites it")
+    beside = written_beside(Path(args.output)) if Path(args.output).suffix in SUFFIXES else ()
+    out = check_output(args.output, "-o", "a maze", is_maze_file, siblings=beside,
+                       sibling_kind=("a PGM or PNG image", is_map_image), force=args.force)
     make = GENERATORS[args.kind]
     accepted = inspect.signature(make).parameters
     kwargs = {k: getattr(args, k) for k in ("rows", "cols", "seed", *KIND_OPTIONS) if getattr(args, k) is not None}

@@ -27,6 +27,8 @@ def _paper_options(p: argparse.ArgumentParser) -> None:
                    "(default 0)")
     p.add_argument("--only", nargs="+", choices=sorted(EXPERIMENTS), help="run only these experiments")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--force", action="store_true", help="write into an existing folder that holds files but no "
+                   "report")
 
 
 def paper(args: argparse.Namespace) -> int:
@@ -34,11 +36,35 @@ def paper(args: argparse.Namespace) -> int:
     from mazeplan.experiments.config import PaperConfig
     from mazeplan.experiments.paper import run_paper
 
+    out = check_report_folder(Path(args.out), args.force)
     config = PaperConfig.quick(args.seed) if args.quick else PaperConfig(seed=args.seed)
-    sections, files = run_paper(config, Path(args.out), args.only, progress=not args.no_progress)
+    sections, files = run_paper(config, out, args.only, progress=not args.no_progress)
     failed = [s.key for s in sections if s.error]
     for s in sections:
         print(f"{'FAILED' if s.error else 'ok':6s} {s.key:16s} {s.data.get('seconds', 0):7.1f} s"
               + (f"  {s.error}" if s.error else ""))
     print(f"report: {files['html']} and {files['markdown']}")
     return 1 if failed else 0
+
+
+def check_report_folder(out: Path, force: bool) -> Path:
+    """``out`` if the report can be written there, checked before the work (minutes of it): a folder that
+    is missing (it is made now), empty or holds an earlier report (``data/meta.json``); another folder with
+    files only with ``force``; never a file."""
+    import tempfile
+
+    from mazeplan.errors import MazeplanError
+
+    if out.exists() and not out.is_dir():
+        raise MazeplanError(f"--out {out}: is a file, not a folder; the report is a folder (report.html, "
+                            "figures/, data/)")
+    if out.is_dir() and not force and any(out.iterdir()) and not (out / "data" / "meta.json").is_file():
+        raise MazeplanError(f"--out {out}: the folder holds files and no earlier report; kept (give another "
+                            "folder, or --force to write the report into it)")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as err:
+        raise MazeplanError(f"--out {out}: cannot write the report there ({err.strerror or err})") from None
+    return out

@@ -49,6 +49,8 @@ def add_output_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("output")
     g.add_argument("--plot", metavar="OUT", help="write the value heatmap with the path (.png or .svg)")
     g.add_argument("--json", action="store_true", help="print one JSON object")
+    g.add_argument("--force", action="store_true", help="overwrite an existing --plot or --path-out file that is "
+                   "not a figure or a path mazeplan wrote")
 
 
 def solver_from(args: argparse.Namespace) -> Any:
@@ -97,13 +99,11 @@ def solve(args: argparse.Namespace) -> int:
     """Solve, print the summary or JSON, draw the plot; exit code 1 if the path does not reach the goal."""
     import numpy as np
 
-    from mazeplan.files import check_writable
     from mazeplan.planning import plan
     from mazeplan.solve.hidden import hidden_goal
 
     check_gamma(args.gamma)
-    if args.plot:
-        check_writable(args.plot, "--plot", suffixes=(".png", ".svg"))
+    check_outputs(args)
     maze, frame = load_for_solve(args)
     check_terrain_options(args, maze)
     connectivity, why = connectivity_of(args)
@@ -166,6 +166,23 @@ def solve(args: argparse.Namespace) -> int:
               f"{last} {STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
         return 1
     return 0
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """``--plot`` and ``--path-out`` under the output rule (:func:`~mazeplan.files.check_output`), before any work."""
+    from mazeplan.files import check_output
+
+    inputs = [args.maze, args.scen, args.terrain_layer]
+    if args.plot:
+        from mazeplan.plot.output import FORMATS, is_figure
+
+        check_output(args.plot, "--plot", "a figure", is_figure, inputs=inputs, force=args.force,
+                     suffixes=tuple(FORMATS))
+    if args.path_out:
+        from mazeplan.formats.paths import check_path_file, is_path_file
+
+        check_output(check_path_file(args.path_out), "--path-out", "a path", is_path_file, inputs=inputs,
+                     force=args.force)
 
 
 @contextlib.contextmanager

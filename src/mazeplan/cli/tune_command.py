@@ -44,6 +44,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     t.add_argument("--seed", type=whole(0), default=0, help="seed of the point sample and the pair sample")
     t.add_argument("--workers", type=int, help="worker processes (default: all cores)")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
+    t.add_argument("--force", action="store_true", help="overwrite an existing -o file that is not a tuner model")
     t.set_defaults(handler=tune_train)
 
     s = sub.add_parser("study", help="inspect a study store")
@@ -157,9 +158,11 @@ def tune_train(args: argparse.Namespace) -> int:
         raise MazeplanError("tune-train needs at least 2 training mazes (C is chosen by cross-validation across them)")
     from tqdm import tqdm
 
-    from mazeplan.files import check_writable
+    from mazeplan.files import check_output
+    from mazeplan.tune.model import is_model_file
 
-    out = check_writable(args.output, "-o", suffixes=(".json",))  # before the training work, not after
+    out = check_output(args.output, "-o", "a tuner model", is_model_file, inputs=[*args.mazes, args.scenario],
+                       force=args.force, suffixes=(".json",))  # before the training work, not after
     space = default_space()
     scenario_data = _load_scenario_data(args.scenario)
     mazes = [load_maze(path) for path in args.mazes]

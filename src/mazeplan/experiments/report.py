@@ -13,6 +13,7 @@ from matplotlib.figure import Figure
 from PIL import Image
 
 from mazeplan.experiments.numbers import Spread, Timing, jsonable
+from mazeplan.files import write_atomic
 from mazeplan.plot import save_figure
 
 
@@ -134,7 +135,7 @@ def _section(s: Section, out: Path, md: list[str], body: list[str]) -> None:
         md.append(f"\n![{caption}](figures/{stem}.png)\n\n*{caption}*\n")
         body.append(_figure_html(png, caption))
     body.append("</section>")
-    (out / "data" / f"{s.key}.json").write_text(json.dumps(
+    write_atomic(out / "data" / f"{s.key}.json", json.dumps(
         jsonable({"title": s.title, "error": s.error, "recorded": s.recorded, **s.data}), indent=1, default=str))
 
 
@@ -160,10 +161,10 @@ def write_report(sections: list[Section], out: Path, title: str, meta: dict[str,
                 + "</ul></nav>")
     for s in sections:
         _section(s, out, md, body)
-    (out / "report.md").write_text("".join(md))
+    write_atomic(out / "report.md", "".join(md))
     lightbox = "<div id='lightbox' role='dialog'><p></p><img alt=''></div>"
     page = (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
             f"<style>{STYLE}</style></head><body>{''.join(body)}{lightbox}<script>{SCRIPT}</script></body></html>")
-    (out / "report.html").write_text(page)
-    (out / "data" / "meta.json").write_text(json.dumps(jsonable(meta), indent=1, default=str))
+    write_atomic(out / "report.html", page)
+    write_atomic(out / "data" / "meta.json", json.dumps(jsonable(meta), indent=1, default=str))
     return {"html": out / "report.html", "markdown": out / "report.md"}

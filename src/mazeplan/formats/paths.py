@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from mazeplan.errors import MazeplanError
+from mazeplan.files import read_text, split_lines, write_atomic
 from mazeplan.formats.frame import MapFrame
 from mazeplan.maze import Cell
 
@@ -77,6 +78,36 @@ def check_path_file(path: str | os.PathLike[str]) -> Path:
     return p
 
 
+def is_path_file(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` holds a path as :func:`write_path` writes it: a CSV with its header, or a JSON / YAML
+    document with exactly a ``nav_msgs/Path``'s ``header`` and ``poses`` (so a ``settings.json`` or a
+    ``nav2_params.yaml`` is not one).
+
+    Example:
+        >>> import tempfile, pathlib
+        >>> p = pathlib.Path(tempfile.mkdtemp()) / "settings.json"; _ = p.write_text('{"a": 1}')
+        >>> is_path_file(p), is_path_file(write_path(p.with_name("p.json"), [(0, 0)], MapFrame(rows=1, cols=1)))
+        (False, True)
+    """
+    p = Path(path)
+    fmt = PATH_FORMATS.get(p.suffix.lower())
+    if fmt is None:
+        return False
+    text = read_text(p)
+    if fmt == "csv":
+        return split_lines(text)[:1] == [",".join(CSV_COLUMNS)]
+    try:
+        if fmt == "json":
+            doc = json.loads(text)
+        else:
+            import yaml
+
+            doc = yaml.safe_load(text)
+    except Exception:  # noqa: BLE001 - any parse error: not a path this module wrote
+        return False
+    return isinstance(doc, dict) and set(doc) == {"header", "poses"} and isinstance(doc["poses"], list)
+
+
 def format_path(cells: Sequence[Cell], frame: MapFrame, fmt: str) -> str:
     """The path as ``csv``, ``json`` or ``yaml`` text (see the module's layouts).
 
@@ -112,9 +143,5 @@ def write_path(path: str | os.PathLike[str], cells: Sequence[Cell], frame: MapFr
         ['header:', '  stamp:', '    sec: 0']
     """
     p = check_path_file(path)
-    text = format_path(cells, frame, PATH_FORMATS[p.suffix.lower()])
-    try:
-        p.write_text(text)
-    except OSError as err:
-        raise MazeplanError(f"cannot write {str(p)!r}: {err.strerror or err}") from None
+    write_atomic(p, format_path(cells, frame, PATH_FORMATS[p.suffix.lower()]))
     return p

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import os
 from pathlib import Path as FilePath
 
@@ -10,6 +11,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure, SubFigure
 
 from mazeplan.errors import MazeplanError
+from mazeplan.files import write_atomic
 from mazeplan.planning import Plan
 from mazeplan.plot._draw import root_figure
 from mazeplan.plot.heatmap import heatmap_data, hidden_goal_grid, plot_value_heatmap
@@ -57,16 +59,38 @@ def save_figure(fig: Figure | SubFigure | Axes, path: str | os.PathLike[str]) ->
         root = root.figure
     if not isinstance(root, Figure):
         raise MazeplanError("save_figure: the axes belong to no figure")
+    buf = io.BytesIO()
+    with matplotlib.rc_context({"svg.hashsalt": "mazeplan", "svg.fonttype": "path"}):
+        if fmt == "svg":
+            root.savefig(buf, format="svg", bbox_inches="tight", metadata={"Date": None})
+        else:
+            root.savefig(buf, format="png", dpi=PNG_DPI, bbox_inches="tight")
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
-        with matplotlib.rc_context({"svg.hashsalt": "mazeplan", "svg.fonttype": "path"}):
-            if fmt == "svg":
-                root.savefig(target, format="svg", bbox_inches="tight", metadata={"Date": None})
-            else:
-                root.savefig(target, format="png", dpi=PNG_DPI, bbox_inches="tight")
     except OSError as err:
         raise MazeplanError(f"cannot write figure {str(target)!r}: {err.strerror or err}") from None
+    write_atomic(target, buf.getvalue())
     return target
+
+
+def is_figure(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` holds a figure as :func:`save_figure` writes them (a PNG or SVG that Matplotlib
+    wrote: it names itself in the file), so that a photo or a map image is never taken for one.
+
+    Example:
+        >>> import tempfile, pathlib
+        >>> from matplotlib.figure import Figure
+        >>> tmp = pathlib.Path(tempfile.mkdtemp())
+        >>> is_figure(save_figure(Figure(), tmp / "f.png")), is_figure(tmp / "none.png")
+        (True, False)
+    """
+    p = FilePath(path)
+    if p.suffix.lower() not in FORMATS or not p.is_file():
+        return False
+    with p.open("rb") as f:
+        head = f.read(1 << 16)
+    looks = head.startswith(b"\x89PNG\r\n\x1a\n") if p.suffix.lower() == ".png" else b"<svg" in head
+    return looks and b"Matplotlib" in head
 
 
 def save_plan_figure(plan: Plan, path: str | os.PathLike[str], title: str | None = None,

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.files import read_text, write_atomic
 from mazeplan.jsonfile import read_json
 from mazeplan.maze import Maze
 from mazeplan.tune.features import (
@@ -37,6 +38,15 @@ from mazeplan.tune.space import DesignSpace, Point
 
 FORMAT = "mazeplan-tuner-model/3"
 DEFAULT_MODEL_FILE = "tuner_model.json"
+
+
+def is_model_file(path: str | Path) -> bool:
+    """Whether ``path`` holds a tuner model, of this version or an older one (its ``format`` says so)."""
+    try:
+        data = json.loads(read_text(path))
+    except (MazeplanError, ValueError, RecursionError):
+        return False
+    return isinstance(data, dict) and str(data.get("format", "")).startswith(FORMAT.split("/")[0] + "/")
 
 
 @dataclass
@@ -119,8 +129,8 @@ class TunerModel:
                 "C": self.C, "kind": self.kind, "info": self.info}
 
     def save(self, path: str | Path) -> None:
-        """Write the model as JSON."""
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1))
+        """Write the model as JSON (whole: see :func:`~mazeplan.files.write_atomic`)."""
+        write_atomic(path, json.dumps(self.to_dict(), indent=1))
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "<model>") -> TunerModel:

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.files import read_text
+from mazeplan.files import read_text, write_atomic
 from mazeplan.formats.frame import MapFrame, Pose2D
 from mazeplan.formats.ros import terrain as ros_terrain
 from mazeplan.formats.ros.metadata import XY, MapMetadata, MazeplanSection, parse_map_yaml
@@ -172,8 +172,9 @@ def write_ros_map(maze: Maze, path: str | Path, *, resolution: float = 0.05, ori
     if image_format not in ("pgm", "png"):
         raise MazeplanError(f"image_format must be 'pgm' or 'png', got {image_format!r}")
     frame = MapFrame(maze.shape[0], maze.shape[1], resolution, origin)
-    image = p.with_suffix("." + image_format)
-    Image.fromarray(np.where(maze.passable, FREE_PIXEL, OCCUPIED_PIXEL).astype(np.uint8), "L").save(image)
+    image, layer_path = written_beside(p, image_format)
+    _save_image(Image.fromarray(np.where(maze.passable, FREE_PIXEL, OCCUPIED_PIXEL).astype(np.uint8), "L"), image,
+                image_format)
     doc = {"image": image.name, "mode": "trinary", "resolution": resolution, "origin": list(frame.origin),
            "negate": 0, **SAVER_THRESHOLDS}
     section: dict[str, object] = {"start_xy": list(frame.xy(maze.start)), "goal_xy": list(frame.xy(maze.goal))}
@@ -183,13 +184,37 @@ def write_ros_map(maze: Maze, path: str | Path, *, resolution: float = 0.05, ori
         layer = np.zeros(maze.shape + (4,), dtype=np.uint8)
         for t in painted:
             layer[maze.terrain == maze.legend.code(t.name)] = (*colors[t.name], 255)
-        layer_path = p.with_name(p.stem + ".terrain.png")
-        Image.fromarray(layer, "RGBA").save(layer_path)
+        _save_image(Image.fromarray(layer, "RGBA"), layer_path, "png")
         section["terrain_image"] = layer_path.name
         section["terrain"] = [_entry(t, colors[t.name]) for t in painted]
     doc["mazeplan"] = section
-    p.write_text(yaml.safe_dump(doc, sort_keys=False, default_flow_style=None))
+    write_atomic(p, yaml.safe_dump(doc, sort_keys=False, default_flow_style=None))
     return p
+
+
+def written_beside(path: Path, image_format: str = "pgm") -> tuple[Path, Path]:
+    """The image and the terrain layer :func:`write_ros_map` writes beside the YAML ``path``.
+
+    Example:
+        >>> [p.name for p in written_beside(Path("robot.yaml"))]
+        ['robot.pgm', 'robot.terrain.png']
+    """
+    return path.with_suffix("." + image_format), path.with_name(path.stem + ".terrain.png")
+
+
+def is_map_image(path: str | Path) -> bool:
+    """Whether ``path`` holds an image a map could be drawn in (PGM or PNG, by its header, not its name)."""
+    with Path(path).open("rb") as f:
+        head = f.read(8)
+    return head.startswith(b"\x89PNG\r\n\x1a\n") or head[:2] in (b"P2", b"P5")
+
+
+def _save_image(image: object, path: Path, fmt: str) -> None:
+    import io
+
+    buf = io.BytesIO()
+    image.save(buf, format="PPM" if fmt == "pgm" else "PNG")  # type: ignore[attr-defined]
+    write_atomic(path, buf.getvalue())
 
 
 def _entry(t: Terrain, rgb: ros_terrain.RGB) -> dict[str, object]:
