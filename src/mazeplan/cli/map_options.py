@@ -50,6 +50,7 @@ def add_map_options(p: argparse.ArgumentParser) -> None:
 
 def load_for_solve(args: argparse.Namespace) -> tuple[Maze, MapFrame]:
     """The maze the options name and its metric frame (1 m cells for files that are not ROS maps)."""
+    from mazeplan.cli.options import scen_index_of
     from mazeplan.formats import load_maze
     from mazeplan.formats.frame import MapFrame
     from mazeplan.formats.ros import SUFFIXES, read_ros_map
@@ -62,7 +63,7 @@ def load_for_solve(args: argparse.Namespace) -> tuple[Maze, MapFrame]:
             if getattr(args, k) is not None] + (["--terrain-color"] if args.terrain_color else [])
     if used:
         raise MazeplanError(f"{used[0]} needs a ROS map (.yaml); {args.maze} is not one")
-    maze = load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=args.scen_index)
+    maze = load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=scen_index_of(args))
     return maze, MapFrame.of_maze(maze.shape)
 
 

@@ -88,23 +88,33 @@ def _rc(cell: tuple[int, int]) -> str:
 
 
 def show(args: argparse.Namespace) -> int:
-    """Print a maze in the terminal."""
+    """Print a maze in the terminal (with ``--path``, its planned path; exit code 1 if it does not reach the goal)."""
+    import sys
+
     import numpy as np
 
+    from mazeplan.cli.options import check_gamma, check_model_options_need
     from mazeplan.formats import format_text
 
+    check_model_options_need(args, "--path", args.path)
     maze = load_problem(args)
     path = None
     if args.path:
         from mazeplan.planning import plan
 
-        path = plan(maze, rewards_from(args), dynamics_from(args), args.gamma).path.cells
-    print(format_text(maze, path, header=False), end="")
+        path = plan(maze, rewards_from(args), dynamics_from(args), check_gamma(args.gamma)).path
+    print(format_text(maze, path.cells if path else None, header=False), end="")
     names = maze.legend.names
     custom = [maze.legend.terrains[c] for c in sorted(set(np.unique(maze.terrain).tolist()))
               if names[c] not in ("free", "wall", "speed_bump", "oil")]
     if custom:
         print("legend: " + ", ".join(f"{t.symbol} {t.name}" for t in custom))
+    if path is not None and not path.reached:
+        from mazeplan.cli.solve_command import STOPS
+
+        print(f"mazeplan: the path drawn does not reach the goal: after {path.steps} steps at {path.cells[-1]} "
+              f"{STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -78,8 +78,7 @@ def add_problem_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--start", type=cell, metavar="R,C", help="override the start cell")
     g.add_argument("--goal", type=cell, metavar="R,C", help="override the goal cell")
     g.add_argument("--scen", help="Moving AI .scen file (start and goal for a .map)")
-    g.add_argument("--scen-index", type=whole(0), default=0, metavar="K",
-                   help="problem line of --scen (0 = first; default 0)")
+    g.add_argument("--scen-index", type=whole(0), metavar="K", help="problem line of --scen (0 = first; default 0)")
 
 
 def add_model_options(p: argparse.ArgumentParser) -> None:
@@ -105,7 +104,27 @@ def load_problem(args: argparse.Namespace) -> Maze:
     """The maze of ``args.maze`` with the start and goal the options give."""
     from mazeplan.formats import load_maze
 
-    return load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=args.scen_index)
+    return load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=scen_index_of(args))
+
+
+def scen_index_of(args: argparse.Namespace) -> int:
+    """``--scen-index`` (default 0), refused without ``--scen``: it would be ignored."""
+    if args.scen_index is not None and args.scen is None:
+        raise MazeplanError(f"--scen-index {args.scen_index} needs --scen FILE (the scenario file it indexes)")
+    return 0 if args.scen_index is None else int(args.scen_index)
+
+
+def check_model_options_need(args: argparse.Namespace, partner: str, given: bool) -> None:
+    """Refuse the model options (rewards, dynamics, discount) set away from their defaults without ``partner``,
+    the option that makes them matter (``show --gamma 5`` without ``--path``): they would be ignored."""
+    if given:
+        return
+    probe = argparse.ArgumentParser(add_help=False)
+    add_model_options(probe)
+    for dest, default in vars(probe.parse_args([])).items():
+        if getattr(args, dest, default) != default:
+            raise MazeplanError(f"--{dest.replace('_', '-')} needs {partner}: without it nothing is solved and the "
+                                "value would be ignored")
 
 
 def connectivity_of(args: argparse.Namespace) -> tuple[int, str]:

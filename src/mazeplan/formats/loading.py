@@ -37,9 +37,13 @@ def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None 
         grid = movingai.parse_map(body, str(p))
         if scen is not None:
             problems = movingai.read_scen(scen)
+            if not problems:
+                raise MazeplanError(f"{scen}: the scenario file has no problem lines")
             if not 0 <= scen_index < len(problems):
                 raise MazeplanError(f"{scen}: scenario index {scen_index} out of range 0..{len(problems) - 1}")
             prob = problems[scen_index]
+            if Path(prob.map_name.replace("\\", "/")).name != p.name:
+                raise MazeplanError(f"{scen}: line {scen_index} is a problem on map {prob.map_name!r}, not on {p.name}")
             if (prob.height, prob.width) != grid.shape:
                 raise MazeplanError(f"{scen}: scenario is for a {prob.width} x {prob.height} map, "
                                     f"{p} is {grid.shape[1]} x {grid.shape[0]}")
