@@ -31,13 +31,24 @@ def split_lines(text: str) -> list[str]:
     return lines
 
 
+def without_bom(text: str) -> str:
+    """``text`` without a leading byte-order mark (editors on Windows write one; JSON and YAML parsers refuse it).
+
+    Example:
+        >>> without_bom("\\ufeff{}")
+        '{}'
+    """
+    return text[1:] if text.startswith("\ufeff") else text
+
+
 def read_text(path: str | Path) -> str:
-    """The text of a UTF-8 file; a missing, unreadable, too large or non-UTF-8 file is a clear error."""
+    """The text of a UTF-8 file, without a byte-order mark; a missing, unreadable, too large or non-UTF-8
+    file is a clear error."""
     p = Path(path)
     try:
         check_file_size(p, p.stat().st_size)  # refuse before reading what cannot be parsed in memory
         with p.open(encoding="utf-8", newline="") as f:  # keep '\r' so line numbers are the file's
-            return f.read()
+            return without_bom(f.read())
     except FileNotFoundError:
         raise MazeplanError(f"{p}: no such file") from None
     except UnicodeDecodeError as err:

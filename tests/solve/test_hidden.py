@@ -32,8 +32,8 @@ def _expected_moves(mdp: GridMDP, policy: np.ndarray) -> np.ndarray:
 
 
 def test_loitering_cells_are_found() -> None:
-    """A +1 goal at gamma 0.9 is worth less than the bumps of the corridor: far cells stay in the room."""
-    mdp = GridMDP(MAZE, RewardPolicy(step=0.0, goal=1.0, wall_bump=-1.0, penalty={"oil": 0.0}), SLIPPERY, 0.9)
+    """A +100 goal at gamma 0.9 is worth less than the bumps of the corridor: far cells stay in the room."""
+    mdp = GridMDP(MAZE, RewardPolicy(step=0.0, goal=100.0, wall_bump=-1.0, penalty={"oil": 0.0}), SLIPPERY, 0.9)
     sol = PolicyIteration(evaluation="exact").solve(mdp)
     hidden = hidden_goal(mdp, sol)
     assert hidden.count > 0 and hidden.suggested_gamma is not None
@@ -41,7 +41,18 @@ def test_loitering_cells_are_found() -> None:
     start = mdp.start_state
     assert start in hidden.states  # the start cell circles in the room
     assert sol.policy[start] >= 0
-    assert "hides the goal from" in hidden.summary() and "--gamma 1" in hidden.summary()
+    assert hidden.cause == "discount" and "hides the goal from" in hidden.summary()
+    assert f"--gamma {hidden.suggested_gamma:g}" in hidden.summary() and hidden.suggested_gamma > 0.9
+
+
+def test_a_goal_worth_less_than_the_bumps_at_any_gamma_is_not_blamed_on_the_discount() -> None:
+    """A +1 goal behind 20 oil cells that slip into walls half the time: about 20 bumps of -1 expected on the
+    way (1 per cell, geometric), so circling for free in the room beats arriving at every gamma < 1; the old
+    message suggested --gamma 0.99."""
+    mdp = GridMDP(MAZE, RewardPolicy(step=0.0, goal=1.0, wall_bump=-1.0, penalty={"oil": 0.0}), SLIPPERY, 0.9)
+    hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))
+    assert hidden.count > 0 and hidden.cause == "costs" and hidden.suggested_gamma is None
+    assert "--gamma" not in hidden.summary() and "discount" not in hidden.summary()
 
 
 def test_expected_cost_hides_nothing() -> None:
@@ -125,3 +136,40 @@ def test_saved_plan_figure_hatches_the_hidden_cells(tmp_path, monkeypatch) -> No
     assert hidden_goal_grid(p).any()
     assert output.save_plan_figure(p, tmp_path / "plan.png").stat().st_size > 0
     assert "goal hidden by discount" in drawn[0]
+
+
+# Issue 20 item 3c: the cause that holds is named, and only a gamma above the current one is suggested.
+
+def test_a_gamma_suggested_is_above_the_current_one_and_works() -> None:
+    """A bump of -1000 between the start's lane and the goal at gamma 0.95: circling costs 1 / (1 - gamma) =
+    20, crossing 1000, so the cells beside the bump circle; once the horizon passes 1000 moves they cross
+    (1 / (1 - 0.9999) = 10,000). Old message: 'try --gamma 0.9' (below 0.95)."""
+    maze = parse_text("########\n#S.b..G#\n########")  # one lane: the bump cannot be walked round
+    rewards = RewardPolicy(step=-1.0, goal=200.0, wall_bump=-2.0, penalty={"speed_bump": -1000.0})
+    mdp = GridMDP(maze, rewards, Dynamics(), 0.95)
+    hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))
+    assert hidden.cause == "discount" and hidden.suggested_gamma is not None and hidden.suggested_gamma > 0.95
+    assert 1 / (1 - hidden.suggested_gamma) > 1000 - 200  # crossing must cost less than circling forever
+    again = GridMDP(mdp.maze, rewards, Dynamics(), hidden.suggested_gamma)
+    assert hidden_goal(again, PolicyIteration(evaluation="exact").solve(again)).count == 0
+
+
+def test_a_reward_loop_is_blamed_not_the_discount() -> None:
+    """Gold paying +50 a move: circling on it pays more than the goal at any gamma; no gamma suggested."""
+    maze = parse_text("%terrain gold g penalty=50\n#######\n#S.g..#\n#.###.#\n#....G#\n#######")
+    mdp = GridMDP(maze, RewardPolicy(step=-1.0, goal=200.0, wall_bump=-2.0), Dynamics(), 0.95)
+    hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))
+    assert hidden.cause == "reward" and hidden.suggested_gamma is None
+    assert hidden.earning is not None and hidden.earning[1] == 49.0  # step -1 plus the gold's +50
+    text = hidden.summary(mdp.cell_of)
+    assert "discount" not in text and "--gamma" not in text and "+49 a move" in text
+
+
+def test_costs_no_gamma_outweighs_are_named() -> None:
+    """A goal worth 0 behind a -1e9 bump, circling free (step 0): no discount makes crossing pay."""
+    maze = parse_text("########\n#S.b..G#\n########")
+    rewards = RewardPolicy(step=0.0, goal=0.0, wall_bump=0.0, penalty={"speed_bump": -1e9})
+    mdp = GridMDP(maze, rewards, Dynamics(), 0.9)
+    hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))
+    assert hidden.cause == "costs" and hidden.suggested_gamma is None and hidden.count > 0
+    assert "--gamma" not in hidden.summary()

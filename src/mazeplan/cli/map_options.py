@@ -35,8 +35,7 @@ def color(text: str) -> tuple[str, str]:
 def add_map_options(p: argparse.ArgumentParser) -> None:
     """The option group for ROS maps and path output."""
     g = p.add_argument_group("ROS maps (.yaml) and path output")
-    g.add_argument("--start-xy", type=point, metavar="X,Y", help="start in map metres")
-    g.add_argument("--goal-xy", type=point, metavar="X,Y", help="goal in map metres")
+    add_xy_options(g)
     g.add_argument("--cell-size", type=float, metavar="M", help="plan on cells of M metres, a whole multiple of "
                    "the map's resolution (merged cells keep walls and terrain)")
     g.add_argument("--unknown", metavar="TERRAIN", help="terrain of unknown cells (default: wall)")
@@ -46,6 +45,27 @@ def add_map_options(p: argparse.ArgumentParser) -> None:
                    "oil=#ff33cc)")
     g.add_argument("--path-out", metavar="FILE", help="write the path: .csv (cells and metres) or .json / .yaml "
                    "(nav_msgs/Path poses in the map frame)")
+
+
+def add_xy_options(g: argparse._ArgumentGroup) -> None:
+    """``--start-xy`` and ``--goal-xy``: a ROS map's endpoints in metres."""
+    g.add_argument("--start-xy", type=point, metavar="X,Y", help="start in map metres (a ROS map)")
+    g.add_argument("--goal-xy", type=point, metavar="X,Y", help="goal in map metres (a ROS map)")
+
+
+def load_endpoints(path: str, args: argparse.Namespace) -> Maze:
+    """The maze of ``path`` with the start and goal the options give (cells, a scenario line, or metres on
+    a ROS map), for the commands that take no other map option (``tune``)."""
+    from mazeplan.cli.options import scen_index_of
+    from mazeplan.formats import load_maze
+    from mazeplan.formats.ros import SUFFIXES, read_ros_map
+
+    if str(path).endswith(SUFFIXES):
+        return read_ros_map(path).maze(args.start, args.goal, args.start_xy, args.goal_xy)
+    xy = [f"--{k.replace('_', '-')}" for k in ("start_xy", "goal_xy") if getattr(args, k) is not None]
+    if xy:
+        raise MazeplanError(f"{xy[0]} needs a ROS map (.yaml); {path} is not one")
+    return load_maze(path, start=args.start, goal=args.goal, scen=args.scen, scen_index=scen_index_of(args))
 
 
 def load_for_solve(args: argparse.Namespace) -> tuple[Maze, MapFrame]:

@@ -72,13 +72,14 @@ def whole(minimum: int) -> Any:
     return parse
 
 
-def add_problem_options(p: argparse.ArgumentParser) -> None:
-    """Start and goal: from the maze, given as cells, or from a Moving AI scenario."""
+def add_problem_options(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:
+    """Start and goal: from the maze, given as cells, or from a Moving AI scenario (the group, returned)."""
     g = p.add_argument_group("start and goal")
     g.add_argument("--start", type=cell, metavar="R,C", help="override the start cell")
     g.add_argument("--goal", type=cell, metavar="R,C", help="override the goal cell")
     g.add_argument("--scen", help="Moving AI .scen file (start and goal for a .map)")
     g.add_argument("--scen-index", type=whole(0), metavar="K", help="problem line of --scen (0 = first; default 0)")
+    return g
 
 
 def add_model_options(p: argparse.ArgumentParser) -> None:

@@ -132,7 +132,7 @@ def solve(args: argparse.Namespace) -> int:
         "discounted_reward": result.accumulated_reward(discounted=True),
     }
     hidden = hidden_goal(result.mdp, sol)
-    report["hidden_goal"] = {"cells": hidden.count, "suggested_gamma": hidden.suggested_gamma,
+    report["hidden_goal"] = {"cells": hidden.count, "cause": hidden.cause, "suggested_gamma": hidden.suggested_gamma,
                              **({"min_moves": int(hidden.steps.min()), "median_moves": float(np.median(hidden.steps)),
                                  "max_moves": int(hidden.steps.max())} if hidden.count else {})}
     if args.plot:
@@ -154,7 +154,7 @@ def solve(args: argparse.Namespace) -> int:
         print(f"accumulated reward {number(report['accumulated_reward'])} "
               f"(discounted {number(report['discounted_reward'])})")
         if hidden.count:
-            print(hidden.summary())
+            print(hidden.summary(result.mdp.cell_of))
         for out in (args.plot, args.path_out):
             if out:
                 print(f"wrote {out}")

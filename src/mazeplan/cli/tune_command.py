@@ -9,7 +9,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from mazeplan.cli.options import whole
+from mazeplan.cli.map_options import add_xy_options, load_endpoints
+from mazeplan.cli.options import add_problem_options, whole
 from mazeplan.errors import MazeplanError
 from mazeplan.jsonfile import read_json
 
@@ -17,7 +18,8 @@ from mazeplan.jsonfile import read_json
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Add the tuner's subcommands."""
     p = sub.add_parser("tune", help="auto-tune the planner's reward design and discount on mazes")
-    p.add_argument("mazes", nargs="+", metavar="MAZE", help="maze files (text, .json or Moving AI .map)")
+    p.add_argument("mazes", nargs="+", metavar="MAZE", help="maze files (text, .json, Moving AI .map with --scen, "
+                   "or a ROS map .yaml); the start and goal options below apply to every MAZE")
     p.add_argument("--strategy", default="ordinal", help="search strategy: ordinal (default, the shipped "
                    "ranking model), random, grid, tpe or qmc")
     p.add_argument("--budget", type=int, help="real evaluations per maze (default: grid the whole space; "
@@ -34,6 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--seed", type=whole(0), default=0, help="seed of the strategy (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object per maze")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_xy_options(add_problem_options(p))
     p.set_defaults(handler=tune)
 
     t = sub.add_parser("tune-train", help="train the ordinal tuner's ranking model on mazes")
@@ -81,7 +84,6 @@ def _check_positive(name: str, value: int | None) -> None:
 
 def tune(args: argparse.Namespace) -> int:
     """Tune each maze; print a summary or JSON lines."""
-    from mazeplan.formats import load_maze
     from mazeplan.tune.engines import make_engine
     from mazeplan.tune.model import TunerModel
     from mazeplan.tune.space import default_space
@@ -100,7 +102,7 @@ def tune(args: argparse.Namespace) -> int:
     if model is not None and args.strategy != "ordinal":
         raise MazeplanError("--model is only used by --strategy ordinal")
     scenario_data = _load_scenario_data(args.scenario)
-    mazes = [load_maze(m) for m in args.mazes]
+    mazes = [load_endpoints(m, args) for m in args.mazes]
     scenarios = [_scenario(m, scenario_data, args.scenario, args.planner) for m in mazes]
     budget = args.budget if args.budget is not None else (None if args.strategy == "grid" else 50)
     if budget is not None and space.discrete and budget > space.size:

@@ -6,7 +6,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.files import read_text, write_atomic
+from mazeplan.files import read_text, without_bom, write_atomic
 from mazeplan.formats import json as json_format
 from mazeplan.formats import movingai, ros, text
 from mazeplan.limits import check_file_size, memory_budget
@@ -62,7 +62,7 @@ def _from_stdin(start: Cell | None, goal: Cell | None) -> Maze:
     import sys
 
     limit = memory_budget()[0] // 8
-    body = sys.stdin.read(limit + 1)
+    body = without_bom(sys.stdin.read(limit + 1))
     if len(body) > limit:
         check_file_size("<stdin>", len(body))
     if body.lstrip().startswith("type "):

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.files import MAX_TERRAIN, split_lines
+from mazeplan.files import MAX_TERRAIN, split_lines, without_bom
 from mazeplan.maze import Maze
 from mazeplan.terrain import Legend, Terrain
 
@@ -29,6 +29,8 @@ def _parse_terrain(line: str, source: str, lineno: int) -> Terrain:
         key, sep, value = item.partition("=")
         if not sep or key not in ("passable", "penalty", "slip"):
             raise FormatError(f"unknown terrain option {item!r}; expected passable=, penalty= or slip=", source, lineno)
+        if key in options:
+            raise FormatError(f"{key}= is given twice; give it once", source, lineno)
         try:
             options[key] = _TRUE[value.lower()] if key == "passable" else float(value)
         except (KeyError, ValueError):
@@ -46,9 +48,7 @@ def parse_text(text: str, source: str = "<string>", name: str | None = None) -> 
         >>> parse_text("S.#\\n..G").shape
         (2, 3)
     """
-    lines = split_lines(text)
-    if lines and lines[0].startswith("\ufeff"):  # a byte-order mark
-        lines[0] = lines[0][1:]
+    lines = split_lines(without_bom(text))
     legend = Legend.default()
     declared: dict[str, int] = {}
     first = 0
@@ -66,6 +66,8 @@ def parse_text(text: str, source: str = "<string>", name: str | None = None) -> 
             legend = legend.extended([terrain])
         except MazeplanError as err:
             raise FormatError(str(err), source, first + 1) from None
+        first += 1
+    while first < len(lines) and not lines[first].strip():  # blank lines before the grid, as after it
         first += 1
     rows = lines[first:]
     while rows and not rows[-1].strip():

@@ -1,14 +1,16 @@
-"""Cells from which the discount hides the goal.
+"""Cells whose policy does not head for the goal although they could reach it, and why.
 
 With gamma < 1 a goal bonus fades with distance: at gamma 0.99 a +200 goal 500 steps away is
 worth 200 * 0.99^500, about 1.3, less than the bumps of a slippery walk along walls. The optimal
 policy of such a far cell then circles where it is, and never gets to the goal although it could.
-:func:`hidden_goal` finds those cells in a solution and suggests a discount whose horizon
-1 / (1 - gamma) reaches past the farthest of them, or an undiscounted run.
+:func:`hidden_goal` finds those cells in a solution and names the cause that holds: moves that
+earn reward (circling pays at any gamma), the discount (a higher gamma, checked by solving again,
+makes them head for the goal), or costs on the way that no higher gamma outweighs.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,6 +21,11 @@ from mazeplan.solve._engine.prepare import as_compact
 from mazeplan.solve._engine.reachability import incoming
 from mazeplan.solve._kernels import upstream
 from mazeplan.solve.solution import Solution
+
+#: Causes :func:`hidden_goal` tells apart.
+CAUSES = ("discount", "reward", "costs")
+#: The highest discount tried when looking for one that makes hidden cells head for the goal.
+HIGHEST_TRIED = 1.0 - 1e-6
 
 #: A cell heads for the goal if its policy gets there in at most this many times the fewest moves
 #: on average (slip 0.5 sideways along a wall takes twice as many moves; cells that loiter take
@@ -34,53 +41,97 @@ class HiddenGoal:
         states: Those states, ascending.  # [n] int64
         steps: Fewest moves from each of them to a terminal state (along moves that may happen).  # [n] int64
         gamma: The discount of the solved MDP.
-        suggested_gamma: A discount of the form 0.99...9 whose horizon 1 / (1 - gamma) is at least the
-            largest of ``steps`` (None if no state is hidden).
+        suggested_gamma: A discount of the form 0.99...9 above ``gamma`` under which every one of these
+            states gets to a terminal state (found by solving again; None unless ``cause`` is ``"discount"``).
+        cause: ``"discount"``; ``"reward"`` (their moves earn reward > 0: circling pays at any gamma);
+            ``"costs"`` (they get there by a long way round, or no discount up to :data:`HIGHEST_TRIED`
+            makes the circling ones get there); "" if none is hidden.
+        earning: Where ``cause`` is ``"reward"``: the (state, reward) of the best-paid move among them.
     """
 
     states: np.ndarray  # [n]
     steps: np.ndarray  # [n]
     gamma: float
     suggested_gamma: float | None
+    cause: str = ""
+    earning: tuple[int, float] | None = None
 
     @property
     def count(self) -> int:
         """How many states the discount hides the goal from."""
         return int(self.states.size)
 
-    def summary(self) -> str:
-        """One line for people, empty if nothing is hidden."""
+    def summary(self, name: Callable[[int], object] | None = None) -> str:
+        """One line for people, empty if nothing is hidden; ``name(state)`` words a state (default: its index)."""
         if not self.count:
             return ""
-        return (f"discounting (gamma {self.gamma:g}) hides the goal from {self.count} cells that can reach it "
-                f"({int(self.steps.min())}-{int(self.steps.max())} moves away, median {int(np.median(self.steps))}): "
-                f"their policy circles instead; try --gamma {self.suggested_gamma:g} (horizon "
-                f"{1 / (1 - self.suggested_gamma):.0f} moves) or --gamma 1 (undiscounted)")  # type: ignore[operator]
+        word = name or (lambda s: f"state {s}")
+        away = f"({int(self.steps.min())}-{int(self.steps.max())} moves away, median {int(np.median(self.steps))})"
+        cells = f"{self.count} cells that can reach the goal {away}"
+        if self.cause == "reward":
+            state, reward = self.earning  # type: ignore[misc]
+            return (f"{cells} do not head for it: their moves earn reward (up to {reward:+g} a move, at "
+                    f"{word(state)}), so circling pays more than arriving at any gamma; make those rewards <= 0")
+        if self.cause == "costs":
+            return (f"{cells} do not head for it (they circle, or go a long way round): the costs on the short way "
+                    f"outweigh the long way or circling, and no higher gamma (tried up to {HIGHEST_TRIED:g}) changes "
+                    "that; lower the penalties on the way or raise the goal reward")
+        return (f"discounting (gamma {self.gamma:g}) hides the goal from {self.count} cells that can reach it {away}: "
+                "their policy circles instead; "
+                f"--gamma {self.suggested_gamma:g} (horizon {1 / (1 - self.suggested_gamma):.0f} moves) makes "  # type: ignore[operator]
+                "them head for it")
 
 
 def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoal:
     """The states that could reach a terminal state but whose policy in ``solution`` does not head
-    for one: it takes, on average, more than ``slack`` times the fewest moves (or never gets there).
+    for one: it takes, on average, more than ``slack`` times the fewest moves (or never gets there);
+    with the cause (see :class:`HiddenGoal`).
 
     Nothing is hidden at gamma = 1. The expected moves come from one exact evaluation of the policy
-    (reward -1 per move, undiscounted) on the states where it surely reaches a terminal state.
+    (reward -1 per move, undiscounted) on the states where it surely reaches a terminal state. Where
+    no move of theirs earns reward, the MDP is solved again (exact policy iteration) at 0.9, 0.99, ...
+    above its gamma, up to :data:`HIGHEST_TRIED`, until they all head for the goal.
 
     Example:
         >>> from mazeplan import Dynamics, GridMDP, PolicyIteration, RewardPolicy, parse_text
         >>> maze = parse_text("...oooooooooooooooooooG\\nS..####################\\n...####################")
-        >>> rewards = RewardPolicy(step=0.0, goal=1.0, wall_bump=-1.0, penalty={"oil": 0.0})
+        >>> rewards = RewardPolicy(step=0.0, goal=100.0, wall_bump=-1.0, penalty={"oil": 0.0})
         >>> mdp = GridMDP(maze, rewards, Dynamics(slip={"oil": 0.5}, deterministic_all=True), gamma=0.9)
-        >>> hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))  # bumps cost more than the goal
-        >>> hidden.count, int(hidden.steps.max()), hidden.suggested_gamma
-        (18, 24, 0.99)
+        >>> hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))  # 100 * 0.9^24 < the bumps
+        >>> hidden.count, int(hidden.steps.max()), hidden.cause, hidden.suggested_gamma
+        (11, 24, 'discount', 0.99)
     """
     c = as_compact(mdp)
     empty = np.zeros(0, dtype=np.int64)
     if c.gamma >= 1.0:
         return HiddenGoal(empty, empty, c.gamma, None)
     in_ptr, rows = incoming(c)
+    steps = upstream.moves_to(in_ptr, rows, np.flatnonzero(c.terminal), c.n_actions)
+    moves = _moves(c, in_ptr, rows, solution)
+    hidden = np.flatnonzero(~c.terminal & (steps >= 0) & (moves > slack * steps) & np.isfinite(solution.values))
+    if not hidden.size:
+        return HiddenGoal(empty, empty, c.gamma, None)
+    policy = np.where(solution.policy < 0, 0, solution.policy)
+    earned = c.reward[hidden, policy[hidden]]
+    if earned.max() > 0:
+        best = int(np.argmax(earned))
+        return HiddenGoal(hidden, steps[hidden], c.gamma, None, "reward", (int(hidden[best]), float(earned[best])))
+    circling = hidden[~np.isfinite(moves[hidden])]  # the others get there, by a long way round
+    digits = _digits_for(int(steps[hidden].max()), c.gamma)
+    while circling.size and 1.0 - 10.0 ** -digits <= HIGHEST_TRIED * (1 + 1e-12):
+        from mazeplan.solve.policy_iteration import PolicyIteration
+
+        gamma = 1.0 - 10.0 ** -digits
+        again = PolicyIteration(evaluation="exact").solve(c.with_rewards(c.reward, gamma))
+        if np.isfinite(_moves(c, in_ptr, rows, again)[circling]).all():
+            return HiddenGoal(hidden, steps[hidden], c.gamma, gamma, "discount")
+        digits += 1
+    return HiddenGoal(hidden, steps[hidden], c.gamma, None, "costs")
+
+
+def _moves(c: Any, in_ptr: np.ndarray, rows: np.ndarray, solution: Solution) -> np.ndarray:
+    """Expected moves to a terminal state under the policy of ``solution`` (inf where it may never get there).  # [S]"""
     terminal = np.flatnonzero(c.terminal)
-    steps = upstream.moves_to(in_ptr, rows, terminal, c.n_actions)
     policy = np.where(solution.policy < 0, 0, solution.policy)[:, None]
     everywhere = np.ones(c.n_states, dtype=bool)
     mark = np.zeros(c.n_states, dtype=bool)
@@ -93,12 +144,12 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
     states = np.flatnonzero(sure & ~c.terminal)
     structured.evaluate(c.indptr, c.succ, c.prob, np.ones((c.n_states, c.n_actions, 1)), np.ones(1), moves, policy,
                         states, np.ones(1, dtype=bool))
-    hidden = np.flatnonzero(~c.terminal & (steps >= 0) & (moves[:, 0] > slack * steps) & np.isfinite(solution.values))
-    far = int(steps[hidden].max(initial=0))
-    return HiddenGoal(hidden, steps[hidden], c.gamma, _gamma_for(far) if hidden.size else None)
+    return moves[:, 0]
 
 
-def _gamma_for(steps: int) -> float:
-    """1 - 10^-d for the smallest d with a horizon 10^d of at least ``steps``."""
+def _digits_for(steps: int, above: float) -> int:
+    """The smallest d with a horizon 10^d of at least ``steps`` and 1 - 10^-d > ``above``."""
     digits = max(1, int(np.ceil(np.log10(max(steps, 1)))))
-    return float(1.0 - 10.0 ** -digits)
+    while 1.0 - 10.0 ** -digits <= above:
+        digits += 1
+    return digits

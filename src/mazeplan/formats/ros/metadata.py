@@ -74,6 +74,21 @@ def _xy(value: Any, key: str, source: str) -> XY:
     return (_number({"x": value[0]}, "x", source), _number({"y": value[1]}, "y", source))
 
 
+def _loader() -> type:
+    """PyYAML's safe loader, reading numbers as ROS's yaml-cpp does: ``5e-2`` and ``-2e0`` are floats
+    (YAML 1.1, PyYAML's default, wants a dot and a signed exponent and reads them as strings)."""
+    import re
+
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(
+        r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"), list("-+0123456789."))
+    return Loader
+
+
 def parse_map_yaml(text: str, source: str = "<string>") -> tuple[MapMetadata, MazeplanSection]:
     """The metadata and mazeplan section of a map YAML; relative image paths stay relative.
 
@@ -86,7 +101,7 @@ def parse_map_yaml(text: str, source: str = "<string>") -> tuple[MapMetadata, Ma
     import yaml
 
     try:
-        doc = yaml.safe_load(text)
+        doc = yaml.load(text, Loader=_loader())  # noqa: S506 - a SafeLoader with one more number form
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         problem = getattr(err, "problem", None) or str(err).splitlines()[0]

@@ -1,0 +1,95 @@
+"""Issue 20, the commands (items 3c, 3d, 4 and 5): one clear line, nothing ignored, no option named that
+the command lacks."""
+
+from __future__ import annotations
+
+import pytest
+
+from mazeplan.cli import main
+
+MAZE = "#####\n#S.G#\n#####\n"
+MAP = "type octile\nheight 3\nwidth 5\nmap\n@@@@@\n@...@\n@@@@@\n"
+
+
+def call(capsys, *argv):
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as stop:
+        code = int(stop.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture
+def folder(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "m.txt").write_text(MAZE)
+    (tmp_path / "s.map").write_text(MAP)
+    (tmp_path / "s.scen").write_text("version 1\n0\ts.map\t5\t3\t1\t1\t3\t1\t2\n")
+    (tmp_path / "other.scen").write_text("version 1\n0\tother.map\t5\t3\t1\t1\t3\t1\t2\n")
+    (tmp_path / "none.scen").write_text("version 1\n")
+    (tmp_path / "gold.txt").write_text("%terrain gold g penalty=50\n#######\n#S.g..#\n#.###.#\n#....G#\n#######\n")
+    assert main(["generate", "rooms", "-o", "r.yaml"]) == 0
+    capsys.readouterr()
+    return tmp_path
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["solve", "s.map", "--scen-index", "3"], "--scen-index 3 needs --scen FILE"),
+    (["solve", "s.map", "--scen", "none.scen"], "none.scen: the scenario file has no problem lines"),
+    (["solve", "s.map", "--scen", "other.scen"], "line 0 is a problem on map 'other.map', not on s.map"),
+    (["show", "m.txt", "--gamma", "0.5"], "--gamma needs --path"),
+    (["show", "m.txt", "--slip", "oil=0.5"], "--slip needs --path"),
+    (["tune", "s.map", "--budget", "1"], "give --scen FILE or --start and --goal"),
+    (["tune", "m.txt", "--start-xy", "1,1"], "--start-xy needs a ROS map (.yaml)"),
+])
+def test_options_without_their_partner_are_refused(capsys, folder, argv, message):
+    code, out, err = call(capsys, *argv)
+    assert code == 2 and err.count("\n") == 1 and message in err, err
+
+
+@pytest.mark.parametrize("argv", [
+    ["tune", "s.map", "--scen", "s.scen"],
+    ["tune", "s.map", "--start", "1,1", "--goal", "1,3"],
+    ["tune", "r.yaml"],  # generate writes the start and goal into the YAML
+])
+def test_tune_takes_what_its_help_says_it_takes(capsys, folder, argv):
+    """tune's help names .map files but it refused them, pointing at --scen / --start it did not have."""
+    code, out, err = call(capsys, *argv, "--strategy", "random", "--budget", "1", "--workers", "1", "--no-progress")
+    assert code == 0, err
+    assert "1 evaluations" in out
+
+
+def test_tune_help_names_what_the_errors_point_at(capsys, folder):
+    code, out, _ = call(capsys, "tune", "--help")
+    for option in ("--scen", "--start", "--goal", "--start-xy", "--goal-xy", "--scen-index"):
+        assert f"{option} " in out
+
+
+def test_show_path_of_a_failing_path_says_so_and_exits_1(capsys, folder):
+    """A path that circles on gold (+50 a move) never reaches the goal: the old show drew it, exited 0 and
+    said nothing; solve exits 1 on the same path."""
+    code, out, err = call(capsys, "show", "gold.txt", "--path")
+    assert code == 1
+    assert "S" in out and "the path drawn does not reach the goal" in err and err.count("\n") == 1
+
+
+def test_the_hidden_goal_message_names_a_reward_loop_not_the_discount(capsys, folder):
+    """Old message: 'discounting (gamma 0.95) hides the goal ...; try --gamma 0.9'."""
+    code, out, err = call(capsys, "solve", "gold.txt")
+    line = next(x for x in out.splitlines() if "cells that can reach the goal" in x)
+    assert "their moves earn reward (up to +49 a move, at (1, 2))" in line
+    assert "--gamma" not in line and "discount" not in line
+
+
+def test_the_hidden_goal_message_suggests_only_a_higher_gamma(capsys, folder):
+    """A -1000 bump on the only lane at gamma 0.95: the old message said 'try --gamma 0.9'."""
+    (folder / "lane.txt").write_text("########\n#S.b..G#\n########\n")
+    code, out, err = call(capsys, "solve", "lane.txt", "--penalty", "speed_bump=-1000", "--gamma", "0.95", "--json")
+    import json
+
+    hidden = json.loads(out)["hidden_goal"]
+    assert hidden["cause"] == "discount" and hidden["suggested_gamma"] > 0.95
+    code, out, err = call(capsys, "solve", "lane.txt", "--penalty", "speed_bump=-1000",
+                          "--gamma", str(hidden["suggested_gamma"]), "--json")
+    assert json.loads(out)["hidden_goal"]["cells"] == 0 and code == 0
