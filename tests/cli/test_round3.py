@@ -93,3 +93,77 @@ def test_the_hidden_goal_message_suggests_only_a_higher_gamma(capsys, folder):
     code, out, err = call(capsys, "solve", "lane.txt", "--penalty", "speed_bump=-1000",
                           "--gamma", str(hidden["suggested_gamma"]), "--json")
     assert json.loads(out)["hidden_goal"]["cells"] == 0 and code == 0
+
+
+def _closed_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.mark.parametrize(("address", "message"), [
+    ("bogus.invalid:1234", "--address bogus.invalid:1234: no Ray cluster answers there"),
+    ("127.0.0.1:{port}", "no Ray cluster answers there (Connection refused)"),
+    ("bogus", "expected HOST:PORT"),
+])
+def test_a_ray_address_nobody_answers_at_fails_fast_with_one_line(capsys, folder, address, message):
+    """It hung past 120 s printing Ray's raw log lines (Ray retries to connect for minutes)."""
+    import time
+
+    t0 = time.perf_counter()
+    code, out, err = call(capsys, "tune", "m.txt", "--engine", "ray", "--address", address.format(port=_closed_port()))
+    assert code == 2 and err.count("\n") == 1 and message.format(port="") in err, err
+    assert time.perf_counter() - t0 < 60
+
+
+def test_a_ray_client_address_without_ray_client_is_one_line(capsys, folder):
+    """It ended in Ray's ValueError traceback."""
+    import importlib.util
+
+    if importlib.util.find_spec("grpc") is not None:
+        pytest.skip("ray[client] is installed here")
+    code, out, err = call(capsys, "tune", "m.txt", "--engine", "ray", "--address", "ray://127.0.0.1:10001")
+    assert code == 2 and err.count("\n") == 1 and "pip install 'ray[client]'" in err, err
+
+
+def _parsers():
+    import argparse
+
+    from mazeplan.cli import build_parser
+
+    todo = [build_parser()]
+    while todo:
+        p = todo.pop()
+        p.format_help()  # adds the deferred options
+        yield p
+        for a in p._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                todo.extend(a.choices.values())
+
+
+def test_every_option_with_a_default_says_it_in_its_help():
+    """'(default: see docs)', and --theta, --repeat, --timeout with none shown."""
+    import argparse
+
+    silent = [(p.prog, a.option_strings[0]) for p in _parsers() for a in p._actions
+              if a.option_strings and a.default not in (None, False, argparse.SUPPRESS, []) and a.help
+              and "default" not in a.help]
+    assert silent == []
+    assert all("see docs" not in (a.help or "") for p in _parsers() for a in p._actions)
+
+
+def test_tune_help_states_the_default_world_it_runs():
+    """Issue 18 item 5: --help states the default world (from the constants tune runs with)."""
+    from mazeplan.tune.scenario import DEFAULT_REFERENCE, DEFAULT_TRUE_DYNAMICS
+
+    tune = next(p for p in _parsers() if p.prog == "mazeplan tune")
+    text = " ".join(next(a.help for a in tune._actions if "--scenario" in a.option_strings).split())
+    assert f"slip oil={DEFAULT_TRUE_DYNAMICS.slip['oil']:g} ({DEFAULT_TRUE_DYNAMICS.slip_model})" in text
+    assert f"wall bump {DEFAULT_REFERENCE.wall_bump:g}" in text and "merge over these" in text
+
+
+def test_an_unknown_option_of_a_subcommand_points_at_its_help(capsys, folder):
+    code, _, err = call(capsys, "solve", "m.txt", "--bogus")
+    assert code == 2 and "(see 'mazeplan solve --help')" in err and err.count("\n") == 1

@@ -33,8 +33,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("-k", "--points", type=int, default=64, help="design points K (default 64)")
     p.add_argument("--kinds", nargs="+", default=["det", "oil"], choices=["det", "oil", "slip"],
                    help="maze kinds (default det oil: 10%% oil cells with slip 0.2)")
-    p.add_argument("--solvers", nargs="+", default=list(SOLVERS), choices=SOLVERS, help="solvers to time")
-    p.add_argument("--repeat", type=int, default=3, help="timed runs of each (median reported)")
+    p.add_argument("--solvers", nargs="+", default=list(SOLVERS), choices=SOLVERS,
+                   help=f"solvers to time (default: {' '.join(SOLVERS)})")
+    p.add_argument("--repeat", type=int, default=3, help="timed runs of each (median reported; default 3)")
     p.add_argument("--out", default="benchmarks/results", help="folder for batch.json and batch.md "
                    "(default benchmarks/results, relative to the current folder)")
 

@@ -31,12 +31,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """Options of the suite."""
     p.add_argument("--sizes", type=int, nargs="+", help=f"grid sides (default {DEFAULT_SIZES})")
     p.add_argument("--quick", action="store_true", help=f"small sizes {QUICK_SIZES}, one run each")
-    p.add_argument("--repeat", type=int, default=3, help="timed runs per entrant below 1024 (median reported)")
-    p.add_argument("--timeout", type=float, default=600.0, help="seconds per entrant and case")
-    p.add_argument("--peer-max-size", type=int, default=512, help="largest size the peers are run at")
+    p.add_argument("--repeat", type=int, default=3, help="timed runs per entrant below 1024 (median reported; "
+                   "default 3)")
+    p.add_argument("--timeout", type=float, default=600.0, help="seconds per entrant and case (default 600)")
+    p.add_argument("--peer-max-size", type=int, default=512, help="largest size the peers are run at (default 512)")
     p.add_argument("--toolbox-max-size", type=int, default=128,
-                   help="largest size pymdptoolbox and mdptoolbox-hiive are run at (they build dense checks)")
-    p.add_argument("--paper-max-size", type=int, default=1024, help="largest size the paper's PI is run at")
+                   help="largest size pymdptoolbox and mdptoolbox-hiive are run at (they build dense checks; "
+                   "default 128)")
+    p.add_argument("--paper-max-size", type=int, default=1024, help="largest size the paper's PI is run at "
+                   "(default 1024)")
     p.add_argument("--only", nargs="+", help="run only these entrants")
     p.add_argument("--cases", nargs="+", help="run only these cases of the sizes (labels, e.g. 512-cost-oil-g1)")
     p.add_argument("--out", default="benchmarks/results", help="folder for solvers.json and solvers.png "

@@ -57,7 +57,10 @@ class Parser(argparse.ArgumentParser):
     def parse_known_args(self, args: Sequence[str] | None = None,  # type: ignore[override]
                          namespace: argparse.Namespace | None = None) -> tuple[argparse.Namespace, list[str]]:
         self._complete()
-        return super().parse_known_args(args, namespace)
+        known, extras = super().parse_known_args(args, namespace)
+        if extras and " " in self.prog:  # a subcommand's parser: name it, not the top, as the one to ask
+            self.error(f"unrecognized arguments: {' '.join(extras)}")
+        return known, extras
 
     def format_usage(self) -> str:
         self._complete()

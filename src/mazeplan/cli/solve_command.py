@@ -41,7 +41,8 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--evaluation", choices=("iterative", "exact"), default="exact",
                    help="policy evaluation of pi: exact, block by block (default, the fastest), or the paper's "
                         "iterative sweeps (its Algorithms 1-3)")
-    g.add_argument("--theta", type=float, default=1e-6, help="evaluation threshold of pi / tolerance of vi, mpi")
+    g.add_argument("--theta", type=float, default=1e-6, help="evaluation threshold of pi / tolerance of vi, mpi "
+                   "(default 1e-06)")
 
 
 def add_output_options(p: argparse.ArgumentParser) -> None:

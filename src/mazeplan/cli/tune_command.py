@@ -11,6 +11,7 @@ from typing import Any
 
 from mazeplan.cli.map_options import add_xy_options, load_endpoints
 from mazeplan.cli.options import add_problem_options, whole
+from mazeplan.cli.parser import defer
 from mazeplan.errors import MazeplanError
 from mazeplan.jsonfile import read_json
 
@@ -25,7 +26,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--budget", type=int, help="real evaluations per maze (default: grid the whole space; "
                    "others 50)")
     p.add_argument("--model", help="trained model (.json from tune-train; default: the shipped one)")
-    p.add_argument("--scenario", help="true-world JSON: true_dynamics, reference, horizon (default: see docs)")
+    defer(p, lambda q: q.add_argument("--scenario", help="true-world JSON: true_dynamics, reference, horizon ("
+                                      f"{_default_world()})"))
     p.add_argument("--store", help="SQLite study store; a rerun resumes from it")
     p.add_argument("--engine", choices=("local", "ray"), default="local", help="process pool (default) or Ray")
     p.add_argument("--address", help="Ray cluster address (with --engine ray)")
@@ -43,7 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     t.add_argument("mazes", nargs="+", metavar="MAZE", help="training maze files (at least 2)")
     t.add_argument("-o", "--output", required=True, help="model file to write (.json)")
     t.add_argument("--points", type=int, default=600, help="random design points evaluated per maze (default 600)")
-    t.add_argument("--scenario", help="true-world JSON (default: the documented default)")
+    defer(t, lambda q: q.add_argument("--scenario", help=f"true-world JSON ({_default_world()})"))
     t.add_argument("--seed", type=whole(0), default=0, help="seed of the point sample and the pair sample")
     t.add_argument("--workers", type=int, help="worker processes (default: all cores)")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -58,6 +60,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     show.add_argument("--json", action="store_true", help="print JSON")
     show.set_defaults(handler=study_show)
 
+
+
+def _default_world() -> str:
+    from mazeplan.tune.scenario import default_world_text
+
+    return default_world_text()
 
 
 def _load_scenario_data(path: str | None) -> dict[str, Any] | None:
@@ -95,6 +103,10 @@ def tune(args: argparse.Namespace) -> int:
     _check_positive("--batch", args.batch)
     if args.address and args.engine != "ray":
         raise MazeplanError("--address needs --engine ray")
+    if args.address:
+        from mazeplan.tune.engines import check_ray_address
+
+        check_ray_address(args.address)  # before the work: Ray itself retries for minutes
     if args.store and not Path(args.store).resolve().parent.is_dir():
         raise MazeplanError(f"--store {args.store}: the folder does not exist")
     space = default_space()

@@ -127,8 +127,14 @@ class RayEngine:
         self._ray = ray
         self._started = False
         if not ray.is_initialized():
-            ray.init(address=address, include_dashboard=False, num_cpus=num_cpus, log_to_driver=False,
-                     configure_logging=False)
+            if address is not None:
+                check_ray_address(address)
+            try:
+                ray.init(address=address, include_dashboard=False, num_cpus=num_cpus, log_to_driver=False,
+                         configure_logging=False)
+            except (ConnectionError, ValueError, RuntimeError) as err:
+                raise MazeplanError(f"--engine ray: cannot start or join Ray{f' at {address}' if address else ''}: "
+                                    f"{str(err).splitlines()[0] if str(err) else type(err).__name__}") from None
             self._started = True
         self.retries = retries
         self.workers = int(ray.cluster_resources().get("CPU", 1))
@@ -153,6 +159,41 @@ class RayEngine:
         if self._started:
             self._ray.shutdown()
             self._started = False
+
+
+#: Seconds to wait for a Ray cluster's port to answer before giving up (Ray itself retries for minutes).
+CONNECT_SECONDS = 5.0
+
+
+def check_ray_address(address: str) -> None:
+    """A clear error, within :data:`CONNECT_SECONDS`, if no Ray cluster can answer at ``address``
+    (``HOST:PORT`` or ``ray://HOST:PORT``, which needs ``ray[client]``); ``auto`` and ``local`` are Ray's own.
+
+    Example:
+        >>> check_ray_address("ray://nowhere")  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        mazeplan.errors.MazeplanError: --address ray://nowhere: ...
+    """
+    import importlib.util
+    import socket
+
+    if address in ("auto", "local"):
+        return
+    target = address
+    if address.startswith("ray://"):
+        if importlib.util.find_spec("grpc") is None:
+            raise MazeplanError(f"--address {address}: a ray:// address needs the Ray Client: pip install "
+                                "'ray[client]'")
+        target = address[len("ray://"):]
+    host, _, port = target.rpartition(":")
+    if not (host and port.isdigit() and 0 < int(port) < 65536):
+        raise MazeplanError(f"--address {address}: expected HOST:PORT (or ray://HOST:PORT, auto)")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=CONNECT_SECONDS).close()
+    except OSError as err:
+        reason = err.strerror or (f"no answer in {CONNECT_SECONDS:g} s" if isinstance(err, TimeoutError) else err)
+        raise MazeplanError(f"--address {address}: no Ray cluster answers there ({reason})") from None
 
 
 def make_engine(name: str, workers: int | None = None, address: str | None = None) -> Engine:

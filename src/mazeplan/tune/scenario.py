@@ -212,6 +212,22 @@ def world_to_dict(dynamics: Dynamics, reference: RewardPolicy, horizon: int | No
     }
 
 
+def default_world_text() -> str:
+    """The default true world in words, for ``--help``.
+
+    Example:
+        >>> default_world_text()  # doctest: +ELLIPSIS
+        'default: 4-connected, slip oil=0.3 (sideways), other terrain does not slip; reference step -1, ...'
+    """
+    d, r = DEFAULT_TRUE_DYNAMICS, DEFAULT_REFERENCE
+    slip = ", ".join(f"{k}={v:g}" for k, v in d.slip.items())
+    penalty = ", ".join(f"{k}={v:g}" for k, v in r.penalty.items())
+    return (f"default: {d.connectivity}-connected, slip {slip} ({d.slip_model}), other terrain "
+            f"{'does not slip' if d.deterministic_all else 'slips as declared'}; reference step {r.step:g}, goal "
+            f"{r.goal:g}, wall bump {r.wall_bump:g}, penalty {penalty}; horizon 4 x shortest path + rows + cols "
+            "moves. A file's fields merge over these, field by field")
+
+
 def scenario_from_dict(data: Mapping[str, Any], maze: Maze, source: str = "<scenario>",
                        planner: str = "fast") -> Scenario:
     """A Scenario on ``maze`` from ``--scenario`` JSON, merged field by field over the documented default
