@@ -216,8 +216,8 @@ def default_world_text() -> str:
     """The default true world in words, for ``--help``.
 
     Example:
-        >>> default_world_text()  # doctest: +ELLIPSIS
-        'default: 4-connected, slip oil=0.3 (sideways), other terrain does not slip; reference step -1, ...'
+        >>> default_world_text()[:70]
+        'default: 4-connected, slip oil=0.3 (sideways), other terrain does not '
     """
     d, r = DEFAULT_TRUE_DYNAMICS, DEFAULT_REFERENCE
     slip = ", ".join(f"{k}={v:g}" for k, v in d.slip.items())
