@@ -167,3 +167,48 @@ def test_tune_help_states_the_default_world_it_runs():
 def test_an_unknown_option_of_a_subcommand_points_at_its_help(capsys, folder):
     code, _, err = call(capsys, "solve", "m.txt", "--bogus")
     assert code == 2 and "(see 'mazeplan solve --help')" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["study", "show", "one.db"], "one.db: not a mazeplan study store (not an SQLite file: it does not start"),
+    (["tune", "m.txt", "--store", "one.db", "--strategy", "random", "--budget", "1"], "(not an SQLite file"),
+    (["study", "show", "fifo.db"], "fifo.db: not a mazeplan study store (not a regular file: a pipe"),
+    (["tune", "m.txt", "--store", "fifo.db", "--strategy", "random", "--budget", "1"], "(not a regular file"),
+])
+def test_a_store_that_is_not_one_says_what_it_is(capsys, folder, argv, message):
+    """Old messages: 'an SQLite file with no tables' (1 byte), 'disk I/O error' (a FIFO)."""
+    import os
+
+    (folder / "one.db").write_bytes(b"x")
+    os.mkfifo(folder / "fifo.db")
+    code, out, err = call(capsys, *argv)
+    assert code == 2 and err.count("\n") == 1 and message in err, err
+    assert (folder / "one.db").read_bytes() == b"x"
+
+
+def test_a_study_is_keyed_on_the_models_content_not_its_path(capsys, folder):
+    """'./model.json' and 'model.json' were two studies; a model retrained in place resumed the old one."""
+    import json
+
+    from mazeplan.tune.model import default_model
+
+    default_model().save(folder / "model.json")
+    tune = ["tune", "m.txt", "--store", "s.db", "--budget", "2", "--workers", "1", "--no-progress", "--json"]
+    first = json.loads(call(capsys, *tune, "--model", "model.json")[1])
+    again = json.loads(call(capsys, *tune, "--model", "./model.json")[1])
+    assert first["resumed_trials"] == 0 and again["resumed_trials"] == first["evaluations"] > 0
+    data = json.loads((folder / "model.json").read_text())
+    data["info"] = {**data.get("info", {}), "retrained": True}
+    (folder / "model.json").write_text(json.dumps(data))
+    code, out, err = call(capsys, *tune, "--model", "model.json")
+    assert code == 0 and json.loads(out)["resumed_trials"] == 0, err
+
+
+def test_tune_refuses_knobs_of_impassable_terrain_as_solve_does(capsys, folder):
+    """tune tuned penalty.oil and slip.oil on a maze where oil is a wall; solve refuses --penalty oil=."""
+    (folder / "imp.txt").write_text("%terrain oil o passable=false\nS.o.\n....\n...G\n")
+    code, _, err = call(capsys, "solve", "imp.txt", "--penalty", "oil=-3")
+    assert code == 2 and "oil is impassable" in err
+    code, _, err = call(capsys, "tune", "m.txt", "imp.txt", "--strategy", "random", "--budget", "1")
+    assert code == 2 and err.count("\n") == 1
+    assert "imp.txt: knob 'penalty.oil': oil is impassable in this maze" in err

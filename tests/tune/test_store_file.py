@@ -108,7 +108,7 @@ def test_study_show_on_an_empty_or_text_file_writes_nothing(tmp_path, capsys):
     empty.touch()
     text.write_text("not a database\n")
     one_line_error(*cli(capsys, "study", "show", empty)[::2], "an empty file, not a study store")
-    one_line_error(*cli(capsys, "study", "show", text)[::2], "not a mazeplan study store (file is not a database)")
+    one_line_error(*cli(capsys, "study", "show", text)[::2], "not a mazeplan study store (not an SQLite file")
     assert empty.stat().st_size == 0 and text.read_text() == "not a database\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty.db", "notes.db"]
 

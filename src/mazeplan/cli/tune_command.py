@@ -93,7 +93,7 @@ def _check_positive(name: str, value: int | None) -> None:
 def tune(args: argparse.Namespace) -> int:
     """Tune each maze; print a summary or JSON lines."""
     from mazeplan.tune.engines import make_engine
-    from mazeplan.tune.model import TunerModel
+    from mazeplan.tune.model import TunerModel, default_model
     from mazeplan.tune.space import default_space
     from mazeplan.tune.strategies import make_strategy
     from mazeplan.tune.study import create_study
@@ -115,17 +115,24 @@ def tune(args: argparse.Namespace) -> int:
         raise MazeplanError("--model is only used by --strategy ordinal")
     scenario_data = _load_scenario_data(args.scenario)
     mazes = [load_endpoints(m, args) for m in args.mazes]
+    for path, maze in zip(args.mazes, mazes):  # every maze before the work on the first
+        try:
+            space.check_legend(maze.legend)
+        except MazeplanError as err:
+            raise MazeplanError(f"{path}: {err}") from None
     scenarios = [_scenario(m, scenario_data, args.scenario, args.planner) for m in mazes]
     budget = args.budget if args.budget is not None else (None if args.strategy == "grid" else 50)
     if budget is not None and space.discrete and budget > space.size:
         print(f"mazeplan: note: --budget {budget} is more than the {space.size} points of the design space; each "
               f"study stops after at most {space.size} evaluations", file=sys.stderr)
+    # a study is keyed on the model's content, not its file name (a model retrained in place is another run)
+    model_id = (model or default_model()).digest() if args.strategy == "ordinal" else ""
     engine = make_engine(args.engine, args.workers, args.address)
     try:
         for path, sc in zip(args.mazes, scenarios):
             strategy = make_strategy(args.strategy, **({"model": model} if args.strategy == "ordinal" else {}))
             study = create_study(sc, space, strategy, seed=args.seed, store=args.store, engine=engine, batch=args.batch,
-                          strategy_id=args.model or "")
+                          strategy_id=model_id)
             t0 = time.perf_counter()
             try:
                 result = study.run(budget, progress=not (args.no_progress or args.json) and sys.stderr.isatty())

@@ -8,6 +8,7 @@ training suite (:func:`default_model`).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 from collections.abc import Mapping, Sequence
@@ -127,6 +128,10 @@ class TunerModel:
                 "context": list(CONTEXT_NAMES) if self.kind == "relative" else [],
                 "q_mean": self.q_mean.tolist(), "q_scale": self.q_scale.tolist(), "coef": self.coef.tolist(),
                 "C": self.C, "kind": self.kind, "info": self.info}
+
+    def digest(self) -> str:
+        """A short hash of the model's content (not of a file name): a study run with it is keyed on this."""
+        return hashlib.sha1(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:12]
 
     def save(self, path: str | Path) -> None:
         """Write the model as JSON (whole: see :func:`~mazeplan.files.write_atomic`)."""

@@ -169,11 +169,16 @@ class DesignSpace:
         return math.prod(len(k.levels) for k in self.knobs)
 
     def check_legend(self, legend: Legend) -> None:
-        """A clear error if a knob names a terrain the maze does not have."""
+        """A clear error if a knob names a terrain the maze does not have, or one it never enters (impassable:
+        the knob would change nothing, as ``solve`` refuses ``--penalty`` and ``--slip`` on it)."""
         for k in self.knobs:
             kind, _, terrain = k.name.partition(".")
             if kind in ("penalty", "slip") and terrain not in legend.names:
                 raise MazeplanError(f"knob {k.name!r}: unknown terrain {terrain!r}; known: {', '.join(legend.names)}")
+            if kind in ("penalty", "slip") and not legend[legend.code(terrain)].passable:
+                raise MazeplanError(f"knob {k.name!r}: {terrain} is impassable in this maze, so it is never entered "
+                                    "and the knob would tune nothing; tune a design space without it (DesignSpace "
+                                    "in Python), or declare the terrain passable")
 
     def point_at(self, index: int) -> Point:
         """The ``index``-th point of the grid, in row-major (last knob fastest) order."""

@@ -79,6 +79,14 @@ def describe_scenario(data: dict[str, Any]) -> str:
             f", goal {num(ref.get('goal'))}, wall {num(ref.get('wall_bump'))}{penalty}; horizon "
             f"{'default' if horizon is None else num(horizon)}")
 
+def _has_sqlite_header(path: Path) -> bool:
+    try:
+        with path.open("rb") as f:
+            return f.read(16) == b"SQLite format 3\x00"
+    except OSError as err:
+        raise StoreError(f"{path}: cannot read ({err.strerror or err})") from None
+
+
 def open_store(path: str, *, create: bool, read_only: bool) -> sqlite3.Connection:
     """A connection to the store at ``path``, checked; for writing, with the schema in place.
 
@@ -94,8 +102,14 @@ def open_store(path: str, *, create: bool, read_only: bool) -> sqlite3.Connectio
         raise StoreError(f"{path}: no such study store")
     if not p.parent.is_dir():
         raise StoreError(f"{path}: the folder {p.parent} does not exist")
+    if p.exists() and not p.is_file():
+        raise StoreError(f"{path}: not a mazeplan study store (not a regular file: a pipe, a device or a socket); "
+                         "give a file name for --store")
     if read_only and p.stat().st_size == 0:
         raise StoreError(f"{path}: an empty file, not a study store (nothing was written to it)")
+    if p.exists() and p.stat().st_size and not _has_sqlite_header(p):
+        raise StoreError(f"{path}: not a mazeplan study store (not an SQLite file: it does not start with SQLite's "
+                         "header); it was left untouched (give another --store)")
     db = _connect(p, read_only)
     try:
         db.execute("BEGIN")  # one snapshot for the marker and the tables
