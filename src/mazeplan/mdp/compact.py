@@ -12,7 +12,7 @@ import numpy as np
 
 from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
-from mazeplan.values import is_number
+from mazeplan.values import is_number, shown
 
 
 @renamed(discount="gamma")
@@ -80,7 +80,7 @@ def check_gamma(gamma: float) -> float:
     if isinstance(gamma, np.ndarray) and gamma.ndim == 0:
         gamma = gamma.item()
     if not is_number(gamma):
-        raise MazeplanError(f"gamma must be a number in (0, 1], got {gamma!r} ({type(gamma).__name__})")
+        raise MazeplanError(f"gamma must be a number in (0, 1], got {shown(gamma)}")
     g = float(gamma)
     if not (0.0 < g <= 1.0):
         raise MazeplanError(f"gamma must be in (0, 1], got {gamma}")

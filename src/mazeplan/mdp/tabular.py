@@ -12,6 +12,7 @@ import scipy.sparse as sp
 from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP, check_gamma
+from mazeplan.values import as_array
 
 
 def _as_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
@@ -90,7 +91,8 @@ class TabularMDP:
                 raise
             raise MazeplanError(f"rewards must be [S, A] or [A, S, S] numbers: {err}") from None
         object.__setattr__(self, "_expected", expected)
-        terminal = np.zeros(n_states, dtype=bool) if self.terminal is None else np.asarray(self.terminal, dtype=bool)
+        terminal = np.zeros(n_states, dtype=bool) if self.terminal is None \
+            else as_array("terminal", self.terminal, bool)
         if terminal.shape != (n_states,):
             raise MazeplanError(f"terminal must have shape [S] = ({n_states},), got {terminal.shape}")
         object.__setattr__(self, "_terminal", terminal)

@@ -30,7 +30,7 @@ from mazeplan.solve.protocol import DynamicProgramming
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
 from mazeplan.solve.wellposed import check_well_posed
-from mazeplan.values import is_number
+from mazeplan.values import as_array, is_number
 
 #: Columns swept together: measured on 256 x 256 mazes with K = 64, 8 beats 4, 16 and all 64
 #: (64 columns of values and rewards, 100 MB, no longer fit in cache).
@@ -150,7 +150,7 @@ def _discounts(base: CompactMDP, gammas: float | Sequence[float] | None, k: int)
 def _per_column(x: np.ndarray | None, k: int, n_states: int, what: str, dtype: type) -> np.ndarray | None:
     if x is None:
         return None
-    arr: np.ndarray = np.asarray(x, dtype=dtype)
+    arr = as_array(what, x, dtype)
     if arr.shape == (n_states,):
         arr = np.repeat(arr[None], k, axis=0)
     if arr.shape != (k, n_states):

@@ -20,6 +20,7 @@ from mazeplan.solve._engine import structured, threads
 from mazeplan.solve._engine.prepare import Prepared, prepare
 from mazeplan.solve._kernels import bellman
 from mazeplan.solve.solution import Solution
+from mazeplan.values import as_array
 
 if TYPE_CHECKING:
     from mazeplan.solve._engine.factored import FactoredPolicies
@@ -222,7 +223,7 @@ def as_column(x: np.ndarray | None, n_states: int, what: str, dtype: type) -> np
     """``x`` [S] as a [S, 1] array, or a clear error."""
     if x is None:
         return None
-    arr: np.ndarray = np.asarray(x, dtype=dtype)
+    arr = as_array(what, x, dtype)
     if arr.shape != (n_states,):
         raise MazeplanError(f"{what} must have shape [S] = ({n_states},), got {arr.shape}")
     return arr[:, None].copy()
