@@ -107,3 +107,17 @@ def test_paper_checks_its_folder_before_the_work(capsys, tmp_path, monkeypatch):
     for out in (tmp_path / "file", "/proc/x", tmp_path / "file" / "sub"):
         code, _, err = call(capsys, "paper", "--quick", "--out", out)
         assert code == 2 and err.startswith("mazeplan: error: --out ") and len(err.splitlines()) == 1, err
+
+
+def test_the_image_a_ros_map_reads_is_an_input_even_with_force(capsys, tmp_path, monkeypatch):
+    """`solve map.yaml --plot map.png --force` replaced the map's own image (a PNG) with a figure."""
+    from PIL import Image
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["generate", "rooms", "-o", "map.yaml"]) == 0
+    Image.open("map.pgm").save("map.png")
+    (tmp_path / "map.yaml").write_text((tmp_path / "map.yaml").read_text().replace("map.pgm", "map.png"))
+    before = (tmp_path / "map.png").read_bytes()
+    code, out, err = call(capsys, "solve", "map.yaml", "--plot", "map.png", "--force")
+    assert code == 2 and "the file is an input of this command" in err and err.count("\n") == 1
+    assert (tmp_path / "map.png").read_bytes() == before

@@ -172,8 +172,11 @@ def solve(args: argparse.Namespace) -> int:
 def check_outputs(args: argparse.Namespace) -> None:
     """``--plot`` and ``--path-out`` under the output rule (:func:`~mazeplan.files.check_output`), before any work."""
     from mazeplan.files import check_output
+    from mazeplan.formats.ros import SUFFIXES
+    from mazeplan.formats.ros.maps import images_of
 
-    inputs = [args.maze, args.scen, args.terrain_layer]
+    inputs = [args.maze, args.scen, args.terrain_layer, *(images_of(args.maze) if str(args.maze).endswith(SUFFIXES)
+                                                          else [])]
     if args.plot:
         from mazeplan.plot.output import FORMATS, is_figure
 

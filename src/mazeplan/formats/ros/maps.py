@@ -140,6 +140,25 @@ def read_ros_map(path: str | Path, *, unknown: str | None = None, terrain_image:
     return RosMap(grid, legend, frame, meta, section.start_xy, section.goal_xy, p.stem, str(p))
 
 
+def images_of(path: str | Path) -> list[Path]:
+    """The image files the map YAML ``path`` reads (its image and terrain layer), so that no output replaces
+    them; none if the YAML cannot be read (loading it says why).
+
+    Example:
+        >>> import tempfile, pathlib
+        >>> from mazeplan import parse_text
+        >>> yaml_path = write_ros_map(parse_text("S.G"), pathlib.Path(tempfile.mkdtemp()) / "m.yaml")
+        >>> [p.name for p in images_of(yaml_path)]
+        ['m.pgm']
+    """
+    p = Path(path)
+    try:
+        meta, section = parse_map_yaml(read_text(p), str(p))
+    except MazeplanError:
+        return []
+    return [_beside(p, meta.image)] + ([] if section.terrain_image is None else [_beside(p, section.terrain_image)])
+
+
 def _beside(yaml_path: Path, name: Path) -> Path:
     return name if name.is_absolute() else yaml_path.parent / name
 
