@@ -42,7 +42,7 @@ def snapshot(folder):
     (["solve", "m.txt", "--path-out", "settings.json"], "the file exists and is not a path"),
     (["solve", "m.txt", "--path-out", "nav2_params.yaml"], "the file exists and is not a path"),
     (["solve", "m.txt", "--plot", "photo.png"], "the file exists and is not a figure"),
-    (["solve", "map.yaml", "--plot", "map.terrain.png"], "is not a figure"),
+    (["solve", "map.yaml", "--plot", "map.terrain.png"], "is an input of this command"),  # the map reads it
     (["tune-train", "m.txt", "m.json", "-o", "precious.json"], "the file exists and is not a tuner model"),
     (["tune-train", "m.txt", "m.json", "-o", "m.json", "--force"], "is an input of this command"),
     (["generate", "rooms", "-o", "robot.yaml"], "robot.pgm, written beside it, exists and is not a PGM"),
