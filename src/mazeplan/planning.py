@@ -12,17 +12,19 @@ from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
 from mazeplan.rollout import GridPath, greedy_path, path_reward
-from mazeplan.solve import PolicyIteration, Solution, Solver
+from mazeplan.solve import PolicyIteration, Replanner, Solution, Solver
 
 
 @dataclass(frozen=True, eq=False)
 class Plan(NotebookPNG):
-    """A solved maze: the MDP, the solver's result and the greedy path from the start."""
+    """A solved maze: the MDP, the solver's result and the greedy path from the start (``replanner``:
+    what :func:`~mazeplan.replanning.replan` keeps for the next change, set on the plans it returns)."""
 
     mdp: GridMDP
     solution: Solution
     path: GridPath
     solver: Solver | None = field(default=None)
+    replanner: Replanner | None = field(default=None, repr=False)
 
     @property
     def value_at_start(self) -> float:

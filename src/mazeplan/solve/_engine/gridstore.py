@@ -1,0 +1,263 @@
+"""A solved grid MDP kept per cell, so that changing a few cells' terrain rewrites a few rows.
+
+:class:`GridStore` holds the model of every cell of the grid (walls too, as rows that stay put),
+each row ``g * A + a`` (``g = r * W + c``) with :attr:`GridStore.width` outcome slots, and the values
+and policy of the current solution. A changed cell changes the rows of its 3 x 3 neighbourhood; they
+are rebuilt from one :class:`~mazeplan.mdp.grid.GridMDP` of small windows around the changes, so the grid's
+rules live in one place. :meth:`GridStore.region_mdp` cuts out the problem on a set of cells with the
+values around it held fixed, for a solver to re-solve.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from mazeplan.errors import MazeplanError
+from mazeplan.maze import Cell, Maze
+from mazeplan.mdp.compact import CompactMDP
+from mazeplan.mdp.grid import GridMDP
+from mazeplan.solve.solution import Solution
+
+#: Margin of the window rebuilt around changed cells: rows within 1 of a change depend on cells
+#: within 2 of it.
+MARGIN = 2
+
+
+class GridStore:
+    """The model, values and policy of a solved :class:`GridMDP`, per cell (mutable).
+
+    Args:
+        mdp: The grid MDP that was solved.
+        solution: Its (converged) solution.
+
+    Attributes:
+        succ, prob: Outcome slots of each row, ``width`` per row.  # [H * W * A * width]
+        reward: Expected reward of each row.  # [H * W, A, 1]
+        values: Values (0 on walls and the goal, -inf where improper at gamma = 1).  # [H * W, 1]
+        policy: Actions (0 where none is meaningful).  # [H * W, 1] int64
+        passable, improper: Cells that can be entered; passable non-goal cells with no proper policy.  # [H * W] bool
+        inside: See :meth:`update_inside`.  # [H * W] bool
+    """
+
+    def __init__(self, mdp: GridMDP, solution: Solution) -> None:
+        self.rewards, self.dynamics, self.gamma = mdp.rewards, mdp.dynamics, mdp.gamma
+        self.terrain = np.array(mdp.maze.terrain, copy=True)
+        self.start, self.goal, self.legend, self.name = mdp.maze.start, mdp.maze.goal, mdp.maze.legend, mdp.maze.name
+        h, w = self.terrain.shape
+        n, a = h * w, mdp.n_actions
+        self.n_actions = a
+        slips = self.dynamics.slip_by_code(self.legend)
+        table = self.dynamics.outcome_table()
+        self.width = 1 + int((table > 0).sum(axis=1).max()) if np.any(slips > 0) else 1
+        dtype = np.int32 if n * a * self.width < 2**31 - 1 else np.int64
+        self.indptr = np.arange(0, n * a * self.width + 1, self.width, dtype=np.int64)
+        self.succ = np.repeat(np.arange(n, dtype=dtype), a * self.width)
+        self.prob = np.zeros(n * a * self.width)
+        self.reward = np.zeros((n, a, 1))
+        self.terminal = np.zeros(n, dtype=bool)
+        self.terminal[self.flat(self.goal)] = True
+        self._passable_code = np.array([t.passable for t in self.legend.terrains], dtype=bool)
+        self.passable = self._passable_code[self.terrain].ravel()
+        cells = np.flatnonzero(self.passable)
+        self._write_rows(mdp.compact(), cells, np.arange(cells.size))
+        self.values = np.zeros((n, 1))
+        self.values[cells, 0] = solution.values
+        self.policy = np.zeros((n, 1), dtype=np.int64)
+        self.policy[cells, 0] = np.maximum(solution.policy, 0)
+        self.improper = np.zeros(n, dtype=bool)
+        self.improper[cells] = solution.unreachable if solution.unreachable.size else False
+        self.improper &= ~self.terminal
+        self.inside = np.zeros(n, dtype=bool)
+        self.update_inside()
+        self.mark = np.zeros(n, dtype=bool)  # scratch of the searches
+        self.local = np.full(n, -1, dtype=np.int64)  # scratch of region_mdp
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(rows, cols) of the grid."""
+        return self.terrain.shape  # type: ignore[return-value]
+
+    def flat(self, cell: Cell) -> int:
+        """The store's index of a cell."""
+        return int(cell[0]) * self.terrain.shape[1] + int(cell[1])
+
+    def update_inside(self, cells: np.ndarray | None = None) -> None:
+        """Recompute :attr:`inside` (on ``cells``, default everywhere): the cells whose values are finite
+        and may be improved: passable, not the goal, proper at gamma = 1."""
+        at = slice(None) if cells is None else cells
+        live = self.passable[at] & ~self.terminal[at]
+        self.inside[at] = live & ~self.improper[at] if self.gamma == 1.0 else live
+
+    def maze(self) -> Maze:
+        """The current maze."""
+        return Maze(self.terrain, self.start, self.goal, self.legend, self.name)
+
+    def codes_of(self, changes: Mapping[Cell, str]) -> dict[int, int]:
+        """``changes`` (cell -> terrain name) as store index -> terrain code, only the cells that
+        change; a clear error for a cell off the grid, the start or goal, or an unknown terrain."""
+        h, w = self.shape
+        out: dict[int, int] = {}
+        for cell, name in changes.items():
+            try:
+                r, c = (int(x) for x in cell)
+            except (TypeError, ValueError):
+                raise MazeplanError(f"a changed cell must be (row, col), got {cell!r}") from None
+            if not (0 <= r < h and 0 <= c < w):
+                raise MazeplanError(f"changed cell {(r, c)} is outside the {h} x {w} grid")
+            if (r, c) in (self.start, self.goal):
+                raise MazeplanError(f"changed cell {(r, c)} is the {'start' if (r, c) == self.start else 'goal'}; "
+                                    "replanning keeps the start and the goal")
+            code = self.legend.code(str(name))
+            if code != self.terrain[r, c]:
+                out[r * w + c] = code
+        return out
+
+    def apply(self, codes: Mapping[int, int]) -> np.ndarray:
+        """Set the terrain of the cells of ``codes`` (index -> code) and rebuild the rows they change.
+        Returns the passable non-goal cells whose rows were rebuilt, ascending.  # [n] int64"""
+        if not codes:
+            return np.zeros(0, dtype=np.int64)
+        h, w = self.shape
+        index = np.fromiter(codes.keys(), dtype=np.int64)
+        self.terrain.reshape(-1)[index] = np.fromiter(codes.values(), dtype=self.terrain.dtype)
+        self.passable[index] = self._passable_code[self.terrain.reshape(-1)[index]]
+        walled = index[~self.passable[index]]
+        if walled.size:  # a wall's rows stay put and earn nothing; it has no value
+            self._clear_rows(walled)
+            self.reward[walled] = 0.0
+            self.values[walled] = 0.0
+            self.policy[walled] = 0
+            self.improper[walled] = False
+        cells = np.unique(self._rebuild(_clusters(np.column_stack([index // w, index % w]))))
+        opened = index[self.passable[index]]
+        self.values[opened] = -np.inf if self.gamma == 1.0 else 0.0  # unknown until solved
+        self.improper[opened] = self.gamma == 1.0
+        self.update_inside(index)
+        return cells[self.passable[cells] & ~self.terminal[cells]]
+
+    def _rebuild(self, groups: list[np.ndarray]) -> np.ndarray:
+        """Rewrite the rows of the passable cells within 1 of each group's cells ([k, 2] each) from one GridMDP
+        of all their windows, stacked with a wall between them (a move never crosses it, and a blocked move is
+        the same at a wall as at the border); returns their store indices. The goal is the maze's where a
+        window holds it, else a stand-in cell walled off in the last row, which no move enters."""
+        h, w = self.shape
+        if self._passable_code.all():  # no terrain to wall the windows off with: rebuild every row
+            everything = np.flatnonzero(self.passable)
+            whole = GridMDP(self.maze(), self.rewards, self.dynamics, self.gamma).compact()
+            self._write_rows(whole, everything, np.arange(everything.size))
+            return everything
+        boxes = []
+        for cells in groups:
+            r0, c0 = np.maximum(cells.min(axis=0) - MARGIN, 0)
+            r1, c1 = np.minimum(cells.max(axis=0) + MARGIN + 1, (h, w))
+            boxes.append((int(r0), int(r1), int(c0), int(c1)))
+        offsets = np.cumsum([0] + [r1 - r0 + 1 for r0, r1, _, _ in boxes])
+        wall = int(np.flatnonzero(~self._passable_code)[0])
+        width = max(c1 - c0 for _, _, c0, c1 in boxes) + 2
+        grid = np.full((int(offsets[-1]) + 1, width), wall, dtype=self.terrain.dtype)
+        near = np.zeros(grid.shape, dtype=bool)
+        origin = np.full(grid.shape, -1, dtype=np.int64)  # store index of each stacked cell
+        goal = (grid.shape[0] - 1, 0)
+        grid[goal] = int(np.flatnonzero(self._passable_code)[0])
+        for cells, (r0, r1, c0, c1), top in zip(groups, boxes, offsets):
+            grid[top:top + r1 - r0, :c1 - c0] = self.terrain[r0:r1, c0:c1]
+            origin[top:top + r1 - r0, :c1 - c0] = np.arange(r0, r1)[:, None] * w + np.arange(c0, c1)
+            for dr in (-1, 0, 1):
+                for dc in (-1, 0, 1):
+                    rr, cc = cells[:, 0] + dr, cells[:, 1] + dc
+                    ok = (rr >= r0) & (rr < r1) & (cc >= c0) & (cc < c1)
+                    near[rr[ok] - r0 + top, cc[ok] - c0] = True
+            if r0 <= self.goal[0] < r1 and c0 <= self.goal[1] < c1:
+                goal = (int(top + self.goal[0] - r0), int(self.goal[1] - c0))
+        sub = GridMDP(Maze(grid, goal, goal, self.legend, "windows"), self.rewards, self.dynamics, self.gamma)
+        cells_of = origin[sub.cells[:, 0], sub.cells[:, 1]]
+        wanted = np.flatnonzero(near[sub.cells[:, 0], sub.cells[:, 1]])
+        self._write_rows(sub.compact(), cells_of, wanted)
+        return cells_of[wanted]
+
+    def _clear_rows(self, cells: np.ndarray) -> None:
+        a, w = self.n_actions, self.width
+        slots = (cells[:, None] * (a * w) + np.arange(a * w)).ravel()
+        self.succ[slots] = np.repeat(cells, a * w)
+        self.prob[slots] = 0.0
+
+    def _write_rows(self, m: CompactMDP, cells_of: np.ndarray, states: np.ndarray) -> None:
+        """Copy the rows of ``m``'s ``states`` to the store (``cells_of``: store index of each of ``m``'s states)."""
+        a, w = self.n_actions, self.width
+        cells = cells_of[states]
+        self._clear_rows(cells)
+        rows = (states[:, None] * a + np.arange(a)).ravel()
+        starts = m.indptr[rows].astype(np.int64)
+        counts = (m.indptr[rows + 1] - m.indptr[rows]).astype(np.int64)
+        first = np.cumsum(counts) - counts
+        step = np.arange(int(counts.sum())) - np.repeat(first, counts)
+        src = np.repeat(starts, counts) + step
+        dest = np.repeat((cells[:, None] * a + np.arange(a)).ravel() * w, counts) + step
+        self.succ[dest] = cells_of[m.succ[src]]
+        self.prob[dest] = m.prob[src]
+        self.reward[cells, :, 0] = m.reward[states]
+
+    def region_mdp(self, region: np.ndarray) -> CompactMDP:
+        """The MDP on the cells of ``region`` (ascending) with every value outside it held fixed: state
+        i is ``region[i]``; an outcome leaving the region goes to state n (terminal), its value folded
+        into the reward, or, into a cell with no proper policy, to state n + 1 (a trap that stays put,
+        worth 0: its value is folded in; at gamma = 1, where that cell's value is -inf, it loses 1 a step)."""
+        n, a, w = region.size, self.n_actions, self.width
+        local = self.local
+        local[region] = np.arange(n)
+        slots = ((region[:, None] * a + np.arange(a)).ravel()[:, None] * w + np.arange(w)).ravel()
+        succ, prob = self.succ[slots].astype(np.int64), self.prob[slots]
+        keep = prob > 0
+        row = np.repeat(np.arange(n * a), w)[keep]
+        succ, prob = succ[keep], prob[keep]
+        target = local[succ]
+        local[region] = -1
+        out = target < 0
+        trap = out & self.improper[succ]
+        value = np.where(out & ~trap, self.values[succ, 0], 0.0)
+        if self.gamma < 1.0:
+            value = np.where(trap, self.values[succ, 0], value)
+        reward = self.reward[region, :, 0].reshape(-1) + self.gamma * np.bincount(row, prob * value, minlength=n * a)
+        target = np.where(trap, n + 1, np.where(out, n, target))
+        indptr = np.zeros(n * a + 2 * a + 1, dtype=np.int64)
+        np.cumsum(np.bincount(row, minlength=n * a), out=indptr[1:n * a + 1])
+        indptr[n * a + 1:] = indptr[n * a] + np.arange(1, 2 * a + 1)
+        terminal = np.zeros(n + 2, dtype=bool)
+        terminal[n] = True
+        trap_reward = np.full(a, -1.0 if self.gamma == 1.0 else 0.0)  # at gamma 1 the trap state is improper
+        targets = np.concatenate([target, np.repeat([n, n + 1], a)])
+        return CompactMDP(indptr, targets, np.concatenate([prob, np.ones(2 * a)]),
+                          np.concatenate([reward, np.zeros(a), trap_reward]).reshape(-1, a), terminal, self.gamma)
+
+    def solution(self, seconds: float, rounds: int) -> tuple[GridMDP, Solution]:
+        """The current maze's GridMDP and the stored solution in its state order."""
+        mdp = GridMDP(self.maze(), self.rewards, self.dynamics, self.gamma)
+        cells = np.flatnonzero(self.passable)
+        policy = self.policy[cells, 0].copy()
+        unreachable = self.improper[cells].copy()
+        policy[self.terminal[cells]] = -1
+        if self.gamma == 1.0:
+            policy[unreachable] = -1
+        return mdp, Solution(self.values[cells, 0].copy(), policy, rounds, 0, np.zeros(0), True, seconds, unreachable,
+                             "replan")
+
+
+def _clusters(cells: np.ndarray) -> list[np.ndarray]:
+    """``cells`` [k, 2] split into groups rebuilt in one window each: a cell joins the group whose box,
+    widened by the window's margins, holds it (cells a window apart share one window)."""
+    groups: list[list[int]] = []
+    boxes: list[list[int]] = []
+    reach = 2 * MARGIN + 1
+    for i in np.lexsort((cells[:, 1], cells[:, 0])):
+        r, c = int(cells[i, 0]), int(cells[i, 1])
+        for g, box in zip(groups, boxes):
+            if box[0] - reach <= r <= box[1] + reach and box[2] - reach <= c <= box[3] + reach:
+                g.append(int(i))
+                box[:] = [min(box[0], r), max(box[1], r), min(box[2], c), max(box[3], c)]
+                break
+        else:
+            groups.append([int(i)])
+            boxes.append([r, r, c, c])
+    return [cells[g] for g in groups]
