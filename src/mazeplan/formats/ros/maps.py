@@ -147,9 +147,9 @@ def images_of(path: str | Path) -> list[Path]:
     Example:
         >>> import tempfile, pathlib
         >>> from mazeplan import parse_text
-        >>> yaml_path = write_ros_map(parse_text("S.G"), pathlib.Path(tempfile.mkdtemp()) / "m.yaml")
+        >>> yaml_path = write_ros_map(parse_text("S.oG"), pathlib.Path(tempfile.mkdtemp()) / "m.yaml")
         >>> [p.name for p in images_of(yaml_path)]
-        ['m.pgm']
+        ['m.pgm', 'm.terrain.png']
     """
     p = Path(path)
     try:
