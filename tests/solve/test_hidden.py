@@ -173,3 +173,23 @@ def test_costs_no_gamma_outweighs_are_named() -> None:
     hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))
     assert hidden.cause == "costs" and hidden.suggested_gamma is None and hidden.count > 0
     assert "--gamma" not in hidden.summary()
+
+
+def test_the_suggested_discount_is_above_the_current_one() -> None:
+    """Issue 20: a -1000 bump in the only lane at gamma 0.95: circling costs about 20, the bump 1000; the
+    goal is 4 moves away, whose horizon alone would say gamma 0.9, which hides it even more."""
+    mdp = GridMDP(parse_text("S.b.G"), RewardPolicy(penalty={"speed_bump": -1000.0}), Dynamics.deterministic(), 0.95)
+    hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))
+    assert hidden.count > 0 and hidden.reward_loop is None
+    assert hidden.suggested_gamma is not None and hidden.suggested_gamma > 0.95
+    assert f"--gamma {hidden.suggested_gamma:g}" in hidden.summary()
+
+
+def test_a_reward_loop_is_named_as_the_cause_not_the_discount() -> None:
+    """Entering oil pays 50: the policy goes back and forth across it at any discount."""
+    mdp = GridMDP(parse_text("S.o......G"), RewardPolicy(penalty={"oil": 50.0}), Dynamics.deterministic(), 0.95)
+    hidden = hidden_goal(mdp, PolicyIteration(evaluation="exact").solve(mdp))
+    assert hidden.count > 0 and hidden.suggested_gamma is None
+    assert hidden.reward_loop == "the moves (0, 1) -> (0, 2) -> (0, 1) earn 48 a round"  # 50 - 1, then -1
+    assert "discounting" not in hidden.summary() and "--gamma" not in hidden.summary()
+    assert hidden.cause == "reward" and hidden.reward_loop in hidden.summary()

@@ -16,9 +16,11 @@ from typing import Any
 
 import numpy as np
 
+from mazeplan.mdp.protocol import state_label
 from mazeplan.solve._engine import structured
 from mazeplan.solve._engine.prepare import as_compact
 from mazeplan.solve._engine.reachability import incoming
+from mazeplan.solve._engine.wellposed import gaining_cycle
 from mazeplan.solve._kernels import upstream
 from mazeplan.solve.solution import Solution
 
@@ -47,6 +49,8 @@ class HiddenGoal:
             ``"costs"`` (they get there by a long way round, or no discount up to :data:`HIGHEST_TRIED`
             makes the circling ones get there); "" if none is hidden.
         earning: Where ``cause`` is ``"reward"``: the (state, reward) of the best-paid move among them.
+        reward_loop: Where ``cause`` is ``"reward"``: a cycle of moves that pays and can repeat forever, in the
+            MDP's own terms (cells and moves of a maze), when one is found (None otherwise).
     """
 
     states: np.ndarray  # [n]
@@ -55,6 +59,7 @@ class HiddenGoal:
     suggested_gamma: float | None
     cause: str = ""
     earning: tuple[int, float] | None = None
+    reward_loop: str | None = None
 
     @property
     def count(self) -> int:
@@ -70,8 +75,10 @@ class HiddenGoal:
         cells = f"{self.count} cells that can reach the goal {away}"
         if self.cause == "reward":
             state, reward = self.earning  # type: ignore[misc]
+            loop = f" ({self.reward_loop})" if self.reward_loop else ""
             return (f"{cells} do not head for it: their moves earn reward (up to {reward:+g} a move, at "
-                    f"{word(state)}), so circling pays more than arriving at any gamma; make those rewards <= 0")
+                    f"{word(state)}){loop}, so circling pays more than arriving at any gamma; make those rewards "
+                    "<= 0")
         if self.cause == "costs":
             return (f"{cells} do not head for it (they circle, or go a long way round): the costs on the short way "
                     f"outweigh the long way or circling, and no higher gamma (tried up to {HIGHEST_TRIED:g}) changes "
@@ -115,7 +122,8 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
     earned = c.reward[hidden, policy[hidden]]
     if earned.max() > 0:
         best = int(np.argmax(earned))
-        return HiddenGoal(hidden, steps[hidden], c.gamma, None, "reward", (int(hidden[best]), float(earned[best])))
+        return HiddenGoal(hidden, steps[hidden], c.gamma, None, "reward", (int(hidden[best]), float(earned[best])),
+                          gaining_cycle(c, state_label(mdp)))
     circling = hidden[~np.isfinite(moves[hidden])]  # the others get there, by a long way round
     digits = _digits_for(int(steps[hidden].max()), c.gamma)
     while circling.size and 1.0 - 10.0 ** -digits <= HIGHEST_TRIED * (1 + 1e-12):
