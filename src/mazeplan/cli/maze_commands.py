@@ -50,21 +50,25 @@ def _generate_options(g: argparse.ArgumentParser) -> None:
                        help=f"{name.replace('_', ' ')} (default: {shown(name)})")
     g.add_argument("-o", "--output", required=True, help="file to write; its suffix picks the format: .txt (or "
                    "any other) mazeplan text, .json, .map Moving AI (no start or goal kept), .yaml a ROS map")
-    g.add_argument("--force", action="store_true", help="overwrite an existing file that is not a maze")
+    g.add_argument("--force", action="store_true", help="overwrite an existing file that is not a maze (or, "
+                   "beside a .yaml, not an image)")
 
 
 def generate(args: argparse.Namespace) -> int:
     """Write a generated maze."""
     import inspect
+    from pathlib import Path
 
     from mazeplan.errors import MazeplanError
-    from mazeplan.files import check_writable
+    from mazeplan.files import check_output
     from mazeplan.formats import is_maze_file, save_maze
+    from mazeplan.formats.ros import SUFFIXES
+    from mazeplan.formats.ros.maps import is_map_image, written_beside
     from mazeplan.generate import GENERATORS
 
-    out = check_writable(args.output, "-o")
-    if out.is_file() and not args.force and not is_maze_file(out):  # a pipe or device is written to, not replaced
-        raise MazeplanError(f"-o {out}: the file exists and is not a maze; --force overwrites it")
+    beside = written_beside(Path(args.output)) if Path(args.output).suffix in SUFFIXES else ()
+    out = check_output(args.output, "-o", "a maze", is_maze_file, siblings=beside,
+                       sibling_kind=("a PGM or PNG image", is_map_image), force=args.force)
     make = GENERATORS[args.kind]
     accepted = inspect.signature(make).parameters
     kwargs = {k: getattr(args, k) for k in ("rows", "cols", "seed", *KIND_OPTIONS) if getattr(args, k) is not None}
@@ -84,23 +88,33 @@ def _rc(cell: tuple[int, int]) -> str:
 
 
 def show(args: argparse.Namespace) -> int:
-    """Print a maze in the terminal."""
+    """Print a maze in the terminal (with ``--path``, its planned path; exit code 1 if it does not reach the goal)."""
+    import sys
+
     import numpy as np
 
+    from mazeplan.cli.options import check_gamma, check_model_options_need
     from mazeplan.formats import format_text
 
+    check_model_options_need(args, "--path", args.path)
     maze = load_problem(args)
     path = None
     if args.path:
         from mazeplan.planning import plan
 
-        path = plan(maze, rewards_from(args), dynamics_from(args), args.gamma).path.cells
-    print(format_text(maze, path, header=False), end="")
+        path = plan(maze, rewards_from(args), dynamics_from(args), check_gamma(args.gamma)).path
+    print(format_text(maze, path.cells if path else None, header=False), end="")
     names = maze.legend.names
     custom = [maze.legend.terrains[c] for c in sorted(set(np.unique(maze.terrain).tolist()))
               if names[c] not in ("free", "wall", "speed_bump", "oil")]
     if custom:
         print("legend: " + ", ".join(f"{t.symbol} {t.name}" for t in custom))
+    if path is not None and not path.reached:
+        from mazeplan.cli.solve_command import STOPS
+
+        print(f"mazeplan: the path drawn does not reach the goal: after {path.steps} steps at {path.cells[-1]} "
+              f"{STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
+        return 1
     return 0
 
 

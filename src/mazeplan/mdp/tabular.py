@@ -12,6 +12,7 @@ import scipy.sparse as sp
 from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP, check_gamma
+from mazeplan.values import as_array
 
 
 def _as_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
@@ -29,17 +30,20 @@ def _convert_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
     if isinstance(transitions, np.ndarray) and transitions.dtype != object:
         if transitions.ndim != 3 or transitions.shape[1] != transitions.shape[2]:
             raise MazeplanError(f"transitions must have shape [A, S, S], got {transitions.shape}")
-        return [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
-    if isinstance(transitions, (Sequence, np.ndarray)):
         mats = [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
-        if not mats:
-            raise MazeplanError("transitions must hold at least one action")
+    elif isinstance(transitions, (Sequence, np.ndarray)):
+        mats = [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
         shapes = {m.shape for m in mats}
-        if len(shapes) != 1 or mats[0].shape[0] != mats[0].shape[1]:
+        if len(shapes) > 1 or (mats and mats[0].shape[0] != mats[0].shape[1]):
             raise MazeplanError(f"every action's transition matrix must be the same S x S, got {sorted(shapes)}")
-        return mats
-    raise MazeplanError("transitions must be an [A, S, S] array or a list of matrices, "
-                        f"got {type(transitions).__name__}")
+    else:
+        raise MazeplanError("transitions must be an [A, S, S] array or a list of matrices, "
+                            f"got {type(transitions).__name__}")
+    if not mats:
+        raise MazeplanError("transitions must hold at least one action, got 0 (shape [0, S, S])")
+    if not mats[0].shape[0]:
+        raise MazeplanError("transitions must hold at least one state, got 0 (shape [A, 0, 0])")
+    return mats
 
 
 @renamed(discount="gamma")
@@ -87,7 +91,8 @@ class TabularMDP:
                 raise
             raise MazeplanError(f"rewards must be [S, A] or [A, S, S] numbers: {err}") from None
         object.__setattr__(self, "_expected", expected)
-        terminal = np.zeros(n_states, dtype=bool) if self.terminal is None else np.asarray(self.terminal, dtype=bool)
+        terminal = np.zeros(n_states, dtype=bool) if self.terminal is None \
+            else as_array("terminal", self.terminal, bool)
         if terminal.shape != (n_states,):
             raise MazeplanError(f"terminal must have shape [S] = ({n_states},), got {terminal.shape}")
         object.__setattr__(self, "_terminal", terminal)

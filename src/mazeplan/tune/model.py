@@ -8,6 +8,7 @@ training suite (:func:`default_model`).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 from collections.abc import Mapping, Sequence
@@ -19,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.files import read_text, write_atomic
 from mazeplan.jsonfile import read_json
 from mazeplan.maze import Maze
 from mazeplan.tune.features import (
@@ -37,6 +39,15 @@ from mazeplan.tune.space import DesignSpace, Point
 
 FORMAT = "mazeplan-tuner-model/3"
 DEFAULT_MODEL_FILE = "tuner_model.json"
+
+
+def is_model_file(path: str | Path) -> bool:
+    """Whether ``path`` holds a tuner model, of this version or an older one (its ``format`` says so)."""
+    try:
+        data = json.loads(read_text(path))
+    except (MazeplanError, ValueError, RecursionError):
+        return False
+    return isinstance(data, dict) and str(data.get("format", "")).startswith(FORMAT.split("/")[0] + "/")
 
 
 @dataclass
@@ -118,9 +129,13 @@ class TunerModel:
                 "q_mean": self.q_mean.tolist(), "q_scale": self.q_scale.tolist(), "coef": self.coef.tolist(),
                 "C": self.C, "kind": self.kind, "info": self.info}
 
+    def digest(self) -> str:
+        """A short hash of the model's content (not of a file name): a study run with it is keyed on this."""
+        return hashlib.sha1(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:12]
+
     def save(self, path: str | Path) -> None:
-        """Write the model as JSON."""
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1))
+        """Write the model as JSON (whole: see :func:`~mazeplan.files.write_atomic`)."""
+        write_atomic(path, json.dumps(self.to_dict(), indent=1))
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "<model>") -> TunerModel:
