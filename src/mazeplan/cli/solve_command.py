@@ -41,7 +41,8 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--evaluation", choices=("iterative", "exact"), default="exact",
                    help="policy evaluation of pi: exact, block by block (default, the fastest), or the paper's "
                         "iterative sweeps (its Algorithms 1-3)")
-    g.add_argument("--theta", type=float, default=1e-6, help="evaluation threshold of pi / tolerance of vi, mpi")
+    g.add_argument("--theta", type=float, default=1e-6, help="evaluation threshold of pi / tolerance of vi, mpi "
+                   "(default 1e-06)")
 
 
 def add_output_options(p: argparse.ArgumentParser) -> None:
@@ -49,6 +50,8 @@ def add_output_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("output")
     g.add_argument("--plot", metavar="OUT", help="write the value heatmap with the path (.png or .svg)")
     g.add_argument("--json", action="store_true", help="print one JSON object")
+    g.add_argument("--force", action="store_true", help="overwrite an existing --plot or --path-out file that is "
+                   "not a figure or a path mazeplan wrote")
     g.add_argument("--changes", metavar="FILE",
                    help="replay terrain changes after the solve, one replan per batch (lines 'ROW,COL TERRAIN', "
                         "batches ended by '---'), printing each replan's time and touched states; the path, "
@@ -103,7 +106,6 @@ def solve(args: argparse.Namespace) -> int:
     import numpy as np
 
     from mazeplan.errors import MazeplanError
-    from mazeplan.files import check_writable
     from mazeplan.formats.changes import load_changes
     from mazeplan.planning import plan
     from mazeplan.replanning import replan
@@ -111,8 +113,7 @@ def solve(args: argparse.Namespace) -> int:
     from mazeplan.solve.hidden import hidden_goal
 
     check_gamma(args.gamma)
-    if args.plot:
-        check_writable(args.plot, "--plot", suffixes=(".png", ".svg"))
+    check_outputs(args)
     maze, frame = load_for_solve(args)
     batches = load_changes(args.changes, maze) if args.changes else []
     check_terrain_options(args, maze)
@@ -156,7 +157,7 @@ def solve(args: argparse.Namespace) -> int:
         "discounted_reward": result.accumulated_reward(discounted=True),
     }
     hidden = hidden_goal(result.mdp, sol)
-    report["hidden_goal"] = {"cells": hidden.count, "suggested_gamma": hidden.suggested_gamma,
+    report["hidden_goal"] = {"cells": hidden.count, "cause": hidden.cause, "suggested_gamma": hidden.suggested_gamma,
                              "reward_loop": hidden.reward_loop,
                              **({"min_moves": int(hidden.steps.min()), "median_moves": float(np.median(hidden.steps)),
                                  "max_moves": int(hidden.steps.max())} if hidden.count else {})}
@@ -186,7 +187,7 @@ def solve(args: argparse.Namespace) -> int:
         print(f"accumulated reward {number(report['accumulated_reward'])} "
               f"(discounted {number(report['discounted_reward'])})")
         if hidden.count:
-            print(hidden.summary())
+            print(hidden.summary(result.mdp.cell_of))
         for out in (args.plot, args.path_out):
             if out:
                 print(f"wrote {out}")
@@ -201,6 +202,26 @@ def solve(args: argparse.Namespace) -> int:
                   f"{path.cells[-1]} {STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
         return 1
     return 0
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """``--plot`` and ``--path-out`` under the output rule (:func:`~mazeplan.files.check_output`), before any work."""
+    from mazeplan.files import check_output
+    from mazeplan.formats.ros import SUFFIXES
+    from mazeplan.formats.ros.maps import images_of
+
+    ros_images = images_of(args.maze) if str(args.maze).endswith(SUFFIXES) else []
+    inputs = [args.maze, args.scen, args.terrain_layer, args.changes, *ros_images]
+    if args.plot:
+        from mazeplan.plot.output import FORMATS, is_figure
+
+        check_output(args.plot, "--plot", "a figure", is_figure, inputs=inputs, force=args.force,
+                     suffixes=tuple(FORMATS))
+    if args.path_out:
+        from mazeplan.formats.paths import check_path_file, is_path_file
+
+        check_output(check_path_file(args.path_out), "--path-out", "a path", is_path_file, inputs=inputs,
+                     force=args.force)
 
 
 @contextlib.contextmanager

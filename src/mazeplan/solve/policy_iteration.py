@@ -135,8 +135,11 @@ class PolicyIteration(DynamicProgramming):
         sweep costing about half an improvement; sweeping in the policy graph's topological order
         instead saves fewer steps and costs 4 times as much, a cache miss per state); the next
         evaluation makes the values exact again. Once few actions change, and the states upstream
-        of them are not most of the maze, only those are re-evaluated and only the states with an
-        outcome among them re-improved (the others keep their values and Q-values). A large block
+        of them are not most of the maze, greedy backups spread upstream from the changed states
+        first (:func:`~mazeplan.solve._kernels.upstream.propagate`: 4096 x 4096 with oil at gamma 0.99
+        takes 5 improvements instead of 1,324), then only the states upstream of the changed actions
+        are re-evaluated and only the states with an outcome among them re-improved (the others keep
+        their values and Q-values). A large block
         of the policy graph (cells that loiter) is solved with a factorization kept across steps
         (:mod:`mazeplan.solve._engine.factored`). The tie margin is capped at ``theta / 2``, so a stable
         policy has a Bellman residual below ``theta``. Returns (iterations, backups, converged)."""
@@ -144,6 +147,8 @@ class PolicyIteration(DynamicProgramming):
         inside = np.zeros(m.n_states, dtype=bool)
         inside[prep.active] = True
         mark = np.zeros(m.n_states, dtype=bool)
+        queued = np.zeros(m.n_states, dtype=bool)
+        tie_cap = 0.5 * self.theta
         only = np.zeros(cols.k, dtype=bool)
         only[k] = True
         dirty = recheck = everything = prep.active
@@ -153,21 +158,22 @@ class PolicyIteration(DynamicProgramming):
         backups = 0
         upstream = pick("upstream", m.n_states)
         # deterministic PI takes one or two improvements anyway; where a policy can rest at 0, a greedy policy of
-        # swept values may tie on resting short of its values, so improve only from exact values
-        sweeping = not prep.deterministic and not resting.may_rest(m, cols.reward[:, :, k], float(cols.gamma[k]))
+        # swept (or propagated) values may tie on resting short of its values, so improve only from exact values
+        greedy = not prep.deterministic and not resting.may_rest(m, cols.reward[:, :, k], float(cols.gamma[k]))
+        sweeping = greedy
         try:
             for it in range(1, int(self.max_iter) + 1):
                 cl.evaluate_exact(prep, cols, dirty, only, factored)
                 recheck = everything if dirty is everything else upstream.touching(*prep.incoming, inside, dirty,
                                                                                    m.n_actions, mark)
                 before = cols.policy[recheck, k].copy()
-                _, residual = cl.improve(prep, cols, recheck, self.tie_tol, only, tie_cap=0.5 * self.theta)
+                _, residual = cl.improve(prep, cols, recheck, self.tie_tol, only, tie_cap=tie_cap)
                 backups += recheck.size
                 changed = recheck[cols.policy[recheck, k] != before]
                 many = changed.size * FEW > everything.size
                 if sweeping and many:  # sweep from the improved policy's start, then improve again
                     backups += int(cl.sweep(prep, cols, True, 0.0, 2, only, whole)[2][k])
-                    cl.improve(prep, cols, everything, self.tie_tol, only, tie_cap=0.5 * self.theta)
+                    cl.improve(prep, cols, everything, self.tie_tol, only, tie_cap=tie_cap)
                     backups += everything.size
                     residuals.append(float(residual[k]))
                     continue
@@ -175,9 +181,15 @@ class PolicyIteration(DynamicProgramming):
                 residuals.append(float(residual[k]))
                 if changed.size == 0:
                     return it, backups, True
-                # a search upstream costs about as much as evaluating everything: only when few changed
-                dirty = everything if many else upstream.upstream(*prep.incoming, cols.policy, k, inside, changed,
-                                                                   m.n_actions, mark)
+                if many:  # a search upstream costs about as much as evaluating everything
+                    dirty = everything
+                    continue
+                if greedy:  # let the better routes cross the maze before evaluating
+                    changed = upstream.propagate(m.indptr, m.succ, m.prob, cols.reward, cols.gamma, cols.values,
+                                                 cols.policy, k, *prep.incoming, inside, changed, self.tie_tol,
+                                                 tie_cap, 0.1 * min(self.tie_tol, tie_cap), everything.size,
+                                                 queued, mark)
+                dirty = upstream.upstream(*prep.incoming, cols.policy, k, inside, changed, m.n_actions, mark)
             return int(self.max_iter), backups, False
         finally:
             if factored is not None:

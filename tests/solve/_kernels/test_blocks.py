@@ -134,3 +134,35 @@ def test_block_system_matches_the_twin(mdp: GridMDP, seed: int) -> None:
     for a, b in zip(*outs):
         np.testing.assert_array_equal(a, b)
     assert outs[0][1].dtype == outs[1][1].dtype
+
+
+@SETTINGS
+@given(mdp=grid_mdps(), seed=st.integers(0, 99))
+def test_policy_subsystem_matches_the_twin_and_keeps_the_values(mdp: GridMDP, seed: int) -> None:
+    """Compiled and twin build the same arrays; evaluating the subsystem with state n held at 0 gives the
+    values of a dense solve on the chosen states with the others fixed."""
+    c, policy, states, values = _problem(mdp, seed)
+    rng = np.random.default_rng(seed)
+    values = np.where(np.isfinite(values), rng.normal(size=values.shape), values)
+    chosen = np.sort(rng.choice(states, size=min(states.size, int(rng.integers(0, 12))), replace=False))
+    chosen = chosen.astype(np.int64)
+    args = (c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.gamma]), values, policy, 0, chosen)
+    got = [impl.policy_subsystem(*args) for impl in (blocks, blocks_np)]
+    for a, b in zip(*got):
+        assert a.dtype == b.dtype and a.tolist() == b.tolist()
+    ptr, idx, p, r = got[0]
+    n = chosen.size
+    if c.gamma >= 1.0 or n == 0:
+        return
+    dense = np.zeros((n + 1, n + 1))
+    np.add.at(dense, (np.repeat(np.arange(n + 1), np.diff(ptr)), idx), p)
+    x = np.linalg.solve(np.eye(n) - c.gamma * dense[:n, :n], r[:n])
+    want = values[:, 0].copy()
+    rows = chosen * c.n_actions + policy[chosen, 0]
+    full = np.zeros((c.n_states, c.n_states))
+    for i, row in enumerate(rows):
+        np.add.at(full[i], c.succ[c.indptr[row]:c.indptr[row + 1]], c.prob[c.indptr[row]:c.indptr[row + 1]])
+    inside = full[:n][:, chosen]
+    fixed = np.where(np.isin(np.arange(c.n_states), chosen), 0.0, np.where(np.isfinite(want), want, 0.0))
+    rhs = c.reward[chosen, policy[chosen, 0]] + c.gamma * full[:n] @ fixed
+    np.testing.assert_allclose(x, np.linalg.solve(np.eye(n) - c.gamma * inside, rhs), rtol=1e-9, atol=1e-9)

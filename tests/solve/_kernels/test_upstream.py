@@ -114,12 +114,17 @@ def test_prune_keeps_the_largest_closed_set_of_rows(impl: ModuleType, mdp: GridM
     assert (alive == want).all()
 
 
-@given(st.lists(st.booleans(), max_size=40))
-def test_collect_lists_and_clears_the_marks(marks: list[bool]) -> None:
-    """The compiled helper against numpy's ``flatnonzero`` (its twin is inline in the twin module's searches)."""
+@SETTINGS
+@given(st.lists(st.booleans(), max_size=200), st.randoms(use_true_random=False))
+def test_collect_lists_and_clears_the_marks(marks: list[bool], rnd) -> None:  # type: ignore[no-untyped-def]
+    """The compiled helper against numpy's ``flatnonzero``, the found states given in any order (sorted when
+    few, else a scan of the marks; its twin is inline in the twin module's searches)."""
     mark = np.array(marks, dtype=bool)
     want = np.flatnonzero(mark)
-    assert upstream._collect(mark, want.size).tolist() == want.tolist() and not mark.any()
+    found = want.tolist()
+    rnd.shuffle(found)
+    got = upstream._collect(mark, np.array(found + [0], dtype=np.int64), want.size)
+    assert got.tolist() == want.tolist() and not mark.any()
 
 
 @SETTINGS
@@ -141,3 +146,31 @@ def test_searches_match_the_twin(mdp: GridMDP, seed: int) -> None:
         a = getattr(upstream, name)(ptr1, rows1, *args)
         b = getattr(upstream_np, name)(ptr1, rows1, *args)
         assert a.tolist() == b.tolist() and a.dtype == b.dtype, name
+
+
+@SETTINGS
+@given(grid_mdps(gammas=(0.9, 0.99)), st.integers(0, 99), st.integers(1, 400))
+def test_propagate_matches_the_twin(mdp: GridMDP, seed: int, budget: int) -> None:
+    """The same worklist: the same values, policy and changed states, for any budget, from a policy's values."""
+    from mazeplan import PolicyIteration, evaluate_policy
+
+    c = mdp.compact()
+    rng = np.random.default_rng(seed)
+    good = PolicyIteration.fast().solve(mdp).policy
+    policy = np.where(rng.random(c.n_states) < 0.3, rng.integers(0, c.n_actions, size=c.n_states), good)
+    policy = np.where(c.terminal, 0, np.maximum(policy, 0)).astype(np.int64)
+    start = np.asarray(evaluate_policy(mdp, np.where(c.terminal, -1, policy)), dtype=float)
+    inside = ~c.terminal
+    seeds = np.unique(rng.choice(np.flatnonzero(inside), size=min(4, int(inside.sum())))) if inside.any() \
+        else np.zeros(0, dtype=np.int64)
+    in_ptr, in_rows = _incoming(upstream, c)
+    out = []
+    for impl in (upstream, upstream_np):
+        values, pol = start[:, None].copy(), policy[:, None].copy()
+        queued, mark = np.zeros(c.n_states, bool), np.zeros(c.n_states, bool)
+        changed = impl.propagate(c.indptr, c.succ, c.prob, c.reward[:, :, None], np.array([c.gamma]), values, pol, 0,
+                                 in_ptr, in_rows, inside, seeds.astype(np.int64), 1e-9, 5e-7, 1e-10, budget, queued,
+                                 mark)
+        assert not queued.any() and not mark.any()
+        out.append((changed.tolist(), pol[:, 0].tolist(), values[:, 0].tolist()))
+    assert out[0] == out[1]

@@ -207,3 +207,36 @@ def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, l
     pos = np.argsort(row, kind="stable")
     ptr = np.concatenate(([0], np.cumsum(np.bincount(row, minlength=n)))).astype(np.int64)
     return ptr, idx[pos], data[pos], rhs, float(p[away].sum())
+
+
+def policy_subsystem(indptr, succ, prob, reward, gamma, values, policy, k, states):  # type: ignore[no-untyped-def]
+    """Twin of :func:`mazeplan.solve._kernels.blocks.policy_subsystem` (the same arrays, in the same order)."""
+    n_actions = reward.shape[1]
+    g = gamma[k]
+    n = states.shape[0]
+    act = policy[states, k]
+    rows = states * n_actions + act
+    lo, hi = indptr[rows].astype(np.int64), indptr[rows + 1].astype(np.int64)
+    owner = np.repeat(np.arange(n), hi - lo)
+    edge = (np.repeat(lo - np.concatenate(([0], np.cumsum(hi - lo)[:-1])), hi - lo) + np.arange(owner.size)
+            if owner.size else np.zeros(0, dtype=np.int64))
+    t, p = succ[edge], prob[edge]
+    j = np.minimum(np.searchsorted(states, t), max(n - 1, 0))
+    into = (states[j] == t) if n else np.zeros(0, dtype=bool)
+    acc = np.zeros(n)
+    out = np.zeros(n)
+    for i, e in zip(owner[~into].tolist(), np.flatnonzero(~into).tolist()):  # in outcome order, as the kernel adds
+        acc[i] += p[e] * values[t[e], k]
+        out[i] += p[e]
+    leaves = out > 0.0
+    # each row: its outcomes inside in order, then one outcome to state n for the mass leaving
+    key = np.concatenate((owner[into], np.flatnonzero(leaves)))
+    pos = np.argsort(key, kind="stable")
+    idx = np.concatenate((j[into], np.full(int(leaves.sum()), n))).astype(succ.dtype)[pos]
+    pr = np.concatenate((p[into], out[leaves]))[pos]
+    ptr = np.zeros(n + 2, dtype=np.int64)
+    ptr[1:n + 1] = np.cumsum(np.bincount(key, minlength=n))
+    ptr[n + 1] = ptr[n]
+    r = np.zeros(n + 1)
+    r[:n] = reward[states, act, k] + g * acc
+    return ptr, idx, pr, r

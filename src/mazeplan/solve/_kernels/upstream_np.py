@@ -73,3 +73,67 @@ def prune(in_ptr, in_rows, alive, n_actions, n_states):  # type: ignore[no-untyp
         kept -= np.bincount(r // n_actions, minlength=n_states)
         front = np.flatnonzero((kept == 0) & ~gone)
         gone[front] = True
+
+
+def propagate(indptr, succ, prob, reward, gamma, values, policy, k, in_ptr, in_rows, inside, seeds,  # type: ignore[no-untyped-def]
+              tie_tol, tie_cap, rise, budget, queued, mark):
+    """Twin of :func:`mazeplan.solve._kernels.upstream.propagate`: the same first-in first-out worklist, in
+    its order and arithmetic, over Python lists (``queued`` and ``mark`` unused, left False)."""
+    n_actions = reward.shape[1]
+    g = float(gamma[k])
+    ptr, out, pr = indptr.tolist(), succ.tolist(), prob.tolist()
+    iptr, irows = in_ptr.tolist(), in_rows.tolist()
+    ins = inside.tolist()
+    v = values[:, k].tolist()
+    act = policy[:, k].tolist()
+    r = reward[:, :, k].tolist()
+    found = {int(s) for s in seeds.tolist() if ins[s]}
+    waiting: set[int] = set()
+    queue: list[int] = []
+    for s in seeds.tolist():
+        if s not in waiting:
+            waiting.add(s)
+            queue.append(s)
+    head = pops = 0
+    while head < len(queue) and pops < budget:
+        s = queue[head]
+        head += 1
+        waiting.discard(s)
+        pops += 1
+        q = []
+        for a in range(n_actions):
+            row = s * n_actions + a
+            acc = 0.0
+            for e in range(ptr[row], ptr[row + 1]):
+                acc += pr[e] * v[out[e]]
+            q.append(r[s][a] + g * acc)
+        best = max(q)
+        cur = act[s]
+        tol = min(tie_tol * max(1.0, abs(best)), tie_cap)
+        if cur < 0 or q[cur] < best - tol:
+            cur = next(a for a in range(n_actions) if q[a] >= best - tol)
+            if cur != act[s]:
+                act[s] = cur
+                if ins[s]:
+                    found.add(s)
+        row = s * n_actions + cur
+        acc = own = 0.0
+        for e in range(ptr[row], ptr[row + 1]):
+            if out[e] == s:
+                own += pr[e]
+            else:
+                acc += pr[e] * v[out[e]]
+        denom = 1.0 - g * own
+        if denom <= 1e-12:
+            continue
+        x = (r[s][cur] + g * acc) / denom
+        if x > v[s] + rise:
+            v[s] = x
+            for j in range(iptr[s], iptr[s + 1]):
+                p = irows[j] // n_actions
+                if ins[p] and p not in waiting:
+                    waiting.add(p)
+                    queue.append(p)
+    values[:, k] = v
+    policy[:, k] = act
+    return np.array(sorted(found), dtype=np.int64)
