@@ -26,8 +26,10 @@ def pick(name: str, n_states: int) -> ModuleType:
 
     Example:
         >>> import os
-        >>> pick("graph", 10**6).__name__ if os.environ.get("MAZEPLAN_KERNELS") != "numpy" else "graph"
-        'mazeplan.solve._kernels.graph'
+        >>> numpy_only = os.environ.get("MAZEPLAN_KERNELS") == "numpy"
+        >>> pick("graph", 10**6).__name__ == ("mazeplan.solve._kernels.graph_np" if numpy_only else
+        ...                                   "mazeplan.solve._kernels.graph")
+        True
     """
     return choose(f"{__name__}.{name}", n_states)
 
