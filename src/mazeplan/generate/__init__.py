@@ -1,4 +1,5 @@
-"""Seeded maze generators: multi-lane, multi-modal, perfect mazes, rooms and braided trade-off mazes.
+"""Seeded maze generators: multi-lane, multi-modal, perfect mazes, rooms, braided trade-off mazes, and
+terrain painted on a given map.
 
 Every generator takes keyword arguments and a ``seed``, and draws only from
 ``numpy.random.default_rng(seed)``: the same arguments give the same
@@ -12,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from mazeplan.generate.mazes import BYTES_PER_CELL, multi_lane, multi_modal, perfect, rooms
+from mazeplan.generate.mazes import BYTES_PER_CELL, multi_lane, multi_modal, painted, perfect, rooms
 from mazeplan.generate.tradeoff import braided
 from mazeplan.maze import Maze
 
@@ -24,4 +25,4 @@ GENERATORS: dict[str, Callable[..., Maze]] = {
     "rooms": rooms,
 }
 
-__all__ = ["BYTES_PER_CELL", "GENERATORS", "braided", "multi_lane", "multi_modal", "perfect", "rooms"]
+__all__ = ["BYTES_PER_CELL", "GENERATORS", "braided", "multi_lane", "multi_modal", "painted", "perfect", "rooms"]

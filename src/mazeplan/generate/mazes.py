@@ -346,3 +346,48 @@ def rooms(rows: int = 33, cols: int = 33, room_size: int = 7, seed: int = 0, bum
     start, goal = (1, 1), (n_r * (size + 1) - 1, n_c * (size + 1) - 1)
     _add_terrain(grid, rng, (start, goal), int((grid == _FREE).sum()), bump_fraction, oil_fraction)
     return _finish(grid, start, goal, "rooms", seed)
+
+
+def painted(passable: np.ndarray, seed: int = 0, bump_fraction: float = 0.0, oil_fraction: float = 0.0,
+            kind: str = "painted") -> Maze:
+    """A map's passable cells (a crop of a Moving AI map, say) with speed bumps and oil painted on.
+
+    Only the largest 4-connected passable region is kept (the rest, and the border, become wall),
+    so every free cell can reach the goal. Start is the region's cell nearest the top-left corner,
+    goal the one nearest the bottom-right corner (ties: the first in row-major order). Bumps and
+    oil are sprinkled as in :func:`rooms`.
+
+    Args:
+        passable: Which cells can be driven on.  # [H, W] bool
+        seed: Seed for the terrain.
+        bump_fraction: Share of free cells with a speed bump, in [0, 1).
+        oil_fraction: Share of free cells with oil, in [0, 1); the two sum to less than 1.
+        kind: The first part of the maze's name (``kind-HxW-sSEED``).
+
+    Example:
+        >>> m = painted(np.ones((6, 7), bool), seed=1, bump_fraction=0.1)
+        >>> m.name, m.start, m.goal, m.counts()["speed_bump"]
+        ('painted-6x7-s1', (1, 1), (4, 5), 2)
+    """
+    import scipy.ndimage as ndi
+
+    free = np.asarray(passable, dtype=bool)
+    if free.ndim != 2 or min(free.shape) < 3:
+        raise MazeplanError(f"painted: passable must be a 2-D grid of at least 3 x 3 cells, got shape {free.shape}")
+    rows, cols = free.shape
+    _fractions(bump_fraction=bump_fraction, oil_fraction=oil_fraction)
+    seed, rng = _rng(seed)
+    inner = free.copy()
+    inner[[0, -1], :] = inner[:, [0, -1]] = False
+    labels, n = ndi.label(inner)
+    if n == 0:
+        raise MazeplanError(f"painted: no passable cell inside the border of the {rows} x {cols} grid")
+    region = labels == 1 + int(np.argmax(np.bincount(labels.ravel())[1:]))
+    cells = np.argwhere(region)
+    start = tuple(int(x) for x in cells[np.argmin(cells.sum(axis=1))])
+    goal = tuple(int(x) for x in cells[np.argmax(cells.sum(axis=1))])
+    if start == goal:
+        raise MazeplanError(f"painted: the largest passable region of the {rows} x {cols} grid is one cell")
+    grid = np.where(region, _FREE, _WALL).astype(np.int8)
+    _add_terrain(grid, rng, (start, goal), int(region.sum()), bump_fraction, oil_fraction)  # type: ignore[arg-type]
+    return Maze(grid, start, goal, name=f"{kind}-{rows}x{cols}-s{seed}")  # type: ignore[arg-type]

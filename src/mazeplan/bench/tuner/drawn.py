@@ -1,0 +1,96 @@
+"""The drawn suites of the tuner benchmark (the second rule of ``benchmarks/tuner/RULES.md``).
+
+Every maze a suite's rule draws is kept: maze ``i`` of a suite is :func:`~mazeplan.bench.tuner.suites.candidate`
+of kind ``kinds[i % len(kinds)]``, side ``sizes[(i // len(kinds)) % len(sizes)]`` and seed
+``first + i``, judged in the CLI's default world for about a third of the mazes and in a drawn
+site otherwise. Difficulty figures of each maze's ground truth only *stratify* the report
+(:func:`stratum`: ``hard`` or ``easy``); no maze is dropped. Tables are cached under
+``<cache>/<suite>/<maze>.<screen|full>.json.gz``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from mazeplan.bench.tuner.select import Criteria, build_table, difficulty, table_path
+from mazeplan.bench.tuner.suites import Site, candidate
+from mazeplan.bench.tuner.truth import Table
+from mazeplan.maze import Maze
+from mazeplan.tune.space import DesignSpace, default_space
+
+
+@dataclass(frozen=True)
+class DrawnSuite:
+    """One drawn suite's rule.
+
+    Attributes:
+        kinds: Maze kinds, in turn.
+        sizes: Maze sides, in turn (each held for one round of the kinds).
+        first: Seed of maze 0 (maze ``i`` has seed ``first + i``).
+        count: Mazes drawn (all kept).
+        table: ``screen`` (the fixed eighth of the space: training data) or ``full`` (exhaustive).
+    """
+
+    kinds: tuple[str, ...]
+    sizes: tuple[int, ...]
+    first: int
+    count: int
+    table: str
+
+    def draw(self, i: int) -> tuple[str, int, int]:
+        """(kind, size, seed) of maze ``i``."""
+        return self.kinds[i % len(self.kinds)], self.sizes[(i // len(self.kinds)) % len(self.sizes)], self.first + i
+
+    def mazes(self) -> list[tuple[Maze, Site]]:
+        """Every maze of the suite with its site, in draw order."""
+        return [candidate(k, seed, size, worlds="mixed") for k, size, seed in map(self.draw, range(self.count))]
+
+
+#: The drawn suites (RULES.md, second rule). Training sizes 40, 48, 64; test at 48; out of
+#: distribution: kinds training never saw, at sides training never saw (32 and 96); large: 128.
+DRAWN: dict[str, DrawnSuite] = {
+    "training": DrawnSuite(("braided", "braided", "multi_modal"), (40, 48, 64), 10000, 36, "screen"),
+    "test": DrawnSuite(("braided", "braided", "multi_modal"), (48,), 20000, 18, "full"),
+    "ood": DrawnSuite(("rooms", "multi_lane", "movingai"), (32, 96, 32), 30000, 9, "full"),
+    "large": DrawnSuite(("braided", "multi_modal"), (128,), 40000, 2, "full"),
+}
+#: What makes a maze ``hard`` (the first rule's difficulty criteria, applied to the exhaustive table).
+HARD = Criteria()
+
+
+def stratum(figures: dict[str, Any]) -> str:
+    """``hard`` if a table's difficulty figures meet :data:`HARD`, else ``easy``."""
+    return "easy" if HARD.fails(figures, HARD.max_share) else "hard"
+
+
+def build_suite(suite: str, cache: Path, workers: int = 1, say: Callable[[str], None] = print,
+                space: DesignSpace | None = None) -> list[dict[str, Any]]:
+    """Compute (or read from the cache) every table of ``suite``; one record per maze, in draw order
+    (name, kind, size, seed, site, difficulty figures, stratum)."""
+    rule = DRAWN[suite]
+    space = space or default_space()
+    mazes = rule.mazes()
+    jobs = [(suite, m, s, rule.table, str(cache), space) for m, s in mazes]
+    if workers > 1:
+        with ProcessPoolExecutor(workers) as pool:
+            paths = list(pool.map(build_table, jobs))
+    else:
+        paths = [build_table(j) for j in jobs]
+    out = []
+    for i, ((maze, site), path) in enumerate(zip(mazes, paths)):
+        kind, size, seed = rule.draw(i)
+        fig = difficulty(Table.load(Path(path)))
+        out.append({"maze": maze.name, "kind": kind, "size": size, "seed": seed, "site": site.to_dict(),
+                    "default_world": site.is_default, "figures": fig, "stratum": stratum(fig)})
+        say(f"  {suite} {maze.name}: {out[-1]['stratum']}, {fig['one_core_seconds']} s")
+    return out
+
+
+def suite_tables(suite: str, cache: Path) -> list[tuple[Maze, Site, Table]]:
+    """Every maze of ``suite`` with its site and its cached table (an error names a missing one)."""
+    rule = DRAWN[suite]
+    return [(m, s, Table.load(table_path(cache, suite, m, rule.table))) for m, s in rule.mazes()]
