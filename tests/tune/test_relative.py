@@ -68,7 +68,7 @@ def test_ordinal_first_pick_is_the_models_top_and_engines_agree(relative_model, 
     runs = []
     for engine in (InlineEngine(), LocalEngine(workers=2)):
         try:
-            strat = make_strategy("ordinal", model=relative_model, explore=0.5)
+            strat = make_strategy("ordinal", model=relative_model, explore=0.5, portfolio=False)
             runs.append(Study(Scenario.default(maze), space, strat, seed=4, engine=engine, batch=3).run(budget=10))
         finally:
             engine.close()
@@ -76,6 +76,14 @@ def test_ordinal_first_pick_is_the_models_top_and_engines_agree(relative_model, 
     assert first == [t.point for t in runs[1].trials]
     assert space.index_of(first[0]) == int(np.argmax(scores))
     assert len({space.key(p) for p in first}) == len(first)
+
+
+def test_ordinal_proposes_the_zero_shot_portfolio_first(relative_model, maze):
+    space = relative_model.space
+    assert len(relative_model.portfolio) == 8 and relative_model.members.shape == (2, relative_model.n_design)
+    strat = make_strategy("ordinal", model=relative_model)
+    strat.start(space, maze, 0, Scenario.default(maze))
+    assert strat.ask_batch(8) == relative_model.portfolio
 
 
 def test_study_gives_the_strategy_its_scenario(maze, small_space):

@@ -55,15 +55,18 @@ def autotuner(config: PaperConfig) -> Section:
                                      "mazes held out: " if info.get("c_choice") == "fixed" else
                                      "chosen by cross-validation with whole mazes held out, on Kendall tau: ")
               + ", ".join(f"C = {c}: {t}" for c, t in cv.items()) + (")" if info.get("c_choice") == "fixed" else "")],
-        ["search on a new maze", f"the model's top pick first; then a share {opts['explore']} of proposals at "
+        ["search on a new maze", f"the model's zero-shot portfolio first (points near-best on most training mazes); "
+                                 "the score an ensemble of the global and per-training-maze rankers weighted by how "
+                                 "well each ranks this maze's results (RGPE); then a share "
+                                 f"{opts['explore']} of proposals at "
                                  "random (seeded), the rest the best-scored unevaluated point (a bonus for differing "
                                  f"from evaluated points); after {opts['refit_after']} results a per-maze ranking SVM "
                                  f"(C = {fmt(opts['local_c'])}) is refitted on the maze's own results"],
         ["batches", "the next q proposals of that rule at once, evaluated in one batched solve"
                     + ("; each model pick counts at once for the diversity bonus of the batch's later picks (no "
                        "near-copies in one batch)" if opts.get("spread_batch") else "")],
-        ["exploration rate", f"{opts['explore']}; {opts['explore_unlike']} once the model ranks the maze's own results "
-                             f"with Kendall tau below {opts['unlike_tau']}"],
+        ["exploration rate", f"{opts['explore']} while the model's picks rank clearly better on the maze than the "
+                             f"random ones, growing to {opts['explore_unlike']} as that edge vanishes"],
         ["model used here", f"the one shipped in the package (mazeplan/data/{DEFAULT_MODEL_FILE}, trained by "
                             "`make bench-tuner`); this report does not retrain it"],
     ]

@@ -178,3 +178,56 @@ def save_regret_figures(curves: Mapping[str, Mapping[str, Any]], folder: Path, t
         regret_figure(curves, test, ood, what).savefig(path, dpi=90)
         written.append(path)
     return written
+
+
+def ecdf_panels(summary: Mapping[str, Any]) -> dict[str, dict[str, tuple[list[int], list[float]]]]:
+    """The runtime ECDFs of a drawn-suite summary (:func:`~mazeplan.bench.tuner.drawn_report.drawn_summary`):
+    ``suite (stratum, mazes)`` -> strategy -> (evaluations, share of runs at the target).
+
+    Example:
+        >>> s = {"groups": {"test": {"all": {"mazes": 2, "strategies": {"random": {"ecdf": {"evals": [1, 10],
+        ...      "share": [0.0, 0.5]}}}}}}}
+        >>> ecdf_panels(s)
+        {'test (all, 2 mazes)': {'random': ([1, 10], [0.0, 0.5])}}
+    """
+    out: dict[str, dict[str, tuple[list[int], list[float]]]] = {}
+    for suite, strata in summary["groups"].items():
+        for stratum, g in strata.items():
+            if g.get("mazes"):
+                out[f"{suite} ({stratum}, {g['mazes']} mazes)"] = {
+                    s: (list(e["ecdf"]["evals"]), list(e["ecdf"]["share"])) for s, e in g["strategies"].items()}
+    return out
+
+
+def plot_ecdf(curves: Mapping[str, tuple[Sequence[int], Sequence[float]]], ax: Axes | None = None,
+              title: str = "") -> Axes:
+    """Draw one step line per strategy: share of (maze, seed) runs within the target by each
+    number of evaluations (log x axis)."""
+    if ax is None:
+        ax = Figure().subplots()
+    for i, (name, (x, y)) in enumerate(curves.items()):
+        ax.step(x, y, where="post", label=name, color=STRATEGY_COLORS.get(name, "black" if name == "oracle" else None),
+                **{k: v for k, v in series_style(i).items() if k == "linestyle"})
+    ax.set_xscale("log")
+    ax.set_ylim(0, 1.02)
+    ax.set_xlabel("evaluations")
+    ax.set_ylabel("share of runs within 1 %")
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def save_ecdf_figures(summary: Mapping[str, Any], path: Path) -> Path:
+    """Write the runtime ECDF figure of a drawn-suite summary, one panel per suite and stratum."""
+    panels = ecdf_panels(summary)
+    cols = 2
+    rows = max(1, -(-len(panels) // cols))
+    fig = Figure(figsize=(5.5 * cols, 3.8 * rows), layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False).ravel()
+    for ax, (title, curves) in zip(axes, panels.items()):
+        plot_ecdf(curves, ax, title)
+    for ax in axes[len(panels):]:
+        ax.set_visible(False)
+    axes[0].legend(fontsize=7)
+    fig.savefig(path, dpi=90)
+    return Path(path)

@@ -19,9 +19,10 @@ from mazeplan.maze import Maze
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace
 
-#: Names of :func:`maze_features`, in order.
+#: Names of :func:`maze_features`, in order. None grows with the maze's size (shares, ratios, per-step
+#: figures), so a model trained at some sizes reads a maze of another size on the same scale.
 FEATURE_NAMES: tuple[str, ...] = (
-    "log_cells", "wall_fraction", "bump_fraction", "oil_fraction", "shortest_per_side", "shortest_ratio",
+    "wall_fraction", "bump_fraction", "oil_fraction", "shortest_per_side", "shortest_ratio",
     "bumps_on_shortest", "oil_on_shortest", "detour_no_bumps", "detour_no_oil", "detour_clean",
     "log_shortest_routes", "near_shortest_share", "oil_by_walls",
 )
@@ -84,7 +85,6 @@ def maze_features(maze: Maze) -> np.ndarray:
     by_wall = padded[:-2, 1:-1] | padded[2:, 1:-1] | padded[1:-1, :-2] | padded[1:-1, 2:]
     n_oil = int(oil.sum())
     return np.array([
-        math.log(cells),
         float(wall.sum()) / cells,
         float(bump.sum()) / cells,
         float(n_oil) / cells,

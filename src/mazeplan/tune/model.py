@@ -2,8 +2,13 @@
 
 ``train_model`` fits :class:`~mazeplan.tune.ranking.RankSVM` on the joint feature map of
 training mazes' partial rankings, with C = 100 by default (given several, C is chosen by
-cross-validation across mazes on Kendall tau). The package ships one trained on the built-in
-training suite (:func:`default_model`).
+cross-validation across mazes on Kendall tau). Maze features are scaled robustly (median and
+inter-quartile range of the training mazes, clipped to +-3), so a maze unlike every training one
+is not scored 13 standard deviations out. Beside the global ranker a model holds, for transfer
+(:mod:`mazeplan.tune.transfer`), one small ranker per training maze (weights over design terms:
+an ensemble weighted by how well each ranks the maze in front of it) and a zero-shot portfolio
+(points chosen greedily so that one is near-best on as many training mazes as possible). The
+package ships one trained on the built-in training suite (:func:`default_model`).
 """
 
 from __future__ import annotations
@@ -35,7 +40,9 @@ from mazeplan.tune.ranking import REGRET_BOUNDS, RankSVM, ranking_levels, regret
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 
-FORMAT = "mazeplan-tuner-model/3"
+FORMAT = "mazeplan-tuner-model/4"
+#: Robustly scaled maze features are clipped to this many scale units.
+Q_CLIP = 3.0
 DEFAULT_MODEL_FILE = "tuner_model.json"
 
 
@@ -45,12 +52,14 @@ class TunerModel:
 
     Attributes:
         space: The design space whose knobs encode t (points outside its levels are fine).
-        q_mean: Mean of the training mazes' features.  # [Q]
-        q_scale: Their standard deviation (1 where constant).  # [Q]
+        q_mean: Centre of the training mazes' features (their median).  # [Q]
+        q_scale: Their spread (inter-quartile range / 1.349; 1 where constant).  # [Q]
         coef: Weights w over Phi.  # [F]
         C: The chosen C.
         kind: ``joint`` or ``concat`` feature map.
         info: Training record (mazes, evaluations, pairs, seconds, the C -> tau table).
+        members: One ranker per training maze, weights over design terms (``relative`` only).  # [M, D]
+        portfolio: Zero-shot first points, in order.
     """
 
     space: DesignSpace
@@ -60,10 +69,12 @@ class TunerModel:
     C: float = 1.0  # noqa: N815
     kind: str = "joint"
     info: dict[str, Any] = field(default_factory=dict)
+    members: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    portfolio: list[Point] = field(default_factory=list)
 
     def maze_q(self, maze: Maze) -> np.ndarray:
-        """Standardised maze features.  # [Q]"""
-        return (maze_features(maze) - self.q_mean) / self.q_scale
+        """Robustly scaled maze features, clipped to +-:data:`Q_CLIP`.  # [Q]"""
+        return np.clip((maze_features(maze) - self.q_mean) / self.q_scale, -Q_CLIP, Q_CLIP)
 
     @property
     def pairs(self) -> int | None:
@@ -95,14 +106,17 @@ class TunerModel:
         """Phi(q, t).  # [N, F]"""
         return joint_features(q, t, self.kind, self.pairs)
 
+    @property
+    def n_design(self) -> int:
+        """Number of design terms of a ``relative`` model (the length of :meth:`design_weights`)."""
+        return int(design_terms(np.zeros((1, len(self.space.knobs) + len(CONTEXT_NAMES))), self.pairs).shape[1])
+
     def design_weights(self, maze: Maze) -> np.ndarray:
         """Weights over ``design_terms(t)`` that score ``maze``'s candidates in one product
         (:func:`~mazeplan.tune.features.fold_weights`; a ``relative`` model only).  # [D]"""
         if self.kind != "relative":
             raise MazeplanError(f"only a 'relative' model scores by design terms alone, this one is {self.kind!r}")
-        n_t = len(self.space.knobs) + len(CONTEXT_NAMES)
-        n_design = design_terms(np.zeros((1, n_t)), self.pairs).shape[1]
-        return fold_weights(self.coef, self.maze_q(maze), n_design, n_t)
+        return fold_weights(self.coef, self.maze_q(maze), self.n_design, len(self.space.knobs) + len(CONTEXT_NAMES))
 
     def scores(self, maze: Maze, points: Sequence[Mapping[str, float]], scenario: Scenario | None = None
                ) -> np.ndarray:
@@ -116,7 +130,8 @@ class TunerModel:
         return {"format": FORMAT, "space": self.space.to_dict(), "features": list(FEATURE_NAMES),
                 "context": list(CONTEXT_NAMES) if self.kind == "relative" else [],
                 "q_mean": self.q_mean.tolist(), "q_scale": self.q_scale.tolist(), "coef": self.coef.tolist(),
-                "C": self.C, "kind": self.kind, "info": self.info}
+                "C": self.C, "kind": self.kind, "info": self.info, "members": self.members.tolist(),
+                "portfolio": self.portfolio}
 
     def save(self, path: str | Path) -> None:
         """Write the model as JSON."""
@@ -132,8 +147,11 @@ class TunerModel:
         try:
             model = cls(DesignSpace.from_dict(data["space"]), np.asarray(data["q_mean"], float),
                         np.asarray(data["q_scale"], float), np.asarray(data["coef"], float), float(data["C"]),
-                        str(data["kind"]), dict(data.get("info", {})))
-        except (KeyError, TypeError, ValueError) as err:
+                        str(data["kind"]), dict(data.get("info", {})),
+                        np.asarray(data.get("members", []), float).reshape(-1, len(data["members"][0])
+                                                                           if data.get("members") else 0),
+                        [{str(k): float(v) for k, v in p.items()} for p in data.get("portfolio", [])])
+        except (KeyError, TypeError, ValueError, AttributeError) as err:
             raise MazeplanError(f"{source}: broken tuner model ({err})") from None
         if model.kind == "relative" and list(data.get("context", [])) != list(CONTEXT_NAMES):
             raise MazeplanError(f"{source}: the model's design-context features differ from this version's; retrain it")
@@ -141,6 +159,9 @@ class TunerModel:
         expected = joint_features(np.zeros(q), np.zeros((1, k)), model.kind, model.pairs).shape[1]
         if model.coef.shape != (expected,):
             raise MazeplanError(f"{source}: the model has {model.coef.size} weights, expected {expected}")
+        if model.members.size and model.members.shape[1] != model.n_design:
+            raise MazeplanError(f"{source}: the model's per-maze rankers have {model.members.shape[1]} weights, "
+                                f"expected {model.n_design}")
         return model
 
     @classmethod
@@ -172,7 +193,7 @@ def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np
     """(X [N, F], levels y [N], groups [N]) of the training data."""
     xs, ys, gs = [], [], []
     for g, d in enumerate(data):
-        q = (maze_features(d.maze) - q_mean) / q_scale
+        q = np.clip((maze_features(d.maze) - q_mean) / q_scale, -Q_CLIP, Q_CLIP)
         sc = d.scenario if d.scenario is not None else Scenario.default(d.maze)
         values = space.values(d.points)
         t = space.encode_values(values)
@@ -184,9 +205,26 @@ def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np
     return np.vstack(xs), np.concatenate(ys), np.concatenate(gs)
 
 
+def robust_scale(qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(median, inter-quartile range / 1.349) of feature rows ``qs`` [M, Q], the spread falling back
+    to the standard deviation, then 1, where the quartiles (then every value) agree.
+
+    Example:
+        >>> centre, scale = robust_scale(np.array([[0.0, 1.0], [1.0, 1.0], [2.0, 1.0], [100.0, 1.0]]))
+        >>> centre.tolist(), bool(scale[0] < 2.0), scale[1].item()
+        ([1.5, 1.0], True, 1.0)
+    """
+    centre = np.median(qs, axis=0)
+    q1, q3 = np.percentile(qs, [25, 75], axis=0)
+    iqr = (q3 - q1) / 1.349
+    std = qs.std(axis=0)
+    return centre, np.where(iqr > 1e-12, iqr, np.where(std > 1e-12, std, 1.0))
+
+
 def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[float] = (100.0,),
                 kind: str = "relative", max_pairs_per_group: int = 3000, seed: int = 0, levels: str = "regret",
-                loss: str = "squared_hinge", regret_bounds: Sequence[float] = REGRET_BOUNDS) -> TunerModel:
+                loss: str = "squared_hinge", regret_bounds: Sequence[float] = REGRET_BOUNDS,
+                members: bool = True, portfolio: int = 8) -> TunerModel:
     """Fit the ranking model on training mazes; C from ``cs``, by cross-validation across mazes on
     Kendall tau when there are several.
 
@@ -198,17 +236,15 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
     point comes to the maze's best), ``"ranking"`` on the full partial ranking
     (:func:`~mazeplan.tune.ranking.ranking_levels`); ``regret_bounds`` are the regret levels'
     bounds, ``kind`` the feature map (:func:`~mazeplan.tune.features.joint_features`), ``loss``
-    the RankSVM loss.
+    the RankSVM loss; ``members`` whether to fit one ranker per training maze, ``portfolio`` how
+    many zero-shot points to choose (:mod:`mazeplan.tune.transfer`; both need ``kind="relative"``).
     """
     if levels not in ("regret", "ranking"):
         raise MazeplanError(f"levels must be 'regret' or 'ranking', got {levels!r}")
     if len(data) < 2:
         raise MazeplanError(f"training needs at least 2 mazes, got {len(data)}")
     t0 = time.perf_counter()
-    qs = np.array([maze_features(d.maze) for d in data])
-    q_mean = qs.mean(axis=0)
-    spread = qs.std(axis=0)
-    q_scale = np.where(spread > 1e-12, spread, 1.0)
+    q_mean, q_scale = robust_scale(np.array([maze_features(d.maze) for d in data]))
     X, y, groups = training_matrix(data, space, q_mean, q_scale, kind)  # noqa: N806
     if levels == "regret":
         y = np.concatenate([regret_levels(d.outcomes, regret_bounds) for d in data])
@@ -219,5 +255,14 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
             "levels": levels, "regret_bounds": list(regret_bounds), "loss": loss,
             "cv_kendall_tau": {str(c): round(t, 4) for c, t in table.items()},
             "c_choice": "cross-validation" if len(cs) > 1 else "fixed",
-            "train_kendall_tau": round(svm.score(X, y, groups), 4), "fit_seconds": round(time.perf_counter() - t0, 3)}
-    return TunerModel(space, q_mean, q_scale, svm.coef_, best_c, kind, info)
+            "train_kendall_tau": round(svm.score(X, y, groups), 4)}
+    model = TunerModel(space, q_mean, q_scale, svm.coef_, best_c, kind, info)
+    if kind == "relative" and (members or portfolio):
+        from mazeplan.tune.transfer import fit_members, training_portfolio
+
+        if members:
+            model.members = fit_members(model, data, regret_bounds, seed)
+        if portfolio:
+            model.portfolio = training_portfolio(data, space, portfolio)
+    info["fit_seconds"] = round(time.perf_counter() - t0, 3)
+    return model

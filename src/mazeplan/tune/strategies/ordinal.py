@@ -1,21 +1,23 @@
-"""The paper's strategy: rank every candidate with the trained ordinal model, evaluate in order.
+"""The paper's strategy: rank every candidate with the trained ordinal model, evaluate in order,
+with transfer that adapts to the maze in front of it (:mod:`mazeplan.tune.transfer`).
 
 On a new maze: every candidate point (all points of a discrete space, else a seeded pool) gets
 its design terms once (:mod:`mazeplan.tune.candidates`), in the study's scenario (a ``relative``
 model sees each point relative to the true world); from then on, scoring every candidate is one
-matrix-vector product. The first proposal is the model's top pick. After that, a share
-``explore`` of the proposals (a seeded coin per proposal number) is the next point of a seeded
-random permutation of the candidates, the others the best-scored unproposed point, with a bonus
-(``diversity``) for differing in more knobs from every point evaluated so far. Once
-``refit_after`` results are in, a small ranking SVM is refitted on this maze's own partial
-ranking over [global score, design terms]; its scores (standardised) are blended with the global
-ones, with a weight that grows with the number of results. The model is checked against the
-maze's own ranking (in-maze Kendall tau of the global scores): below ``unlike_tau`` the
-exploration share rises to ``explore_unlike``, so a maze unlike the training ones is searched
-nearly at random. A batch (``ask_batch``) is the next q proposals of that same rule, each model
-pick counting at once for the diversity bonus of the batch's later ones (``spread_batch``). The
-defaults (``explore`` 0.2, ``spread_batch``) were chosen on the tuner benchmark's training suite
-alone (``benchmarks/tuner/dev.py``).
+matrix-vector product. The first proposals are the model's zero-shot portfolio (points near-best
+on as many training mazes as possible). After that, a share of the proposals (a seeded coin per
+proposal number) is the next point of a seeded random permutation of the candidates, the others
+the best-scored unproposed point, with a bonus (``diversity``) for differing in more knobs from
+every point evaluated so far. The score is a ranking-weighted ensemble of the global ranker and
+the per-training-maze rankers (RGPE: each weighted by how often it ranks this maze's results
+best on bootstrap resamples), blended, once ``refit_after`` results are in, with a small ranking
+SVM refitted on this maze's own results, with a weight that grows with their number. The
+random share is ``explore`` while the model's picks rank clearly better on this maze than the
+random ones and grows to ``explore_unlike`` as that edge vanishes (the fallback: a maze where
+the model is wrong is searched nearly at random). A batch (``ask_batch``) is the next q
+proposals of that same rule, each model pick counting at once for the diversity bonus of the
+batch's later ones (``spread_batch``). The defaults were chosen on the tuner benchmark's
+training suite alone (``benchmarks/tuner/dev.py``).
 """
 
 from __future__ import annotations
@@ -27,10 +29,11 @@ from mazeplan.maze import Maze
 from mazeplan.tune.candidates import Candidates, build_candidates
 from mazeplan.tune.model import TunerModel, default_model
 from mazeplan.tune.outcome import Outcome
-from mazeplan.tune.ranking import RankSVM, mean_kendall_tau, ranking_levels
+from mazeplan.tune.ranking import RankSVM, ranking_levels
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.strategies.base import Strategy
+from mazeplan.tune.transfer import ensemble_weights, explore_share
 
 
 class OrdinalSearch(Strategy):
@@ -38,26 +41,29 @@ class OrdinalSearch(Strategy):
 
     Args:
         model: A trained ``relative`` :class:`TunerModel` (default: the shipped one).
-        explore: Share of random proposals while the model ranks this maze well.
-        explore_unlike: Share once it ranks it badly.
+        explore: Share of random proposals while the model's picks rank clearly better on this
+            maze than the random ones.
+        explore_unlike: Share once they rank no better (the fallback).
         refit: Whether to refit on this maze's own results.
         pool: Candidates drawn from a space with continuous knobs.
         local_c: C of the per-maze refit.
-        refit_after: Results needed before the first refit (and before the in-maze tau check).
-        unlike_tau: In-maze Kendall tau of the global model below which the maze counts as unlike.
+        refit_after: Results needed before the first per-maze refit.
         diversity: Bonus (in standardised score units) per knob, up to 3, by which a candidate
             differs from the closest evaluated point: model picks then spread out instead of
             proposing near-copies of a point that already missed.
         spread_batch: Whether a point proposed in a batch counts at once for the diversity bonus
             of the batch's later model picks (as if evaluated), so one batch does not hold
             near-copies of one point.
+        portfolio: Whether to propose the model's zero-shot portfolio first.
+        ensemble: Whether to weight the per-training-maze rankers by their ranking of this maze
+            (else the global ranker alone).
     """
 
     name = "ordinal"
 
     def __init__(self, model: TunerModel | None = None, explore: float = 0.2, explore_unlike: float = 0.8,
                  refit: bool = True, pool: int = 4096, local_c: float = 10.0, refit_after: int = 8,
-                 unlike_tau: float = 0.1, diversity: float = 0.5, spread_batch: bool = True):
+                 diversity: float = 0.5, spread_batch: bool = True, portfolio: bool = True, ensemble: bool = True):
         for what, v in (("explore", explore), ("explore_unlike", explore_unlike)):
             if not 0.0 <= v <= 1.0:
                 raise MazeplanError(f"{what} must be in [0, 1], got {v}")
@@ -66,8 +72,8 @@ class OrdinalSearch(Strategy):
         self.model = model
         self.explore, self.explore_unlike = explore, explore_unlike
         self.refit, self.pool, self.local_c = refit, pool, local_c
-        self.refit_after, self.unlike_tau, self.diversity = refit_after, unlike_tau, diversity
-        self.spread_batch = spread_batch
+        self.refit_after, self.diversity = refit_after, diversity
+        self.spread_batch, self.portfolio, self.ensemble = spread_batch, portfolio, ensemble
 
     def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
         super().start(space, maze, seed, scenario)
@@ -76,9 +82,12 @@ class OrdinalSearch(Strategy):
             raise MazeplanError(f"the model was trained on knobs {list(model.space.names)}, "
                                 f"the space has {list(space.names)}")
         self.candidates: Candidates = build_candidates(space, model, self.scenario, self.pool, seed)
-        w = model.design_weights(maze)
-        self._w_global = w / (self.candidates.spread(w)[1] or 1.0)  # standardised global score
+        rankers = [model.design_weights(maze), *(model.members if self.ensemble else [])]
+        self._rankers = np.array([w / (self.candidates.spread(w)[1] or 1.0) for w in rankers])  # standardised
+        self._w_global = self._rankers[0]
         self._weights = self._w_global  # the blend of global and per-maze scores, as one weight vector
+        self._first = [i for i in (self.candidates.index(p) for p in model.portfolio) if i is not None] \
+            if self.portfolio else []
         n = self.candidates.size
         self._bonus = np.full(n, self.diversity * min(3, len(space.knobs)), dtype=np.float32)
         self._near = np.full(n, len(space.knobs), dtype=np.int64)  # knobs differing from the closest evaluated point
@@ -89,7 +98,9 @@ class OrdinalSearch(Strategy):
         self._outcomes: list[Outcome] = []
         self._fitted_at = 0
         self._asked = 0
-        self._unlike = False
+        self._share = self.explore
+        self._picked: dict[int, str] = {}  # candidate -> how it was proposed (portfolio, model, random)
+        self._ensemble = np.zeros(len(self._rankers))
 
     def ask(self) -> Point | None:
         batch = self.ask_batch(1)
@@ -102,16 +113,21 @@ class OrdinalSearch(Strategy):
         near = self._near.copy()
         out: list[Point] = []
         while len(out) < n and self._open.any():
-            coin = np.random.default_rng([self.seed, self._asked, 11])
-            share = self.explore_unlike if self._unlike else self.explore
-            explore = self._asked > 0 and coin.random() < share
-            self._asked += 1
-            if explore:
-                while not self._open[self._random_order[self._random_next]]:
-                    self._random_next += 1
-                i = int(self._random_order[self._random_next])
+            while self._first and not self._open[self._first[0]]:
+                self._first.pop(0)
+            if self._first:
+                i, how = self._first.pop(0), "portfolio"
             else:
-                i = int(np.argmax(ranked))
+                coin = np.random.default_rng([self.seed, self._asked, 11])
+                explore = self._asked > 0 and coin.random() < self._share
+                self._asked += 1
+                if explore:
+                    while not self._open[self._random_order[self._random_next]]:
+                        self._random_next += 1
+                    i, how = int(self._random_order[self._random_next]), "random"
+                else:
+                    i, how = int(np.argmax(ranked)), "model"
+            self._picked[i] = how
             self._open[i] = False
             ranked[i] = -np.inf
             if self.spread_batch and self.diversity and len(out) + 1 < n:
@@ -142,9 +158,10 @@ class OrdinalSearch(Strategy):
         self._outcomes.append(outcome)
 
     def _update(self) -> None:
-        """Refit on this maze's results when due, and fold the blend into one weight vector."""
+        """When due: weight the rankers by this maze's results, refit on them, set the random share;
+        the blend folded into one weight vector."""
         n = len(self._seen)
-        if not self.refit or n < self.refit_after or n == self._fitted_at:
+        if n < 2 or n == self._fitted_at:
             return
         if n > 64 and n < self._fitted_at * 1.1:  # past 64 results, refit every 10 % more
             return
@@ -154,11 +171,22 @@ class OrdinalSearch(Strategy):
             return
         rows = np.array(self._seen)
         terms = self.candidates.terms[rows].astype(np.float64)
-        glob = terms @ self._w_global
-        self._unlike = mean_kendall_tau(glob, y) < self.unlike_tau
-        local = RankSVM(C=self.local_c, max_pairs_per_group=2000, random_state=self.seed, loss="squared_hinge")
-        local.fit(np.hstack([glob[:, None], terms]), y)
-        w_local = local.coef_[0] * self._w_global + local.coef_[1:]  # its score as one product with D
-        w_local = w_local / (self.candidates.spread(w_local)[1] or 1.0)
-        weight = n / (n + 2.0 * self.refit_after)
-        self._weights = (1.0 - weight) * self._w_global + weight * w_local
+        self._ensemble = ensemble_weights(terms @ self._rankers.T, y, np.random.default_rng([self.seed, n, 17]))
+        w = self._ensemble @ self._rankers
+        w_transfer = w / (self.candidates.spread(w)[1] or 1.0)
+        self._weights = w_transfer
+        if self.refit and n >= self.refit_after:
+            glob = terms @ w_transfer
+            local = RankSVM(C=self.local_c, max_pairs_per_group=2000, random_state=self.seed, loss="squared_hinge")
+            local.fit(np.hstack([glob[:, None], terms]), y)
+            w_local = local.coef_[0] * w_transfer + local.coef_[1:]  # its score as one product with D
+            w_local = w_local / (self.candidates.spread(w_local)[1] or 1.0)
+            weight = n / (n + 2.0 * self.refit_after)
+            self._weights = (1.0 - weight) * w_transfer + weight * w_local
+        lower = (y[None, :] < y[:, None]).sum(axis=1)
+        ties = (y[None, :] == y[:, None]).sum(axis=1) - 1
+        rank = (lower + 0.5 * ties) / (n - 1)  # each result's rank among the results, on [0, 1]
+        how = [self._picked.get(i, "model") for i in self._seen]
+        self._share = explore_share([r for r, h in zip(rank, how) if h == "model"],
+                                    [r for r, h in zip(rank, how) if h == "random"], self.explore,
+                                    self.explore_unlike)

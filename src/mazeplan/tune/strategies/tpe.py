@@ -53,12 +53,14 @@ class OptunaSearch(Strategy):
 
 class TPESearch(OptunaSearch):
     """Tree-structured Parzen estimator (``optuna.samplers.TPESampler(seed=seed, constant_liar=True)``: the
-    points of a batch asked before any is told are kept apart)."""
+    points of a batch asked before any is told are kept apart); ``multivariate`` and ``group`` are
+    the sampler's options of those names (a joint density over the knobs)."""
 
     name = "tpe"
 
-    def __init__(self, n_startup_trials: int = 10):
+    def __init__(self, n_startup_trials: int = 10, multivariate: bool = False, group: bool = False):
         self.n_startup_trials = n_startup_trials
+        self.multivariate, self.group = multivariate, group
 
     def sampler(self, seed: int) -> Any:
         import warnings
@@ -67,7 +69,8 @@ class TPESearch(OptunaSearch):
 
         with warnings.catch_warnings():  # constant_liar is marked experimental
             warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-            return optuna.samplers.TPESampler(seed=seed, n_startup_trials=self.n_startup_trials, constant_liar=True)
+            return optuna.samplers.TPESampler(seed=seed, n_startup_trials=self.n_startup_trials, constant_liar=True,
+                                              multivariate=self.multivariate, group=self.group)
 
 
 class QMCSearch(OptunaSearch):

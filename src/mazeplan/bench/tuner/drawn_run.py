@@ -1,0 +1,162 @@
+"""The ``tuner-drawn`` suite (``mazeplan bench tuner-drawn``): the tuner benchmark on the drawn
+suites of RULES.md's second rule, every maze kept.
+
+1. Every suite's tables are computed or read from ``--cache`` (:mod:`mazeplan.bench.tuner.drawn`).
+2. The model is trained on the training suite alone (its screening samples).
+3. Each strategy, ``--seeds`` seeds, on each maze of the suites asked for, answered from the
+   exhaustive ground truth (:func:`mazeplan.bench.tuner.benchmark.maze_job`).
+4. The figures (:mod:`mazeplan.bench.tuner.drawn_report`), the result JSON and its tables, the ECDF
+   figures, and on request the model and the compact record.
+
+Run it under ``flock /tmp/mazeplan-bench.lock`` when the seconds are to be reported.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+from mazeplan.bench.tuner.benchmark import BATCH, CAPS, maze_job
+from mazeplan.bench.tuner.drawn import build_suite, suite_tables
+from mazeplan.bench.tuner.drawn_report import drawn_summary, maze_table, summary_table
+from mazeplan.bench.tuner.report import record, slim
+from mazeplan.bench.tuner.runs import EPSILONS, summarise
+from mazeplan.provenance import source_commit
+from mazeplan.tune.model import TrainingMaze, train_model
+from mazeplan.tune.space import DesignSpace, default_space
+from mazeplan.tune.strategies import register
+from mazeplan.tune.strategies.tpe import TPESearch
+
+#: Optuna's TPE with a joint density over the knobs (the peer's best settings tried).
+register("tpe_mv", lambda: TPESearch(multivariate=True, group=True))
+#: The strategies run, in table order (``tpe_mv``: Optuna TPE, ``multivariate=True, group=True``).
+STRATEGIES = ("random", "grid", "qmc", "tpe", "tpe_mv", "ordinal")
+#: Strategies run with fewer seeds (``--peer-seeds``, RULES.md): their asks are the costly ones.
+COSTLY = ("qmc", "tpe", "tpe_mv")
+#: The suites searched (``large`` only on request: its tables cost minutes each).
+SEARCHED = ("test", "ood")
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The suite's options."""
+    p.add_argument("--seeds", type=int, default=30, help="seeds per strategy and maze (default 30)")
+    p.add_argument("--peer-seeds", type=int, default=10, help=f"seeds for {', '.join(COSTLY)} (default 10)")
+    p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    p.add_argument("--strategies", nargs="+", default=list(STRATEGIES), help=f"default: {' '.join(STRATEGIES)}")
+    p.add_argument("--suites", nargs="+", default=list(SEARCHED), choices=("test", "ood", "large"),
+                   help="suites searched (default: test ood)")
+    p.add_argument("--cache", default="benchmarks/tuner/v2", help="ground-truth cache folder, read and written "
+                   "(default benchmarks/tuner/v2, relative to the current folder)")
+    p.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON, tables and figures beside "
+                   "it (default benchmarks/results/tuner.json, relative to the current folder)")
+    p.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
+    p.add_argument("--write-record", metavar="PATH", help="also save the compact record there")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the benchmark, print its tables; the exit code."""
+    from mazeplan.errors import MazeplanError
+
+    for name in ("seeds", "peer_seeds", "workers"):
+        if getattr(args, name) < 1:
+            raise MazeplanError(f"--{name.replace('_', '-')} must be a positive number, got {getattr(args, name)}")
+    unknown = set(args.strategies) - set(STRATEGIES)
+    if unknown:
+        raise MazeplanError(f"unknown strategies {sorted(unknown)}; expected some of {', '.join(STRATEGIES)}")
+    out = Path(args.out)
+    if out.suffix != ".json":
+        raise MazeplanError(f"--out {out}: expected a .json file (its tables and figures are written beside it)")
+    result = run_drawn(Path(args.cache), out, args.seeds, args.peer_seeds, args.workers, args.strategies, args.suites,
+                       Path(args.write_model) if args.write_model else None,
+                       Path(args.write_record) if args.write_record else None)
+    print(summary_table(result["drawn"]))
+    print(f"wrote {out} in {result['seconds']} s")
+    return 0
+
+
+def training_data(cache: Path, space: DesignSpace) -> list[TrainingMaze]:
+    """The drawn training suite's screening samples as training data."""
+    return [TrainingMaze(m, [space.point_at(int(i)) for i in t.indices], t.outcomes(), s.scenario(m))
+            for m, s, t in suite_tables("training", cache)]
+
+
+def drawn_job(job: tuple[Any, ...]) -> dict[str, Any]:
+    """:func:`maze_job` in a worker that has this module's strategies registered."""
+    return maze_job(job)  # type: ignore[arg-type]
+
+
+def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, workers: int = 2,
+              strategies: Sequence[str] = STRATEGIES,
+              suites: Sequence[str] = SEARCHED, model_out: Path | None = None, record_out: Path | None = None,
+              progress: bool = True) -> dict[str, Any]:
+    """Build the tables, train, run every strategy, write the JSON, the tables and the figures."""
+
+    def say(msg: str) -> None:
+        if progress:
+            print(msg, flush=True)
+
+    t0 = time.perf_counter()
+    commit = source_commit()  # before this run writes its model and record into the checkout
+    space = default_space()
+    records = {s: build_suite(s, cache, workers, say, space) for s in ("training", *suites)}
+    data = training_data(cache, space)
+    t1 = time.perf_counter()
+    model = train_model(data, space)
+    fit_seconds = time.perf_counter() - t1
+    model.info.update({"training_evaluations": sum(len(d.points) for d in data),
+                       "training_evaluation_seconds": round(sum(r["figures"]["one_core_seconds"]
+                                                                for r in records["training"]), 1)})
+    if model_out:
+        model.save(model_out)
+    say(f"model trained in {fit_seconds:.1f} s on {len(data)} mazes")
+    cheap, costly = [s for s in strategies if s not in COSTLY], [s for s in strategies if s in COSTLY]
+    jobs = [(m, s, t, group, n, model.to_dict()) for g in suites for m, s, t in suite_tables(g, cache)
+            for group, n in ((cheap, seeds), (costly, peer_seeds)) if group]
+    parts: dict[str, dict[str, Any]] = {}
+    with ProcessPoolExecutor(workers) as pool:
+        for r in pool.map(drawn_job, jobs):
+            say(f"  {r['maze']}: {r['strategy_seconds']}")
+            if r["maze"] in parts:  # the same maze's other strategies: one record
+                for key in ("runs", "caps", "strategy_seconds"):
+                    parts[r["maze"]][key].update(r[key])
+            else:
+                parts[r["maze"]] = r
+    per_maze = [{**m, "runs": {s: m["runs"][s] for s in strategies}} for m in parts.values()]
+    names = {g: [r["maze"] for r in records[g]] for g in suites}
+    drawn = drawn_summary(per_maze, {g: records[g] for g in suites})
+    result: dict[str, Any] = {
+        "command": " ".join(["mazeplan", "bench", "tuner-drawn", *sys.argv[3:]])
+        if sys.argv[1:3] == ["bench", "tuner-drawn"] else "mazeplan bench tuner-drawn",
+        "commit": commit, "rule": "benchmarks/tuner/RULES.md, second rule (drawn suites)",
+        "space_points": space.size, "seeds": seeds, "peer_seeds": {s: peer_seeds for s in costly},
+        "batch": BATCH, "epsilons": list(EPSILONS), "caps": CAPS,
+        "ground_truth": {g: {"mazes": len(records[g]), "one_core_seconds": round(
+            sum(r["figures"]["one_core_seconds"] for r in records[g]), 1)} for g in records},
+        "training": {"mazes": len(data), "evaluations": model.info["training_evaluations"],
+                     "fit_seconds": round(fit_seconds, 2), "C": model.C, "members": int(model.members.shape[0]),
+                     "portfolio": model.portfolio},
+        "suites": records, "summary": summarise(per_maze, names), "drawn": drawn,
+        "test": names.get("test", []), "ood": names.get("ood", []), "per_maze": per_maze,
+    }
+    slim(result)
+    result["seconds"] = round(time.perf_counter() - t0, 1)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=1))
+    out.with_suffix(".md").write_text(f"{result['command']} (commit {commit})\n\n{summary_table(drawn)}\n\n"
+                                      f"Per maze, median evaluations to within 1 % of the best ({seeds} seeds):\n\n"
+                                      f"{maze_table(drawn, {g: records[g] for g in suites})}\n")
+    if record_out:
+        record_out.write_text(json.dumps(record(result), separators=(",", ":")))
+    try:
+        from mazeplan.plot.curves import save_ecdf_figures
+
+        save_ecdf_figures(drawn, out.parent / f"{out.stem}_ecdf.png")
+    except ImportError:  # matplotlib missing
+        pass
+    return result
