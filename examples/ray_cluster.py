@@ -9,7 +9,7 @@ The same seed gives the same proposals on Ray as in one process, which the scrip
 import os
 
 from mazeplan import multi_modal
-from mazeplan.tune import Study, default_space
+from mazeplan.tune import create_study, default_space
 from mazeplan.tune.engines import InlineEngine, RayEngine
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
@@ -20,9 +20,9 @@ def main() -> None:
     space = default_space()
     address = os.environ.get("RAY_ADDRESS")
     with RayEngine(address=address, num_cpus=None if address else 2) as ray_engine:
-        on_ray = Study(scenario, space, make_strategy("random"), seed=1, engine=ray_engine, batch=8).run(budget=16)
+        on_ray = create_study(scenario, space, make_strategy("random"), seed=1, engine=ray_engine, batch=8).run(budget=16)
         workers = ray_engine.workers
-    inline = Study(scenario, space, make_strategy("random"), seed=1, engine=InlineEngine(), batch=8).run(budget=16)
+    inline = create_study(scenario, space, make_strategy("random"), seed=1, engine=InlineEngine(), batch=8).run(budget=16)
     same = [t.point for t in on_ray.trials] == [t.point for t in inline.trials]
     best = on_ray.best()
     print(f"Ray with {workers} CPUs: {on_ray.evaluations} evaluations, same proposals as one process: {same}")

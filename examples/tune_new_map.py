@@ -8,7 +8,7 @@ import tempfile
 from pathlib import Path
 
 from mazeplan import parse_text
-from mazeplan.tune import DesignSpace, Knob, Study
+from mazeplan.tune import DesignSpace, Knob, create_study
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
 
@@ -21,10 +21,10 @@ def main() -> None:
     scenario = Scenario.default(MAZE)  # the true world: the maze's own slip and penalties
     with tempfile.TemporaryDirectory() as folder:
         store = str(Path(folder) / "study.db")
-        study = Study(scenario, space, make_strategy("tpe"), seed=0, store=store, batch=4)
+        study = create_study(scenario, space, make_strategy("tpe"), seed=0, store=store, batch=4)
         first = study.run(budget=12)
         study.close()
-        again = Study(scenario, space, make_strategy("tpe"), seed=0, store=store, batch=4)  # e.g. after a crash
+        again = create_study(scenario, space, make_strategy("tpe"), seed=0, store=store, batch=4)  # e.g. after a crash
         result = again.run(budget=24)
         again.close()
     print(f"{space.size} design points; evaluated {first.evaluations}, then resumed {result.resumed} "

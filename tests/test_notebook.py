@@ -14,7 +14,7 @@ from mazeplan import GridMDP, PolicyIteration, RewardPolicy, parse_text, plan
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob
 from mazeplan.tune.strategies import GridSearch
-from mazeplan.tune.study import Study
+from mazeplan.tune.study import create_study
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "examples" / "notebook.ipynb"
 MAZE = parse_text("S.b.\n.#..\n...G")
@@ -47,7 +47,7 @@ def test_solution_shows_a_summary_table():
 
 def test_study_result_shows_its_top_designs():
     space = DesignSpace([Knob("penalty.speed_bump", (0.0, -10.0)), Knob("gamma", (0.9, 0.99))])
-    result = Study(Scenario.default(MAZE), space, GridSearch()).run()
+    result = create_study(Scenario.default(MAZE), space, GridSearch()).run()
     html = shown(result)["text/html"]
     assert html.count("<tr>") == 1 + 4  # header + the 4 distinct design points
     assert "<th>penalty.speed_bump</th><th>gamma</th>" in html and "<td>R0</td>" in html

@@ -16,8 +16,6 @@ from mazeplan.terrain import Legend
 MOVES_4 = ((-1, 0), (0, 1), (1, 0), (0, -1))
 #: 8-connected moves in action order: clockwise from up.
 MOVES_8 = ((-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1))
-ACTION_NAMES_4 = ("up", "right", "down", "left")
-ACTION_NAMES_8 = ("up", "up_right", "right", "down_right", "down", "down_left", "left", "up_left")
 
 
 @dataclass(frozen=True)
@@ -71,11 +69,6 @@ class Dynamics:
     def moves(self) -> tuple[tuple[int, int], ...]:
         """(d_row, d_col) of each action, in action order."""
         return MOVES_4 if self.connectivity == 4 else MOVES_8
-
-    @property
-    def action_names(self) -> tuple[str, ...]:
-        """Names of the actions, in action order."""
-        return ACTION_NAMES_4 if self.connectivity == 4 else ACTION_NAMES_8
 
     @property
     def lengths(self) -> np.ndarray:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
 
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
@@ -13,7 +12,7 @@ from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
 from mazeplan.rollout import GridPath, greedy_path, path_reward
-from mazeplan.solve import PolicyIteration, Solution
+from mazeplan.solve import PolicyIteration, Solution, Solver
 
 
 @dataclass(frozen=True, eq=False)
@@ -23,7 +22,7 @@ class Plan(NotebookPNG):
     mdp: GridMDP
     solution: Solution
     path: GridPath
-    solver: Any = field(default=None)
+    solver: Solver | None = field(default=None)
 
     @property
     def value_at_start(self) -> float:
@@ -36,9 +35,8 @@ class Plan(NotebookPNG):
         return disc if discounted else plain
 
 
-
 def plan(maze: Maze, rewards: RewardPolicy | None = None, dynamics: Dynamics | None = None, gamma: float = 0.95,
-         solver: Any = None) -> Plan:
+         solver: Solver | None = None) -> Plan:
     """Build the grid MDP, solve it, and trace the path; a clear error if the goal is unreachable.
 
     The solver defaults to :meth:`PolicyIteration.fast() <mazeplan.solve.PolicyIteration.fast>`

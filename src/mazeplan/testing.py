@@ -1,4 +1,5 @@
-"""Contract checks users can run on their own solvers (after dm_env's ``test_utils``).
+"""Contract checks users can run on their own solvers, strategies and engines (after dm_env's
+``test_utils`` and scikit-learn's ``check_estimator``).
 
 :func:`check_solver` runs a :class:`~mazeplan.solve.protocol.Solver` on seeded generated mazes
 (deterministic and slippery, gamma 0.9, 0.99 and 1, walled-off cells) and checks what every
@@ -8,10 +9,17 @@ to its values, 0 and action -1 at terminal states, -inf and -1 where the goal ca
 reached at gamma = 1, the same numbers from :func:`~mazeplan.solve.batch.solve_batch` (for solvers built on
 :class:`~mazeplan.solve.protocol.DynamicProgramming`), and a
 :class:`~mazeplan.solve.ConvergenceWarning` with ``converged=False`` at ``max_iter=1``.
+
+:func:`check_strategy` runs a tuner :class:`~mazeplan.tune.strategies.Strategy` on a small discrete
+space: valid points, never more than asked for, the same proposals from the same seed and results,
+a restart that forgets the last search, and a study that ends within the space's size.
+:func:`check_engine` runs an :class:`~mazeplan.tune.engines.Engine`: results in the order of the
+items, an empty map, and a study whose trials equal an inline study's.
 """
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import warnings
 from collections.abc import Iterator
@@ -27,6 +35,12 @@ from mazeplan.solve.batch import solve_batch
 from mazeplan.solve.evaluation import evaluate_policy
 from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.protocol import DynamicProgramming, Solver
+from mazeplan.tune.engines import Engine, InlineEngine
+from mazeplan.tune.outcome import Outcome
+from mazeplan.tune.scenario import Scenario
+from mazeplan.tune.space import DesignSpace, Knob
+from mazeplan.tune.strategies.base import Strategy
+from mazeplan.tune.study import FrozenTrial, create_study
 
 
 def generated_mdps(n: int = 12, seed: int = 0) -> Iterator[GridMDP]:
@@ -111,3 +125,92 @@ def _check_limit(solver: DynamicProgramming) -> None:
         sol = limited.solve(mdp)
     if sol.converged or not any(issubclass(w.category, ConvergenceWarning) for w in caught):
         raise AssertionError(f"{solver.name} at max_iter=1 must warn (ConvergenceWarning) and set converged=False")
+
+
+#: A 4 x 5 maze with a bump to weigh and an oil patch to slip on: what the tuner checks run on.
+_TUNE_MAZE = Maze(np.array([[0, 0, 0, 2, 0], [0, 1, 0, 3, 0], [0, 0, 0, 0, 0], [3, 1, 2, 0, 0]], dtype=np.int8),
+                  (0, 0), (3, 4))
+#: 12 points: a bump penalty that decides the route, and gamma.
+_TUNE_SPACE = DesignSpace([Knob("penalty.speed_bump", (0.0, -2.0, -10.0)), Knob("gamma", (0.5, 0.9, 0.99, 0.999))])
+
+
+def check_strategy(strategy: Strategy, space: DesignSpace | None = None, seed: int = 0) -> None:
+    """Raise AssertionError where ``strategy`` (not yet started) breaks the strategy contract (see the module
+    docstring) on a discrete ``space`` of knobs for a bump and oil maze (default: bump penalty x gamma, 12
+    points). It is copied before each search, so the instance given is left as it was.
+
+    Example:
+        >>> from mazeplan.tune.strategies import make_strategy
+        >>> check_strategy(make_strategy("random"))
+    """
+    if not isinstance(strategy, Strategy):
+        raise AssertionError(f"{type(strategy).__name__} is not a Strategy (start, ask, tell)")
+    if not (isinstance(strategy.name, str) and strategy.name):
+        raise AssertionError(f"{type(strategy).__name__}.name must be a non-empty string")
+    space = space or _TUNE_SPACE
+    scenario = Scenario.default(_TUNE_MAZE)
+    first = _proposals(copy.deepcopy(strategy), space, scenario, seed)
+    if _proposals(copy.deepcopy(strategy), space, scenario, seed) != first:
+        raise AssertionError(f"{strategy.name}: the same seed and results gave other proposals")
+    again = copy.deepcopy(strategy)
+    _proposals(again, space, scenario, seed + 1)
+    if _proposals(again, space, scenario, seed) != first:
+        raise AssertionError(f"{strategy.name}: start() must forget the previous search")
+    result = create_study(scenario, space, copy.deepcopy(strategy), seed=seed, batch=4).run(budget=space.size)
+    if not 1 <= result.evaluations <= space.size:
+        raise AssertionError(f"{strategy.name}: a study of the {space.size} points made {result.evaluations} "
+                             "evaluations")
+
+
+def _proposals(strategy: Strategy, space: DesignSpace, scenario: Scenario, seed: int) -> list[list[float]]:
+    """Three batches of 4 asked after ``start``, each point checked and told an outcome made from its values."""
+    strategy.start(space, scenario, seed)
+    out: list[list[float]] = []
+    for _ in range(3):
+        batch = strategy.ask_batch(4)
+        if len(batch) > 4:
+            raise AssertionError(f"{strategy.name}: ask_batch(4) gave {len(batch)} points")
+        for point in batch:
+            try:
+                checked = space.check_point(point)
+            except Exception as err:
+                raise AssertionError(f"{strategy.name}: proposed {point!r}, not a point of the space: {err}") from None
+            values = [float(checked[k]) for k in space.names]
+            out.append(values)
+            cost = 10.0 + sum(abs(v) for v in values)
+            strategy.tell(checked, Outcome(1.0, -cost, cost, {}, int(cost), True, 1, 1, 0.0))
+    return out
+
+
+def check_engine(engine: Engine) -> None:
+    """Raise AssertionError where ``engine`` breaks the engine contract (see the module docstring); the caller
+    closes it.
+
+    Example:
+        >>> from mazeplan.tune.engines import LocalEngine
+        >>> check_engine(LocalEngine(workers=1))
+    """
+    if not isinstance(engine, Engine):
+        raise AssertionError(f"{type(engine).__name__} is not an Engine (name, workers, map, close)")
+    if not (isinstance(engine.workers, int) and engine.workers >= 1):
+        raise AssertionError(f"{engine.name}: workers must be a positive int, got {engine.workers!r}")
+    items = list(range(-3 * engine.workers - 2, 3))
+    if list(engine.map(_square, items)) != [i * i for i in items]:
+        raise AssertionError(f"{engine.name}: map must return fn(item) for each item, in the items' order")
+    if list(engine.map(_square, [])) != []:
+        raise AssertionError(f"{engine.name}: map of no items must return []")
+    from mazeplan.tune.strategies import make_strategy
+
+    scenario = Scenario.default(_TUNE_MAZE)
+    runs = [create_study(scenario, _TUNE_SPACE, make_strategy("random"), seed=3, batch=5, engine=e).run(budget=10)
+            for e in (InlineEngine(), engine)]
+    if _told(runs[0].trials) != _told(runs[1].trials):
+        raise AssertionError(f"{engine.name}: a study's trials differ from an inline study's")
+
+
+def _square(x: int) -> int:
+    return x * x
+
+
+def _told(trials: list[FrozenTrial]) -> list[tuple[int, str, float]]:
+    return [(t.number, _TUNE_SPACE.key(t.point), t.outcome.expected_true_cost) for t in trials]

@@ -26,7 +26,7 @@ from mazeplan import parse_text
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob
 from mazeplan.tune.strategies import make_strategy
-from mazeplan.tune.study import Study, StudyResult
+from mazeplan.tune.study import Study, StudyResult, create_study
 
 MAZE = parse_text("S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG")
 SPACE = DesignSpace([Knob("penalty.speed_bump", (0.0, -2.0, -8.0)), Knob("penalty.oil", (0.0, -4.0)),
@@ -40,7 +40,7 @@ pytestmark = pytest.mark.skipif(FORK is None, reason="needs a fork server")
 
 
 def _study(seed: int, store: str | None, strategy: str = "random") -> Study:
-    return Study(Scenario.default(MAZE), SPACE, make_strategy(strategy), seed=seed, store=store, batch=2)
+    return create_study(Scenario.default(MAZE), SPACE, make_strategy(strategy), seed=seed, store=store, batch=2)
 
 
 def _run(seed: int, store: str | None, strategy: str = "random", slow: float = 0.0) -> StudyResult:

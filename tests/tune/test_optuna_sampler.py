@@ -32,7 +32,7 @@ def run(scenario, n, storage=None, name="s", load=False):
 def test_first_proposal_is_the_rankers_top_pick(scenario):
     study = run(scenario, 1)
     search = OrdinalSearch()
-    search.start(default_space(), scenario.maze, 3, scenario)
+    search.start(default_space(), scenario, 3)
     assert study.trials[0].params == search.ask()
     assert OUTCOME_ATTR in study.trials[0].user_attrs
 

@@ -15,7 +15,7 @@ from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob, Point
 from mazeplan.tune.strategies import make_strategy
-from mazeplan.tune.study import PointEvaluator, Study
+from mazeplan.tune.study import PointEvaluator, create_study
 
 ray = pytest.importorskip("ray")
 
@@ -51,7 +51,7 @@ def test_a_killed_ray_worker_is_retried_and_the_study_matches_a_clean_run(tmp_pa
     from mazeplan.tune.engines import RayEngine
 
     scenario = Scenario.default(MAZE)
-    clean = Study(scenario, SPACE, make_strategy("random"), seed=4, batch=3).run(budget=12)
+    clean = create_study(scenario, SPACE, make_strategy("random"), seed=4, batch=3).run(budget=12)
     victims = tuple(SPACE.index_of(t.point) for t in clean.trials[1:12:4])  # three trials, in three batches
     ray.cloudpickle.register_pickle_by_value(__import__(__name__))  # workers need not import the tests
     started = not ray.is_initialized()
@@ -60,7 +60,7 @@ def test_a_killed_ray_worker_is_retried_and_the_study_matches_a_clean_run(tmp_pa
     try:
         engine = RayEngine(retries=2)
         evaluator = KillingEvaluator(PointEvaluator(scenario, SPACE), str(tmp_path), victims)
-        faulty = Study(scenario, SPACE, make_strategy("random"), seed=4, batch=3, engine=engine,
+        faulty = create_study(scenario, SPACE, make_strategy("random"), seed=4, batch=3, engine=engine,
                        evaluator=evaluator).run(budget=12)
     finally:
         if started:

@@ -14,7 +14,7 @@ from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.strategies.base import Strategy
-from mazeplan.tune.study import Study
+from mazeplan.tune.study import create_study
 
 
 def out(sp, cost):
@@ -69,7 +69,8 @@ def test_ordinal_first_pick_is_the_models_top_and_engines_agree(relative_model, 
     for engine in (InlineEngine(), LocalEngine(workers=2)):
         try:
             strat = make_strategy("ordinal", model=relative_model, explore=0.5, portfolio=False)
-            runs.append(Study(Scenario.default(maze), space, strat, seed=4, engine=engine, batch=3).run(budget=10))
+            study = create_study(Scenario.default(maze), space, strat, seed=4, engine=engine, batch=3)
+            runs.append(study.run(budget=10))
         finally:
             engine.close()
     first = [t.point for t in runs[0].trials]
@@ -82,7 +83,7 @@ def test_ordinal_proposes_the_zero_shot_portfolio_first(relative_model, maze):
     space = relative_model.space
     assert len(relative_model.portfolio) == 8 and relative_model.members.shape == (2, relative_model.n_design)
     strat = make_strategy("ordinal", model=relative_model)
-    strat.start(space, maze, 0, Scenario.default(maze))
+    strat.start(space, Scenario.default(maze), 0)
     assert strat.ask_batch(8) == relative_model.portfolio
 
 
@@ -90,14 +91,14 @@ def test_study_gives_the_strategy_its_scenario(maze, small_space):
     seen = {}
 
     class Probe(Strategy):
-        def start(self, space, maze, seed, scenario=None):
-            super().start(space, maze, seed, scenario)
+        def start(self, space, scenario, seed):
+            super().start(space, scenario, seed)
             seen["horizon"] = self.scenario.horizon
 
         def ask(self):
             return None
 
-    Study(Scenario(maze, horizon=33), small_space, Probe()).run(budget=1)
+    create_study(Scenario(maze, horizon=33), small_space, Probe()).run(budget=1)
     assert seen["horizon"] == 33
 
 

@@ -13,7 +13,7 @@ from mazeplan.rollout import policy_outcome
 from mazeplan.tune.engines import InlineEngine, LocalEngine, RayEngine
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
-from mazeplan.tune.study import PointEvaluator, Study
+from mazeplan.tune.study import PointEvaluator, create_study
 
 
 def designs(result):
@@ -24,20 +24,20 @@ def designs(result):
 def test_resume_after_kill_loses_nothing(tmp_path, maze, small_space, name, batch):
     # killed at trial 6, inside a batch (its 7th point of 8, or the 1st of the 4th batch of 2): 0-6 are stored
     store = str(tmp_path / "s.db")
-    full = Study(Scenario.default(maze), small_space, make_strategy(name), seed=3, batch=batch).run(budget=14)
+    full = create_study(Scenario.default(maze), small_space, make_strategy(name), seed=3, batch=batch).run(budget=14)
     script = textwrap.dedent(f"""
         import os, signal
         from mazeplan import parse_text
         from mazeplan.tune.scenario import Scenario
         from mazeplan.tune.space import DesignSpace
         from mazeplan.tune.strategies import make_strategy
-        from mazeplan.tune.study import Study
+        from mazeplan.tune.study import create_study
         import json
         space = DesignSpace.from_dict(json.loads({json.dumps(small_space.to_dict())!r}))
         def crash(trial):
             if trial.number == 6:
                 os.kill(os.getpid(), signal.SIGKILL)
-        Study(Scenario.default(parse_text({maze_text()!r})), space, make_strategy({name!r}), seed=3,
+        create_study(Scenario.default(parse_text({maze_text()!r})), space, make_strategy({name!r}), seed=3,
               store={store!r}, batch={batch}).run(budget=14, on_trial=crash)
     """)
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
@@ -45,7 +45,7 @@ def test_resume_after_kill_loses_nothing(tmp_path, maze, small_space, name, batc
     with sqlite3.connect(store) as db:
         kept = db.execute("SELECT COUNT(*) FROM trials").fetchone()[0]
     assert kept == 7  # trials 0..6 each committed before the kill; the rest never ran
-    resumed = Study(Scenario.default(maze), small_space, make_strategy(name), seed=3, store=store, batch=batch)
+    resumed = create_study(Scenario.default(maze), small_space, make_strategy(name), seed=3, store=store, batch=batch)
     result = resumed.run(budget=14)
     resumed.close()
     assert result.resumed == 7
@@ -64,7 +64,7 @@ def test_same_seed_same_proposals_across_engines(maze, small_space, ray_local):
     runs = {}
     for label, engine in (("inline", InlineEngine()), ("local2", LocalEngine(workers=2)), ("ray", RayEngine())):
         try:
-            runs[label] = Study(Scenario.default(maze), small_space, make_strategy("tpe"), seed=5, engine=engine,
+            runs[label] = create_study(Scenario.default(maze), small_space, make_strategy("tpe"), seed=5, engine=engine,
                                 batch=3).run(budget=9)
         finally:
             if label != "ray":
@@ -85,7 +85,7 @@ def test_cache_never_changes_an_outcome(maze, small_space):
         assert (a.success_probability, a.expected_true_return, a.expected_steps) == \
                (b.success_probability, b.expected_return, b.expected_steps)
     # TPE re-proposes points in a small space: served from the study's cache, counted apart
-    result = Study(sc, small_space, make_strategy("tpe"), seed=0, batch=1).run(budget=20)
+    result = create_study(sc, small_space, make_strategy("tpe"), seed=0, batch=1).run(budget=20)
     assert result.cache_hits > 0 and result.evaluations == 20
     first = {}
     for t in result.trials:
@@ -111,17 +111,18 @@ def test_dead_worker_is_retried(tmp_path):
 
 
 def test_grid_without_budget_evaluates_everything(maze, small_space):
-    result = Study(Scenario.default(maze), small_space, make_strategy("grid")).run()
+    result = create_study(Scenario.default(maze), small_space, make_strategy("grid")).run()
     assert result.evaluations == small_space.size
     assert result.best().outcome.success_probability > 0.99
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda sc, sp, tmp: Study(sc, sp, make_strategy("random")).run(budget=0), "budget"),
-    (lambda sc, sp, tmp: Study(sc, sp, make_strategy("random"), batch=0), "batch"),
-    (lambda sc, sp, tmp: Study(sc, sp, make_strategy("random"), store=str(tmp / "no" / "s.db")), "does not exist"),
-    (lambda sc, sp, tmp: Study(sc, sp, make_strategy("anneal")), "unknown strategy"),
-    (lambda sc, sp, tmp: (tmp / "x.db").write_text("hello" * 100) and Study(sc, sp, make_strategy("random"),
+    (lambda sc, sp, tmp: create_study(sc, sp, make_strategy("random")).run(budget=0), "budget"),
+    (lambda sc, sp, tmp: create_study(sc, sp, make_strategy("random"), batch=0), "batch"),
+    (lambda sc, sp, tmp: create_study(sc, sp, make_strategy("random"), store=str(tmp / "no" / "s.db")),
+     "does not exist"),
+    (lambda sc, sp, tmp: create_study(sc, sp, make_strategy("anneal")), "unknown strategy"),
+    (lambda sc, sp, tmp: (tmp / "x.db").write_text("hello" * 100) and create_study(sc, sp, make_strategy("random"),
                                                                           store=str(tmp / "x.db")), "not a mazeplan"),
 ])
 def test_bad_study_inputs_error_clearly(tmp_path, maze, small_space, call, message):
@@ -143,7 +144,7 @@ class OneByOne:
 def test_batched_study_equals_unbatched(maze, small_space, planner):
     sc = Scenario(maze, planner=planner)
     ev = PointEvaluator(sc, small_space)
-    runs = [Study(sc, small_space, make_strategy("random"), seed=4, batch=8, evaluator=e).run(budget=20)
+    runs = [create_study(sc, small_space, make_strategy("random"), seed=4, batch=8, evaluator=e).run(budget=20)
             for e in (ev, OneByOne(ev))]
     assert designs(runs[0]) == designs(runs[1])
     fields = [[(o.success_probability, o.expected_true_return, o.expected_steps, o.path_steps, o.terrain_hits,
@@ -157,11 +158,27 @@ def test_batched_study_equals_unbatched(maze, small_space, planner):
 
 def test_ask_and_tell_by_hand_is_what_run_does(maze, small_space):
     sc = Scenario.default(maze)
-    ran = Study(sc, small_space, make_strategy("random"), seed=1, batch=4).run(budget=12)
-    study = Study(sc, small_space, make_strategy("random"), seed=1, batch=4)
+    ran = create_study(sc, small_space, make_strategy("random"), seed=1, batch=4).run(budget=12)
+    study = create_study(sc, small_space, make_strategy("random"), seed=1, batch=4)
     for _ in range(3):
-        points = study.ask()
-        assert len(points) == 4
-        for p, o in zip(points, study.evaluate(points)):
-            study.tell(p, o)
+        trials = study.ask()
+        assert len(trials) == 4
+        for t, o in zip(trials, study.evaluate([t.point for t in trials])):
+            study.tell(t, o)
     assert designs(study.result) == designs(ran) and study.result.evaluations == 12
+    assert [t.number for t in study.result.trials] == list(range(12))
+
+
+def test_trials_keep_the_number_they_were_asked_with_whatever_order_they_are_told_in(maze, small_space, tmp_path):
+    sc = Scenario.default(maze)
+    store = str(tmp_path / "s.db")
+    with create_study(sc, small_space, make_strategy("grid"), store=store, batch=4) as study:
+        trials = study.ask()
+        outcomes = study.evaluate([t.point for t in trials])
+        for t, o in reversed(list(zip(trials, outcomes))):
+            done = study.tell(t, o)
+            assert (done.number, done.point, done.outcome) == (t.number, t.point, o)
+    with create_study(sc, small_space, make_strategy("grid"), store=store, batch=4) as again:
+        assert again.result.resumed == 4
+        replayed = again.ask()
+        assert [again.known(t)[0] for t in replayed] == outcomes  # the store answers by number, not by order

@@ -72,8 +72,10 @@ def _scenario(maze: Any, data: dict[str, Any] | None, source: str | None, planne
 
 
 def _check_positive(name: str, value: int | None) -> None:
-    if value is not None and value < 1:
-        raise MazeplanError(f"{name} must be a positive number, got {value}")
+    from mazeplan.limits import check_count
+
+    if value is not None:
+        check_count(name, value)
 
 
 def tune(args: argparse.Namespace) -> int:
@@ -83,7 +85,7 @@ def tune(args: argparse.Namespace) -> int:
     from mazeplan.tune.model import TunerModel
     from mazeplan.tune.space import default_space
     from mazeplan.tune.strategies import make_strategy
-    from mazeplan.tune.study import Study
+    from mazeplan.tune.study import create_study
 
     _check_positive("--budget", args.budget)
     _check_positive("--workers", args.workers)
@@ -107,7 +109,7 @@ def tune(args: argparse.Namespace) -> int:
     try:
         for path, sc in zip(args.mazes, scenarios):
             strategy = make_strategy(args.strategy, **({"model": model} if args.strategy == "ordinal" else {}))
-            study = Study(sc, space, strategy, seed=args.seed, store=args.store, engine=engine, batch=args.batch,
+            study = create_study(sc, space, strategy, seed=args.seed, store=args.store, engine=engine, batch=args.batch,
                           strategy_id=args.model or "")
             t0 = time.perf_counter()
             try:
@@ -119,7 +121,7 @@ def tune(args: argparse.Namespace) -> int:
             report = {"maze": path, "strategy": args.strategy, "seed": args.seed, "engine": args.engine,
                       "evaluations": result.evaluations, "cache_hits": result.cache_hits,
                       "resumed_trials": result.resumed, "seconds": round(seconds, 4), "store": args.store,
-                      "best": {"design": best.point, "outcome": _outcome_json(best.outcome)}}
+                      "best": {"design": best.point, "outcome": best.outcome.to_dict()}}
             if args.json:
                 print(json.dumps(report))
             else:
@@ -132,13 +134,6 @@ def tune(args: argparse.Namespace) -> int:
     finally:
         engine.close()
     return 0
-
-
-def _outcome_json(o: Any) -> dict[str, Any]:
-    return {"success_probability": o.success_probability, "expected_true_cost": o.expected_true_cost,
-            "expected_true_return": o.expected_true_return, "expected_steps": o.expected_steps,
-            "path_steps": o.path_steps, "reached": o.reached, "iterations": o.iterations, "sweeps": o.sweeps,
-            "seconds": o.seconds, "terrain_hits": dict(o.terrain_hits)}
 
 
 def tune_train(args: argparse.Namespace) -> int:
@@ -195,7 +190,7 @@ def study_show(args: argparse.Namespace) -> int:
     """Print each study's top design points as a table."""
     from mazeplan.tune.store import Store
     from mazeplan.tune.store_file import describe_scenario
-    from mazeplan.tune.study import Trial, top_trials
+    from mazeplan.tune.study import FrozenTrial, top_trials
 
     _check_positive("--top", args.top)
     with Store(args.store, create=False, read_only=True) as store:
@@ -204,13 +199,13 @@ def study_show(args: argparse.Namespace) -> int:
             raise MazeplanError(f"{args.store}: the store holds no studies")
         reports = []
         for info in studies:
-            trials = [Trial(t.number, t.design, t.outcome, t.cache_hit, t.seconds) for t in store.trials(info.id)]
+            trials = [FrozenTrial(t.number, t.design, t.outcome, t.cache_hit, t.seconds) for t in store.trials(info.id)]
             top = top_trials(trials, args.top)
             reports.append((info, trials, top))
     if args.json:
         print(json.dumps([{"maze": i.maze, "maze_hash": i.maze_hash, "scenario": i.scenario, "strategy": i.strategy,
                            "seed": i.seed, "trials": len(tr),
-                           "top": [{"rank": f"R{k}", "design": t.point, "outcome": _outcome_json(t.outcome)}
+                           "top": [{"rank": f"R{k}", "design": t.point, "outcome": t.outcome.to_dict()}
                                    for k, t in enumerate(top)]} for i, tr, top in reports]))
         return 0
     for info, trials, top in reports:

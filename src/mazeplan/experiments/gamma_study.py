@@ -32,7 +32,7 @@ from mazeplan.tune.outcome import FAILURE_LEVEL, Outcome, sort_key
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point, default_space
 from mazeplan.tune.strategies import make_strategy
-from mazeplan.tune.study import Study
+from mazeplan.tune.study import create_study
 
 #: Distinct reward policies each maze's search adds to the pool.
 PER_MAZE = 3
@@ -107,7 +107,7 @@ def _pool(scenarios: Sequence[Scenario], space: DesignSpace, budget: int, seed: 
     pool: dict[str, Point] = {}
     for sc in scenarios:
         goal = goal_reward(sc)
-        trials = sorted(Study(sc, space, make_strategy("ordinal"), seed=seed).run(budget=budget).trials,
+        trials = sorted(create_study(sc, space, make_strategy("ordinal"), seed=seed).run(budget=budget).trials,
                         key=lambda t: -reference_reward(t.outcome, goal))
         mine: dict[str, Point] = {}
         for t in trials:

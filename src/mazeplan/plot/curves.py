@@ -77,37 +77,6 @@ def plot_regret_curves(curves: Mapping[str, RegretCurve], ax: Axes | None = None
     return ax
 
 
-def pareto_front(planning_cost: Sequence[float] | np.ndarray, true_cost: Sequence[float] | np.ndarray) -> np.ndarray:
-    """Indices of the points no other point beats on both costs, by planning cost.  # [k]
-
-    Example:
-        >>> pareto_front([1, 2, 3, 4], [5, 3, 4, 1]).tolist()
-        [0, 1, 3]
-    """
-    p, t = np.asarray(planning_cost, float), np.asarray(true_cost, float)
-    order = np.lexsort((t, p))
-    front, best = [], np.inf
-    for i in order:
-        if t[i] < best:
-            front.append(int(i))
-            best = t[i]
-    return np.array(front, dtype=np.int64)
-
-
-def plot_pareto(planning_cost: Sequence[float], true_cost: Sequence[float], ax: Axes | None = None,
-                xlabel: str = "planning sweeps") -> Axes:
-    """All points, with the Pareto front drawn as a step line."""
-    if ax is None:
-        ax = Figure(figsize=(5, 3.5)).add_subplot()
-    p, t = np.asarray(planning_cost, float), np.asarray(true_cost, float)
-    front = pareto_front(p, t)
-    ax.scatter(p, t, s=4, color="#999999", alpha=0.5, label="design points")
-    ax.step(p[front], t[front], where="post", color="#d62728", lw=1.5, label="Pareto front")
-    ax.set_xscale("log")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel("expected true cost")
-    ax.legend(fontsize=7)
-    return ax
 
 
 def thin(curve: RegretCurve, points: int = 80) -> RegretCurve:

@@ -98,9 +98,9 @@ def study_html(result: StudyResult, n: int = 12) -> str:
         >>> from mazeplan.tune.scenario import Scenario
         >>> from mazeplan.tune.space import DesignSpace, Knob
         >>> from mazeplan.tune.strategies import GridSearch
-        >>> from mazeplan.tune.study import Study
+        >>> from mazeplan.tune.study import create_study
         >>> space = DesignSpace([Knob("gamma", (0.9, 0.99))])
-        >>> result = Study(Scenario.default(parse_text("S.b.\\n....\\n...G")), space, GridSearch()).run()
+        >>> result = create_study(Scenario.default(parse_text("S.b.\\n....\\n...G")), space, GridSearch()).run()
         >>> study_html(result).count("<tr>")
         3
     """

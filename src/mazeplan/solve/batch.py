@@ -20,7 +20,7 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP, check_gamma
-from mazeplan.mdp.protocol import MDPLike
+from mazeplan.mdp.protocol import MDPLike, RewardDesignMDP, state_label
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import threads
@@ -81,11 +81,10 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
         if group.size == 0:
             continue
         g0 = float(discounts[group[0]])
-        first = CompactMDP(base.indptr, base.succ, base.prob, arrays[group[0]], base.terminal, g0)
+        first = base.with_rewards(arrays[group[0]], g0)
         prep = prepare(first, chosen.order)
         for j in group[1:]:  # prepare checked the first column's rewards and gamma: the others too
-            check_well_posed(replace(first, reward=arrays[j], gamma=float(discounts[j])),
-                             getattr(mdp, "cell_of", None))
+            check_well_posed(base.with_rewards(arrays[j], float(discounts[j])), state_label(mdp))
         def run_tile(tile: np.ndarray, prep: Prepared = prep) -> list[Solution]:
             reward = np.stack([arrays[j] for j in tile], axis=2)
             start = pol[tile] if pol is not None else _own_starts(prep, [arrays[j] for j in tile])
@@ -121,7 +120,7 @@ def _reward_arrays(mdp: Any, base: CompactMDP, rewards: Sequence[Any] | None) ->
     arrays = []
     for i, r in enumerate(rewards):
         if isinstance(r, RewardPolicy):
-            if not hasattr(mdp, "expected_rewards"):
+            if not isinstance(mdp, RewardDesignMDP):
                 raise MazeplanError("RewardPolicy rewards need a GridMDP; pass [S, A] arrays for other MDPs")
             arr = mdp.expected_rewards(r)
         else:

@@ -3,10 +3,10 @@
 from typing import Any
 
 from mazeplan.tune.space import DesignSpace, Knob, default_space
-from mazeplan.tune.study import PointEvaluator, Study, StudyResult, Trial
+from mazeplan.tune.study import Evaluator, FrozenTrial, PointEvaluator, Study, StudyResult, Trial, create_study
 
-__all__ = ["DesignSpace", "Knob", "OrdinalSampler", "PointEvaluator", "Study", "StudyResult", "Trial",
-           "default_space", "design_objective"]
+__all__ = ["DesignSpace", "Evaluator", "FrozenTrial", "Knob", "OrdinalSampler", "PointEvaluator", "Study",
+           "StudyResult", "Trial", "create_study", "default_space", "design_objective"]
 
 
 def __getattr__(name: str) -> Any:

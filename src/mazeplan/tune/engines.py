@@ -12,10 +12,28 @@ import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 from mazeplan.errors import MazeplanError
+from mazeplan.limits import check_count
 from mazeplan.tune.lifetime import die_with_parent
+
+
+@runtime_checkable
+class Engine(Protocol):
+    """Where a study's evaluations run: ``map`` keeps the order of ``items``; ``workers`` is how many
+    items it runs at once (the study splits a batch into that many chunks)."""
+
+    name: str
+    workers: int
+
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
+        """``[fn(x) for x in items]``, computed wherever the engine runs work."""
+        ...
+
+    def close(self) -> None:
+        """Release the workers."""
+        ...
 
 
 class InlineEngine:
@@ -44,10 +62,7 @@ class LocalEngine:
     name = "local"
 
     def __init__(self, workers: int | None = None, retries: int = 3):
-        n = (os.cpu_count() or 1) if workers is None else workers
-        if not (isinstance(n, int) and n >= 1):
-            raise MazeplanError(f"workers must be a positive number, got {workers!r}")
-        self.workers = n
+        self.workers = check_count("workers", (os.cpu_count() or 1) if workers is None else workers)
         self.retries = retries
         self.restarts = 0
         self._pool: ProcessPoolExecutor | None = None
@@ -140,7 +155,7 @@ class RayEngine:
             self._started = False
 
 
-def make_engine(name: str, workers: int | None = None, address: str | None = None) -> Any:
+def make_engine(name: str, workers: int | None = None, address: str | None = None) -> Engine:
     """``inline``, ``local`` or ``ray``."""
     if name == "inline":
         return InlineEngine()

@@ -111,7 +111,7 @@ class OrdinalSampler(optuna.samplers.BaseSampler):
         done = [t for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)) if t.number < trial.number]
         if self._search is None or self._told != [t.number for t in done[:len(self._told)]]:
             self._search, self._told, self._proposed = self._strategy(), [], set()
-            self._search.start(self.space, self.maze, self.seed, self.scenario)
+            self._search.start(self.space, self.scenario, self.seed)
         for t in done[len(self._told):]:
             if t.number not in self._proposed:
                 self._search.ask()  # replay: the ranker proposed this trial's point before it was told

@@ -1,8 +1,10 @@
 """Study: ask/tell search of a design space on one scenario, stored and resumable.
 
-:meth:`Study.ask` returns the strategy's next ``batch`` proposals (q points at once, default 8);
-:meth:`Study.tell` records one evaluated point (in the store, in its own transaction, and to the
-strategy). :meth:`Study.run` is built on them: ask a batch; serve points already evaluated from
+:func:`create_study` opens the store and starts the strategy (the heavy work);
+:meth:`Study.ask` returns the strategy's next ``batch`` proposals (q points at once, default 8) as
+:class:`Trial` handles, each numbered when asked; :meth:`Study.tell` records a trial's outcome (in
+the store, in its own transaction, and to the strategy) and returns its :class:`FrozenTrial`, in
+whatever order trials are told. :meth:`Study.run` is built on them: ask a batch; serve points already evaluated from
 the cache (``cache_hits``, no solve); evaluate the rest on the engine in one batched solve per
 worker (``evaluations``, real planner solves); tell every result in proposal order. Proposals
 therefore depend only on the seed, the batch size and the results, never on the engine or the
@@ -20,17 +22,18 @@ import json
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.jupyter import NotebookHTML
-from mazeplan.tune.engines import InlineEngine
+from mazeplan.limits import check_count
+from mazeplan.tune.engines import Engine, InlineEngine
 from mazeplan.tune.outcome import Outcome, best_outcome, sort_key
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
-from mazeplan.tune.store import Store
+from mazeplan.tune.store import Store, StoredTrial
 from mazeplan.tune.store_file import maze_digest
 from mazeplan.tune.strategies.base import Strategy
 
@@ -38,13 +41,20 @@ from mazeplan.tune.strategies.base import Strategy
 DEFAULT_BATCH = 8
 
 
+@runtime_checkable
+class Evaluator(Protocol):
+    """Plans with design points and judges them: what a study evaluates with (picklable, for workers)."""
+
+    def evaluate_many(self, points: Sequence[Point]) -> list[Outcome]:
+        """The outcomes of ``points``, in order."""
+        ...
+
+
 @dataclass(frozen=True, eq=False)
 class PointEvaluator:
-    """Plans with design points and judges them in the scenario's true world (picklable, for workers).
-
-    ``evaluate_many`` plans a list of points with one batched solve
-    (:meth:`~mazeplan.tune.scenario.Scenario.evaluate_many`); calling it evaluates one point.
-    """
+    """The scenario's evaluator: plans a list of points with one batched solve
+    (:meth:`~mazeplan.tune.scenario.Scenario.evaluate_many`) and judges them in its true world;
+    calling it evaluates one point."""
 
     scenario: Scenario
     space: DesignSpace
@@ -57,31 +67,55 @@ class PointEvaluator:
         return self.scenario.evaluate_many([self.space.to_design(p) for p in points])
 
 
-def _call(job: tuple[Callable[[Point], Outcome], Sequence[Point]]) -> list[tuple[Outcome, float]]:
-    """Evaluate a chunk of points (batched when the evaluator can): (outcome, its share of the wall time)."""
-    fn, points = job
+@dataclass(frozen=True)
+class OneByOne:
+    """An :class:`Evaluator` made of a function that evaluates one point."""
+
+    fn: Callable[[Point], Outcome]
+
+    def evaluate_many(self, points: Sequence[Point]) -> list[Outcome]:
+        """``[fn(p) for p in points]``."""
+        return [self.fn(p) for p in points]
+
+
+def as_evaluator(fn: Evaluator | Callable[[Point], Outcome]) -> Evaluator:
+    """``fn`` if it is an :class:`Evaluator`, else a one-point function wrapped in :class:`OneByOne`."""
+    return fn if isinstance(fn, Evaluator) else OneByOne(fn)
+
+
+def _call(job: tuple[Evaluator, Sequence[Point]]) -> list[tuple[Outcome, float]]:
+    """Evaluate a chunk of points in one call: (outcome, its share of the wall time)."""
+    evaluator, points = job
     t0 = time.perf_counter()
-    many = getattr(fn, "evaluate_many", None)
-    outs = list(many(points)) if many is not None else [fn(p) for p in points]
+    outs = list(evaluator.evaluate_many(points))
     share = (time.perf_counter() - t0) / max(1, len(points))
     return [(o, share) for o in outs]
 
 
-def evaluate_points(evaluator: Callable[[Point], Outcome], points: Sequence[Point],
-                    engine: Any = None) -> list[tuple[Outcome, float]]:
+def evaluate_points(evaluator: Evaluator | Callable[[Point], Outcome], points: Sequence[Point],
+                    engine: Engine | None = None) -> list[tuple[Outcome, float]]:
     """(outcome, seconds) of each point, in order: the points split into one chunk per worker of
-    ``engine`` (default inline), each chunk one batched solve when the evaluator has ``evaluate_many``."""
+    ``engine`` (default inline), each chunk one call of the evaluator."""
     if not points:
         return []
     engine = engine or InlineEngine()
+    ev = as_evaluator(evaluator)
     parts = np.array_split(np.arange(len(points)), min(len(points), engine.workers))
-    chunks = engine.map(_call, [(evaluator, [points[int(i)] for i in part]) for part in parts])
+    chunks = engine.map(_call, [(ev, [points[int(i)] for i in part]) for part in parts])
     return [pair for chunk in chunks for pair in chunk]
 
 
 @dataclass(frozen=True)
 class Trial:
-    """One told trial: its number, point, outcome, whether the cache answered, and its wall time."""
+    """A proposed point waiting for its outcome: what :meth:`Study.ask` returns and :meth:`Study.tell` takes."""
+
+    number: int
+    point: Point
+
+
+@dataclass(frozen=True)
+class FrozenTrial:
+    """A told trial: its number, point, outcome, whether the cache answered, and its wall time."""
 
     number: int
     point: Point
@@ -94,109 +128,135 @@ class Trial:
 class StudyResult(NotebookHTML):
     """What a run produced."""
 
-    trials: list[Trial] = field(default_factory=list)
+    trials: list[FrozenTrial] = field(default_factory=list)
     evaluations: int = 0
     cache_hits: int = 0
     seconds: float = 0.0
     resumed: int = 0
 
-    def best(self) -> Trial:
+    def best(self) -> FrozenTrial:
         """The best trial (see :func:`mazeplan.tune.outcome.best_outcome`; fewer sweeps breaks ties)."""
         if not self.trials:
             raise MazeplanError("the study has no trials")
         top = best_outcome([t.outcome for t in self.trials])
         return next(t for t in self.trials if t.outcome is top)
 
-    def top(self, n: int = 12) -> list[Trial]:
+    def top(self, n: int = 12) -> list[FrozenTrial]:
         """The ``n`` best distinct points, best first."""
         return top_trials(self.trials, n)
 
 
-
-def top_trials(trials: list[Trial], n: int = 12) -> list[Trial]:
+def top_trials(trials: list[FrozenTrial], n: int = 12) -> list[FrozenTrial]:
     """The ``n`` best distinct design points among ``trials``, best first."""
-    seen: dict[str, Trial] = {}
+    seen: dict[str, FrozenTrial] = {}
     for t in trials:
         seen.setdefault(json.dumps(t.point, sort_keys=True), t)
     return sorted(seen.values(), key=lambda t: sort_key(t.outcome))[:n]
 
 
-class Study:
-    """Search ``space`` on ``scenario`` with ``strategy``.
+def create_study(scenario: Scenario, space: DesignSpace, strategy: Strategy, seed: int = 0,
+                 store: str | None = None, engine: Engine | None = None, batch: int = DEFAULT_BATCH,
+                 evaluator: Evaluator | Callable[[Point], Outcome] | None = None, strategy_id: str = "") -> Study:
+    """A study of ``space`` on ``scenario`` with ``strategy``: checked, its store opened (the trials of
+    a run being resumed read back) and the strategy started.
 
     Example:
         >>> from mazeplan import parse_text
         >>> from mazeplan.tune.space import DesignSpace, Knob
         >>> from mazeplan.tune.strategies import GridSearch
         >>> space = DesignSpace([Knob("penalty.speed_bump", (0.0, -10.0)), Knob("gamma", (0.9, 0.99))])
-        >>> study = Study(Scenario.default(parse_text("S.b.\\n....\\n...G")), space, GridSearch())
-        >>> points = study.ask()
-        >>> trials = [study.tell(p, o) for p, o in zip(points, study.evaluate(points))]
-        >>> len(trials), study.result.best().outcome.expected_true_cost
+        >>> study = create_study(Scenario.default(parse_text("S.b.\\n....\\n...G")), space, GridSearch())
+        >>> trials = study.ask()
+        >>> done = [study.tell(t, o) for t, o in zip(trials, study.evaluate([t.point for t in trials]))]
+        >>> len(done), study.result.best().outcome.expected_true_cost
         (4, 5.0)
     """
+    space.check_legend(scenario.maze.legend)
+    check_count("batch", batch)
+    seed = int(seed)
+    key = hashlib.sha1(json.dumps([scenario.key, scenario.planner, space.to_dict(), strategy.name,
+                                   seed, strategy_id, batch]).encode()).hexdigest()
+    opened = Store(store) if store else None
+    study_id, stored = 0, {}
+    if opened:
+        study_id = opened.study_id(key, scenario.maze.name, strategy.name, seed, space.to_dict(),
+                                   scenario.to_dict(), maze_digest(scenario.maze))
+        stored = {t.number: t for t in opened.trials(study_id)}
+    strategy.start(space, scenario, seed)
+    return Study(scenario, space, strategy, seed, engine or InlineEngine(), batch,
+                 as_evaluator(evaluator or PointEvaluator(scenario, space)), opened, study_id, stored)
 
-    def __init__(self, scenario: Scenario, space: DesignSpace, strategy: Strategy, seed: int = 0,
-                 store: str | None = None, engine: Any = None, batch: int = DEFAULT_BATCH,
-                 evaluator: Callable[[Point], Outcome] | None = None, strategy_id: str = ""):
-        space.check_legend(scenario.maze.legend)
-        if not (isinstance(batch, int) and batch >= 1):
-            raise MazeplanError(f"batch must be a positive number of points, got {batch!r}")
-        self.scenario, self.space, self.strategy, self.seed = scenario, space, strategy, int(seed)
-        self.engine = engine or InlineEngine()
-        self.batch = batch
-        self.evaluator = evaluator or PointEvaluator(scenario, space)
-        self.store = Store(store) if store else None
-        self.key = hashlib.sha1(json.dumps([scenario.key, scenario.planner, space.to_dict(), strategy.name,
-                                            self.seed, strategy_id, batch]).encode()).hexdigest()
-        self.study_id = (self.store.study_id(self.key, scenario.maze.name, strategy.name, self.seed,
-                                             space.to_dict(), scenario.to_dict(), maze_digest(scenario.maze))
-                         if self.store else 0)
-        self._stored = {t.number: t for t in self.store.trials(self.study_id)} if self.store else {}
-        self.result = StudyResult(resumed=len(self._stored))
+
+class Study:
+    """A search of ``space`` on ``scenario`` with ``strategy``, made by :func:`create_study`."""
+
+    def __init__(self, scenario: Scenario, space: DesignSpace, strategy: Strategy, seed: int, engine: Engine,
+                 batch: int, evaluator: Evaluator, store: Store | None, study_id: int,
+                 stored: dict[int, StoredTrial]):
+        self.scenario, self.space, self.strategy, self.seed = scenario, space, strategy, seed
+        self.engine, self.batch, self.evaluator = engine, batch, evaluator
+        self.store, self.study_id, self._stored = store, study_id, stored
+        self.result = StudyResult(resumed=len(stored))
         self._cache: dict[str, Outcome] = {}
-        self.strategy.start(space, scenario.maze, self.seed, scenario)
+        self._asked = 0
+
+    def __enter__(self) -> Study:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
     def close(self) -> None:
         """Close the store."""
         if self.store:
             self.store.close()
 
-    def ask(self, n: int | None = None) -> list[Point]:
-        """The strategy's next ``n`` (default ``batch``) proposals, checked; fewer when it runs out."""
-        return [self.space.check_point(p) for p in self.strategy.ask_batch(self.batch if n is None else n)]
+    def ask(self, n: int | None = None) -> list[Trial]:
+        """The strategy's next ``n`` (default ``batch``) proposals, checked and numbered; fewer when it runs out."""
+        points = [self.space.check_point(p) for p in self.strategy.ask_batch(self.batch if n is None else n)]
+        trials = [Trial(self._asked + i, p) for i, p in enumerate(points)]
+        self._asked += len(trials)
+        return trials
 
     def evaluate(self, points: Sequence[Point]) -> list[Outcome]:
         """Plan and judge ``points`` on the engine (one batched solve per worker); outcomes in order."""
         return [o for o, _ in evaluate_points(self.evaluator, points, self.engine)]
 
-    def tell(self, point: Point, outcome: Outcome, seconds: float = 0.0, cache_hit: bool = False) -> Trial:
-        """Record the outcome of the next proposed point: the store (unless it holds that trial
-        already, from the run being resumed), the strategy and :attr:`result`."""
-        number = len(self.result.trials)
-        p = self.space.check_point(point)
-        k = self.space.key(p)
-        stored = self._stored.get(number)
+    def tell(self, trial: Trial, outcome: Outcome, seconds: float = 0.0, cache_hit: bool = False) -> FrozenTrial:
+        """Record the outcome of an asked trial: the store (unless it holds that trial already, from
+        the run being resumed), the strategy and :attr:`result`."""
+        k = self.space.key(trial.point)
+        stored = self._stored.get(trial.number)
         if stored is not None and self.space.key(self.space.check_point(stored.design)) != k:
-            raise MazeplanError(f"the store's trial {number} is not what this strategy proposes; "
+            raise MazeplanError(f"the store's trial {trial.number} is not what this strategy proposes; "
                                 "the store belongs to another run")
-        trial = Trial(number, p, outcome, cache_hit, seconds)
+        done = FrozenTrial(trial.number, trial.point, outcome, cache_hit, seconds)
         self._cache.setdefault(k, outcome)
         if self.store and stored is None:
-            self.store.add_trial(self.study_id, number, p, outcome, cache_hit, self.strategy.name, self.seed, seconds)
-        self.strategy.tell(p, outcome)
-        self.result.trials.append(trial)
+            self.store.add_trial(self.study_id, trial.number, trial.point, outcome, cache_hit, self.strategy.name,
+                                 self.seed, seconds)
+        self.strategy.tell(trial.point, outcome)
+        self.result.trials.append(done)
         if cache_hit:
             self.result.cache_hits += 1
         else:
             self.result.evaluations += 1
-        return trial
+        return done
+
+    def known(self, trial: Trial) -> tuple[Outcome, float, bool] | None:
+        """(outcome, seconds, cache hit) of ``trial`` without planning: the store's (the run being
+        resumed), else the cache's (a point told before); None when it must be evaluated."""
+        stored = self._stored.get(trial.number)
+        if stored is not None:
+            return stored.outcome, stored.seconds, stored.cache_hit
+        cached = self._cache.get(self.space.key(trial.point))
+        return None if cached is None else (cached, 0.0, True)
 
     def run(self, budget: int | None = None, progress: bool = False,
-            on_trial: Callable[[Trial], None] | None = None) -> StudyResult:
+            on_trial: Callable[[FrozenTrial], None] | None = None) -> StudyResult:
         """Run until ``budget`` real evaluations in all (None: until the strategy has nothing left)."""
-        if budget is not None and not (isinstance(budget, int) and budget >= 1):
-            raise MazeplanError(f"budget must be a positive number of evaluations, got {budget!r}")
+        if budget is not None:
+            check_count("budget", budget)
         if budget is None and not self.space.discrete:
             raise MazeplanError("a space with continuous knobs needs a --budget")
         limit = budget if budget is not None else self.space.size
@@ -214,41 +274,32 @@ class Study:
                 if not proposals:
                     break
                 fresh = self._evaluate_new(proposals, limit - result.evaluations)
-                for p in proposals:
+                for t in proposals:
                     if result.evaluations >= limit:
                         break
-                    number, k = len(result.trials), self.space.key(p)
-                    stored = self._stored.get(number)
-                    if stored is not None:
-                        args = (stored.outcome, stored.seconds, stored.cache_hit)
-                    elif k in self._cache:
-                        args = (self._cache[k], 0.0, True)
-                    elif k in fresh:
-                        args = (*fresh.pop(k), False)
-                    else:
+                    answer = self.known(t) or fresh.pop(self.space.key(t.point), None)
+                    if answer is None:
                         break  # beyond the budget: not evaluated, not told
-                    trial = self.tell(p, *args)
-                    if not trial.cache_hit:
+                    done = self.tell(t, *answer)
+                    if not done.cache_hit:
                         bar.update(1)
                     if on_trial:
-                        on_trial(trial)
+                        on_trial(done)
         finally:
             bar.close()
         result.seconds += time.perf_counter() - t_start
         return result
 
-    def _evaluate_new(self, proposals: list[Point], room: int) -> dict[str, tuple[Outcome, float]]:
-        """Evaluate, in one batch, the proposals neither stored nor cached (at most ``room`` real evaluations
-        counting the stored ones met on the way): point key -> (outcome, seconds)."""
-        number0 = len(self.result.trials)
-        todo: dict[str, int] = {}
-        for i, p in enumerate(proposals):
-            k = self.space.key(p)
-            stored = self._stored.get(number0 + i)
-            if stored is not None:
-                room -= 0 if stored.cache_hit else 1
-            elif k not in self._cache and k not in todo:
-                todo[k] = i
+    def _evaluate_new(self, proposals: list[Trial], room: int) -> dict[str, tuple[Outcome, float, bool]]:
+        """Evaluate, in one batch, the proposals :meth:`known` cannot answer (at most ``room`` real
+        evaluations, counting the stored ones met on the way): point key -> (outcome, seconds, False)."""
+        todo: dict[str, Point] = {}
+        for t in proposals:
+            answer = self.known(t)
+            if answer is None:
+                todo.setdefault(self.space.key(t.point), t.point)
+            elif t.number in self._stored and not answer[2]:
+                room -= 1
         jobs = list(todo.items())[:max(room, 0)]
-        outs = evaluate_points(self.evaluator, [proposals[i] for _, i in jobs], self.engine)
-        return {k: o for (k, _), o in zip(jobs, outs)}
+        outs = evaluate_points(self.evaluator, [p for _, p in jobs], self.engine)
+        return {k: (o, sec, False) for (k, _), (o, sec) in zip(jobs, outs)}

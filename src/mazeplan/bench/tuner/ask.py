@@ -64,12 +64,12 @@ def time_space(name: str, repeat: int) -> dict[str, Any]:
     for r in range(max(1, repeat // 10)):
         strategy = OrdinalSearch(refit_after=8)
         t0 = time.perf_counter()
-        strategy.start(space, maze, r, scenario)
+        strategy.start(space, scenario, r)
         starts.append(time.perf_counter() - t0)
-        for _ in range(4):  # 32 results, so that refits happen
+        for told in range(0, 32, 8):  # 32 results, so that refits happen
             t0 = time.perf_counter()
             batch = strategy.ask_batch(8)
-            (refits if len(strategy._seen) >= 8 else asks).append(time.perf_counter() - t0)
+            (refits if told >= 8 else asks).append(time.perf_counter() - t0)
             for p in batch:
                 o = Outcome(float(rng.random() > 0.2), -100.0 - 50.0 * float(rng.random()), 100.0, {}, 100, True, 3,
                             3, 0.0)

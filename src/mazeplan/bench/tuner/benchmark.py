@@ -29,13 +29,15 @@ from mazeplan.bench.tuner.runs import EPSILONS, oracle, run_one, summarise
 from mazeplan.bench.tuner.select import chosen, screen_indices, select_all, table_path, taken
 from mazeplan.bench.tuner.suites import Site
 from mazeplan.bench.tuner.truth import Table
+from mazeplan.limits import check_count
 from mazeplan.maze import Maze
 from mazeplan.provenance import source_commit
 from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
+from mazeplan.tune.strategies import STRATEGY_NAMES
 
 #: The strategies run, in table order.
-STRATEGIES = ("random", "grid", "tpe", "qmc", "ordinal")
+STRATEGIES = ("random", *(name for name in STRATEGY_NAMES if name != "random"))
 #: Caps on real evaluations (RULES.md); the others may search the whole space.
 CAPS = {"tpe": 400, "qmc": 2000}
 #: Points per ask.
@@ -61,8 +63,7 @@ def run(args: argparse.Namespace) -> int:
     from mazeplan.errors import MazeplanError
 
     for name in ("seeds", "workers"):
-        if getattr(args, name) < 1:
-            raise MazeplanError(f"--{name} must be a positive number, got {getattr(args, name)}")
+        check_count(f"--{name}", getattr(args, name))
     unknown = set(args.strategies) - set(STRATEGIES)
     if unknown:
         raise MazeplanError(f"unknown strategies {sorted(unknown)}; expected some of {', '.join(STRATEGIES)}")

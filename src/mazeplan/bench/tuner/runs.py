@@ -27,7 +27,7 @@ from mazeplan.tune.outcome import Outcome, best_outcome, within
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.strategies import make_strategy
-from mazeplan.tune.study import Study, Trial
+from mazeplan.tune.study import FrozenTrial, create_study
 
 #: Targets: within 1 %, 0.1 % and 0 of the best outcome.
 EPSILONS = (0.01, 0.001, 0.0)
@@ -66,7 +66,7 @@ def run_one(scenario: Scenario, table: Table, space: DesignSpace, strategy: str,
     state: dict[str, Any] = {"evals": 0, "best": None}
     t0 = time.perf_counter()
 
-    def on_trial(trial: Trial) -> None:
+    def on_trial(trial: FrozenTrial) -> None:
         o = trial.outcome
         if state["best"] is None or best_outcome([state["best"], o]) is o:
             state["best"] = o
@@ -83,7 +83,7 @@ def run_one(scenario: Scenario, table: Table, space: DesignSpace, strategy: str,
             raise _StopError
 
     options = {"model": model} if strategy == "ordinal" else {}
-    study = Study(scenario, space, make_strategy(strategy, **options), seed=seed, evaluator=charger, batch=batch)
+    study = create_study(scenario, space, make_strategy(strategy, **options), seed=seed, evaluator=charger, batch=batch)
     with contextlib.suppress(_StopError):
         study.run(budget=cap, on_trial=on_trial)
     return {"evals": {str(e): hit[e][0] if e in hit else None for e in EPSILONS},

@@ -13,7 +13,7 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP
-from mazeplan.mdp.protocol import MDPLike
+from mazeplan.mdp.protocol import MDPLike, state_label
 from mazeplan.solve._engine.reachability import Reach, analyse, incoming
 from mazeplan.solve._engine.wellposed import check_well_posed
 from mazeplan.solve._kernels import blocks, graph
@@ -122,10 +122,9 @@ class Prepared:
 
 def prepare(mdp: MDPLike, order: str = "index", row_reward: np.ndarray | None = None) -> Prepared:
     """Analyse an MDP before solving it (``order``: one of :data:`ORDERS`)."""
-    if order not in ORDERS:
-        raise MazeplanError(f"order must be one of {', '.join(map(repr, ORDERS))}, got {order!r}")
+    check_order(order)
     compact = as_compact(mdp)
-    check_well_posed(compact, getattr(mdp, "cell_of", None))  # before anything sums rewards
+    check_well_posed(compact, state_label(mdp))  # before anything sums rewards
     reach = analyse(compact, row_reward)
     unreachable = ~reach.proper
     live = ~compact.terminal

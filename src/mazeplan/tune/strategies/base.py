@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 
-from mazeplan.maze import Maze
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
@@ -20,12 +19,12 @@ class Strategy(ABC):
 
     name = "strategy"
 
-    def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
-        """Prepare for a search of ``space`` on ``maze`` judged in ``scenario`` (None: the default true world)."""
+    def start(self, space: DesignSpace, scenario: Scenario, seed: int) -> None:
+        """Prepare for a search of ``space`` on the scenario's maze, judged in its true world."""
         self.space = space
-        self.maze = maze
+        self.scenario = scenario
+        self.maze = scenario.maze
         self.seed = seed
-        self.scenario = scenario if scenario is not None else Scenario.default(maze)
 
     @abstractmethod
     def ask(self) -> Point | None:

@@ -25,7 +25,6 @@ from __future__ import annotations
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.maze import Maze
 from mazeplan.tune.candidates import Candidates, build_candidates
 from mazeplan.tune.model import TunerModel, default_model
 from mazeplan.tune.outcome import Outcome
@@ -75,14 +74,14 @@ class OrdinalSearch(Strategy):
         self.refit_after, self.diversity = refit_after, diversity
         self.spread_batch, self.portfolio, self.ensemble = spread_batch, portfolio, ensemble
 
-    def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
-        super().start(space, maze, seed, scenario)
+    def start(self, space: DesignSpace, scenario: Scenario, seed: int) -> None:
+        super().start(space, scenario, seed)
         model = self.model or default_model()
         if set(model.space.names) != set(space.names):
             raise MazeplanError(f"the model was trained on knobs {list(model.space.names)}, "
                                 f"the space has {list(space.names)}")
         self.candidates: Candidates = build_candidates(space, model, self.scenario, self.pool, seed)
-        rankers = [model.design_weights(maze), *(model.members if self.ensemble else [])]
+        rankers = [model.design_weights(scenario.maze), *(model.members if self.ensemble else [])]
         self._rankers = np.array([w / (self.candidates.spread(w)[1] or 1.0) for w in rankers])  # standardised
         self._w_global = self._rankers[0]
         self._weights = self._w_global  # the blend of global and per-maze scores, as one weight vector

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.maze import Maze
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.strategies.base import Strategy
@@ -16,10 +15,10 @@ class GridSearch(Strategy):
 
     name = "grid"
 
-    def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
+    def start(self, space: DesignSpace, scenario: Scenario, seed: int) -> None:
         if not space.discrete:
             raise MazeplanError("grid search needs levels on every knob; the space has continuous knobs")
-        super().start(space, maze, seed, scenario)
+        super().start(space, scenario, seed)
         self._next = 0
 
     def ask(self) -> Point | None:
@@ -34,8 +33,8 @@ class RandomSearch(Strategy):
 
     name = "random"
 
-    def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
-        super().start(space, maze, seed, scenario)
+    def start(self, space: DesignSpace, scenario: Scenario, seed: int) -> None:
+        super().start(space, scenario, seed)
         self._rng = np.random.default_rng(seed)
         self._order = self._rng.permutation(space.size) if space.discrete else None
         self._next = 0

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import Any
 
-from mazeplan.maze import Maze
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
@@ -22,10 +21,10 @@ class OptunaSearch(Strategy):
         """The Optuna sampler (subclasses)."""
         raise NotImplementedError
 
-    def start(self, space: DesignSpace, maze: Maze, seed: int, scenario: Scenario | None = None) -> None:
+    def start(self, space: DesignSpace, scenario: Scenario, seed: int) -> None:
         import optuna
 
-        super().start(space, maze, seed, scenario)
+        super().start(space, scenario, seed)
         optuna.logging.set_verbosity(optuna.logging.WARNING)
         self._study = optuna.create_study(direction="minimize", sampler=self.sampler(seed))
         self._pending: dict[str, list[Any]] = {}
