@@ -176,7 +176,7 @@ def plot_ecdf(curves: Mapping[str, tuple[Sequence[int], Sequence[float]]], ax: A
         ax = Figure().subplots()
     for i, (name, (x, y)) in enumerate(curves.items()):
         ax.step(x, y, where="post", label=name, color=STRATEGY_COLORS.get(name, "black" if name == "oracle" else None),
-                **{k: v for k, v in series_style(i).items() if k == "linestyle"})
+                linestyle=str(series_style(i)["linestyle"]))
     ax.set_xscale("log")
     ax.set_ylim(0, 1.02)
     ax.set_xlabel("evaluations")

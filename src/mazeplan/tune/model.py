@@ -39,6 +39,7 @@ from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.ranking import REGRET_BOUNDS, RankSVM, ranking_levels, regret_levels, select_c
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
+from mazeplan.tune.transfer import fit_members, greedy_portfolio, portfolio_tables
 
 FORMAT = "mazeplan-tuner-model/4"
 #: Robustly scaled maze features are clipped to this many scale units.
@@ -257,12 +258,14 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
             "c_choice": "cross-validation" if len(cs) > 1 else "fixed",
             "train_kendall_tau": round(svm.score(X, y, groups), 4)}
     model = TunerModel(space, q_mean, q_scale, svm.coef_, best_c, kind, info)
-    if kind == "relative" and (members or portfolio):
-        from mazeplan.tune.transfer import fit_members, training_portfolio
-
-        if members:
-            model.members = fit_members(model, data, regret_bounds, seed)
-        if portfolio:
-            model.portfolio = training_portfolio(data, space, portfolio)
+    if kind == "relative" and members:
+        terms = [design_terms(model.encode(d.points, d.scenario or Scenario.default(d.maze)), model.pairs)
+                 for d in data]
+        model.members = fit_members(terms, [regret_levels(d.outcomes, regret_bounds) for d in data],
+                                    model.n_design, seed)
+    if kind == "relative" and portfolio:
+        keys, hits, quality = portfolio_tables([([space.key(p) for p in d.points], d.outcomes) for d in data])
+        points = {space.key(p): p for p in data[0].points}
+        model.portfolio = [dict(points[keys[j]]) for j in greedy_portfolio(hits, quality, portfolio)]
     info["fit_seconds"] = round(time.perf_counter() - t0, 3)
     return model

@@ -16,14 +16,11 @@ search scores every candidate with one numpy product:
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mazeplan.tune.space import DesignSpace, Point
-
-if TYPE_CHECKING:
-    from mazeplan.tune.model import TrainingMaze, TunerModel
+from mazeplan.tune.outcome import Outcome, best_outcome, within
+from mazeplan.tune.ranking import RankSVM, regret_levels
 
 
 def greedy_portfolio(hits: np.ndarray, quality: np.ndarray, k: int) -> list[int]:
@@ -59,44 +56,32 @@ def greedy_portfolio(hits: np.ndarray, quality: np.ndarray, k: int) -> list[int]
     return out
 
 
-def training_portfolio(data: Sequence[TrainingMaze], space: DesignSpace, k: int, eps: float = 0.01) -> list[Point]:
-    """The greedy portfolio of ``k`` points over training mazes evaluated on the same points."""
-    from mazeplan.tune.outcome import best_outcome, within
-    from mazeplan.tune.ranking import regret_levels
-
-    keys = [space.key(p) for p in data[0].points]
-    common = set(keys).intersection(*({space.key(p) for p in d.points} for d in data[1:]))
-    cols = [i for i, key in enumerate(keys) if key in common]
-    hits = np.zeros((len(data), len(cols)), bool)
-    quality = np.zeros((len(data), len(cols)))
-    for r, d in enumerate(data):
-        where = {space.key(p): i for i, p in enumerate(d.points)}
-        rows = [where[keys[c]] for c in cols]
-        outcomes = [d.outcomes[i] for i in rows]
+def portfolio_tables(tables: Sequence[tuple[Sequence[str], Sequence[Outcome]]], eps: float = 0.01
+                     ) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """(keys, hits [M, N], quality [M, N]) of training tables, each (point keys, outcomes), over the
+    keys every table holds: whether each point comes within ``eps`` of that maze's best, and its
+    regret level (the tie-break of :func:`greedy_portfolio`)."""
+    common = set(tables[0][0]).intersection(*(set(keys) for keys, _ in tables[1:]))
+    keys = [k for k in tables[0][0] if k in common]
+    hits = np.zeros((len(tables), len(keys)), bool)
+    quality = np.zeros((len(tables), len(keys)))
+    for r, (row_keys, row_outcomes) in enumerate(tables):
+        where = dict(zip(row_keys, row_outcomes))
+        outcomes = [where[k] for k in keys]
         best = best_outcome(outcomes)
         hits[r] = [within(o, best, eps) for o in outcomes]
         quality[r] = regret_levels(outcomes)
-    return [dict(data[0].points[cols[j]]) for j in greedy_portfolio(hits, quality, k)]
+    return keys, hits, quality
 
 
-def fit_members(model: TunerModel, data: Sequence[TrainingMaze], regret_bounds: Sequence[float],
-                seed: int = 0, C: float = 10.0) -> np.ndarray:  # noqa: N803
-    """One ranking SVM per training maze over the design terms (knobs and their context in that
-    maze's world, no maze features): its weights, one row per maze.  # [M, D]"""
-    from mazeplan.tune.features import design_terms
-    from mazeplan.tune.ranking import RankSVM, regret_levels
-    from mazeplan.tune.scenario import Scenario
-
-    rows = []
-    for d in data:
-        sc = d.scenario if d.scenario is not None else Scenario.default(d.maze)
-        terms = design_terms(model.encode(d.points, sc), model.pairs)
-        y = regret_levels(d.outcomes, regret_bounds)
-        if np.unique(y).size < 2:
-            continue
-        rows.append(RankSVM(C=C, max_pairs_per_group=3000, random_state=seed, loss="squared_hinge")
-                    .fit(terms, y).coef_)
-    return np.array(rows) if rows else np.zeros((0, model.n_design))
+def fit_members(terms: Sequence[np.ndarray], levels: Sequence[np.ndarray], n_design: int, seed: int = 0,
+                C: float = 10.0) -> np.ndarray:  # noqa: N803
+    """One ranking SVM per training maze over its design terms ``terms[m]`` [N_m, D] (knobs and
+    their context in that maze's world, no maze features) and regret levels ``levels[m]``; its
+    weights, one row per maze that has two levels at least.  # [M, D]"""
+    rows = [RankSVM(C=C, max_pairs_per_group=3000, random_state=seed, loss="squared_hinge").fit(t, y).coef_
+            for t, y in zip(terms, levels) if np.unique(y).size >= 2]
+    return np.array(rows) if rows else np.zeros((0, n_design))
 
 
 def ranking_mistakes(scores: np.ndarray, pairs: np.ndarray) -> np.ndarray:
