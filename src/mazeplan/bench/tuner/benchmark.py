@@ -39,7 +39,7 @@ from mazeplan.tune.strategies import STRATEGY_NAMES
 #: The strategies run, in table order.
 STRATEGIES = ("random", *(name for name in STRATEGY_NAMES if name != "random"))
 #: Caps on real evaluations (RULES.md); the others may search the whole space.
-CAPS = {"tpe": 400, "qmc": 2000}
+CAPS = {"tpe": 400, "tpe_mv": 400, "smac": 400, "qmc": 2000}
 #: Points per ask.
 BATCH = 8
 

@@ -68,12 +68,13 @@ def stratum(figures: dict[str, Any]) -> str:
 
 
 def build_suite(suite: str, cache: Path, workers: int = 1, say: Callable[[str], None] = print,
-                space: DesignSpace | None = None) -> list[dict[str, Any]]:
-    """Compute (or read from the cache) every table of ``suite``; one record per maze, in draw order
-    (name, kind, size, seed, site, difficulty figures, stratum)."""
+                space: DesignSpace | None = None, first: int | None = None) -> list[dict[str, Any]]:
+    """Compute (or read from the cache) every table of ``suite`` (of its ``first`` mazes only, in
+    draw order, when given: a partial run); one record per maze, in draw order (name, kind, size,
+    seed, site, difficulty figures, stratum)."""
     rule = DRAWN[suite]
     space = space or default_space()
-    mazes = rule.mazes()
+    mazes = rule.mazes()[:first]
     jobs = [(suite, m, s, rule.table, str(cache), space) for m, s in mazes]
     if workers > 1:
         with ProcessPoolExecutor(workers) as pool:
@@ -90,7 +91,8 @@ def build_suite(suite: str, cache: Path, workers: int = 1, say: Callable[[str], 
     return out
 
 
-def suite_tables(suite: str, cache: Path) -> list[tuple[Maze, Site, Table]]:
-    """Every maze of ``suite`` with its site and its cached table (an error names a missing one)."""
+def suite_tables(suite: str, cache: Path, first: int | None = None) -> list[tuple[Maze, Site, Table]]:
+    """Every maze of ``suite`` (its ``first`` ones when given) with its site and its cached table
+    (an error names a missing one)."""
     rule = DRAWN[suite]
-    return [(m, s, Table.load(table_path(cache, suite, m, rule.table))) for m, s in rule.mazes()]
+    return [(m, s, Table.load(table_path(cache, suite, m, rule.table))) for m, s in rule.mazes()[:first]]

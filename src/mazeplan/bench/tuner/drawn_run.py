@@ -27,6 +27,7 @@ from mazeplan.bench.tuner.drawn import build_suite, suite_tables
 from mazeplan.bench.tuner.drawn_report import drawn_summary, maze_table, summary_table
 from mazeplan.bench.tuner.report import record, slim
 from mazeplan.bench.tuner.runs import EPSILONS, summarise
+from mazeplan.bench.tuner.smac_peer import SMACSearch
 from mazeplan.provenance import source_commit
 from mazeplan.tune.model import TrainingMaze, train_model
 from mazeplan.tune.space import DesignSpace, default_space
@@ -35,10 +36,14 @@ from mazeplan.tune.strategies.tpe import TPESearch
 
 #: Optuna's TPE with a joint density over the knobs (the peer's best settings tried).
 register("tpe_mv", lambda: TPESearch(multivariate=True, group=True))
-#: The strategies run, in table order (``tpe_mv``: Optuna TPE, ``multivariate=True, group=True``).
+#: SMAC3's random-forest optimiser (an optional install; run only when asked for).
+register("smac", SMACSearch)
+#: The strategies run by default, in table order (``tpe_mv``: Optuna TPE, ``multivariate=True, group=True``).
 STRATEGIES = ("random", "grid", "qmc", "tpe", "tpe_mv", "ordinal")
+#: Strategies run only when named in ``--strategies``.
+OPTIONAL = ("smac",)
 #: Strategies run with fewer seeds (``--peer-seeds``, RULES.md): their asks are the costly ones.
-COSTLY = ("qmc", "tpe", "tpe_mv")
+COSTLY = ("qmc", "tpe", "tpe_mv", "smac")
 #: The suites searched (``large`` only on request: its tables cost minutes each).
 SEARCHED = ("test", "ood")
 
@@ -48,7 +53,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seeds", type=int, default=30, help="seeds per strategy and maze (default 30)")
     p.add_argument("--peer-seeds", type=int, default=10, help=f"seeds for {', '.join(COSTLY)} (default 10)")
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
-    p.add_argument("--strategies", nargs="+", default=list(STRATEGIES), help=f"default: {' '.join(STRATEGIES)}")
+    p.add_argument("--strategies", nargs="+", default=list(STRATEGIES),
+                   help=f"default: {' '.join(STRATEGIES)}; also {' '.join(OPTIONAL)}")
     p.add_argument("--suites", nargs="+", default=list(SEARCHED), choices=("test", "ood", "large"),
                    help="suites searched (default: test ood)")
     p.add_argument("--cache", default="benchmarks/tuner/v2", help="ground-truth cache folder, read and written "
@@ -57,6 +63,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    "it (default benchmarks/results/tuner.json, relative to the current folder)")
     p.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
     p.add_argument("--write-record", metavar="PATH", help="also save the compact record there")
+    p.add_argument("--first", type=int, help="only the first K mazes of each searched suite, in draw order "
+                   "(a partial run, recorded as such)")
+    p.add_argument("--runs-cache", metavar="DIR", help="keep each maze's runs there and read them back "
+                   "(resumes an interrupted run)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -66,15 +76,17 @@ def run(args: argparse.Namespace) -> int:
     for name in ("seeds", "peer_seeds", "workers"):
         if getattr(args, name) < 1:
             raise MazeplanError(f"--{name.replace('_', '-')} must be a positive number, got {getattr(args, name)}")
-    unknown = set(args.strategies) - set(STRATEGIES)
+    unknown = set(args.strategies) - set(STRATEGIES) - set(OPTIONAL)
     if unknown:
-        raise MazeplanError(f"unknown strategies {sorted(unknown)}; expected some of {', '.join(STRATEGIES)}")
+        raise MazeplanError(f"unknown strategies {sorted(unknown)}; expected some of "
+                            f"{', '.join(STRATEGIES + OPTIONAL)}")
     out = Path(args.out)
     if out.suffix != ".json":
         raise MazeplanError(f"--out {out}: expected a .json file (its tables and figures are written beside it)")
     result = run_drawn(Path(args.cache), out, args.seeds, args.peer_seeds, args.workers, args.strategies, args.suites,
                        Path(args.write_model) if args.write_model else None,
-                       Path(args.write_record) if args.write_record else None)
+                       Path(args.write_record) if args.write_record else None, first=args.first,
+                       runs_cache=Path(args.runs_cache) if args.runs_cache else None)
     print(summary_table(result["drawn"]))
     print(f"wrote {out} in {result['seconds']} s")
     return 0
@@ -91,11 +103,46 @@ def drawn_job(job: tuple[Any, ...]) -> dict[str, Any]:
     return maze_job(job)  # type: ignore[arg-type]
 
 
+def cached_jobs(jobs: Sequence[tuple[Any, ...]], workers: int, folder: Path | None) -> list[dict[str, Any]]:
+    """:func:`drawn_job` of every job, in order, in ``workers`` processes; with ``folder``, each
+    result is kept there as JSON and read back instead of rerun (the key: maze, strategies, seeds
+    and a digest of the model)."""
+    import hashlib
+
+    def path(job: tuple[Any, ...]) -> Path | None:
+        if folder is None:
+            return None
+        maze, _, _, group, n, model_dict = job
+        digest = hashlib.sha256(json.dumps(model_dict, sort_keys=True).encode()).hexdigest()[:12]
+        return folder / f"{maze.name}.{'+'.join(group)}.{n}.{digest}.json"
+
+    paths = [path(j) for j in jobs]
+    kept = [p is not None and p.is_file() for p in paths]
+    out = []
+    with ProcessPoolExecutor(workers) as pool:
+        fresh = pool.map(drawn_job, [j for j, k in zip(jobs, kept) if not k])
+        for p, k in zip(paths, kept):
+            if k and p is not None:
+                out.append(json.loads(p.read_text()))
+                continue
+            r = next(fresh)
+            if p is not None:
+                p.parent.mkdir(parents=True, exist_ok=True)
+                p.write_text(json.dumps(r))
+            out.append(r)
+    return out
+
+
 def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, workers: int = 2,
               strategies: Sequence[str] = STRATEGIES,
               suites: Sequence[str] = SEARCHED, model_out: Path | None = None, record_out: Path | None = None,
-              progress: bool = True) -> dict[str, Any]:
-    """Build the tables, train, run every strategy, write the JSON, the tables and the figures."""
+              progress: bool = True, first: int | None = None, runs_cache: Path | None = None) -> dict[str, Any]:
+    """Build the tables, train, run every strategy, write the JSON, the tables and the figures.
+
+    ``first``: only the first mazes of each searched suite, in draw order (a partial run, recorded
+    as such); ``runs_cache``: a folder where each maze's runs are kept and read back (same maze,
+    strategies, seeds and model), so that an interrupted run resumes.
+    """
 
     def say(msg: str) -> None:
         if progress:
@@ -104,7 +151,8 @@ def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, wor
     t0 = time.perf_counter()
     commit = source_commit()  # before this run writes its model and record into the checkout
     space = default_space()
-    records = {s: build_suite(s, cache, workers, say, space) for s in ("training", *suites)}
+    records = {s: build_suite(s, cache, workers, say, space, None if s == "training" else first)
+               for s in ("training", *suites)}
     data = training_data(cache, space)
     t1 = time.perf_counter()
     model = train_model(data, space)
@@ -116,17 +164,16 @@ def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, wor
         model.save(model_out)
     say(f"model trained in {fit_seconds:.1f} s on {len(data)} mazes")
     cheap, costly = [s for s in strategies if s not in COSTLY], [s for s in strategies if s in COSTLY]
-    jobs = [(m, s, t, group, n, model.to_dict()) for g in suites for m, s, t in suite_tables(g, cache)
+    jobs = [(m, s, t, group, n, model.to_dict()) for g in suites for m, s, t in suite_tables(g, cache, first)
             for group, n in ((cheap, seeds), (costly, peer_seeds)) if group]
     parts: dict[str, dict[str, Any]] = {}
-    with ProcessPoolExecutor(workers) as pool:
-        for r in pool.map(drawn_job, jobs):
-            say(f"  {r['maze']}: {r['strategy_seconds']}")
-            if r["maze"] in parts:  # the same maze's other strategies: one record
-                for key in ("runs", "caps", "strategy_seconds"):
-                    parts[r["maze"]][key].update(r[key])
-            else:
-                parts[r["maze"]] = r
+    for r in cached_jobs(jobs, workers, runs_cache):
+        say(f"  {r['maze']}: {r['strategy_seconds']}")
+        if r["maze"] in parts:  # the same maze's other strategies: one record
+            for key in ("runs", "caps", "strategy_seconds"):
+                parts[r["maze"]][key].update(r[key])
+        else:
+            parts[r["maze"]] = r
     per_maze = [{**m, "runs": {s: m["runs"][s] for s in strategies}} for m in parts.values()]
     names = {g: [r["maze"] for r in records[g]] for g in suites}
     drawn = drawn_summary(per_maze, {g: records[g] for g in suites})
@@ -134,6 +181,7 @@ def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, wor
         "command": " ".join(["mazeplan", "bench", "tuner-drawn", *sys.argv[3:]])
         if sys.argv[1:3] == ["bench", "tuner-drawn"] else "mazeplan bench tuner-drawn",
         "commit": commit, "rule": "benchmarks/tuner/RULES.md, second rule (drawn suites)",
+        "partial": f"first {first} mazes of each searched suite" if first else None,
         "space_points": space.size, "seeds": seeds, "peer_seeds": {s: peer_seeds for s in costly},
         "batch": BATCH, "epsilons": list(EPSILONS), "caps": CAPS,
         "ground_truth": {g: {"mazes": len(records[g]), "one_core_seconds": round(
