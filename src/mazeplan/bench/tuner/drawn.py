@@ -68,13 +68,16 @@ def stratum(figures: dict[str, Any]) -> str:
 
 
 def build_suite(suite: str, cache: Path, workers: int = 1, say: Callable[[str], None] = print,
-                space: DesignSpace | None = None, first: int | None = None) -> list[dict[str, Any]]:
-    """Compute (or read from the cache) every table of ``suite`` (of its ``first`` mazes only, in
-    draw order, when given: a partial run); one record per maze, in draw order (name, kind, size,
+                space: DesignSpace | None = None, cached_only: bool = False) -> list[dict[str, Any]]:
+    """Compute (or read from the cache) every table of ``suite`` (with ``cached_only``, only read
+    those already cached: a partial run); one record per maze, in draw order (name, kind, size,
     seed, site, difficulty figures, stratum)."""
     rule = DRAWN[suite]
     space = space or default_space()
-    mazes = rule.mazes()[:first]
+    drawn = list(enumerate(rule.mazes()))
+    if cached_only:
+        drawn = [(i, ms) for i, ms in drawn if table_path(cache, suite, ms[0], rule.table).is_file()]
+    mazes = [ms for _, ms in drawn]
     jobs = [(suite, m, s, rule.table, str(cache), space) for m, s in mazes]
     if workers > 1:
         with ProcessPoolExecutor(workers) as pool:
@@ -82,7 +85,7 @@ def build_suite(suite: str, cache: Path, workers: int = 1, say: Callable[[str], 
     else:
         paths = [build_table(j) for j in jobs]
     out = []
-    for i, ((maze, site), path) in enumerate(zip(mazes, paths)):
+    for (i, (maze, site)), path in zip(drawn, paths):
         kind, size, seed = rule.draw(i)
         fig = difficulty(Table.load(Path(path)))
         out.append({"maze": maze.name, "kind": kind, "size": size, "seed": seed, "site": site.to_dict(),
@@ -91,8 +94,9 @@ def build_suite(suite: str, cache: Path, workers: int = 1, say: Callable[[str], 
     return out
 
 
-def suite_tables(suite: str, cache: Path, first: int | None = None) -> list[tuple[Maze, Site, Table]]:
-    """Every maze of ``suite`` (its ``first`` ones when given) with its site and its cached table
-    (an error names a missing one)."""
+def suite_tables(suite: str, cache: Path, cached_only: bool = False) -> list[tuple[Maze, Site, Table]]:
+    """Every maze of ``suite`` with its site and its cached table (an error names a missing one;
+    with ``cached_only``, the mazes whose table is cached)."""
     rule = DRAWN[suite]
-    return [(m, s, Table.load(table_path(cache, suite, m, rule.table))) for m, s in rule.mazes()[:first]]
+    paths = [(m, s, table_path(cache, suite, m, rule.table)) for m, s in rule.mazes()]
+    return [(m, s, Table.load(p)) for m, s, p in paths if not cached_only or p.is_file()]

@@ -29,7 +29,7 @@ from mazeplan.bench.tuner.report import record, slim
 from mazeplan.bench.tuner.runs import EPSILONS, summarise
 from mazeplan.bench.tuner.smac_peer import SMACSearch
 from mazeplan.provenance import source_commit
-from mazeplan.tune.model import TrainingMaze, train_model
+from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
 from mazeplan.tune.strategies import register
 from mazeplan.tune.strategies.tpe import TPESearch
@@ -62,9 +62,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON, tables and figures beside "
                    "it (default benchmarks/results/tuner.json, relative to the current folder)")
     p.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
+    p.add_argument("--read-model", metavar="PATH", help="use this model (saved by --write-model on the same "
+                   "training suite) instead of training one")
     p.add_argument("--write-record", metavar="PATH", help="also save the compact record there")
-    p.add_argument("--first", type=int, help="only the first K mazes of each searched suite, in draw order "
-                   "(a partial run, recorded as such)")
+    p.add_argument("--cached-only", action="store_true", help="search only the mazes whose tables are cached, "
+                   "computing none (a partial run, recorded as such)")
     p.add_argument("--runs-cache", metavar="DIR", help="keep each maze's runs there and read them back "
                    "(resumes an interrupted run)")
 
@@ -85,8 +87,9 @@ def run(args: argparse.Namespace) -> int:
         raise MazeplanError(f"--out {out}: expected a .json file (its tables and figures are written beside it)")
     result = run_drawn(Path(args.cache), out, args.seeds, args.peer_seeds, args.workers, args.strategies, args.suites,
                        Path(args.write_model) if args.write_model else None,
-                       Path(args.write_record) if args.write_record else None, first=args.first,
-                       runs_cache=Path(args.runs_cache) if args.runs_cache else None)
+                       Path(args.write_record) if args.write_record else None, cached_only=args.cached_only,
+                       runs_cache=Path(args.runs_cache) if args.runs_cache else None,
+                       model_in=Path(args.read_model) if args.read_model else None)
     print(summary_table(result["drawn"]))
     print(f"wrote {out} in {result['seconds']} s")
     return 0
@@ -136,12 +139,14 @@ def cached_jobs(jobs: Sequence[tuple[Any, ...]], workers: int, folder: Path | No
 def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, workers: int = 2,
               strategies: Sequence[str] = STRATEGIES,
               suites: Sequence[str] = SEARCHED, model_out: Path | None = None, record_out: Path | None = None,
-              progress: bool = True, first: int | None = None, runs_cache: Path | None = None) -> dict[str, Any]:
+              progress: bool = True, cached_only: bool = False, runs_cache: Path | None = None,
+              model_in: Path | None = None) -> dict[str, Any]:
     """Build the tables, train, run every strategy, write the JSON, the tables and the figures.
 
-    ``first``: only the first mazes of each searched suite, in draw order (a partial run, recorded
-    as such); ``runs_cache``: a folder where each maze's runs are kept and read back (same maze,
-    strategies, seeds and model), so that an interrupted run resumes.
+    ``cached_only``: only the searched suites' mazes whose tables are cached (a partial run,
+    recorded as such); ``runs_cache``: a folder where each maze's runs are kept and read back (same maze,
+    strategies, seeds and model), so that an interrupted run resumes; ``model_in``: a model saved
+    by an earlier run on the same training suite, used instead of training one.
     """
 
     def say(msg: str) -> None:
@@ -151,20 +156,23 @@ def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, wor
     t0 = time.perf_counter()
     commit = source_commit()  # before this run writes its model and record into the checkout
     space = default_space()
-    records = {s: build_suite(s, cache, workers, say, space, None if s == "training" else first)
+    records = {s: build_suite(s, cache, workers, say, space, s != "training" and cached_only)
                for s in ("training", *suites)}
     data = training_data(cache, space)
     t1 = time.perf_counter()
-    model = train_model(data, space)
-    fit_seconds = time.perf_counter() - t1
-    model.info.update({"training_evaluations": sum(len(d.points) for d in data),
-                       "training_evaluation_seconds": round(sum(r["figures"]["one_core_seconds"]
-                                                                for r in records["training"]), 1)})
+    if model_in:
+        model = TunerModel.load(model_in)
+    else:
+        model = train_model(data, space)
+        model.info.update({"training_evaluations": sum(len(d.points) for d in data),
+                           "training_evaluation_seconds": round(sum(r["figures"]["one_core_seconds"]
+                                                                    for r in records["training"]), 1)})
+    fit_seconds = model.info["fit_seconds"] if model_in else time.perf_counter() - t1
     if model_out:
         model.save(model_out)
     say(f"model trained in {fit_seconds:.1f} s on {len(data)} mazes")
     cheap, costly = [s for s in strategies if s not in COSTLY], [s for s in strategies if s in COSTLY]
-    jobs = [(m, s, t, group, n, model.to_dict()) for g in suites for m, s, t in suite_tables(g, cache, first)
+    jobs = [(m, s, t, group, n, model.to_dict()) for g in suites for m, s, t in suite_tables(g, cache, cached_only)
             for group, n in ((cheap, seeds), (costly, peer_seeds)) if group]
     parts: dict[str, dict[str, Any]] = {}
     for r in cached_jobs(jobs, workers, runs_cache):
@@ -181,7 +189,7 @@ def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, wor
         "command": " ".join(["mazeplan", "bench", "tuner-drawn", *sys.argv[3:]])
         if sys.argv[1:3] == ["bench", "tuner-drawn"] else "mazeplan bench tuner-drawn",
         "commit": commit, "rule": "benchmarks/tuner/RULES.md, second rule (drawn suites)",
-        "partial": f"first {first} mazes of each searched suite" if first else None,
+        "partial": "only the mazes whose tables were cached" if cached_only else None,
         "space_points": space.size, "seeds": seeds, "peer_seeds": {s: peer_seeds for s in costly},
         "batch": BATCH, "epsilons": list(EPSILONS), "caps": CAPS,
         "ground_truth": {g: {"mazes": len(records[g]), "one_core_seconds": round(

@@ -9,7 +9,9 @@ install (``pip install smac``); nothing outside the benchmark imports this modul
 
 from __future__ import annotations
 
+import shutil
 import tempfile
+import weakref
 from pathlib import Path
 from typing import Any
 
@@ -41,9 +43,9 @@ class SMACSearch(Strategy):
             raise MazeplanError("the smac peer searches discrete knobs only")
         cs = ConfigurationSpace(seed=seed)
         cs.add([OrdinalHyperparameter(k.name, list(range(len(k.levels)))) for k in space.knobs])
-        self._dir = tempfile.TemporaryDirectory(prefix="mazeplan-smac-")
-        sc = SMACScenario(cs, deterministic=True, n_trials=self.n_trials, seed=seed,
-                          output_directory=Path(self._dir.name))
+        folder = tempfile.mkdtemp(prefix="mazeplan-smac-")  # SMAC's own files, removed with the strategy
+        weakref.finalize(self, shutil.rmtree, folder, True)
+        sc = SMACScenario(cs, deterministic=True, n_trials=self.n_trials, seed=seed, output_directory=Path(folder))
         self._smac = Facade(sc, lambda config, seed=0: 0.0, overwrite=True, logging_level=40,
                          initial_design=Facade.get_initial_design(sc, n_configs=self.n_initial))
         self._pending: dict[str, list[Any]] = {}
