@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -176,7 +176,7 @@ def plot_ecdf(curves: Mapping[str, tuple[Sequence[int], Sequence[float]]], ax: A
         ax = Figure().subplots()
     for i, (name, (x, y)) in enumerate(curves.items()):
         ax.step(x, y, where="post", label=name, color=STRATEGY_COLORS.get(name, "black" if name == "oracle" else None),
-                linestyle=str(series_style(i)["linestyle"]))
+                linestyle=cast(Any, series_style(i)["linestyle"]))
     ax.set_xscale("log")
     ax.set_ylim(0, 1.02)
     ax.set_xlabel("evaluations")
