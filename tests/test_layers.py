@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("foundation", ("mazeplan.errors", "mazeplan.frozen", "mazeplan.jitcache", "mazeplan.horizon",
                     "mazeplan.provenance", "mazeplan.limits", "mazeplan.files", "mazeplan.jsonfile",
-                    "mazeplan.jupyter", "mazeplan.deprecation")),
+                    "mazeplan.jupyter", "mazeplan.deprecation", "mazeplan.values")),
     ("grid", ("mazeplan.terrain", "mazeplan.maze", "mazeplan.distances", "mazeplan.dynamics", "mazeplan.rewards")),
     ("maps", ("mazeplan.formats", "mazeplan.generate")),
     ("models", ("mazeplan.mdp",)),
@@ -27,7 +27,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("kernels", ("mazeplan.solve._kernels",)),
     ("engine", ("mazeplan.solve._engine",)),
     ("solvers", ("mazeplan.solve",)),
-    ("plans", ("mazeplan.rollout", "mazeplan.planning")),
+    ("plans", ("mazeplan.rollout", "mazeplan.planning", "mazeplan.replanning")),
     ("uses", ("mazeplan.gym",)),
     ("tuner", ("mazeplan.tune",)),
     ("checks", ("mazeplan.testing",)),

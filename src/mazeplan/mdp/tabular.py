@@ -12,6 +12,7 @@ import scipy.sparse as sp
 from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP, check_gamma
+from mazeplan.values import as_array
 
 
 def _as_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
@@ -29,17 +30,20 @@ def _convert_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
     if isinstance(transitions, np.ndarray) and transitions.dtype != object:
         if transitions.ndim != 3 or transitions.shape[1] != transitions.shape[2]:
             raise MazeplanError(f"transitions must have shape [A, S, S], got {transitions.shape}")
-        return [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
-    if isinstance(transitions, (Sequence, np.ndarray)):
         mats = [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
-        if not mats:
-            raise MazeplanError("transitions must hold at least one action")
+    elif isinstance(transitions, (Sequence, np.ndarray)):
+        mats = [sp.csr_matrix(p, dtype=np.float64) for p in transitions]
         shapes = {m.shape for m in mats}
-        if len(shapes) != 1 or mats[0].shape[0] != mats[0].shape[1]:
+        if len(shapes) > 1 or (mats and mats[0].shape[0] != mats[0].shape[1]):
             raise MazeplanError(f"every action's transition matrix must be the same S x S, got {sorted(shapes)}")
-        return mats
-    raise MazeplanError("transitions must be an [A, S, S] array or a list of matrices, "
-                        f"got {type(transitions).__name__}")
+    else:
+        raise MazeplanError("transitions must be an [A, S, S] array or a list of matrices, "
+                            f"got {type(transitions).__name__}")
+    if not mats:
+        raise MazeplanError("transitions must hold at least one action, got 0 (shape [0, S, S])")
+    if not mats[0].shape[0]:
+        raise MazeplanError("transitions must hold at least one state, got 0 (shape [A, 0, 0])")
+    return mats
 
 
 @renamed(discount="gamma")
@@ -87,7 +91,8 @@ class TabularMDP:
                 raise
             raise MazeplanError(f"rewards must be [S, A] or [A, S, S] numbers: {err}") from None
         object.__setattr__(self, "_expected", expected)
-        terminal = np.zeros(n_states, dtype=bool) if self.terminal is None else np.asarray(self.terminal, dtype=bool)
+        terminal = np.zeros(n_states, dtype=bool) if self.terminal is None \
+            else as_array("terminal", self.terminal, bool)
         if terminal.shape != (n_states,):
             raise MazeplanError(f"terminal must have shape [S] = ({n_states},), got {terminal.shape}")
         object.__setattr__(self, "_terminal", terminal)
@@ -149,13 +154,14 @@ class TabularMDP:
 
     @classmethod
     @renamed(discount="gamma")
-    def from_pymdptoolbox(cls, P: Any, R: Any, gamma: float) -> TabularMDP:  # noqa: N803
+    def from_pymdptoolbox(cls, P: Any, R: Any, gamma: float, terminal: Any = None) -> TabularMDP:  # noqa: N803
         """Build from the arrays pymdptoolbox and mdptoolbox-hiive solvers take.
 
         Accepts every layout ``mdptoolbox.util.check`` accepts: ``P`` as a dense [A, S, S]
         array or a sequence (list, tuple, object array) of A dense or sparse S x S matrices;
         ``R`` as [S], [S, A] (dense or sparse) or [A, S, S] (an array or A matrices). A
-        pymdptoolbox MDP has no terminal states. The switch is one line::
+        pymdptoolbox MDP has no terminal states; ``terminal`` [S] bool marks them (the absorbing
+        states of an episodic task, e.g. for gamma = 1), as for the constructor. The switch is one line::
 
             mdptoolbox.mdp.PolicyIteration(P, R, 0.9).run()                   # before
             PolicyIteration().solve(TabularMDP.from_pymdptoolbox(P, R, 0.9))  # after
@@ -179,7 +185,7 @@ class TabularMDP:
             rewards = list(rewards)
         if isinstance(rewards, (list, tuple)) and rewards and all(np.ndim(r) == 0 for r in rewards):
             rewards = np.asarray(rewards, dtype=np.float64)  # a plain list of numbers: [S]
-        return cls(transitions, rewards, gamma)
+        return cls(transitions, rewards, gamma, terminal=terminal)
 
     def to_arrays(self, sparse: bool = False) -> tuple[Any, np.ndarray, float]:
         """``(P, R, gamma)`` in pymdptoolbox's layout, for its solvers or another toolbox.

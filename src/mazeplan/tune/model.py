@@ -13,6 +13,7 @@ package ships one trained on the built-in training suite (:func:`default_model`)
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 from collections.abc import Mapping, Sequence
@@ -24,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.files import read_text, write_atomic
 from mazeplan.jsonfile import read_json
 from mazeplan.maze import Maze
 from mazeplan.tune.features import (
@@ -45,6 +47,15 @@ FORMAT = "mazeplan-tuner-model/4"
 #: Robustly scaled maze features are clipped to this many scale units.
 Q_CLIP = 3.0
 DEFAULT_MODEL_FILE = "tuner_model.json"
+
+
+def is_model_file(path: str | Path) -> bool:
+    """Whether ``path`` holds a tuner model, of this version or an older one (its ``format`` says so)."""
+    try:
+        data = json.loads(read_text(path))
+    except (MazeplanError, ValueError, RecursionError):
+        return False
+    return isinstance(data, dict) and str(data.get("format", "")).startswith(FORMAT.split("/")[0] + "/")
 
 
 @dataclass
@@ -134,9 +145,13 @@ class TunerModel:
                 "C": self.C, "kind": self.kind, "info": self.info, "members": self.members.tolist(),
                 "portfolio": self.portfolio}
 
+    def digest(self) -> str:
+        """A short hash of the model's content (not of a file name): a study run with it is keyed on this."""
+        return hashlib.sha1(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:12]
+
     def save(self, path: str | Path) -> None:
-        """Write the model as JSON."""
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1))
+        """Write the model as JSON (whole: see :func:`~mazeplan.files.write_atomic`)."""
+        write_atomic(path, json.dumps(self.to_dict(), indent=1))
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "<model>") -> TunerModel:

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.files import read_text
+from mazeplan.files import read_text, write_atomic
 from mazeplan.formats.frame import MapFrame, Pose2D
 from mazeplan.formats.ros import terrain as ros_terrain
 from mazeplan.formats.ros.metadata import XY, MapMetadata, MazeplanSection, parse_map_yaml
@@ -140,6 +140,25 @@ def read_ros_map(path: str | Path, *, unknown: str | None = None, terrain_image:
     return RosMap(grid, legend, frame, meta, section.start_xy, section.goal_xy, p.stem, str(p))
 
 
+def images_of(path: str | Path) -> list[Path]:
+    """The image files the map YAML ``path`` reads (its image and terrain layer), so that no output replaces
+    them; none if the YAML cannot be read (loading it says why).
+
+    Example:
+        >>> import tempfile, pathlib
+        >>> from mazeplan import parse_text
+        >>> yaml_path = write_ros_map(parse_text("S.oG"), pathlib.Path(tempfile.mkdtemp()) / "m.yaml")
+        >>> [p.name for p in images_of(yaml_path)]
+        ['m.pgm', 'm.terrain.png']
+    """
+    p = Path(path)
+    try:
+        meta, section = parse_map_yaml(read_text(p), str(p))
+    except MazeplanError:
+        return []
+    return [_beside(p, meta.image)] + ([] if section.terrain_image is None else [_beside(p, section.terrain_image)])
+
+
 def _beside(yaml_path: Path, name: Path) -> Path:
     return name if name.is_absolute() else yaml_path.parent / name
 
@@ -172,8 +191,9 @@ def write_ros_map(maze: Maze, path: str | Path, *, resolution: float = 0.05, ori
     if image_format not in ("pgm", "png"):
         raise MazeplanError(f"image_format must be 'pgm' or 'png', got {image_format!r}")
     frame = MapFrame(maze.shape[0], maze.shape[1], resolution, origin)
-    image = p.with_suffix("." + image_format)
-    Image.fromarray(np.where(maze.passable, FREE_PIXEL, OCCUPIED_PIXEL).astype(np.uint8), "L").save(image)
+    image, layer_path = written_beside(p, image_format)
+    _save_image(Image.fromarray(np.where(maze.passable, FREE_PIXEL, OCCUPIED_PIXEL).astype(np.uint8), "L"), image,
+                image_format)
     doc = {"image": image.name, "mode": "trinary", "resolution": resolution, "origin": list(frame.origin),
            "negate": 0, **SAVER_THRESHOLDS}
     section: dict[str, object] = {"start_xy": list(frame.xy(maze.start)), "goal_xy": list(frame.xy(maze.goal))}
@@ -183,13 +203,37 @@ def write_ros_map(maze: Maze, path: str | Path, *, resolution: float = 0.05, ori
         layer = np.zeros(maze.shape + (4,), dtype=np.uint8)
         for t in painted:
             layer[maze.terrain == maze.legend.code(t.name)] = (*colors[t.name], 255)
-        layer_path = p.with_name(p.stem + ".terrain.png")
-        Image.fromarray(layer, "RGBA").save(layer_path)
+        _save_image(Image.fromarray(layer, "RGBA"), layer_path, "png")
         section["terrain_image"] = layer_path.name
         section["terrain"] = [_entry(t, colors[t.name]) for t in painted]
     doc["mazeplan"] = section
-    p.write_text(yaml.safe_dump(doc, sort_keys=False, default_flow_style=None))
+    write_atomic(p, yaml.safe_dump(doc, sort_keys=False, default_flow_style=None))
     return p
+
+
+def written_beside(path: Path, image_format: str = "pgm") -> tuple[Path, Path]:
+    """The image and the terrain layer :func:`write_ros_map` writes beside the YAML ``path``.
+
+    Example:
+        >>> [p.name for p in written_beside(Path("robot.yaml"))]
+        ['robot.pgm', 'robot.terrain.png']
+    """
+    return path.with_suffix("." + image_format), path.with_name(path.stem + ".terrain.png")
+
+
+def is_map_image(path: str | Path) -> bool:
+    """Whether ``path`` holds an image a map could be drawn in (PGM or PNG, by its header, not its name)."""
+    with Path(path).open("rb") as f:
+        head = f.read(8)
+    return head.startswith(b"\x89PNG\r\n\x1a\n") or head[:2] in (b"P2", b"P5")
+
+
+def _save_image(image: object, path: Path, fmt: str) -> None:
+    import io
+
+    buf = io.BytesIO()
+    image.save(buf, format="PPM" if fmt == "pgm" else "PNG")  # type: ignore[attr-defined]
+    write_atomic(path, buf.getvalue())
 
 
 def _entry(t: Terrain, rgb: ros_terrain.RGB) -> dict[str, object]:

@@ -55,7 +55,8 @@ def tarjan(indptr, succ, prob, reward, gamma, values, policy, k, row_ok, inside,
     ``local`` is [S] int32 (int64 past 2**31 states) scratch filled with -1 (left so); the
     component ids have its dtype. ``matrix`` [dense_max, dense_max],
     ``rhs`` [2, dense_max] and ``profile`` [2, dense_max] int64 are scratch. A block with no way
-    out at gamma = 1 (no outcome leaves it) gets -inf, as does a state that surely stays put.
+    out at gamma = 1 (no outcome leaves it) gets -inf, as does a state that surely stays put, unless
+    it earns nothing: then 0 (staying there forever is worth 0).
     """
     n_states = inside.shape[0]
     ids = local.dtype  # int32 below 2**31 states: a third less memory at 16 M cells
@@ -155,7 +156,9 @@ def _single(indptr, succ, prob, reward, g, values, policy, k, s, n_actions):  # 
             acc += prob[e] * values[t, k]
             leave += prob[e]
     denom = (1.0 - g) + g * leave  # 1 - g p(self) without the cancellation
-    return -np.inf if denom <= _SURE_LOOP else (reward[s, a, k] + g * acc) / denom
+    if denom <= _SURE_LOOP:  # stays put forever: worth 0 if it earns nothing, else -inf
+        return 0.0 if reward[s, a, k] == 0.0 else -np.inf
+    return (reward[s, a, k] + g * acc) / denom
 
 
 @njit(cache=True, nogil=True)
@@ -171,6 +174,7 @@ def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, l
     for i in range(n):
         local[members[lo + i]] = i
     exit_mass = 0.0
+    idle = True  # every reward of the block is 0
     last = profile[0]  # last nonzero column of each row
     lowest = profile[1]  # last nonzero row of each column
     b = rhs[0]
@@ -185,6 +189,7 @@ def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, l
         for j in range(n):
             matrix[i, j] = 0.0
         acc = reward[s, a, k]
+        idle = idle and acc == 0.0
         out = 0.0
         for e in range(indptr[row], indptr[row + 1]):
             t = succ[e]
@@ -203,9 +208,9 @@ def _evaluate_block(indptr, succ, prob, reward, g, values, policy, k, members, l
         exit_mass += out
     for i in range(n):
         local[members[lo + i]] = -1
-    if g >= 1.0 and exit_mass <= _SURE_LOOP:
+    if g >= 1.0 and exit_mass <= _SURE_LOOP:  # closed: worth 0 if it earns nothing, else -inf
         for i in range(n):
-            values[members[lo + i], k] = -np.inf
+            values[members[lo + i], k] = 0.0 if idle else -np.inf
         return
     _skyline_solve(matrix, rhs, n, profile)
     for i in range(n):
@@ -309,3 +314,48 @@ def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, l
     for i in range(n):
         local[states[i]] = -1
     return ptr, idx[:pos], data[:pos], rhs, exit_mass
+
+
+@njit(cache=True, nogil=True)
+def policy_subsystem(indptr, succ, prob, reward, gamma, values, policy, k, states):  # type: ignore[no-untyped-def]
+    """Column ``k``'s policy on ``states`` (ascending) as a one-action MDP of n + 1 states: state i is
+    ``states[i]``, and state n, with no outcomes, stands for everything outside, its probability summed
+    per row and its values folded into the row's reward (r + gamma sum p v_out). Evaluating that MDP
+    with state n held at 0 gives the values on ``states`` with the others held fixed, in O(nnz log n)
+    and nothing of size S. Returns (indptr [n + 2], succ, prob, reward [n + 1])."""
+    n_actions = reward.shape[1]
+    g = gamma[k]
+    n = states.shape[0]
+    nnz = 0
+    for i in range(n):
+        row = states[i] * n_actions + policy[states[i], k]
+        nnz += indptr[row + 1] - indptr[row]
+    ptr = np.zeros(n + 2, dtype=np.int64)
+    idx = np.empty(nnz, dtype=succ.dtype)
+    p = np.empty(nnz)
+    r = np.zeros(n + 1)
+    pos = 0
+    for i in range(n):
+        s = states[i]
+        a = policy[s, k]
+        row = s * n_actions + a
+        acc = 0.0
+        out = 0.0
+        for e in range(indptr[row], indptr[row + 1]):
+            t = succ[e]
+            j = np.searchsorted(states, t)
+            if j < n and states[j] == t:
+                idx[pos] = j
+                p[pos] = prob[e]
+                pos += 1
+            else:
+                acc += prob[e] * values[t, k]
+                out += prob[e]
+        if out > 0.0:
+            idx[pos] = n
+            p[pos] = out
+            pos += 1
+        r[i] = reward[s, a, k] + g * acc
+        ptr[i + 1] = pos
+    ptr[n + 1] = pos
+    return ptr, idx[:pos], p[:pos], r
