@@ -173,7 +173,7 @@ def test_replanning_searches_match_the_numpy_twins(mdp: GridMDP, seed: int) -> N
         in_region, policy = s.mark.copy(), s.policy.copy()
         in_region[up] = True
         kept = kernel.certify(s.succ, s.prob, s.reward[:, :, 0], s.gamma, s.width, s.n_actions, s.shape[1], values,
-                              policy, up, in_region, 1e-9, 5e-7)
+                              policy, up, in_region, s.improper, 1e-9, 5e-7)
         found.append(np.sort(kept))
         np.testing.assert_array_equal(in_region[up], ~np.isin(up, kept))
     np.testing.assert_array_equal(found[0], found[1])

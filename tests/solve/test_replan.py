@@ -80,6 +80,42 @@ def test_replanning_matches_a_fresh_solve(data: st.DataObject) -> None:
         check_same_as_fresh(new, sol.values, sol.policy, sol.unreachable)
 
 
+def _replan_against_fresh(mdp: GridMDP, batches: list[dict[tuple[int, int], str]]) -> None:
+    """Replan ``batches`` in sequence, each checked against a fresh solve of the changed maze."""
+    replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+    for changes in batches:
+        maze = replanner.store.maze()
+        terrain = np.array(maze.terrain)
+        for cell, name in changes.items():
+            terrain[cell] = maze.legend.code(name)
+        new = GridMDP(Maze(terrain, maze.start, maze.goal, maze.legend), mdp.rewards, mdp.dynamics, mdp.gamma)
+        replanner.replan(changes)
+        assert replanner.mdp.maze == new.maze
+        sol = replanner.solution
+        check_same_as_fresh(new, sol.values, sol.policy, sol.unreachable)
+
+
+def test_a_pocket_opened_where_resting_in_it_stays_best() -> None:
+    """Found by hypothesis (test_replanning_matches_a_fresh_solve): at gamma < 1 a change opens a walled-off
+    pocket, but bumping into a wall forever stays the best for the pocket's far cell (0, 3), so its value holds
+    and the region's certification took it out: its 'unreachable' flag stayed set, though a fresh solve finds a
+    route to the goal from it. The repeated change of (0, 1) to the terrain it already has is part of the
+    example."""
+    terrain = np.array([[0, 1, 1, 0], [0, 1, 1, 3], [0, 0, 0, 1], [0, 2, 1, 2], [0, 2, 0, 0]], dtype=np.int8)
+    dynamics = Dynamics(connectivity=4, slip={"free": 0.0, "oil": 0.3}, slip_model="sideways", deterministic_all=True)
+    rewards = RewardPolicy(step=-1.0, goal=0.0, wall_bump=-1.0, penalty={"speed_bump": -6, "oil": -5})
+    mdp = GridMDP(Maze(terrain, (0, 0), (4, 3)), rewards, dynamics, 0.9)
+    _replan_against_fresh(mdp, [{(0, 1): "free"}, {(0, 1): "free"}, {(1, 2): "speed_bump"}])
+
+
+def test_a_walled_in_cell_opened_at_gamma_below_one() -> None:
+    """A cell opened inside walls, where resting earns what its unknown value was set to (0): it must be
+    re-solved (and found unreachable), not kept."""
+    mdp = GridMDP(parse_text("S....\n.###.\n.###.\n.###.\n....G"), RewardPolicy(step=0.0, goal=100.0, wall_bump=0.0),
+                  Dynamics.deterministic(4), 0.9)
+    _replan_against_fresh(mdp, [{(2, 2): "free"}, {(2, 2): "speed_bump"}, {(1, 2): "free"}])
+
+
 def test_one_wall_on_the_path_against_scipy_dijkstra() -> None:
     """Deterministic, gamma = 1, step -1: the values are minus the shortest distances, which scipy finds."""
     from scipy.sparse import csr_matrix

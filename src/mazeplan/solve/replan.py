@@ -5,7 +5,9 @@ states upstream of them in the policy graph (those whose policy leads into a cha
 cells without a proper policy that may now reach it (a pocket opened), may change. First the states
 of the region whose value provably holds are taken out of it, from its edge inwards: those with an
 action, into states outside the region or taken out before, that keeps their value (an equally good
-detour: on a grid most of them, as LPA* expands only the states whose distance changes). The rest is
+detour: on a grid most of them, as LPA* expands only the states whose distance changes), never a state
+without a proper policy or one just changed (a kept value would keep its stale flag: an opened pocket
+whose far cell still does best resting against a wall at gamma < 1 can reach the goal now). The rest is
 re-solved, with every other value held fixed, by exact policy iteration (:meth:`PolicyIteration.fast`)
 on that region alone, starting from the previous policy. The states next to the region (and the
 changed ones kept) whose greedy action changes then widen
@@ -162,7 +164,7 @@ class Replanner:
         st, pi = self.store, self.solver
         st.mark[region] = True
         kept = local.certify(st.succ, st.prob, st.reward[:, :, 0], st.gamma, st.width, st.n_actions, st.shape[1],
-                             st.values, st.policy, region, st.mark, pi.tie_tol, 0.5 * pi.theta)
+                             st.values, st.policy, region, st.mark, st.improper, pi.tie_tol, 0.5 * pi.theta)
         rest = region[st.mark[region]]
         st.mark[region] = False
         st.mark[seeds] = True

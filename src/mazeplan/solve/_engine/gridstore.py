@@ -37,7 +37,8 @@ class GridStore:
         reward: Expected reward of each row.  # [H * W, A, 1]
         values: Values (0 on walls and the goal, -inf where improper at gamma = 1).  # [H * W, 1]
         policy: Actions (0 where none is meaningful).  # [H * W, 1] int64
-        passable, improper: Cells that can be entered; passable non-goal cells with no proper policy.  # [H * W] bool
+        passable, improper: Cells that can be entered; passable non-goal cells with no proper policy (and,
+            between :meth:`apply` and the re-solve, the cells it set, whose flag is not known yet).  # [H * W] bool
         inside: See :meth:`update_inside`.  # [H * W] bool
     """
 
@@ -133,7 +134,7 @@ class GridStore:
         cells = np.unique(self._rebuild(_clusters(np.column_stack([index // w, index % w]))))
         opened = index[self.passable[index]]
         self.values[opened] = -np.inf if self.gamma == 1.0 else 0.0  # unknown until solved
-        self.improper[opened] = self.gamma == 1.0
+        self.improper[opened] = True  # (at any gamma) so that the first region re-solves them, never certifies them
         self.update_inside(index)
         return cells[self.passable[cells] & ~self.terminal[cells]]
 

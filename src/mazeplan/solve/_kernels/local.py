@@ -109,15 +109,18 @@ def _collect(mark, found, n):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, tie_tol,  # type: ignore[no-untyped-def]
-            tie_cap):
-    """The states of ``region`` whose stored value provably holds: those with an action whose outcomes all land
-    outside the region, on a state certified before, or on the state itself, and whose value under it (the
-    self-loop solved, the other values fixed) is within the tie margin (``tie_tol`` relative to
+def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, loose,  # type: ignore[no-untyped-def]
+            tie_tol, tie_cap):
+    """The states of ``region`` whose stored value provably holds: those, not ``loose``, with an action whose
+    outcomes all land outside the region, on a state certified before, or on the state itself, and whose value
+    under it (the self-loop solved, the other values fixed) is within the tie margin (``tie_tol`` relative to
     ``max(1, |V|)``, at most ``tie_cap``) of the stored one. The first such action (the stored one tried
     first) becomes the state's policy, the value is kept, and ``in_region`` (the region's cells, [S] bool)
     is cleared there; the states left in it must be re-solved. On a grid with equal-length detours this
     is most of the region (as LPA* touches only the states whose distance changes). ``reward``: [S, A].
+    ``loose`` ([S] bool): the states without a proper policy (and those just opened, not known yet); they are
+    never certified, as a kept value would keep a stale flag (a change may have opened a route from them to
+    the goal, which only re-solving finds), but they stay in the region, so no action into them certifies.
     Returns the certified states in the order found.  # [n] int64"""
     n_rows = in_region.shape[0] // n_cols
     cap = 9 * region.shape[0] + 1
@@ -129,7 +132,7 @@ def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy,
     while head < n:
         s = queue[head]
         head += 1
-        if not in_region[s]:
+        if not in_region[s] or loose[s]:
             continue
         v_old = values[s, 0]
         margin = min(tie_tol * max(1.0, abs(v_old)), tie_cap)

@@ -149,15 +149,15 @@ def touching(succ, prob, width, n_actions, n_cols, inside, states, mark):  # typ
     return np.unique(src[member[dst] & ~member[src]])
 
 
-def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, tie_tol,  # type: ignore[no-untyped-def]
-            tie_cap):
+def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, loose,  # type: ignore[no-untyped-def]
+            tie_tol, tie_cap):
     """Twin of :func:`mazeplan.solve._kernels.local.certify`: sweeps over the region until no state is added
     (the set is the least fixed point, so it is the kernel's whatever the order; the actions may differ
     among those that qualify). Returns the certified states ascending."""
     out = []
     while True:
         added = False
-        for s in region[in_region[region]]:
+        for s in region[in_region[region] & ~loose[region]]:
             margin = min(tie_tol * max(1.0, abs(values[s, 0])), tie_cap)
             for a in [int(policy[s, 0])] + [b for b in range(n_actions) if b != policy[s, 0]]:
                 slots = np.arange((s * n_actions + a) * width, (s * n_actions + a + 1) * width)
