@@ -214,7 +214,7 @@ def test_the_cli_refuses_gamma_zero(tmp_path, capsys: pytest.CaptureFixture[str]
     (lambda: PolicyIteration(theta=math.nan), "theta must be a positive number, got nan"),
     (lambda: PolicyIteration(max_iter=0), "max_iter must be a positive number, got 0"),
     (lambda: ValueIteration(theta=-1.0), "theta must be a positive number, got -1.0"),
-    (lambda: Dynamics(slip={"oil": math.nan}), r"slip for 'oil' must be a probability in \[0, 1\], got nan"),
+    (lambda: Dynamics(slip={"oil": math.nan}), r"slip for 'oil' must be a finite number, got nan"),
     (lambda: Dynamics(slip={"oil": 1.5}), r"slip for 'oil' must be a probability in \[0, 1\], got 1.5"),
 ])
 def test_solver_and_dynamics_parameters_are_checked(make, message: str) -> None:  # type: ignore[no-untyped-def]

@@ -29,7 +29,7 @@ def test_weights_are_read_only():
     (lambda: RewardPolicy.preset("medium"), "unknown reward preset 'medium'"),
     (lambda: Dynamics(connectivity=6), "connectivity must be 4 or 8"),
     (lambda: Dynamics(slip={"oil": -0.1}), "slip for 'oil' must be a probability"),
-    (lambda: Dynamics(slip_model="diagonal"), "slip model must be 'sideways' or 'uniform'"),
+    (lambda: Dynamics(slip_model="diagonal"), "slip_model must be 'sideways' or 'uniform'"),
     (lambda: Terrain("bad name", "x"), "expected letters, digits and '_'"),
     (lambda: Terrain("mud", "S"), "symbol 'S' must be one printable character"),
 ])
