@@ -10,6 +10,7 @@ import subprocess
 import sys
 
 import pytest
+from tests.cli import call
 
 from mazeplan.cli import main
 
@@ -113,15 +114,6 @@ def test_unknown_option_is_refused(capsys, lanes):
 
 JUNK = bytes(range(256)) * 4
 
-
-def call(capsys, *argv):
-    """``main(argv)`` -> (exit code, stdout, stderr); argparse's exit is an exit code too."""
-    try:
-        code = main([str(a) for a in argv])
-    except SystemExit as stop:
-        code = int(stop.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 @pytest.mark.parametrize(("argv", "message"), [

@@ -6,19 +6,12 @@ from __future__ import annotations
 import os
 
 import pytest
+from tests.cli import call
 
 from mazeplan.cli import main
 
 MAZE = "#####\n#S.G#\n#####\n"
 
-
-def call(capsys, *argv):
-    try:
-        code = main([str(a) for a in argv])
-    except SystemExit as stop:
-        code = int(stop.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 @pytest.fixture

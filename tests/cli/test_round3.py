@@ -4,20 +4,13 @@ the command lacks."""
 from __future__ import annotations
 
 import pytest
+from tests.cli import call
 
 from mazeplan.cli import main
 
 MAZE = "#####\n#S.G#\n#####\n"
 MAP = "type octile\nheight 3\nwidth 5\nmap\n@@@@@\n@...@\n@@@@@\n"
 
-
-def call(capsys, *argv):
-    try:
-        code = main([str(a) for a in argv])
-    except SystemExit as stop:
-        code = int(stop.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 @pytest.fixture
