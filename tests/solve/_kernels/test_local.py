@@ -53,14 +53,14 @@ def _touching(succ, prob, width, n_actions, inside, states):  # type: ignore[no-
     return np.unique(src[member[dst] & ~member[src]])
 
 
-def _certify(succ, prob, reward, gamma, width, n_actions, values, policy, region, in_region, tie_tol,  # type: ignore[no-untyped-def]
-             tie_cap):
+def _certify(succ, prob, reward, gamma, width, n_actions, values, policy, region, in_region, loose,  # type: ignore[no-untyped-def]
+             tie_tol, tie_cap):
     """Sweeps over the region until no state is added (the set is the least fixed point, so it is the kernels'
     whatever the order; the actions may differ among those that qualify). Returns the states ascending."""
     out = []
     while True:
         added = False
-        for s in region[in_region[region]]:
+        for s in region[in_region[region] & ~loose[region]]:
             margin = min(tie_tol * max(1.0, abs(values[s, 0])), tie_cap)
             for a in [int(policy[s, 0])] + [b for b in range(n_actions) if b != policy[s, 0]]:
                 slots = np.arange((s * n_actions + a) * width, (s * n_actions + a + 1) * width)
@@ -112,10 +112,10 @@ def test_searches_match_plain_relaxation(impl: ModuleType, mdp: GridMDP, seed: i
         in_region[up] = True
         if certify is None:
             kept = _certify(s.succ, s.prob, s.reward[:, :, 0], s.gamma, s.width, s.n_actions, values, policy, up,
-                            in_region, 1e-9, 5e-7)
+                            in_region, s.improper, 1e-9, 5e-7)
         else:
-            kept = certify(*args[:2], s.reward[:, :, 0], s.gamma, *args[2:], values, policy, up, in_region, 1e-9,
-                           5e-7)
+            kept = certify(*args[:2], s.reward[:, :, 0], s.gamma, *args[2:], values, policy, up, in_region,
+                           s.improper, 1e-9, 5e-7)
         found.append(np.sort(kept))
         np.testing.assert_array_equal(in_region[up], ~np.isin(up, kept))
     np.testing.assert_array_equal(found[0], found[1])
@@ -136,6 +136,6 @@ def test_twin_certifies_as_the_compiled_kernel(mdp: GridMDP, seed: int) -> None:
         in_region, policy = s.mark.copy(), s.policy.copy()
         in_region[up] = True
         kept = impl.certify(s.succ, s.prob, s.reward[:, :, 0], s.gamma, s.width, s.n_actions, s.shape[1], values,
-                            policy, up, in_region, 1e-9, 5e-7)
+                            policy, up, in_region, s.improper, 1e-9, 5e-7)
         out.append((kept.tolist(), policy[:, 0].tolist(), in_region.tolist()))
     assert out[0] == out[1]

@@ -63,8 +63,8 @@ def touching(succ, prob, width, n_actions, n_cols, inside, states, mark):  # typ
     return cand[_hits(succ, prob, width, rows, member).reshape(-1, n_actions).any(axis=1)]
 
 
-def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, tie_tol,  # type: ignore[no-untyped-def]
-            tie_cap):
+def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, loose,  # type: ignore[no-untyped-def]
+            tie_tol, tie_cap):
     """Twin of :func:`mazeplan.solve._kernels.local.certify`: the same queue, in the same order (so the same
     states, actions and order found)."""
     n_rows = in_region.shape[0] // n_cols
@@ -76,7 +76,7 @@ def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy,
     while head < len(queue):
         s = queue[head]
         head += 1
-        if not in_region[s]:
+        if not in_region[s] or loose[s]:
             continue
         v_old = float(values[s, 0])
         margin = min(tie_tol * max(1.0, abs(v_old)), tie_cap)
