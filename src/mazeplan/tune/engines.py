@@ -7,8 +7,10 @@ its item retried (up to ``retries`` times), not lost.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
+import subprocess
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -17,6 +19,7 @@ from typing import Any, Protocol, runtime_checkable
 from mazeplan.errors import MazeplanError
 from mazeplan.limits import check_count
 from mazeplan.tune.lifetime import die_with_parent
+from mazeplan.tune.raywatch import GRACE_SECONDS, sweep_dead_sessions, watch_local_cluster
 
 
 @runtime_checkable
@@ -114,7 +117,9 @@ class LocalEngine:
 class RayEngine:
     """Ray tasks (``pip install mazeplan[ray]``); starts a local Ray unless one is running or ``address`` is given.
 
-    A task whose worker dies is retried by Ray (``max_retries``).
+    A task whose worker dies is retried by Ray (``max_retries``). A local Ray it starts has no dashboard
+    and a watchdog (:mod:`mazeplan.tune.raywatch`): killed, this process takes that cluster with it
+    within seconds, and the next local start removes the session folders of mazeplan's dead clusters.
     """
 
     name = "ray"
@@ -126,19 +131,31 @@ class RayEngine:
             raise MazeplanError("--engine ray needs Ray: pip install 'mazeplan[ray]'") from None
         self._ray = ray
         self._started = False
+        self._watchdog: subprocess.Popen[bytes] | None = None
         if not ray.is_initialized():
             if address is not None:
                 check_ray_address(address)
             try:
-                ray.init(address=address, include_dashboard=False, num_cpus=num_cpus, log_to_driver=False,
-                         configure_logging=False)
+                context = ray.init(address=address, include_dashboard=False, num_cpus=num_cpus,
+                                   log_to_driver=False, configure_logging=False)
             except (ConnectionError, ValueError, RuntimeError) as err:
                 raise MazeplanError(f"--engine ray: cannot start or join Ray{f' at {address}' if address else ''}: "
                                     f"{str(err).splitlines()[0] if str(err) else type(err).__name__}") from None
             self._started = True
+            if address is None and not os.environ.get("RAY_ADDRESS"):
+                self._watch(getattr(context, "address_info", {}).get("session_dir"))
         self.retries = retries
         self.workers = int(ray.cluster_resources().get("CPU", 1))
         self._remote: dict[Any, Any] = {}
+
+    def _watch(self, session_dir: str | None) -> None:
+        """A local cluster this engine started: a watchdog stops its processes when this process dies,
+        and the folders of mazeplan's earlier local clusters that are gone are removed."""
+        if not session_dir:
+            return
+        self._watchdog = watch_local_cluster(session_dir)
+        if self._watchdog is not None:
+            sweep_dead_sessions(os.path.dirname(session_dir.rstrip("/")), keep=session_dir)
 
     def __enter__(self) -> RayEngine:
         return self
@@ -159,6 +176,13 @@ class RayEngine:
         if self._started:
             self._ray.shutdown()
             self._started = False
+        if self._watchdog is not None:  # it stops whatever the shutdown left, then exits
+            with contextlib.suppress(OSError):
+                if self._watchdog.stdin is not None:
+                    self._watchdog.stdin.close()
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                self._watchdog.wait(GRACE_SECONDS + 3)
+            self._watchdog = None
 
 
 #: Seconds to wait for a Ray cluster's port to answer before giving up (Ray itself retries for minutes).
