@@ -7,7 +7,6 @@ its item retried (up to ``retries`` times), not lost.
 
 from __future__ import annotations
 
-import contextlib
 import multiprocessing
 import os
 import subprocess
@@ -19,7 +18,7 @@ from typing import Any, Protocol, runtime_checkable
 from mazeplan.errors import MazeplanError
 from mazeplan.limits import check_count
 from mazeplan.tune.lifetime import die_with_parent
-from mazeplan.tune.raywatch import GRACE_SECONDS, sweep_dead_sessions, watch_local_cluster
+from mazeplan.tune.raywatch import adopt, release, start_watchdog, sweep_dead_sessions
 
 
 @runtime_checkable
@@ -135,27 +134,36 @@ class RayEngine:
         if not ray.is_initialized():
             if address is not None:
                 check_ray_address(address)
+            local = address is None and not os.environ.get("RAY_ADDRESS")
+            # a local cluster's watchdog starts first: a kill during ray.init takes the started part along
+            self._watchdog = start_watchdog(os.path.dirname(ray.__file__)) if local else None
             try:
                 context = ray.init(address=address, include_dashboard=False, num_cpus=num_cpus,
                                    log_to_driver=False, configure_logging=False)
             except (ConnectionError, ValueError, RuntimeError) as err:
+                self._release()
                 raise MazeplanError(f"--engine ray: cannot start or join Ray{f' at {address}' if address else ''}: "
                                     f"{str(err).splitlines()[0] if str(err) else type(err).__name__}") from None
             self._started = True
-            if address is None and not os.environ.get("RAY_ADDRESS"):
-                self._watch(getattr(context, "address_info", {}).get("session_dir"))
+            self._adopt(getattr(context, "address_info", {}).get("session_dir"))
         self.retries = retries
         self.workers = int(ray.cluster_resources().get("CPU", 1))
         self._remote: dict[Any, Any] = {}
 
-    def _watch(self, session_dir: str | None) -> None:
-        """A local cluster this engine started: a watchdog stops its processes when this process dies,
-        and the folders of mazeplan's earlier local clusters that are gone are removed."""
-        if not session_dir:
+    def _adopt(self, session_dir: str | None) -> None:
+        """A local cluster this engine started keeps its watchdog (it stops the cluster's processes when
+        this process dies) and the folders of mazeplan's earlier local clusters that are gone are removed."""
+        if self._watchdog is None:
             return
-        self._watchdog = watch_local_cluster(session_dir)
-        if self._watchdog is not None:
-            sweep_dead_sessions(os.path.dirname(session_dir.rstrip("/")), keep=session_dir)
+        if not session_dir or not adopt(self._watchdog, session_dir):
+            self._watchdog = None  # joined a running cluster: not ours to watch
+            return
+        sweep_dead_sessions(os.path.dirname(session_dir.rstrip("/")), keep=session_dir)
+
+    def _release(self) -> None:
+        if self._watchdog is not None:  # it stops whatever is left of the cluster, then exits
+            release(self._watchdog)
+            self._watchdog = None
 
     def __enter__(self) -> RayEngine:
         return self
@@ -176,13 +184,7 @@ class RayEngine:
         if self._started:
             self._ray.shutdown()
             self._started = False
-        if self._watchdog is not None:  # it stops whatever the shutdown left, then exits
-            with contextlib.suppress(OSError):
-                if self._watchdog.stdin is not None:
-                    self._watchdog.stdin.close()
-            with contextlib.suppress(subprocess.TimeoutExpired):
-                self._watchdog.wait(GRACE_SECONDS + 3)
-            self._watchdog = None
+        self._release()
 
 
 #: Seconds to wait for a Ray cluster's port to answer before giving up (Ray itself retries for minutes).

@@ -6,12 +6,12 @@ dashboard and runtime-env agents alive for about 75 s (they notice the raylet's 
 seconds, then block 60 s trying to report it to the dead GCS), and every session leaves its folder
 ``<ray temp>/session_*`` behind. Two remedies, Linux only (they read ``/proc``):
 
-- :func:`watch_local_cluster` starts a watchdog process holding the read end of a pipe whose write end
-  only the driver has. While the driver lives, the watchdog records the PIDs (with their start times)
-  of the cluster's processes: the driver's children whose command line names the session folder, and
-  all their descendants. When the pipe closes (the driver closed the engine or died), it sends those
-  processes SIGTERM, then SIGKILL to any left after :data:`GRACE_SECONDS`. Only those PIDs: never
-  another user's or another driver's Ray.
+- :func:`start_watchdog` (before ``ray.init``) starts a watchdog process holding the read end of a pipe
+  whose write end only the driver has. While the driver lives, the watchdog records the PIDs (with
+  their start times) of the cluster's processes: the driver's children running from Ray's package
+  folder, and all their descendants; :func:`adopt` (after) marks the session folder. When the pipe
+  closes (the driver closed the engine or died), it sends those processes SIGTERM, then SIGKILL to
+  any left after :data:`GRACE_SECONDS`. Only those PIDs: never another user's or another driver's Ray.
 - :func:`sweep_dead_sessions` removes session folders that mazeplan started (a marker file
   :data:`MARKER` in them), that belong to this user, and whose driver and watchdog are gone and whose
   name no live process's command line mentions.
@@ -70,9 +70,9 @@ def _pids() -> list[int]:
     return [int(p.name) for p in _PROC.iterdir() if p.name.isdigit()]
 
 
-def cluster_processes(driver: int, session_dir: str) -> dict[int, int]:
-    """PIDs (to start times) of the cluster this driver started: its children naming ``session_dir``
-    on their command line, and every descendant of those."""
+def cluster_processes(driver: int, mark: str) -> dict[int, int]:
+    """PIDs (to start times) of the Ray processes this driver started: its children whose command line
+    contains ``mark`` (a session folder, or Ray's package folder), and every descendant of those."""
     parents: dict[int, list[int]] = {}
     starts: dict[int, int] = {}
     for pid in _pids():
@@ -80,8 +80,7 @@ def cluster_processes(driver: int, session_dir: str) -> dict[int, int]:
         if st is not None:
             parents.setdefault(st[0], []).append(pid)
             starts[pid] = st[1]
-    name = os.path.basename(session_dir.rstrip("/"))
-    found = {pid for pid in parents.get(driver, []) if name in _cmdline(pid)}
+    found = {pid for pid in parents.get(driver, []) if mark in _cmdline(pid)}
     todo = list(found)
     while todo:
         for child in parents.get(todo.pop(), []):
@@ -108,8 +107,8 @@ def stop_processes(procs: dict[int, int], grace: float = GRACE_SECONDS) -> None:
             time.sleep(0.05)
 
 
-def _watch(driver: int, session_dir: str) -> None:
-    """The watchdog's body: record the cluster's processes until stdin closes, then stop them."""
+def _watch(driver: int, mark: str) -> None:
+    """The watchdog's body: record the driver's Ray processes until stdin closes, then stop them."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     seen: dict[int, int] = {}
     lock = threading.Lock()
@@ -117,8 +116,8 @@ def _watch(driver: int, session_dir: str) -> None:
 
     def poll() -> None:
         while not done.is_set():
-            found = cluster_processes(driver, session_dir)
-            found.pop(os.getpid(), None)  # this watchdog names the session folder too
+            found = cluster_processes(driver, mark)
+            found.pop(os.getpid(), None)  # this watchdog names the mark too
             with lock:
                 seen.update(found)
             done.wait(POLL_SECONDS)
@@ -135,20 +134,38 @@ def _watch(driver: int, session_dir: str) -> None:
     stop_processes(procs)
 
 
-def watch_local_cluster(session_dir: str) -> subprocess.Popen[bytes] | None:
-    """Start the watchdog of the local cluster this process started at ``session_dir`` and mark the
-    folder as mazeplan's; None (nothing done) where unsupported or where this process started no
-    cluster there. Close the returned process's ``stdin`` to stop the cluster's leftovers."""
-    if not supported() or not cluster_processes(os.getpid(), session_dir):
+def start_watchdog(ray_dir: str) -> subprocess.Popen[bytes] | None:
+    """Start, before ``ray.init``, the watchdog of the Ray processes this process is about to start:
+    its children running from ``ray_dir`` (Ray's package folder) and their descendants. None where
+    unsupported. Close the returned process's ``stdin`` to stop them (the driver's death closes it too)."""
+    if not supported():
         return None
-    proc = subprocess.Popen([sys.executable, "-c", "import sys; from mazeplan.tune.raywatch import _watch; "
-                             "_watch(int(sys.argv[1]), sys.argv[2])", str(os.getpid()), session_dir],
+    return subprocess.Popen([sys.executable, "-c", "import sys; from mazeplan.tune.raywatch import _watch; "
+                             "_watch(int(sys.argv[1]), sys.argv[2])", str(os.getpid()), ray_dir],
                             stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
-    marker = {"driver": [os.getpid(), _stat(os.getpid())], "watchdog": [proc.pid, _stat(proc.pid)]}
+
+
+def release(watchdog: subprocess.Popen[bytes], wait: float = GRACE_SECONDS + 3) -> None:
+    """Close the watchdog's pipe (it stops what is left of the processes it saw) and wait for it."""
+    with contextlib.suppress(OSError):
+        if watchdog.stdin is not None:
+            watchdog.stdin.close()
+    with contextlib.suppress(subprocess.TimeoutExpired):
+        watchdog.wait(wait)
+
+
+def adopt(watchdog: subprocess.Popen[bytes], session_dir: str) -> bool:
+    """After ``ray.init``: if this process started the cluster at ``session_dir``, mark the folder as
+    mazeplan's (the sweep's marker) and return True; else (it joined a running cluster) release the
+    watchdog and return False."""
+    if not cluster_processes(os.getpid(), session_dir):
+        release(watchdog)
+        return False
+    marker = {"driver": [os.getpid(), _stat(os.getpid())], "watchdog": [watchdog.pid, _stat(watchdog.pid)]}
     with contextlib.suppress(OSError):
         (Path(session_dir) / MARKER).write_text(json.dumps(marker))
-    return proc
+    return True
 
 
 def _owner_alive(entry: object) -> bool:
@@ -195,5 +212,5 @@ def sweep_dead_sessions(temp_root: str, keep: str | None = None) -> list[str]:
     return removed
 
 
-__all__ = ["GRACE_SECONDS", "MARKER", "POLL_SECONDS", "cluster_processes", "stop_processes", "supported",
-           "sweep_dead_sessions", "watch_local_cluster"]
+__all__ = ["GRACE_SECONDS", "MARKER", "POLL_SECONDS", "adopt", "cluster_processes", "release", "start_watchdog",
+           "stop_processes", "supported", "sweep_dead_sessions"]
