@@ -24,6 +24,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -40,6 +41,7 @@ GRACE_SECONDS = 2.0
 MARKER = "mazeplan-session.json"
 
 _PROC = Path("/proc")
+_SESSION = re.compile(r"(/\S*/session_2[^/\s]*)")
 
 
 def supported() -> bool:
@@ -111,6 +113,7 @@ def _watch(driver: int, mark: str) -> None:
     """The watchdog's body: record the driver's Ray processes until stdin closes, then stop them."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     seen: dict[int, int] = {}
+    sessions: set[str] = set()
     lock = threading.Lock()
     done = threading.Event()
 
@@ -118,6 +121,10 @@ def _watch(driver: int, mark: str) -> None:
         while not done.is_set():
             found = cluster_processes(driver, mark)
             found.pop(os.getpid(), None)  # this watchdog names the mark too
+            for pid in found.keys() - seen.keys():  # the session folder, while the command line names it
+                match = _SESSION.search(_cmdline(pid))
+                if match:
+                    sessions.add(match.group(1))
             with lock:
                 seen.update(found)
             done.wait(POLL_SECONDS)
@@ -132,6 +139,11 @@ def _watch(driver: int, mark: str) -> None:
     with lock:
         procs = dict(seen)
     stop_processes(procs)
+    for folder in sessions:  # killed during ray.init, before adopt() marked it: mark it for the sweep
+        marker = Path(folder) / MARKER
+        with contextlib.suppress(OSError):
+            if Path(folder).is_dir() and Path(folder).stat().st_uid == os.getuid() and not marker.exists():
+                marker.write_text(json.dumps({"driver": [driver, None], "watchdog": [os.getpid(), None]}))
 
 
 def start_watchdog(ray_dir: str) -> subprocess.Popen[bytes] | None:
