@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import subprocess
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
@@ -18,6 +19,7 @@ from typing import Any, Protocol, runtime_checkable
 from mazeplan.errors import MazeplanError
 from mazeplan.limits import check_count
 from mazeplan.tune.lifetime import die_with_parent
+from mazeplan.tune.raywatch import adopt, release, start_watchdog, sweep_dead_sessions
 
 
 @runtime_checkable
@@ -134,7 +136,9 @@ class LocalEngine:
 class RayEngine:
     """Ray tasks (``pip install mazeplan[ray]``); starts a local Ray unless one is running or ``address`` is given.
 
-    A task whose worker dies is retried by Ray (``max_retries``).
+    A task whose worker dies is retried by Ray (``max_retries``). A local Ray it starts has no dashboard
+    and a watchdog (:mod:`mazeplan.tune.raywatch`): killed, this process takes that cluster with it
+    within seconds, and the next local start removes the session folders of mazeplan's dead clusters.
     """
 
     name = "ray"
@@ -146,19 +150,40 @@ class RayEngine:
             raise MazeplanError("--engine ray needs Ray: pip install 'mazeplan[ray]'") from None
         self._ray = ray
         self._started = False
+        self._watchdog: subprocess.Popen[bytes] | None = None
         if not ray.is_initialized():
             if address is not None:
                 check_ray_address(address)
+            local = address is None and not os.environ.get("RAY_ADDRESS")
+            # a local cluster's watchdog starts first: a kill during ray.init takes the started part along
+            self._watchdog = start_watchdog(os.path.dirname(ray.__file__)) if local else None
             try:
-                ray.init(address=address, include_dashboard=False, num_cpus=num_cpus, log_to_driver=False,
-                         configure_logging=False)
+                context = ray.init(address=address, include_dashboard=False, num_cpus=num_cpus,
+                                   log_to_driver=False, configure_logging=False)
             except (ConnectionError, ValueError, RuntimeError) as err:
+                self._release()
                 raise MazeplanError(f"--engine ray: cannot start or join Ray{f' at {address}' if address else ''}: "
                                     f"{str(err).splitlines()[0] if str(err) else type(err).__name__}") from None
             self._started = True
+            self._adopt(getattr(context, "address_info", {}).get("session_dir"))
         self.retries = retries
         self.workers = int(ray.cluster_resources().get("CPU", 1))
         self._remote: dict[Any, Any] = {}
+
+    def _adopt(self, session_dir: str | None) -> None:
+        """A local cluster this engine started keeps its watchdog (it stops the cluster's processes when
+        this process dies) and the folders of mazeplan's earlier local clusters that are gone are removed."""
+        if self._watchdog is None:
+            return
+        if not session_dir or not adopt(self._watchdog, session_dir):
+            self._watchdog = None  # joined a running cluster: not ours to watch
+            return
+        sweep_dead_sessions(os.path.dirname(session_dir.rstrip("/")), keep=session_dir)
+
+    def _release(self) -> None:
+        if self._watchdog is not None:  # it stops whatever is left of the cluster, then exits
+            release(self._watchdog)
+            self._watchdog = None
 
     def __enter__(self) -> RayEngine:
         return self
@@ -179,6 +204,7 @@ class RayEngine:
         if self._started:
             self._ray.shutdown()
             self._started = False
+        self._release()
 
 
 #: Seconds to wait for a Ray cluster's port to answer before giving up (Ray itself retries for minutes).
