@@ -85,8 +85,10 @@ def test_cache_never_changes_an_outcome(maze, small_space):
         assert (a.success_probability, a.expected_true_return, a.expected_steps) == \
                (b.success_probability, b.expected_return, b.expected_steps)
     # TPE re-proposes points in a small space: served from the study's cache, counted apart
-    result = create_study(sc, small_space, make_strategy("tpe"), seed=0, batch=1).run(budget=20)
-    assert result.cache_hits > 0 and result.evaluations == 20
+    result = create_study(sc, small_space, make_strategy("tpe"), seed=0, batch=1).run(budget=12)
+    fresh = [small_space.key(t.point) for t in result.trials if not t.cache_hit]
+    assert result.cache_hits > 0 and result.evaluations == len(fresh) == len(set(fresh)) == 12
+    assert {small_space.key(t.point) for t in result.trials if t.cache_hit} <= set(fresh)
     first = {}
     for t in result.trials:
         k = small_space.key(t.point)

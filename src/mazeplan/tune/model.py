@@ -226,9 +226,9 @@ def robust_scale(qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     to the standard deviation, then 1, where the quartiles (then every value) agree.
 
     Example:
-        >>> centre, scale = robust_scale(np.array([[0.0, 1.0], [1.0, 1.0], [2.0, 1.0], [100.0, 1.0]]))
-        >>> centre.tolist(), bool(scale[0] < 2.0), scale[1].item()
-        ([1.5, 1.0], True, 1.0)
+        >>> centre, scale = robust_scale(np.array([[0.0, 1.0], [1.0, 1.0], [2.0, 1.0], [3.0, 1.0], [100.0, 1.0]]))
+        >>> centre.tolist(), round(scale[0].item(), 3), scale[1].item()  # the outlier moves neither
+        ([2.0, 1.0], 1.483, 1.0)
     """
     centre = np.median(qs, axis=0)
     q1, q3 = np.percentile(qs, [25, 75], axis=0)
