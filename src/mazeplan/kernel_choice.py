@@ -1,8 +1,9 @@
 """Which implementation of a compiled module runs: numba's, or its plain-numpy twin ``NAME_np``.
 
 Importing numba and loading compiled kernels from its cache costs more than a small problem's
-whole run on the twins (tenths of a second), so a small problem takes the twin unless the compiled
-module is loaded already; ``MAZEPLAN_KERNELS`` overrides. Each twin has the compiled module's
+whole run on the twins (tenths of a second), so a small problem takes the twin; the choice depends on
+the problem's size alone (never on what this process loaded before), so the same problem gives the
+same bits in every process, worker and resumed run; ``MAZEPLAN_KERNELS`` overrides. Each twin has the compiled module's
 functions with the same arguments and results, and the same tests run both.
 """
 
@@ -10,13 +11,12 @@ from __future__ import annotations
 
 import importlib
 import os
-import sys
 from types import ModuleType
 
 from mazeplan.errors import MazeplanError
 
-#: Problems of at most this many states (or cells) run on the numpy twins while the compiled module is
-#: not loaded yet: a 64 x 64 maze (4,096 cells) solves on the twins in less time than importing numba
+#: Problems of at most this many states (or cells) run on the numpy twins: a 64 x 64 maze
+#: (4,096 cells) solves on the twins in less time than importing numba
 #: takes (``benchmarks/startup.py``). Not higher: the twins' Python lists use more memory per state than
 #: :func:`mazeplan.limits.estimate_for` allows for (1.3x its estimate at 8,100 states, tests/test_limits.py).
 NUMPY_MAX = 5_000
@@ -27,7 +27,7 @@ CHOICES = ("auto", "compiled", "numpy")
 
 def choose(module: str, size: int) -> ModuleType:
     """The compiled module ``module`` (a full name) or its twin ``module + "_np"`` for a problem of
-    ``size`` states: the twin while ``size`` is at most :data:`NUMPY_MAX` and ``module`` is not loaded.
+    ``size`` states: the twin while ``size`` is at most :data:`NUMPY_MAX`.
 
     Example:
         >>> choose("mazeplan.bfs", 10**9).__name__ if os.environ.get("MAZEPLAN_KERNELS") != "numpy" else "mazeplan.bfs"
@@ -36,7 +36,7 @@ def choose(module: str, size: int) -> ModuleType:
     chosen = os.environ.get("MAZEPLAN_KERNELS", "auto")
     if chosen not in CHOICES:
         raise MazeplanError(f"MAZEPLAN_KERNELS must be one of {', '.join(CHOICES)}, got {chosen!r}")
-    small = size <= NUMPY_MAX and module not in sys.modules
+    small = size <= NUMPY_MAX
     if chosen == "numpy" or (chosen == "auto" and small):
         return importlib.import_module(module + "_np")
     return importlib.import_module(module)

@@ -80,7 +80,7 @@ def test_an_ordinal_batch_spreads_its_model_picks(maze):
     space = default_space()
 
     def batch(spread):
-        s = OrdinalSearch(explore=0.0, diversity=100.0, spread_batch=spread)  # the bonus decides
+        s = OrdinalSearch(explore=0.0, diversity=100.0, spread_batch=spread, portfolio=False)  # the bonus decides
         s.start(space, Scenario.default(maze), 0)
         return [space.values([p])[0] for p in s.ask_batch(8)]
 

@@ -283,6 +283,6 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
     if kind == "relative" and portfolio:
         keys, hits, quality = portfolio_tables([([space.key(p) for p in d.points], d.outcomes) for d in data])
         points = {space.key(p): p for p in data[0].points}
-        model.portfolio = [dict(points[keys[j]]) for j in greedy_portfolio(hits, quality, portfolio)]
+        model.portfolio = [dict(points[keys[j]]) for j in greedy_portfolio(hits, quality, portfolio)] if keys else []
     info["fit_seconds"] = round(time.perf_counter() - t0, 3)
     return model

@@ -60,12 +60,12 @@ def portfolio_tables(tables: Sequence[tuple[Sequence[str], Sequence[Outcome]]], 
                      ) -> tuple[list[str], np.ndarray, np.ndarray]:
     """(keys, hits [M, N], quality [M, N]) of training tables, each (point keys, outcomes), over the
     keys every table holds: whether each point comes within ``eps`` of that maze's best, and its
-    regret level (the tie-break of :func:`greedy_portfolio`)."""
+    regret level (the tie-break of :func:`greedy_portfolio`); no keys where the tables share no point."""
     common = set(tables[0][0]).intersection(*(set(keys) for keys, _ in tables[1:]))
     keys = [k for k in tables[0][0] if k in common]
     hits = np.zeros((len(tables), len(keys)), bool)
     quality = np.zeros((len(tables), len(keys)))
-    for r, (row_keys, row_outcomes) in enumerate(tables):
+    for r, (row_keys, row_outcomes) in enumerate(tables if keys else ()):
         where = dict(zip(row_keys, row_outcomes))
         outcomes = [where[k] for k in keys]
         best = best_outcome(outcomes)
