@@ -31,7 +31,9 @@ from mazeplan.tune.study import Study, StudyResult, create_study
 MAZE = parse_text("S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG")
 SPACE = DesignSpace([Knob("penalty.speed_bump", (0.0, -2.0, -8.0)), Knob("penalty.oil", (0.0, -4.0)),
                      Knob("gamma", (0.5, 0.9, 0.99)), Knob("slip.oil", (0.0, 0.3))])
-BUDGET = 30
+#: Real evaluations per run: TPE draws repeats of the 36 points, and by 30 distinct ones it proposes
+#: little but repeats (a run then ends only at the proposal cap, thousands of cache hits later).
+BUDGET = {"random": 30, "tpe": 12}
 REPEATS = int(os.environ.get("MAZEPLAN_KILL_REPEATS", "20"))
 FORK = multiprocessing.get_context("forkserver") if "forkserver" in multiprocessing.get_all_start_methods() else None
 if FORK is not None:
@@ -46,7 +48,7 @@ def _study(seed: int, store: str | None, strategy: str = "random") -> Study:
 def _run(seed: int, store: str | None, strategy: str = "random", slow: float = 0.0) -> StudyResult:
     study = _study(seed, store, strategy)
     try:
-        return study.run(budget=BUDGET, on_trial=(lambda _: time.sleep(slow)) if slow else None)
+        return study.run(budget=BUDGET[strategy], on_trial=(lambda _: time.sleep(slow)) if slow else None)
     finally:
         study.close()
 
@@ -91,6 +93,7 @@ def test_sigkill_at_random_points_then_resume_loses_and_duplicates_nothing(tmp_p
     reference = _run(7, str(tmp_path / "reference.db"), strategy)
     expected = _as_rows(reference)
     store = str(tmp_path / "killed.db")
+    budget = BUDGET[strategy]
     rng = np.random.default_rng(2024)
     t0 = time.perf_counter()
     _run(8, None, strategy, slow=0.004)  # how long a whole run takes, slowed a little so kills land inside it
@@ -109,15 +112,15 @@ def test_sigkill_at_random_points_then_resume_loses_and_duplicates_nothing(tmp_p
         numbers = [n for _, n, _, _ in rows]
         assert numbers == list(range(len(rows))), "a gap or a duplicate trial number"
         assert [(n, d, o) for _, n, d, o in rows] == expected[:len(rows)], "a stored trial differs from the reference"
-        landed += child.exitcode == -signal.SIGKILL and len(rows) < BUDGET
+        landed += child.exitcode == -signal.SIGKILL and len(rows) < budget
         assert len(rows) >= stored_before  # finished trials are never lost
         stored_before = len(rows)
-        if len(rows) >= BUDGET:  # finished: start over on a fresh store so every kill can land mid-run
+        if len(rows) >= budget:  # finished: start over on a fresh store so every kill can land mid-run
             store = str(tmp_path / f"killed{kills}.db")
             stored_before = 0
     assert landed >= repeats // 2, f"only {landed} of {kills} kills landed mid-run"
     resumed = _study(7, store, strategy)
-    result = resumed.run(budget=BUDGET)
+    result = resumed.run(budget=budget)
     resumed.close()
     assert result.resumed == stored_before
     assert _as_rows(result) == expected

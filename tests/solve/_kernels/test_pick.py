@@ -30,10 +30,11 @@ SOLVERS = [PolicyIteration.fast(), PolicyIteration(), ValueIteration(theta=1e-9)
 
 
 def test_pick_follows_the_size_and_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
-    import mazeplan.solve._kernels.graph  # noqa: F401  (loaded: small problems use it too)
+    import mazeplan.solve._kernels.graph  # noqa: F401  (loaded: a small problem takes the twin all the same)
 
     monkeypatch.delenv("MAZEPLAN_KERNELS", raising=False)
-    assert pick("graph", 10).__name__ == "mazeplan.solve._kernels.graph"
+    assert pick("graph", 10).__name__ == "mazeplan.solve._kernels.graph_np"
+    assert pick("graph", NUMPY_MAX).__name__ == "mazeplan.solve._kernels.graph_np"
     assert pick("graph", NUMPY_MAX + 1).__name__ == "mazeplan.solve._kernels.graph"
     monkeypatch.setenv("MAZEPLAN_KERNELS", "numpy")
     assert pick("graph", 10**9).__name__ == "mazeplan.solve._kernels.graph_np"

@@ -21,8 +21,8 @@ from mazeplan.kernel_choice import NUMPY_MAX, choose
 
 def pick(name: str, n_states: int) -> ModuleType:
     """The kernel module ``name`` (``"bellman"``, ``"blocks"``, ...) for a problem of ``n_states`` states:
-    its numpy twin while the problem is small (at most :data:`~mazeplan.kernel_choice.NUMPY_MAX` states)
-    and the compiled module is not loaded, else the compiled one (:func:`mazeplan.kernel_choice.choose`).
+    its numpy twin while the problem is small (at most :data:`~mazeplan.kernel_choice.NUMPY_MAX` states),
+    else the compiled one (:func:`mazeplan.kernel_choice.choose`).
 
     Example:
         >>> import os
