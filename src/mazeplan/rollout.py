@@ -15,6 +15,7 @@ from mazeplan.limits import check_count
 from mazeplan.maze import Cell
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
+from mazeplan.solve.evaluation import absorption
 
 
 @dataclass(frozen=True)
@@ -170,8 +171,7 @@ SURE = 1e-9
 
 def arrival(world: GridMDP, policy: np.ndarray, start: Cell | None = None) -> Arrival:
     """Success probability and expected moves of ``policy`` from ``start`` in ``world``: the absorbing
-    chain's linear systems on the states that may reach the goal, solved exactly (in numpy up to
-    :data:`DENSE_MAX` such states, so a small problem imports no scipy; else scipy's sparse LU).
+    chain solved exactly, block by block (:func:`mazeplan.solve.evaluation.absorption`).
 
     Example:
         >>> from mazeplan import Dynamics, GridMDP, PolicyIteration, parse_text
@@ -180,68 +180,12 @@ def arrival(world: GridMDP, policy: np.ndarray, start: Cell | None = None) -> Ar
         >>> arrival(mdp, PolicyIteration().solve(mdp).policy).sure
         True
     """
-    target, weights, _, _ = policy_chain(world, policy)
-    n, goal = world.n_states, world.goal_state
     s0 = world.state_of(start or world.maze.start)
-    if s0 == goal:
+    if s0 == world.goal_state:
         return Arrival(1.0, 0.0)
-    src = np.repeat(np.arange(n), target.shape[1])
-    dst = target.ravel().astype(np.int64)
-    w = weights.ravel()
-    keep = w > 0  # a zero weight is no edge
-    src, dst, w = src[keep], dst[keep], w[keep]
-    may = _reaching(src, dst, n, goal)
-    if not may[s0]:
-        return Arrival(0.0, float("inf"))
-    inner = np.flatnonzero(may & (np.arange(n) != goal))
-    at = int(np.searchsorted(inner, s0))
-    if inner.size <= DENSE_MAX:
-        where = np.full(n, -1)
-        where[inner] = np.arange(inner.size)
-        row, col = where[src], where[dst]
-        inside = (row >= 0) & (col >= 0)
-        system = np.eye(inner.size)
-        np.add.at(system, (row[inside], col[inside]), -w[inside])
-        into_goal = np.zeros(inner.size)
-        to_goal = (row >= 0) & (dst == goal)
-        np.add.at(into_goal, row[to_goal], w[to_goal])
-        x = np.linalg.solve(system, np.stack([into_goal, np.ones(inner.size)], axis=1))
-        p = float(np.clip(x[at, 0], 0.0, 1.0))
-        return Arrival(p, float(x[at, 1]) if p >= 1.0 - SURE else float("inf"))
-    import scipy.sparse as sp
-    from scipy.sparse.linalg import spsolve
-
-    chain = sp.csr_matrix((w, (src, dst)), shape=(n, n))
-    chain.sum_duplicates()
-    system_s = (sp.identity(inner.size, format="csc") - chain[inner][:, inner]).tocsc()
-    into = np.asarray(chain[inner][:, [goal]].todense()).ravel()
-    p = float(np.clip(np.atleast_1d(spsolve(system_s, into))[at], 0.0, 1.0))
-    steps = float(np.atleast_1d(spsolve(system_s, np.ones(inner.size)))[at]) if p >= 1.0 - SURE else float("inf")
-    return Arrival(p, steps)
-
-
-#: Largest number of states that may reach the goal for which :func:`arrival` solves densely in numpy
-#: (an [n, n] matrix: 32 MB at 2,000).
-DENSE_MAX = 2_000
-
-
-def _reaching(src: np.ndarray, dst: np.ndarray, n: int, goal: int) -> np.ndarray:
-    """The states with a path of edges ``src -> dst`` to ``goal``, breadth first a frontier at a time.  # [n] bool"""
-    order = np.argsort(dst, kind="stable")
-    back = src[order]
-    ptr = np.searchsorted(dst[order], np.arange(n + 1))
-    may = np.zeros(n, dtype=bool)
-    may[goal] = True
-    front = np.array([goal], dtype=np.int64)
-    while front.size:
-        lo, count = ptr[front], ptr[front + 1] - ptr[front]
-        total = int(count.sum())
-        if not total:
-            break
-        cand = back[np.repeat(lo - np.concatenate(([0], np.cumsum(count)[:-1])), count) + np.arange(total)]
-        front = np.unique(cand[~may[cand]])
-        may[front] = True
-    return may
+    probability, moves = absorption(world, policy)
+    p = float(probability[s0])
+    return Arrival(p, float(moves[s0]) if p >= 1.0 - SURE else float("inf"))
 
 
 def path_reward(mdp: GridMDP, path: GridPath, rewards: RewardPolicy | None = None,

@@ -17,11 +17,11 @@ from typing import Any
 import numpy as np
 
 from mazeplan.mdp.protocol import state_label
-from mazeplan.solve._engine import structured
 from mazeplan.solve._engine.prepare import as_compact
 from mazeplan.solve._engine.reachability import incoming
 from mazeplan.solve._engine.wellposed import gaining_cycle
 from mazeplan.solve._kernels import pick
+from mazeplan.solve.evaluation import absorption
 from mazeplan.solve.solution import Solution
 
 #: Causes :func:`hidden_goal` tells apart.
@@ -97,7 +97,8 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
     Nothing is hidden at gamma = 1. The expected moves come from one exact evaluation of the policy
     (reward -1 per move, undiscounted) on the states where it surely reaches a terminal state. Where
     no move of theirs earns reward, the MDP is solved again (exact policy iteration) at 0.9, 0.99, ...
-    above its gamma, up to :data:`HIGHEST_TRIED`, until they all head for the goal.
+    above its gamma, up to :data:`HIGHEST_TRIED`, until they all head for the goal (each solve starts from the
+    policy of ``solution``).
 
     Example:
         >>> from mazeplan import Dynamics, GridMDP, PolicyIteration, RewardPolicy, parse_text
@@ -114,7 +115,7 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
         return HiddenGoal(empty, empty, c.gamma, None)
     in_ptr, rows = incoming(c)
     steps = pick("upstream", c.n_states).moves_to(in_ptr, rows, np.flatnonzero(c.terminal), c.n_actions)
-    moves = _moves(c, in_ptr, rows, solution)
+    moves = _moves(c, solution)
     hidden = np.flatnonzero(~c.terminal & (steps >= 0) & (moves > slack * steps) & np.isfinite(solution.values))
     if not hidden.size:
         return HiddenGoal(empty, empty, c.gamma, None)
@@ -130,30 +131,16 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
         from mazeplan.solve.policy_iteration import PolicyIteration
 
         gamma = 1.0 - 10.0 ** -digits
-        again = PolicyIteration(evaluation="exact").solve(c.with_rewards(c.reward, gamma))
-        if np.isfinite(_moves(c, in_ptr, rows, again)[circling]).all():
+        again = PolicyIteration(evaluation="exact").solve(c.with_rewards(c.reward, gamma), initial_policy=policy)
+        if np.isfinite(_moves(c, again)[circling]).all():
             return HiddenGoal(hidden, steps[hidden], c.gamma, gamma, "discount")
         digits += 1
     return HiddenGoal(hidden, steps[hidden], c.gamma, None, "costs")
 
 
-def _moves(c: Any, in_ptr: np.ndarray, rows: np.ndarray, solution: Solution) -> np.ndarray:
+def _moves(c: Any, solution: Solution) -> np.ndarray:
     """Expected moves to a terminal state under the policy of ``solution`` (inf where it may never get there).  # [S]"""
-    terminal = np.flatnonzero(c.terminal)
-    policy = np.where(solution.policy < 0, 0, solution.policy)[:, None]
-    everywhere = np.ones(c.n_states, dtype=bool)
-    mark = np.zeros(c.n_states, dtype=bool)
-    can = np.zeros(c.n_states, dtype=bool)  # the policy may get to a terminal state
-    upstream = pick("upstream", c.n_states)
-    can[upstream.upstream(in_ptr, rows, policy, 0, everywhere, terminal, c.n_actions, mark)] = True
-    sure = can.copy()  # ... and surely does: it cannot get where it never does
-    sure[upstream.upstream(in_ptr, rows, policy, 0, everywhere, np.flatnonzero(~can), c.n_actions, mark)] = False
-    moves = np.full((c.n_states, 1), np.inf)
-    moves[c.terminal] = 0.0
-    states = np.flatnonzero(sure & ~c.terminal)
-    structured.evaluate(c.indptr, c.succ, c.prob, np.ones((c.n_states, c.n_actions, 1)), np.ones(1), moves, policy,
-                        states, np.ones(1, dtype=bool))
-    return moves[:, 0]
+    return absorption(c, np.where(solution.policy < 0, 0, solution.policy))[1]
 
 
 def _digits_for(steps: int, above: float) -> int:
