@@ -46,6 +46,19 @@ def test_light_commands_import_nothing_heavy(tmp_path, args):
     assert last == "EXIT 0", (last, done.stderr)
 
 
+
+def test_solve_on_64_by_64_imports_nothing_heavy(tmp_path):
+    """More than 2,000 states reach the goal and the discount hides it from some: the arrival figures and the
+    hidden-goal diagnosis run on the numpy twins too."""
+    from mazeplan import format_text, multi_modal
+
+    maze = tmp_path / "m64.txt"
+    maze.write_text(format_text(multi_modal(64, 64, seed=0)))
+    done = _run(["solve", str(maze)], tmp_path)
+    assert "discounting (gamma 0.95) hides the goal" in done.stdout
+    assert done.stdout.strip().splitlines()[-1] == "EXIT 0", done.stderr
+
+
 PROBE = """
 from mazeplan.jitcache import njit
 
