@@ -56,10 +56,13 @@ def test_study_result_shows_its_top_designs():
 
 
 def _text_outputs(nb) -> list[list[str]]:
-    """Per code cell, its printed text and its HTML tables with the timings masked (they vary from run to run)."""
+    """Per code cell, its printed text (per stream, joined: the kernel splits a cell's prints into outputs as
+    they arrive, differently from run to run) and its HTML tables with the timings masked (they vary too)."""
     out = []
     for c in (c for c in nb.cells if c.cell_type == "code"):
-        texts = [o.text for o in c.outputs if o.output_type == "stream"]
+        streams = sorted({o.name for o in c.outputs if o.output_type == "stream"})
+        texts = ["".join(o.text for o in c.outputs if o.output_type == "stream" and o.name == name)
+                 for name in streams]
         texts += [_untimed(o.data["text/html"]) for o in c.outputs if "text/html" in o.get("data", {})]
         out.append(texts)
     return out
