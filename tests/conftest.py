@@ -6,8 +6,14 @@ from pathlib import Path
 
 import matplotlib
 import pytest
+from hypothesis import settings
 
 matplotlib.use("Agg")
+
+# No per-example deadline: an example's first call of a compiled kernel compiles it (or loads it from numba's
+# cache), which takes a fresh clone over a second; tests check answers, the benchmarks check time.
+settings.register_profile("mazeplan", deadline=None)
+settings.load_profile("mazeplan")
 
 #: Outside reference data vendored with the tests (Moving AI maps and scenarios; see its README.md).
 MOVINGAI = Path(__file__).resolve().parent / "data" / "movingai"
