@@ -15,7 +15,7 @@ from mazeplan.limits import check_count
 from mazeplan.maze import Cell
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
-from mazeplan.solve.evaluation import absorption
+from mazeplan.solve.evaluation import expected_moves, reach_probability
 
 
 @dataclass(frozen=True)
@@ -171,7 +171,8 @@ SURE = 1e-9
 
 def arrival(world: GridMDP, policy: np.ndarray, start: Cell | None = None) -> Arrival:
     """Success probability and expected moves of ``policy`` from ``start`` in ``world``: the absorbing
-    chain solved exactly, block by block (:func:`mazeplan.solve.evaluation.absorption`).
+    chain solved exactly, block by block (:func:`mazeplan.solve.evaluation.expected_moves`, and
+    :func:`~mazeplan.solve.evaluation.reach_probability` where it may not get there).
 
     Example:
         >>> from mazeplan import Dynamics, GridMDP, PolicyIteration, parse_text
@@ -183,9 +184,10 @@ def arrival(world: GridMDP, policy: np.ndarray, start: Cell | None = None) -> Ar
     s0 = world.state_of(start or world.maze.start)
     if s0 == world.goal_state:
         return Arrival(1.0, 0.0)
-    probability, moves = absorption(world, policy)
-    p = float(probability[s0])
-    return Arrival(p, float(moves[s0]) if p >= 1.0 - SURE else float("inf"))
+    moves = float(expected_moves(world, policy)[s0])
+    if np.isfinite(moves):  # it surely gets there
+        return Arrival(1.0, moves)
+    return Arrival(float(reach_probability(world, policy)[s0]), float("inf"))
 
 
 def path_reward(mdp: GridMDP, path: GridPath, rewards: RewardPolicy | None = None,

@@ -28,45 +28,62 @@ def goal_directed_policy(mdp: Any, rewards: np.ndarray | None = None) -> np.ndar
     return analyse(c, None if rewards is None else np.asarray(rewards, dtype=np.float64).reshape(-1)).policy
 
 
-def absorption(mdp: Any, policy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per state, the probability that the deterministic ``policy`` ever reaches a terminal state, and the
-    expected moves it takes to get there (inf where that probability is below 1); a state with no
-    action (-1) stays where it is.  # [S], [S]
+def reach_probability(mdp: Any, policy: np.ndarray) -> np.ndarray:
+    """Per state, the probability that the deterministic ``policy`` ever reaches a terminal state; a state
+    with no action (-1) stays where it is.  # [S]
 
-    Exact and undiscounted: where every trajectory of the policy gets there (by the policy graph), the
-    probability is 1 and the moves come from one evaluation (reward 1 a move); elsewhere the probability
-    comes from one more (worth 1 at a terminal state, 0 where the policy cannot get there). Both go block by
-    block (:mod:`mazeplan.solve._engine.structured`), so a small problem needs neither scipy nor numba.
+    Exact and undiscounted: 1 where every trajectory of the policy gets there (by the policy graph), 0
+    where none does, and elsewhere one evaluation (worth 1 at a terminal state), block by block
+    (:mod:`mazeplan.solve._engine.structured`), so a small problem needs neither scipy nor numba.
 
     Example:
         >>> from mazeplan import Dynamics, GridMDP, parse_text
         >>> mdp = GridMDP(parse_text("S.G"), dynamics=Dynamics(slip={"free": 0.5}))
-        >>> probability, moves = absorption(mdp, np.array([1, 1, -1]))
-        >>> probability.tolist(), moves.round(6).tolist()
-        ([1.0, 1.0, 1.0], [4.0, 2.0, 0.0])
+        >>> reach_probability(mdp, np.array([1, -1, -1])).tolist()  # the middle cell stops: nothing gets past it
+        [0.0, 0.0, 1.0]
     """
-    c = as_compact(mdp)
-    n = c.n_states
-    acts = np.asarray(policy, dtype=np.int64) >= 0
-    column = np.where(acts, policy, 0).astype(np.int64)[:, None]
-    in_ptr, rows = incoming(c)
-    upstream = pick("upstream", n)
-    mark = np.zeros(n, dtype=bool)
-    can = np.zeros(n, dtype=bool)  # the policy may get to a terminal state
-    can[upstream.upstream(in_ptr, rows, column, 0, acts | c.terminal, np.flatnonzero(c.terminal), c.n_actions,
-                          mark)] = True
-    sure = can.copy()  # ... and surely does: it cannot get where it never does
-    sure[upstream.upstream(in_ptr, rows, column, 0, ~c.terminal, np.flatnonzero(~can), c.n_actions, mark)] = False
-    live, one = np.ones(1, dtype=bool), np.ones(1)
+    c, column, can, sure = _reaching(mdp, policy)
     probability = sure.astype(np.float64)[:, None]
     maybe = np.flatnonzero(can & ~sure)
     if maybe.size:
-        structured.evaluate(c.indptr, c.succ, c.prob, np.zeros((n, c.n_actions, 1)), one, probability, column, maybe,
-                            live)
+        structured.evaluate(c.indptr, c.succ, c.prob, np.zeros((c.n_states, c.n_actions, 1)), np.ones(1), probability,
+                            column, maybe, np.ones(1, dtype=bool))
+    return np.clip(probability[:, 0], 0.0, 1.0)
+
+
+def expected_moves(mdp: Any, policy: np.ndarray) -> np.ndarray:
+    """Per state, the expected moves the deterministic ``policy`` takes to a terminal state: inf where it may
+    never get there (:func:`reach_probability` below 1), else one exact undiscounted evaluation (reward 1 a
+    move), block by block.  # [S]
+
+    Example:
+        >>> from mazeplan import Dynamics, GridMDP, parse_text
+        >>> mdp = GridMDP(parse_text("S.G"), dynamics=Dynamics(slip={"free": 0.5}))
+        >>> expected_moves(mdp, np.array([1, 1, -1])).round(6).tolist()
+        [4.0, 2.0, 0.0]
+    """
+    c, column, _, sure = _reaching(mdp, policy)
     moves = np.where(c.terminal, 0.0, np.inf)[:, None]
-    structured.evaluate(c.indptr, c.succ, c.prob, np.ones((n, c.n_actions, 1)), one, moves, column,
-                        np.flatnonzero(sure & ~c.terminal), live)
-    return np.clip(probability[:, 0], 0.0, 1.0), moves[:, 0]
+    structured.evaluate(c.indptr, c.succ, c.prob, np.ones((c.n_states, c.n_actions, 1)), np.ones(1), moves, column,
+                        np.flatnonzero(sure & ~c.terminal), np.ones(1, dtype=bool))
+    return moves[:, 0]
+
+
+def _reaching(mdp: Any, policy: np.ndarray) -> tuple[CompactMDP, np.ndarray, np.ndarray, np.ndarray]:
+    """(compact MDP, policy column with -1 as 0, states the policy may get to a terminal state from, states it
+    surely does from), by the policy graph alone.  # -, [S, 1], [S], [S]"""
+    c = as_compact(mdp)
+    acts = np.asarray(policy, dtype=np.int64) >= 0
+    column = np.where(acts, policy, 0).astype(np.int64)[:, None]
+    in_ptr, rows = incoming(c)
+    upstream = pick("upstream", c.n_states)
+    mark = np.zeros(c.n_states, dtype=bool)
+    can = np.zeros(c.n_states, dtype=bool)
+    can[upstream.upstream(in_ptr, rows, column, 0, acts | c.terminal, np.flatnonzero(c.terminal), c.n_actions,
+                          mark)] = True
+    sure = can.copy()  # it cannot get where it never does
+    sure[upstream.upstream(in_ptr, rows, column, 0, ~c.terminal, np.flatnonzero(~can), c.n_actions, mark)] = False
+    return c, column, can, sure
 
 
 def induced_chain(mdp: CompactMDP, policy: np.ndarray) -> CompactMDP:

@@ -21,7 +21,7 @@ from mazeplan.solve._engine.prepare import as_compact
 from mazeplan.solve._engine.reachability import incoming
 from mazeplan.solve._engine.wellposed import gaining_cycle
 from mazeplan.solve._kernels import pick
-from mazeplan.solve.evaluation import absorption
+from mazeplan.solve.evaluation import expected_moves
 from mazeplan.solve.solution import Solution
 
 #: Causes :func:`hidden_goal` tells apart.
@@ -140,7 +140,7 @@ def hidden_goal(mdp: Any, solution: Solution, slack: float = SLACK) -> HiddenGoa
 
 def _moves(c: Any, solution: Solution) -> np.ndarray:
     """Expected moves to a terminal state under the policy of ``solution`` (inf where it may never get there).  # [S]"""
-    return absorption(c, np.where(solution.policy < 0, 0, solution.policy))[1]
+    return expected_moves(c, np.where(solution.policy < 0, 0, solution.policy))
 
 
 def _digits_for(steps: int, above: float) -> int:
