@@ -198,7 +198,7 @@ def tune_train(args: argparse.Namespace) -> int:
             ev = PointEvaluator(sc, space)
             outcomes = []
             for k in range(0, count, 64):  # in chunks, for the progress bar
-                outcomes += [o for o, _ in evaluate_points(ev, points[k:k + 64], engine)]
+                outcomes += [o for o, _ in evaluate_points(ev, points[k:k + 64], engine, count)]
                 bar.update(len(points[k:k + 64]))
             data.append(TrainingMaze(maze, points, outcomes, sc))
     eval_seconds = time.perf_counter() - t0

@@ -28,6 +28,7 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.jupyter import NotebookHTML
+from mazeplan.kernel_choice import expecting
 from mazeplan.limits import check_count
 from mazeplan.tune.engines import Engine, InlineEngine
 from mazeplan.tune.outcome import Outcome, best_outcome, sort_key
@@ -83,25 +84,29 @@ def as_evaluator(fn: Evaluator | Callable[[Point], Outcome]) -> Evaluator:
     return fn if isinstance(fn, Evaluator) else OneByOne(fn)
 
 
-def _call(job: tuple[Evaluator, Sequence[Point]]) -> list[tuple[Outcome, float]]:
-    """Evaluate a chunk of points in one call: (outcome, its share of the wall time)."""
-    evaluator, points = job
+def _call(job: tuple[Evaluator, Sequence[Point], int]) -> list[tuple[Outcome, float]]:
+    """Evaluate a chunk of points in one call: (outcome, its share of the wall time); the kernels are
+    chosen for the whole run's expected solves (:func:`~mazeplan.kernel_choice.expecting`)."""
+    evaluator, points, solves = job
     t0 = time.perf_counter()
-    outs = list(evaluator.evaluate_many(points))
+    with expecting(solves):
+        outs = list(evaluator.evaluate_many(points))
     share = (time.perf_counter() - t0) / max(1, len(points))
     return [(o, share) for o in outs]
 
 
 def evaluate_points(evaluator: Evaluator | Callable[[Point], Outcome], points: Sequence[Point],
-                    engine: Engine | None = None) -> list[tuple[Outcome, float]]:
+                    engine: Engine | None = None, solves: int | None = None) -> list[tuple[Outcome, float]]:
     """(outcome, seconds) of each point, in order: the points split into one chunk per worker of
-    ``engine`` (default inline), each chunk one call of the evaluator."""
+    ``engine`` (default inline), each chunk one call of the evaluator; ``solves`` is how many points
+    the whole run will evaluate (default: these), which picks the kernels every worker uses."""
     if not points:
         return []
     engine = engine or InlineEngine()
     ev = as_evaluator(evaluator)
+    total = len(points) if solves is None else solves
     parts = np.array_split(np.arange(len(points)), min(len(points), engine.workers))
-    chunks = engine.map(_call, [(ev, [points[int(i)] for i in part]) for part in parts])
+    chunks = engine.map(_call, [(ev, [points[int(i)] for i in part], total) for part in parts])
     return [pair for chunk in chunks for pair in chunk]
 
 
@@ -199,6 +204,7 @@ class Study:
         self.result = StudyResult(resumed=len(stored))
         self._cache: dict[str, Outcome] = {}
         self._asked = 0
+        self._planned = batch  # evaluations the current run expects (its budget): picks the kernels
 
     def __enter__(self) -> Study:
         return self
@@ -261,6 +267,7 @@ class Study:
             raise MazeplanError("a space with continuous knobs needs a --budget")
         limit = budget if budget is not None else self.space.size
         result = self.result
+        self._planned = limit
         t_start = time.perf_counter()
         bar = None
         if progress:  # tqdm only when it shows (its import costs tens of milliseconds)
@@ -303,5 +310,5 @@ class Study:
             elif t.number in self._stored and not answer[2]:
                 room -= 1
         jobs = list(todo.items())[:max(room, 0)]
-        outs = evaluate_points(self.evaluator, [p for _, p in jobs], self.engine)
+        outs = evaluate_points(self.evaluator, [p for _, p in jobs], self.engine, self._planned)
         return {k: (o, sec, False) for (k, _), (o, sec) in zip(jobs, outs)}

@@ -21,6 +21,7 @@ from mazeplan import (
     multi_modal,
 )
 from mazeplan.errors import MazeplanError
+from mazeplan.kernel_choice import NUMPY_WORK, expecting
 from mazeplan.solve._kernels import NUMPY_MAX, pick
 
 from ..strategies import grid_mdps
@@ -43,6 +44,24 @@ def test_pick_follows_the_size_and_the_environment(monkeypatch: pytest.MonkeyPat
     monkeypatch.setenv("MAZEPLAN_KERNELS", "fast")
     with pytest.raises(MazeplanError, match="MAZEPLAN_KERNELS must be one of auto, compiled, numpy, got 'fast'"):
         pick("graph", 1)
+
+
+def test_pick_follows_the_expected_work(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A small problem solved many times (a study's budget, a table) takes the compiled kernels; the rule
+    reads only the size and the declared count, and the block's end restores the one-solve rule."""
+    monkeypatch.delenv("MAZEPLAN_KERNELS", raising=False)
+    states = 2_304  # 48 x 48
+    with expecting(NUMPY_WORK // states):
+        assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph_np"
+    with expecting(NUMPY_WORK // states + 1):
+        assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph"
+        with expecting(1):
+            assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph_np"
+        assert pick("graph", NUMPY_MAX + 1).__name__ == "mazeplan.solve._kernels.graph"
+    assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph_np"
+    with expecting(10**6):
+        monkeypatch.setenv("MAZEPLAN_KERNELS", "numpy")
+        assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph_np"
 
 
 def test_a_small_solve_imports_neither_numba_nor_scipy() -> None:

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.kernel_choice import expecting
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
@@ -93,7 +94,8 @@ def evaluate_table(scenario: Scenario, space: DesignSpace, indices: Sequence[int
         groups.setdefault(d.dynamics, []).append(row)
     rows = np.zeros((idx.size, len(_COLUMNS)))
     t0 = time.process_time()
-    with tqdm(total=idx.size, disable=not progress, desc=scenario.maze.name, unit="point", leave=False) as bar:
+    with (tqdm(total=idx.size, disable=not progress, desc=scenario.maze.name, unit="point", leave=False) as bar,
+          expecting(idx.size)):
         for members in groups.values():
             for k in range(0, len(members), CHUNK):
                 part = members[k:k + CHUNK]
