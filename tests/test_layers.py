@@ -22,7 +22,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
                     "mazeplan.provenance", "mazeplan.limits", "mazeplan.files", "mazeplan.jsonfile",
                     "mazeplan.jupyter", "mazeplan.deprecation", "mazeplan.values")),
     ("grid", ("mazeplan.terrain", "mazeplan.maze", "mazeplan.bfs", "mazeplan.bfs_np",
-              "mazeplan.distances", "mazeplan.dynamics", "mazeplan.rewards")),
+              "mazeplan.distances", "mazeplan.dynamics", "mazeplan.rewards", "mazeplan.inflation")),
     ("maps", ("mazeplan.formats", "mazeplan.generate")),
     ("models", ("mazeplan.mdp",)),
     ("results", ("mazeplan.solve.solution",)),

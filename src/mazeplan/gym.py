@@ -35,6 +35,7 @@ from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
 from mazeplan.formats.text import parse_text
 from mazeplan.generate import GENERATORS
+from mazeplan.inflation import COST_PREFIX
 from mazeplan.limits import check_count, check_memory
 from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.grid import GridMDP
@@ -98,7 +99,10 @@ COLOURS: dict[str, tuple[int, int, int]] = {
     "swamp": (120, 160, 110),
     "tree": (40, 110, 50),
     "water": (70, 120, 200),
+    "inscribed": (224, 123, 123),
 }
+#: Colour of every level of an inflation cost (terrain ``inflation_<cost>``).
+COST_COLOUR = (250, 215, 160)
 _START, _GOAL, _AGENT = (80, 180, 90), (220, 60, 60), (30, 90, 220)
 
 
@@ -166,6 +170,9 @@ class MazeEnv(gymnasium.Env[Any, np.int64]):
         render_mode: ``"rgb_array"`` (an image, no pygame needed) or ``"ansi"`` (text).
         cell_pixels: Side of a cell in the rendered image.
         maze_seed: Seed of a generated maze.
+        robot_radius: Plan and drive a round robot of this radius in cells (:meth:`Maze.inflated
+            <mazeplan.maze.Maze.inflated>`: cells within it of an obstacle are impassable); None for a point.
+        inflation_radius: With ``robot_radius``, Nav2's inflation cost out to this many cells.
     """
 
     metadata = {"render_modes": ["rgb_array", "ansi"], "render_fps": 8}
@@ -173,8 +180,12 @@ class MazeEnv(gymnasium.Env[Any, np.int64]):
     def __init__(self, maze: Maze | str | Path = "exercise", rewards: RewardPolicy | Mapping[str, Any] | None = None,
                  dynamics: Dynamics | Mapping[str, Any] | None = None, gamma: float = 0.95, observation: str = "state",
                  max_steps: int | None = None, render_mode: str | None = None, cell_pixels: int = 16,
-                 maze_seed: int = 0) -> None:
+                 maze_seed: int = 0, robot_radius: float | None = None, inflation_radius: float | None = None) -> None:
         the_maze = _resolve_maze(maze, maze_seed)
+        if robot_radius is not None:
+            the_maze = the_maze.inflated(robot_radius, inflation_radius=inflation_radius)
+        elif inflation_radius is not None:
+            raise MazeplanError("inflation_radius needs robot_radius (0 for a point robot)")
         dyn = _as_model(Dynamics, dynamics)
         check_memory(the_maze, dyn)
         self.mdp = GridMDP(the_maze, _as_model(RewardPolicy, rewards), dyn, gamma)
@@ -305,7 +316,8 @@ class MazeEnv(gymnasium.Env[Any, np.int64]):
 
     def _image(self) -> np.ndarray:
         maze, px = self.mdp.maze, self.cell_pixels
-        palette = np.array([COLOURS.get(t.name, _colour_of(t.name)) for t in maze.legend.terrains], dtype=np.uint8)
+        palette = np.array([COLOURS.get(t.name, COST_COLOUR if t.name.startswith(COST_PREFIX) else _colour_of(t.name))
+                            for t in maze.legend.terrains], dtype=np.uint8)
         cells = palette[maze.terrain]  # [H, W, 3]
         for cell, colour in ((maze.start, _START), (maze.goal, _GOAL)):
             cells[cell] = colour
@@ -341,4 +353,4 @@ def register_envs() -> None:
 
 register_envs()
 
-__all__ = ["BUILTIN_MAZES", "COLOURS", "ENV_IDS", "MazeEnv", "builtin_maze", "register_envs"]
+__all__ = ["BUILTIN_MAZES", "COLOURS", "COST_COLOUR", "ENV_IDS", "MazeEnv", "builtin_maze", "register_envs"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Protocol
 
 import numpy as np
 
@@ -11,6 +12,15 @@ from mazeplan.jupyter import NotebookPNG
 from mazeplan.terrain import Legend
 
 Cell = tuple[int, int]
+
+
+class Metric(Protocol):
+    """Where cells lie in metres (what :meth:`Maze.inflated` needs of a map frame)."""
+
+    resolution: float
+
+    def xy(self, cell: Cell) -> tuple[float, float]:
+        """The centre of ``cell`` in metres."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -89,6 +99,48 @@ class Maze(NotebookPNG):
     def with_endpoints(self, start: Cell | None = None, goal: Cell | None = None) -> Maze:
         """A copy with another start and/or goal."""
         return replace(self, start=start or self.start, goal=goal or self.goal)
+
+    def inflated(self, radius: float, *, inflation_radius: float | None = None, cost_scaling: float = 10.0,
+                 cost_weight: float = 2.0, frame: Metric | None = None) -> Maze:
+        """This maze for a circular robot of ``radius``, by Nav2's costmap rules (:mod:`mazeplan.inflation`).
+
+        Every cell whose centre is within ``radius`` of an impassable cell's centre becomes the impassable
+        terrain ``inscribed``; with ``inflation_radius``, free cells out to it get Nav2's inflation cost as
+        terrain ``inflation_<cost>`` (penalty ``-cost_weight * cost / 252``). The map's edge is no obstacle.
+
+        Args:
+            radius: The robot's radius, in cells (in metres with ``frame``).
+            inflation_radius: Where the cost layer ends (None: no cost layer); Nav2's default is 0.55 m.
+            cost_scaling: Nav2's ``cost_scaling_factor`` (per cell, or per metre with ``frame``; default 10.0).
+            cost_weight: The penalty of entering a cell of cost 252 (2.0, Smac Planner 2D's default weight).
+            frame: A metric frame (a ROS map's :class:`~mazeplan.formats.frame.MapFrame`): radii in metres,
+                messages with positions in metres.
+
+        Raises:
+            MazeplanError: The start or goal within ``radius`` of an obstacle, or a goal the robot cannot reach
+                although a point could (the message names the narrowest passage).
+
+        Example:
+            >>> from mazeplan import parse_text
+            >>> m = parse_text("S....\\n...#.\\n.....\\n....G").inflated(1.0)
+            >>> m.counts()["inscribed"], m.terrain_name((1, 4)), m.passable[2, 2]
+            (4, 'inscribed', np.True_)
+        """
+        from mazeplan.inflation import inflate
+
+        unit = "cells" if frame is None else "m"
+
+        def where(cell: Cell) -> str:
+            return "" if frame is None else " at ({:.3g}, {:.3g}) m".format(*frame.xy(cell))
+
+        try:
+            terrain, legend = inflate(self.terrain, self.legend, self.start, self.goal, radius,
+                                      inflation_radius=inflation_radius, cost_scaling=cost_scaling,
+                                      cost_weight=cost_weight, resolution=1.0 if frame is None else frame.resolution,
+                                      unit=unit, where=where)
+        except MazeplanError as err:
+            raise MazeplanError(f"maze {self.name!r}: {err}") from None
+        return replace(self, terrain=terrain, legend=legend)
 
 
     def __eq__(self, other: object) -> bool:

@@ -54,7 +54,7 @@ def run(capsys, *argv):
     return code, out, err
 
 
-SHORTEST = ("--deterministic", "--gamma", "1", "--reward-goal", "0", "--evaluation", "exact")
+SHORTEST = ("--deterministic", "--gamma", "1", "--reward-goal", "0", "--evaluation", "exact", "--connectivity", "4")
 
 
 def test_ros_map_planned_end_to_end(capsys, tmp_path):

@@ -1,4 +1,5 @@
-"""``solve``'s options for ROS maps (endpoints in metres, unknown cells, terrain layer, cell size) and path files."""
+"""``solve``'s options for ROS maps (endpoints in metres, unknown cells, terrain layer, cell size), path files,
+and the robot's footprint (``--robot-radius`` and Nav2's inflation layer, for ``solve`` and ``show``)."""
 
 from __future__ import annotations
 
@@ -45,6 +46,53 @@ def add_map_options(p: argparse.ArgumentParser) -> None:
                    "oil=#ff33cc)")
     g.add_argument("--path-out", metavar="FILE", help="write the path: .csv (cells and metres) or .json / .yaml "
                    "(nav_msgs/Path poses in the map frame)")
+
+
+def add_footprint_options(p: argparse.ArgumentParser) -> None:
+    """The robot's footprint: ``--robot-radius`` and the inflation cost (Nav2's ``costmap_2d`` rules)."""
+    g = p.add_argument_group("robot footprint (Nav2's costmap rules; metres on a ROS map, cells elsewhere)")
+    g.add_argument("--robot-radius", type=float, metavar="R", help="plan for a round robot of radius R: cells "
+                   "whose centre is within R of an obstacle (or unknown-as-wall) cell become impassable")
+    g.add_argument("--inflation-radius", type=float, metavar="R", help="add Nav2's inflation cost out to R "
+                   "(Nav2's default 0.55 m), so that plans keep away from obstacles where they can")
+    g.add_argument("--cost-scaling", type=float, default=10.0, metavar="S", help="Nav2's cost_scaling_factor: "
+                   "cost 252 exp(-S (d - radius)) at distance d (default 10.0, per metre on a ROS map)")
+    g.add_argument("--cost-weight", type=float, default=2.0, metavar="K", help="entering a cell of cost c earns "
+                   "-K c / 252 (default 2.0, Smac Planner 2D's weight)")
+
+
+def inflate_for(args: argparse.Namespace, maze: Maze, frame: MapFrame | None) -> Maze:
+    """The maze for the robot the footprint options describe (``frame``: a ROS map's, radii in metres)."""
+    if args.robot_radius is None:
+        flags = [f for f, v in (("--inflation-radius", args.inflation_radius), ("--cost-scaling", args.cost_scaling
+                 != 10.0), ("--cost-weight", args.cost_weight != 2.0)) if v]
+        if flags:
+            raise MazeplanError(f"{flags[0]} needs --robot-radius R (0 for a point robot)")
+        return maze
+    return maze.inflated(args.robot_radius, inflation_radius=args.inflation_radius, cost_scaling=args.cost_scaling,
+                         cost_weight=args.cost_weight, frame=frame)
+
+
+def footprint_line(args: argparse.Namespace, maze: Maze, ros: bool) -> str | None:
+    """A summary line of the footprint (None without ``--robot-radius``).
+
+    Example:
+        >>> from mazeplan import parse_text
+        >>> args = argparse.Namespace(robot_radius=1.0, inflation_radius=None, cost_weight=2.0)
+        >>> footprint_line(args, parse_text("S.....\\n......\\n...#..\\n.....G").inflated(1.0), ros=False)
+        'robot radius 1 cells: 4 cells inscribed (impassable), 0 with an inflation cost'
+    """
+    if args.robot_radius is None:
+        return None
+    from mazeplan.inflation import COST_PREFIX, INSCRIBED
+
+    unit = "m" if ros else "cells"
+    counts = maze.counts()
+    costly = sum(n for name, n in counts.items() if name.startswith(COST_PREFIX))
+    tail = "" if args.inflation_radius is None else (f" out to {args.inflation_radius:g} {unit} (cost weight "
+                                                      f"{args.cost_weight:g})")
+    return (f"robot radius {args.robot_radius:g} {unit}: {counts.get(INSCRIBED, 0)} cells inscribed (impassable), "
+            f"{costly} with an inflation cost{tail}")
 
 
 def add_xy_options(g: argparse._ArgumentGroup) -> None:

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 
+from mazeplan.cli.map_options import add_footprint_options, inflate_for
 from mazeplan.cli.options import (
+    ROS_SUFFIXES,
     add_model_options,
     add_problem_options,
     dynamics_from,
@@ -28,6 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     s.add_argument("--path", action="store_true", help="solve and draw the path as '*'")
     add_problem_options(s)
     add_model_options(s)
+    add_footprint_options(s)
     s.set_defaults(handler=show)
 
 
@@ -95,9 +98,16 @@ def show(args: argparse.Namespace) -> int:
 
     from mazeplan.cli.options import check_gamma, check_model_options_need
     from mazeplan.formats import format_text
+    from mazeplan.inflation import COST_PREFIX
 
     check_model_options_need(args, "--path", args.path)
     maze = load_problem(args)
+    if str(args.maze).endswith(ROS_SUFFIXES) and args.robot_radius is not None:
+        from mazeplan.formats.ros import read_ros_map
+
+        maze = inflate_for(args, maze, read_ros_map(args.maze).frame)
+    else:
+        maze = inflate_for(args, maze, None)
     path = None
     if args.path:
         from mazeplan.planning import plan
@@ -107,8 +117,13 @@ def show(args: argparse.Namespace) -> int:
     names = maze.legend.names
     custom = [maze.legend.terrains[c] for c in sorted(set(np.unique(maze.terrain).tolist()))
               if names[c] not in ("free", "wall", "speed_bump", "oil")]
-    if custom:
-        print("legend: " + ", ".join(f"{t.symbol} {t.name}" for t in custom))
+    costs = [t for t in custom if t.name.startswith(COST_PREFIX)]
+    entries = [f"{t.symbol} {t.name}" for t in custom if t not in costs]
+    if costs:  # the levels of an inflation cost, in one entry
+        entries.append(f"{costs[0].symbol}..{costs[-1].symbol} inflation cost {costs[0].name[len(COST_PREFIX):]}"
+                       f"..{costs[-1].name[len(COST_PREFIX):]} ({len(costs)} levels)")
+    if entries:
+        print("legend: " + ", ".join(entries))
     if path is not None and not path.reached:
         from mazeplan.cli.solve_command import STOPS
 

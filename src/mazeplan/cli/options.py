@@ -20,6 +20,9 @@ if TYPE_CHECKING:
 
 #: Suffixes whose moves default to 8-connected (the Moving AI benchmark's rule).
 EIGHT_CONNECTED_SUFFIXES = (".map",)
+#: ROS maps (as :data:`mazeplan.formats.ros.SUFFIXES`; not imported, to keep ``--help`` free of numpy): 8-connected
+#: without corner cutting by default, the moves of robots' grid planners (Nav2's NavFn and Smac 2D).
+ROS_SUFFIXES = (".yaml", ".yml")
 
 
 def cell(text: str) -> tuple[int, int]:
@@ -87,7 +90,7 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("model")
     g.add_argument("--gamma", type=float, default=0.95, help="discount factor in (0, 1] (default 0.95)")
     g.add_argument("--connectivity", type=int, choices=(4, 8),
-                   help="4 or 8 moves (default 8 for a Moving AI .map or with --scen, else 4)")
+                   help="4 or 8 moves (default 8 for a Moving AI .map, with --scen or on a ROS map .yaml, else 4)")
     g.add_argument("--preset", choices=("low_penalty", "high_penalty"), help="start from a reward preset")
     g.add_argument("--reward-step", type=float, help="reward per unit of move length (default -1)")
     g.add_argument("--reward-goal", type=float, help="reward on entering the goal (default 200)")
@@ -129,11 +132,13 @@ def check_model_options_need(args: argparse.Namespace, partner: str, given: bool
 
 
 def connectivity_of(args: argparse.Namespace) -> tuple[int, str]:
-    """(connectivity, why): the flag if given, else 8 for a Moving AI map, else 4."""
+    """(connectivity, why): the flag if given, else 8 for a Moving AI map or a ROS map, else 4."""
     if args.connectivity is not None:
         return args.connectivity, "--connectivity"
     if args.maze.endswith(EIGHT_CONNECTED_SUFFIXES) or getattr(args, "scen", None) is not None:
         return 8, "the default for Moving AI maps; --connectivity 4 to change"
+    if args.maze.endswith(ROS_SUFFIXES):
+        return 8, "the default for ROS maps, as robots' grid planners move; --connectivity 4 to change"
     return 4, "the default; --connectivity 8 for diagonals"
 
 

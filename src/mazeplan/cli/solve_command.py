@@ -9,11 +9,19 @@ import math
 from collections.abc import Iterator
 from typing import Any
 
-from mazeplan.cli.map_options import add_map_options, load_for_solve, write_path_out
+from mazeplan.cli.map_options import (
+    add_footprint_options,
+    add_map_options,
+    footprint_line,
+    inflate_for,
+    load_for_solve,
+    write_path_out,
+)
 from mazeplan.cli.options import (
     add_model_options,
     add_problem_options,
     check_gamma,
+    ROS_SUFFIXES,
     check_terrain_options,
     connectivity_of,
     dynamics_from,
@@ -30,6 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     add_model_options(p)
     add_output_options(p)
     add_map_options(p)
+    add_footprint_options(p)
     p.set_defaults(handler=solve)
 
 
@@ -95,6 +104,22 @@ def number(x: float) -> str:
     return f"{x:.6g}" if not math.isfinite(x) or abs(x) < 1e6 else f"{x:.1f}"
 
 
+def terrain_entered(hits: dict[str, int]) -> str:
+    """The terrain a path enters, in words, an inflation cost's levels summed in one entry.
+
+    Example:
+        >>> terrain_entered({"oil": 1, "inflation_40": 2, "inflation_10": 1})
+        'oil 1, inflation cost 3 (cost 10..40)'
+    """
+    from mazeplan.inflation import COST_PREFIX
+
+    levels = sorted(int(k[len(COST_PREFIX):]) for k in hits if k.startswith(COST_PREFIX))
+    words = [f"{k} {v}" for k, v in hits.items() if not k.startswith(COST_PREFIX)]
+    if levels:
+        words.append(f"inflation cost {sum(hits[f'{COST_PREFIX}{c}'] for c in levels)} (cost {levels[0]}..{levels[-1]})")
+    return ", ".join(words) or "none"
+
+
 #: Why a greedy path stops short of the goal, in words.
 STOPS = {"loop": "it comes back to a cell it visited (a loop)", "dead_end": "it runs into a wall (a dead end)",
          "max_steps": "it ran past the step limit"}
@@ -115,6 +140,8 @@ def solve(args: argparse.Namespace) -> int:
     check_gamma(args.gamma)
     check_outputs(args)
     maze, frame = load_for_solve(args)
+    ros = str(args.maze).endswith(ROS_SUFFIXES)
+    maze = inflate_for(args, maze, frame if ros else None)
     batches = load_changes(args.changes, maze) if args.changes else []
     check_terrain_options(args, maze)
     connectivity, why = connectivity_of(args)
@@ -137,6 +164,9 @@ def solve(args: argparse.Namespace) -> int:
         "evaluation": args.evaluation if args.algorithm == "pi" else None,
         "gamma": args.gamma,
         "connectivity": connectivity,
+        **({"robot_radius": args.robot_radius, "inflation_radius": args.inflation_radius,
+            "cost_scaling": args.cost_scaling, "cost_weight": args.cost_weight}
+           if args.robot_radius is not None else {}),
         "converged": bool(solved.converged),
         "iterations": solved.iterations,
         "sweeps": solved.sweeps,
@@ -169,9 +199,12 @@ def solve(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(report))
     else:
-        hits = ", ".join(f"{k} {v}" for k, v in path.terrain_hits.items()) or "none"
+        hits = terrain_entered(path.terrain_hits)
         print(f"{maze.name}: {maze.shape[0]} x {maze.shape[1]}, start {maze.start}, goal {maze.goal}, "
               f"{connectivity}-connected ({why})")
+        footprint = footprint_line(args, maze, ros)
+        if footprint:
+            print(footprint)
         print(f"{describe(args)}, gamma {args.gamma:g}: {'converged' if solved.converged else 'NOT converged'} "
               f"after {solved.iterations} iterations, {solved.sweeps} sweeps, {solved.seconds:.3f} s")
         for k, r in enumerate(replans, start=1):

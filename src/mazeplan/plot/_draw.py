@@ -103,9 +103,13 @@ def draw_terrain(ax: Axes, terrain: np.ndarray, styles: Sequence[TerrainStyle], 
 
 
 def terrain_handles(shown: Sequence[TerrainStyle], fill_alpha: float = 0.0, hatched: bool = True) -> list[Patch]:
-    """Legend entries for the terrain drawn."""
+    """Legend entries for the terrain drawn, one per label (the levels of an inflation cost share one)."""
     handles = []
+    labels = set()
     for s in shown:
+        if s.label in labels:
+            continue
+        labels.add(s.label)
         if s.passable and hatched:
             face = to_rgba(s.color, fill_alpha) if fill_alpha else "none"
             handles.append(Patch(facecolor=face, edgecolor=s.color, hatch=s.hatch or None, label=s.label))

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from mazeplan.inflation import COST_PREFIX, INSCRIBED
 from mazeplan.terrain import Legend
 
 #: Colormap of state values (perceptually uniform, readable in grey scale), reversed so that the darker
@@ -36,6 +37,9 @@ _BUILTIN = {
     "speed_bump": ("speed bump", "#ff8c00", "////"),
     "oil": ("oil", "#ff33cc", "xxx"),
 }
+#: A robot's footprint (:meth:`Maze.inflated <mazeplan.maze.Maze.inflated>`): the inscribed ring, solid, and every
+#: level of the inflation cost as one translucent tint (its effect shows in the values under it).
+_FOOTPRINT = {INSCRIBED: ("inscribed (robot radius)", "#e07b7b", ""), COST_PREFIX: ("inflation cost", "#ff980055", "..")}
 _CUSTOM_COLORS = ("#00e5ff", "#ff3d00", "#76ff03", "#ffea00", "#a1887f", "#b388ff")
 _CUSTOM_HATCHES = ("\\\\\\\\", "++", "...", "--", "||", "oo")
 _IMPASSABLE_COLORS = ("#4a4a55", "#6b4f3a", "#37474f")
@@ -78,6 +82,8 @@ def terrain_styles(legend: Legend) -> tuple[TerrainStyle, ...]:
     for code, t in enumerate(legend.terrains):
         if t.name in _BUILTIN:
             label, color, hatch = _BUILTIN[t.name]
+        elif t.name == INSCRIBED or t.name.startswith(COST_PREFIX):
+            label, color, hatch = _FOOTPRINT[INSCRIBED if t.name == INSCRIBED else COST_PREFIX]
         elif t.passable:
             label = t.name.replace("_", " ")
             color = _CUSTOM_COLORS[custom % len(_CUSTOM_COLORS)]

@@ -11,7 +11,10 @@ The default true world (:data:`DEFAULT_TRUE_DYNAMICS`, :data:`DEFAULT_REFERENCE`
   side); every other terrain is deterministic;
 * each unit of move length costs 1 (time), entering a speed bump costs 5 more (it slows the
   robot), bumping into a wall costs 2 more, reaching the goal earns nothing;
-* horizon: ``4 * shortest + rows + cols`` moves, ``shortest`` the obstacle-free shortest path.
+* horizon: ``4 * shortest + rows + cols`` moves, ``shortest`` the obstacle-free shortest path;
+* a point robot. With ``robot_radius`` R (cells), the scenario's maze is the maze inflated for a round
+  robot of radius R (:meth:`Maze.inflated <mazeplan.maze.Maze.inflated>`): the planner plans, and the true
+  world judges, the path of the robot's centre, which keeps farther than R from every obstacle.
 
 The planner (``Scenario.planner``): ``"fast"`` (default) is exact policy iteration in goal order,
 the design points of one batch that assume the same dynamics solved together
@@ -84,6 +87,7 @@ class Scenario:
         reference: What a trip really costs (its ``step`` per unit length, terrain penalties...).
         horizon: Step horizon of the exact evaluation (0: ``4 * shortest + rows + cols``).
         planner: ``"fast"`` or ``"paper"`` (see the module docstring).
+        robot_radius: The robot's radius in cells (0: a point); the maze given is inflated by it.
 
     Example:
         >>> from mazeplan import parse_text
@@ -99,8 +103,13 @@ class Scenario:
     reference: RewardPolicy = DEFAULT_REFERENCE
     horizon: int = 0
     planner: str = "fast"
+    robot_radius: float = 0.0
 
     def __post_init__(self) -> None:
+        if not (is_number(self.robot_radius) and self.robot_radius >= 0):
+            raise MazeplanError(f"robot_radius must be a number of cells >= 0, got {self.robot_radius!r}")
+        if self.robot_radius > 0:
+            object.__setattr__(self, "maze", self.maze.inflated(float(self.robot_radius)))
         if self.horizon == 0:
             h, w = self.maze.shape
             object.__setattr__(self, "horizon", 4 * shortest_steps(self.maze) + h + w)
@@ -198,17 +207,20 @@ class Scenario:
 
     def to_dict(self) -> dict[str, Any]:
         """The true world (not the maze) as JSON-ready data, the ``--scenario FILE`` format."""
-        return world_to_dict(self.true_dynamics, self.reference, self.horizon)
+        return world_to_dict(self.true_dynamics, self.reference, self.horizon, self.robot_radius)
 
 
-def world_to_dict(dynamics: Dynamics, reference: RewardPolicy, horizon: int | None) -> dict[str, Any]:
-    """The ``--scenario`` JSON of a true world."""
+def world_to_dict(dynamics: Dynamics, reference: RewardPolicy, horizon: int | None,
+                  robot_radius: float = 0.0) -> dict[str, Any]:
+    """The ``--scenario`` JSON of a true world (``robot_radius`` only when a robot is not a point, so that the
+    digests of point-robot studies stored before it existed stay the same)."""
     return {
         "true_dynamics": {"connectivity": dynamics.connectivity, "slip": dict(dynamics.slip),
                           "slip_model": dynamics.slip_model, "deterministic_all": dynamics.deterministic_all},
         "reference": {"step": reference.step, "goal": reference.goal, "wall_bump": reference.wall_bump,
                       "penalty": dict(reference.penalty)},
         "horizon": horizon,
+        **({"robot_radius": robot_radius} if robot_radius else {}),
     }
 
 
@@ -225,7 +237,7 @@ def default_world_text() -> str:
     return (f"default: {d.connectivity}-connected, slip {slip} ({d.slip_model}), other terrain "
             f"{'does not slip' if d.deterministic_all else 'slips as declared'}; reference step {r.step:g}, goal "
             f"{r.goal:g}, wall bump {r.wall_bump:g}, penalty {penalty}; horizon 4 x shortest path + rows + cols "
-            "moves. A file's fields merge over these, field by field")
+            "moves; a point robot (robot_radius 0, in cells). A file's fields merge over these, field by field")
 
 
 def scenario_from_dict(data: Mapping[str, Any], maze: Maze, source: str = "<scenario>",
@@ -243,7 +255,8 @@ def scenario_from_dict(data: Mapping[str, Any], maze: Maze, source: str = "<scen
     """
     if not isinstance(data, Mapping):
         raise MazeplanError(f"{source}: a scenario must be a JSON object")
-    default = world_to_dict(DEFAULT_TRUE_DYNAMICS, DEFAULT_REFERENCE, None)
+    default = world_to_dict(DEFAULT_TRUE_DYNAMICS, DEFAULT_REFERENCE, None, robot_radius=0.0)
+    default["robot_radius"] = 0.0
     unknown = set(data) - set(default)
     if unknown:
         raise MazeplanError(f"{source}: unknown scenario keys {sorted(unknown)}; "
@@ -254,8 +267,11 @@ def scenario_from_dict(data: Mapping[str, Any], maze: Maze, source: str = "<scen
     if horizon is not None and not (is_number(horizon) and float(horizon).is_integer()):
         raise MazeplanError(f"{source}: horizon must be a whole number of steps (or null: the default), "
                             f"got {horizon!r}")
+    radius = data.get("robot_radius", 0.0)
+    if not (is_number(radius) and radius >= 0):
+        raise MazeplanError(f"{source}: robot_radius must be a number of cells >= 0, got {radius!r}")
     try:
-        return Scenario(maze, dynamics, reference, 0 if horizon is None else int(horizon), planner)
+        return Scenario(maze, dynamics, reference, 0 if horizon is None else int(horizon), planner, float(radius))
     except MazeplanError as err:
         raise MazeplanError(f"{source}: {err}") from None
 
