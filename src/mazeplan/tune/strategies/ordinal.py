@@ -5,7 +5,9 @@ On a new maze: every candidate point (all points of a discrete space, else a see
 its design terms once (:mod:`mazeplan.tune.candidates`), in the study's scenario (a ``relative``
 model sees each point relative to the true world); from then on, scoring every candidate is one
 matrix-vector product. The first proposals are the model's zero-shot portfolio (points near-best
-on as many training mazes as possible). After that, a share of the proposals (a seeded coin per
+on as many training mazes as possible). The next ``trust`` model picks search the best point's
+neighbourhood (the candidates differing from it in one knob, best-scored first): where the portfolio
+landed close, a local step finds the rest at a small budget. After that, a share of the proposals (a seeded coin per
 proposal number) is the next point of a seeded random permutation of the candidates, the others
 the best-scored unproposed point, with a bonus (``diversity``) for differing in more knobs from
 every point evaluated so far. The score is a ranking-weighted ensemble of the global ranker and
@@ -17,7 +19,8 @@ random ones and grows to ``explore_unlike`` as that edge vanishes (the fallback:
 the model is wrong is searched nearly at random). A batch (``ask_batch``) is the next q
 proposals of that same rule, each model pick counting at once for the diversity bonus of the
 batch's later ones (``spread_batch``). The defaults were chosen on the tuner benchmark's
-training suite alone (``benchmarks/tuner/dev.py``).
+training suite alone (``benchmarks/tuner/dev.py``; ``trust`` by ``benchmarks/tuner/dev_budget.py`` on the first
+rule's training mazes: within 1 % at 16 evaluations in 68 % of runs instead of 52 %).
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ import numpy as np
 from mazeplan.errors import MazeplanError
 from mazeplan.tune.candidates import Candidates, build_candidates
 from mazeplan.tune.model import TunerModel, default_model
-from mazeplan.tune.outcome import Outcome
+from mazeplan.tune.outcome import Outcome, best_outcome
 from mazeplan.tune.ranking import fit_ranker, ranking_levels
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
@@ -56,13 +59,18 @@ class OrdinalSearch(Strategy):
         portfolio: Whether to propose the model's zero-shot portfolio first.
         ensemble: Whether to weight the per-training-maze rankers by their ranking of this maze
             (else the global ranker alone).
+        trust: Model picks right after the portfolio that are drawn from the best point's
+            neighbourhood (the candidates differing from it in at most ``radius`` knobs), best-scored
+            first: a local search where the portfolio landed close.
+        radius: The neighbourhood's size, in knobs.
     """
 
     name = "ordinal"
 
     def __init__(self, model: TunerModel | None = None, explore: float = 0.2, explore_unlike: float = 0.8,
                  refit: bool = True, pool: int = 4096, local_c: float = 10.0, refit_after: int = 8,
-                 diversity: float = 0.5, spread_batch: bool = True, portfolio: bool = True, ensemble: bool = True):
+                 diversity: float = 0.5, spread_batch: bool = True, portfolio: bool = True, ensemble: bool = True,
+                 trust: int = 8, radius: int = 1):
         for what, v in (("explore", explore), ("explore_unlike", explore_unlike)):
             if not 0.0 <= v <= 1.0:
                 raise MazeplanError(f"{what} must be in [0, 1], got {v}")
@@ -73,6 +81,7 @@ class OrdinalSearch(Strategy):
         self.refit, self.pool, self.local_c = refit, pool, local_c
         self.refit_after, self.diversity = refit_after, diversity
         self.spread_batch, self.portfolio, self.ensemble = spread_batch, portfolio, ensemble
+        self.trust, self.radius = trust, radius
 
     def start(self, space: DesignSpace, scenario: Scenario, seed: int) -> None:
         super().start(space, scenario, seed)
@@ -98,7 +107,8 @@ class OrdinalSearch(Strategy):
         self._fitted_at = 0
         self._asked = 0
         self._share = self.explore
-        self._picked: dict[int, str] = {}  # candidate -> how it was proposed (portfolio, model, random)
+        self._picked: dict[int, str] = {}  # candidate -> how it was proposed (portfolio, local, model, random)
+        self._trusted = 0
         self._ensemble = np.zeros(len(self._rankers))
 
     def ask(self) -> Point | None:
@@ -109,6 +119,7 @@ class OrdinalSearch(Strategy):
         """The next ``n`` proposals: every candidate scored by one product (after a refit, if one is due)."""
         self._update()
         ranked = np.where(self._open, self.candidates.scores(self._weights) + self._bonus, -np.inf)
+        local = self._neighbourhood()
         near = self._near.copy()
         out: list[Point] = []
         while len(out) < n and self._open.any():
@@ -124,6 +135,9 @@ class OrdinalSearch(Strategy):
                     while not self._open[self._random_order[self._random_next]]:
                         self._random_next += 1
                     i, how = int(self._random_order[self._random_next]), "random"
+                elif local is not None and self._trusted < self.trust and np.isfinite(ranked[local]).any():
+                    i, how = int(local[np.argmax(ranked[local])]), "local"
+                    self._trusted += 1
                 else:
                     i, how = int(np.argmax(ranked)), "model"
             self._picked[i] = how
@@ -133,6 +147,15 @@ class OrdinalSearch(Strategy):
                 self._spread(ranked, near, i)
             out.append(self.candidates.point(i))
         return out
+
+    def _neighbourhood(self) -> np.ndarray | None:
+        """The candidates within :attr:`radius` knobs of the best point evaluated so far (None before any)."""
+        if not self.trust or not self._outcomes or self._trusted >= self.trust:
+            return None
+        best = best_outcome(self._outcomes)
+        centre = self._seen[next(k for k, o in enumerate(self._outcomes) if o is best)]
+        levels = self.candidates.levels
+        return np.flatnonzero((levels != levels[centre][None, :]).sum(axis=1) <= self.radius)
 
     def _spread(self, ranked: np.ndarray, near: np.ndarray, i: int) -> None:
         """Count proposal ``i`` as evaluated for the diversity bonus of the rest of its batch."""
@@ -185,7 +208,7 @@ class OrdinalSearch(Strategy):
         lower = (y[None, :] < y[:, None]).sum(axis=1)
         ties = (y[None, :] == y[:, None]).sum(axis=1) - 1
         rank = (lower + 0.5 * ties) / (n - 1)  # each result's rank among the results, on [0, 1]
-        how = [self._picked.get(i, "model") for i in self._seen]
+        how = [self._picked.get(i, "model").replace("local", "model") for i in self._seen]
         self._share = explore_share([r for r, h in zip(rank, how) if h == "model"],
                                     [r for r, h in zip(rank, how) if h == "random"], self.explore,
                                     self.explore_unlike)
