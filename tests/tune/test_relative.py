@@ -87,6 +87,22 @@ def test_ordinal_proposes_the_zero_shot_portfolio_first(relative_model, maze):
     assert strat.ask_batch(8) == relative_model.portfolio
 
 
+def test_ordinal_searches_the_best_points_neighbourhood_after_the_portfolio(relative_model, maze):
+    """After the portfolio, the next ``trust`` model picks differ from the best point told so far in one knob."""
+    space = relative_model.space
+    strat = make_strategy("ordinal", model=relative_model, trust=3, explore=0.0)
+    strat.start(space, Scenario.default(maze), 0)
+    portfolio = strat.ask_batch(8)
+    costs = [5.0, 3.0, 9.0, 4.0, 8.0, 7.0, 6.0, 5.5]
+    for p, c in zip(portfolio, costs):
+        strat.tell(p, out(1.0, c))
+    best = np.array([space.knobs[k].levels.index(portfolio[1][kn.name]) for k, kn in enumerate(space.knobs)])
+    picks = strat.ask_batch(5)
+    differ = [sum(space.knobs[k].levels.index(p[kn.name]) != best[k] for k, kn in enumerate(space.knobs))
+              for p in picks]
+    assert differ[:3] == [1, 1, 1] and all(d > 0 for d in differ)
+
+
 def test_study_gives_the_strategy_its_scenario(maze, small_space):
     seen = {}
 
