@@ -47,10 +47,45 @@ def fig9_spider_gamma() -> Figure:
     return figures["fig9_spider_gamma"]
 
 
+def ros_robot_radius() -> Figure:
+    """The README's ROS map: the TurtleBot3 world (ROBOTIS, vendored in tests/data/ros), the issue's trip from
+    (-2.0, -0.5) to (0.0, 1.6) m planned 8-connected for a point (left) and for a TurtleBot3 Waffle (right:
+    radius 0.22 m, Nav2's inflation layer out to 0.55 m, on the inflated map), both cropped to the world."""
+    import numpy as np
+
+    from mazeplan.dynamics import Dynamics
+    from mazeplan.formats.ros import read_ros_map
+    from mazeplan.maze import Maze
+    from mazeplan.planning import plan
+    from mazeplan.plot import plot_path
+    from mazeplan.rewards import RewardPolicy
+
+    ros = read_ros_map(DOCS.parent / "tests" / "data" / "ros" / "turtlebot3_world" / "map.yaml")
+    maze = ros.maze(start_xy=(-2.0, -0.5), goal_xy=(0.0, 1.6))
+    robot = maze.inflated(0.22, inflation_radius=0.55, frame=ros.frame)
+    rewards = RewardPolicy(step=-1.0, goal=0.0, wall_bump=-1.0)
+    moves = Dynamics(connectivity=8, deterministic_all=True)
+    paths = [plan(m, rewards, moves, 1.0).path.cells for m in (maze, robot)]
+    rows, cols = np.nonzero(maze.passable)
+    r0, c0 = rows.min() - 4, cols.min() - 4
+
+    def shift(cell: tuple[int, int]) -> tuple[int, int]:
+        return (cell[0] - r0, cell[1] - c0)
+
+    fig = Figure(figsize=(12.0, 6.2), layout="constrained")
+    for ax, m, cells, title in zip(fig.subplots(1, 2), (maze, robot), paths,
+                                   ("a point robot", "radius 0.22 m, inflation to 0.55 m")):
+        window = np.asarray(m.terrain)[r0:rows.max() + 5, c0:cols.max() + 5]
+        crop = Maze(window, shift(m.start), shift(m.goal), m.legend, name="TurtleBot3 world")
+        plot_path(crop, [[shift(c) for c in cells]], ax=ax, labels=[title], title=f"TurtleBot3 world: {title}")
+    return fig
+
+
 #: README image (file stem under docs/) -> what draws it.
 FIGURES: dict[str, Callable[[], Figure]] = {
     "complex_high_penalty_values": complex_high_penalty_values,
     "fig9_spider_gamma": fig9_spider_gamma,
+    "ros_robot_radius": ros_robot_radius,
 }
 
 
