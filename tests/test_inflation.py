@@ -137,10 +137,21 @@ def test_start_and_goal_are_checked_after_inflation(tb3):
         maze.inflated(0.4, frame=tb3.frame)
 
 
-def test_the_map_edge_is_no_obstacle_and_unknown_cells_are():
+def test_the_map_edge_is_no_obstacle_and_unknown_cells_are(tmp_path):
     open_maze = parse_text("S....\n.....\n....G")
     assert open_maze.inflated(5.0).counts()["inscribed"] == 0  # nothing to inflate: the edge does not
-    assert parse_text("S...?\n.....\n....G".replace("?", "#")).inflated(1.0).counts()["inscribed"] == 2
+    assert parse_text("S...#\n.....\n....G").inflated(1.0).counts()["inscribed"] == 2
+    from PIL import Image
+
+    pixels = np.full((9, 9), 254, dtype=np.uint8)
+    pixels[4, 4] = 205  # unknown (occupancy 0.196 is not below free_thresh 0.196)
+    Image.fromarray(pixels, "L").save(tmp_path / "u.pgm")
+    (tmp_path / "u.yaml").write_text("image: u.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+                                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    for unknown, inscribed in ((None, 4), ("free", 0)):
+        ros = read_ros_map(tmp_path / "u.yaml", unknown=unknown)
+        maze = ros.maze((0, 0), (8, 8)).inflated(0.05, frame=ros.frame)
+        assert maze.counts()["inscribed"] == inscribed
 
 
 def test_the_same_plan_from_the_yaml_in_metres_and_from_the_grid_in_cells(tb3):

@@ -131,7 +131,8 @@ def inflate(terrain: np.ndarray, legend: Legend, start: Cell, goal: Cell, robot_
     levels = np.unique(cost[band]).tolist()
     symbols = _symbols(legend, len(levels))
     added = [Terrain(INSCRIBED, symbols[0], passable=False)] + [
-        Terrain(f"{COST_PREFIX}{c}", s, penalty=-cost_weight * c / MAX_NON_OBSTACLE) for c, s in zip(levels, symbols[1:])]
+        Terrain(f"{COST_PREFIX}{c}", s, penalty=-cost_weight * c / MAX_NON_OBSTACLE)
+        for c, s in zip(levels, symbols[1:])]
     out_legend = Legend([*legend.terrains, *added])
     code_of_cost = np.zeros(MAX_NON_OBSTACLE + 1, dtype=np.int64)
     code_of_cost[levels] = np.arange(len(legend) + 1, len(legend) + 1 + len(levels))

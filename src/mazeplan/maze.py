@@ -17,7 +17,9 @@ Cell = tuple[int, int]
 class Metric(Protocol):
     """Where cells lie in metres (what :meth:`Maze.inflated` needs of a map frame)."""
 
-    resolution: float
+    @property
+    def resolution(self) -> float:
+        """Metres per cell."""
 
     def xy(self, cell: Cell) -> tuple[float, float]:
         """The centre of ``cell`` in metres."""

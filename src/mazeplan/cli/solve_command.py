@@ -18,10 +18,10 @@ from mazeplan.cli.map_options import (
     write_path_out,
 )
 from mazeplan.cli.options import (
+    ROS_SUFFIXES,
     add_model_options,
     add_problem_options,
     check_gamma,
-    ROS_SUFFIXES,
     check_terrain_options,
     connectivity_of,
     dynamics_from,
@@ -116,7 +116,8 @@ def terrain_entered(hits: dict[str, int]) -> str:
     levels = sorted(int(k[len(COST_PREFIX):]) for k in hits if k.startswith(COST_PREFIX))
     words = [f"{k} {v}" for k, v in hits.items() if not k.startswith(COST_PREFIX)]
     if levels:
-        words.append(f"inflation cost {sum(hits[f'{COST_PREFIX}{c}'] for c in levels)} (cost {levels[0]}..{levels[-1]})")
+        cells = sum(hits[f"{COST_PREFIX}{c}"] for c in levels)
+        words.append(f"inflation cost {cells} (cost {levels[0]}..{levels[-1]})")
     return ", ".join(words) or "none"
 
 

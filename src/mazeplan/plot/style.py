@@ -39,7 +39,8 @@ _BUILTIN = {
 }
 #: A robot's footprint (:meth:`Maze.inflated <mazeplan.maze.Maze.inflated>`): the inscribed ring, solid, and every
 #: level of the inflation cost as one translucent tint (its effect shows in the values under it).
-_FOOTPRINT = {INSCRIBED: ("inscribed (robot radius)", "#e07b7b", ""), COST_PREFIX: ("inflation cost", "#ff980055", "..")}
+_FOOTPRINT = {INSCRIBED: ("inscribed (robot radius)", "#e07b7b", ""),
+              COST_PREFIX: ("inflation cost", "#ff980055", "..")}
 _CUSTOM_COLORS = ("#00e5ff", "#ff3d00", "#76ff03", "#ffea00", "#a1887f", "#b388ff")
 _CUSTOM_HATCHES = ("\\\\\\\\", "++", "...", "--", "||", "oo")
 _IMPASSABLE_COLORS = ("#4a4a55", "#6b4f3a", "#37474f")
