@@ -267,9 +267,11 @@ def scenario_from_dict(data: Mapping[str, Any], maze: Maze, source: str = "<scen
     if horizon is not None and not (is_number(horizon) and float(horizon).is_integer()):
         raise MazeplanError(f"{source}: horizon must be a whole number of steps (or null: the default), "
                             f"got {horizon!r}")
-    radius = data.get("robot_radius", 0.0)
+    radius = data.get("robot_radius")
+    radius = 0.0 if radius is None else radius
     if not (is_number(radius) and radius >= 0):
-        raise MazeplanError(f"{source}: robot_radius must be a number of cells >= 0, got {radius!r}")
+        raise MazeplanError(f"{source}: robot_radius must be a number of cells >= 0 (or null: a point), got "
+                            f"{radius!r}")
     try:
         return Scenario(maze, dynamics, reference, 0 if horizon is None else int(horizon), planner, float(radius))
     except MazeplanError as err:
