@@ -132,7 +132,7 @@ def test_a_door_narrower_than_the_robot_is_refused_naming_it():
 def test_start_and_goal_are_checked_after_inflation(tb3):
     maze = tb3.maze(start_xy=(-2.0, -0.5), goal_xy=(0.0, 1.6))
     d = clearance_m(maze, 0.05, [maze.goal])[0]
-    with pytest.raises(MazeplanError, match=rf"the goal \(152, 200\) at \(0.025, 1.57\) m is {d:.3g} m from an "
+    with pytest.raises(MazeplanError, match=rf"the goal \(152, 200\) at \(0.025, 1.575\) m is {d:.3g} m from an "
                                             r"obstacle; the robot's radius is 0.4 m"):
         maze.inflated(0.4, frame=tb3.frame)
 
@@ -208,3 +208,32 @@ def test_heatmaps_show_the_inscribed_ring_and_one_entry_for_the_cost():
     ax = plot_value_heatmap(heatmap_data(plan(maze, gamma=0.95)))
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert labels.count("inflation cost") == 1 and "inscribed (robot radius)" in labels
+
+
+def test_a_too_wide_robot_on_the_depot_map_is_told_where_it_gets_stuck():
+    """Nav2's depot: from (3, 8) m to (27.9, 8.4) m the widest way squeezes to about 1.25 m of clearance."""
+    import re
+
+    from scipy import ndimage
+
+    ros = read_ros_map(DEPOT)
+    maze = ros.maze(start_xy=(3.0, 8.0), goal_xy=(27.925, 8.425))
+    plan(maze.inflated(1.0, frame=ros.frame), SHORTEST, EIGHT, 1.0)  # fits
+    with pytest.raises(MazeplanError) as caught:
+        maze.inflated(1.3, frame=ros.frame)
+    found = re.search(r"passes cell \((\d+), (\d+)\) at \(([-\d.]+), ([-\d.]+)\) m only ([\d.]+) m from an obstacle",
+                      str(caught.value))
+    assert found, str(caught.value)
+    cell = (int(found[1]), int(found[2]))
+    assert ros.frame.xy(cell) == pytest.approx((float(found[3]), float(found[4])), abs=0.01)
+    free = np.argwhere(maze.passable)
+    d = np.zeros(maze.shape)
+    d[tuple(free.T)] = clearance_m(maze, ros.frame.resolution, free)
+    width = d[cell]
+    assert width == pytest.approx(float(found[5]), rel=0.01) and width <= 1.3
+    # the named cell is the bottleneck: with it, the start and goal are joined; above its clearance they are not
+    for open_cells, joined in ((d >= width - 1e-9, True), (d > width + 1e-9, False)):
+        labels = ndimage.label(maze.passable & open_cells)[0]
+        assert (labels[maze.start] == labels[maze.goal]) == joined
+        if joined:
+            assert labels[cell] == labels[maze.start]

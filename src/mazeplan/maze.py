@@ -133,7 +133,7 @@ class Maze(NotebookPNG):
         unit = "cells" if frame is None else "m"
 
         def where(cell: Cell) -> str:
-            return "" if frame is None else " at ({:.3g}, {:.3g}) m".format(*frame.xy(cell))
+            return "" if frame is None else " at ({:g}, {:g}) m".format(*(round(v, 3) for v in frame.xy(cell)))
 
         try:
             terrain, legend = inflate(self.terrain, self.legend, self.start, self.goal, radius,

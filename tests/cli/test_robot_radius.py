@@ -98,7 +98,7 @@ def test_a_door_narrower_than_the_robot_is_refused_naming_it(capsys, tmp_path):
     assert code == 2 and text == ""
     assert err.startswith("mazeplan: error: ") and err.count("\n") == 1
     assert "the robot cannot reach the goal (35, 55): the widest way from the start passes cell (20, 32) at " \
-           "(1.62, 0.975) m only 0.15 m from an obstacle" in err and "the robot's radius is 0.2 m" in err
+           "(1.625, 0.975) m only 0.15 m from an obstacle" in err and "the robot's radius is 0.2 m" in err
 
 
 def test_start_too_close_and_options_without_a_radius_are_refused(capsys):
