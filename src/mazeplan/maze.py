@@ -17,7 +17,9 @@ Cell = tuple[int, int]
 class Metric(Protocol):
     """Where cells lie in metres (what :meth:`Maze.inflated` needs of a map frame)."""
 
-    resolution: float
+    @property
+    def resolution(self) -> float:
+        """Metres per cell."""
 
     def xy(self, cell: Cell) -> tuple[float, float]:
         """The centre of ``cell`` in metres."""
@@ -131,7 +133,7 @@ class Maze(NotebookPNG):
         unit = "cells" if frame is None else "m"
 
         def where(cell: Cell) -> str:
-            return "" if frame is None else " at ({:.3g}, {:.3g}) m".format(*frame.xy(cell))
+            return "" if frame is None else " at ({:g}, {:g}) m".format(*(round(v, 3) for v in frame.xy(cell)))
 
         try:
             terrain, legend = inflate(self.terrain, self.legend, self.start, self.goal, radius,
