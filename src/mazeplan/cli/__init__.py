@@ -21,11 +21,11 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from types import FrameType
 
-from mazeplan.cli import bench_command, maze_commands, paper_command, solve_command, tune_command
+from mazeplan.cli import bench_command, maze_commands, paper_command, solve_command, study_command, tune_command
 from mazeplan.cli.parser import Parser, one_line
 from mazeplan.errors import MazeplanError
 
-COMMAND_MODULES = [maze_commands, solve_command, paper_command, tune_command, bench_command]
+COMMAND_MODULES = [maze_commands, solve_command, paper_command, tune_command, study_command, bench_command]
 
 
 class Terminated(KeyboardInterrupt):

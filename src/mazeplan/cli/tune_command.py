@@ -1,4 +1,4 @@
-"""``mazeplan tune``, ``mazeplan tune-train`` and ``mazeplan study show``."""
+"""``mazeplan tune`` and ``mazeplan tune-train``."""
 
 from __future__ import annotations
 
@@ -28,7 +28,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--model", help="trained model (.json from tune-train; default: the shipped one)")
     defer(p, lambda q: q.add_argument("--scenario", help="true-world JSON: true_dynamics, reference, horizon ("
                                       f"{_default_world()})"))
-    p.add_argument("--store", help="SQLite study store; a rerun resumes from it")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--storage", metavar="URL", help="Optuna storage to keep the study in (sqlite:///FILE); a "
+                       "rerun resumes from it")
+    where.add_argument("--store", metavar="FILE", help="short for --storage sqlite:///FILE")
     p.add_argument("--engine", choices=("local", "ray"), default="local", help="process pool (default) or Ray")
     p.add_argument("--address", help="Ray cluster address (with --engine ray)")
     p.add_argument("--workers", type=int, help="worker processes (default: in this process while a batch takes "
@@ -53,15 +56,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
     t.add_argument("--force", action="store_true", help="overwrite an existing -o file that is not a tuner model")
     t.set_defaults(handler=tune_train)
-
-    s = sub.add_parser("study", help="inspect a study store")
-    ss = s.add_subparsers(dest="study_command", required=True, metavar="ACTION")
-    show = ss.add_parser("show", help="print the top design points (R0..R11) of each study")
-    show.add_argument("store", help="SQLite study store")
-    show.add_argument("--top", type=int, default=12, help="how many design points (default 12)")
-    show.add_argument("--json", action="store_true", help="print JSON")
-    show.set_defaults(handler=study_show)
-
 
 
 def _default_world() -> str:
@@ -109,6 +103,10 @@ def tune(args: argparse.Namespace) -> int:
         from mazeplan.tune.engines import check_ray_address
 
         check_ray_address(args.address)  # before the work: Ray itself retries for minutes
+    if args.storage:
+        from mazeplan.tune.storage import storage_path
+
+        args.store = storage_path(args.storage)
     if args.store and not Path(args.store).resolve().parent.is_dir():
         raise MazeplanError(f"--store {args.store}: the folder does not exist")
     space = default_space()
@@ -138,13 +136,16 @@ def tune(args: argparse.Namespace) -> int:
             t0 = time.perf_counter()
             try:
                 result = study.run(budget, progress=not (args.no_progress or args.json) and sys.stderr.isatty())
+                held = len(study.all_trials())
+                best = study.best()  # of all the study's trials, also those of the runs before
             finally:
                 study.close()
             seconds = time.perf_counter() - t0
-            best = result.best()
-            report = {"maze": path, "strategy": args.strategy, "seed": args.seed, "engine": args.engine,
+            report = {"maze": path, "strategy": args.strategy, "seed": args.seed, "batch": args.batch,
+                      "planner": args.planner, "engine": args.engine,
                       "evaluations": result.evaluations, "cache_hits": result.cache_hits,
                       "resumed_trials": result.resumed, "seconds": round(seconds, 4), "store": args.store,
+                      "study_trials": held,
                       "best": {"design": best.point, "outcome": best.outcome.to_dict()}}
             if args.json:
                 print(json.dumps(report))
@@ -152,7 +153,7 @@ def tune(args: argparse.Namespace) -> int:
                 o = best.outcome
                 print(f"{path}: {result.evaluations} evaluations, {result.cache_hits} cache hits, {seconds:.2f} s"
                       + (f" (resumed {result.resumed} stored trials)" if result.resumed else ""))
-                print("  best design: " + ", ".join(f"{k}={v:g}" for k, v in best.point.items()))
+                print(f"  best of the study's {held} trials: " + ", ".join(f"{k}={v:g}" for k, v in best.point.items()))
                 print(f"  success {o.success_probability:.4f}, expected true cost {o.expected_true_cost:.4g}, "
                       f"path {o.path_steps} steps, planning {o.iterations} iterations / {o.sweeps} sweeps")
     finally:
@@ -209,44 +210,4 @@ def tune_train(args: argparse.Namespace) -> int:
     print(f"wrote {out}: {len(data)} mazes, {model.info['training_evaluations']} evaluations in {eval_seconds:.1f} s, "
           f"fit {model.info['fit_seconds']} s, C = {model.C:g}, cross-validated Kendall tau "
           f"{max(model.info['cv_kendall_tau'].values()):.3f}")
-    return 0
-
-
-def study_show(args: argparse.Namespace) -> int:
-    """Print each study's top design points as a table."""
-    from mazeplan.tune.store import Store
-    from mazeplan.tune.store_file import describe_scenario
-    from mazeplan.tune.study import FrozenTrial, top_trials
-
-    _check_positive("--top", args.top)
-    with Store(args.store, create=False, read_only=True) as store:
-        studies = store.studies()
-        if not studies:
-            raise MazeplanError(f"{args.store}: the store holds no studies")
-        reports = []
-        for info in studies:
-            trials = [FrozenTrial(t.number, t.design, t.outcome, t.cache_hit, t.seconds) for t in store.trials(info.id)]
-            top = top_trials(trials, args.top)
-            reports.append((info, trials, top))
-    if args.json:
-        print(json.dumps([{"maze": i.maze, "maze_hash": i.maze_hash, "scenario": i.scenario, "strategy": i.strategy,
-                           "seed": i.seed, "trials": len(tr),
-                           "top": [{"rank": f"R{k}", "design": t.point, "outcome": t.outcome.to_dict()}
-                                   for k, t in enumerate(top)]} for i, tr, top in reports]))
-        return 0
-    for info, trials, top in reports:
-        real = sum(not t.cache_hit for t in trials)
-        print(f"{info.maze} (maze {info.maze_hash or 'hash not stored'})  strategy {info.strategy}, seed {info.seed}: "
-              f"{len(trials)} trials ({real} evaluations, {len(trials) - real} cache hits)")
-        print(f"  scenario: {describe_scenario(info.scenario)}")
-        if not top:
-            continue
-        knobs = list(top[0].point)
-        short = [k.replace("penalty.", "pen.") for k in knobs]
-        header = ["rank", *short, "success", "true cost", "sweeps"]
-        rows = [[f"R{k}", *(f"{t.point[n]:g}" for n in knobs), f"{t.outcome.success_probability:.4f}",
-                 f"{t.outcome.expected_true_cost:.4g}", str(t.outcome.sweeps)] for k, t in enumerate(top)]
-        widths = [max(len(r[c]) for r in [header, *rows]) for c in range(len(header))]
-        for r in [header, *rows]:
-            print("  " + "  ".join(x.rjust(w) for x, w in zip(r, widths)))
     return 0

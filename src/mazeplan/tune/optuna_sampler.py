@@ -29,11 +29,10 @@ from mazeplan.maze import Maze
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, default_space
+from mazeplan.tune.storage import OUTCOME_ATTR
 from mazeplan.tune.strategies.ordinal import OrdinalSearch
 from mazeplan.tune.strategies.simple import RandomSearch
 
-#: The trial attribute holding the full outcome (set by :func:`design_objective`).
-OUTCOME_ATTR = "mazeplan_outcome"
 
 
 def design_objective(scenario: Scenario, space: DesignSpace | None = None) -> Callable[[optuna.Trial], float]:

@@ -1,13 +1,14 @@
-"""The study store's file: a schema marker and version, and opening that refuses anything else untouched.
+"""The study storage's file: a marker and version, and checks that refuse anything else untouched.
 
-A store is an SQLite file whose header carries mazeplan's application id (:data:`APPLICATION_ID`,
-``PRAGMA application_id``) and schema version (``PRAGMA user_version``). :func:`open_store`
-refuses, before writing anything, a file that is not SQLite, another program's database, a store
-of a newer schema, or (for writing) a file or folder that cannot be written. A store made by
-mazeplan before the marker existed (the same two tables, no marker) is read as it is and
-upgraded when opened for writing. Opening for reading never writes: the file is opened read-only
-and, when no writer has it open (no ``-wal`` file beside it), as immutable, so that no side files
-appear either.
+A study storage is an SQLite file holding Optuna's RDB schema (see :mod:`mazeplan.tune.storage`)
+whose header carries mazeplan's application id (:data:`APPLICATION_ID`, ``PRAGMA
+application_id``) and schema version :data:`SCHEMA_VERSION` (``PRAGMA user_version``).
+:func:`check_store` refuses, before writing anything, a file that is not SQLite, another
+program's database, a storage of a newer schema, a store of the format mazeplan wrote before it
+used Optuna's storage (schema 1, or the same tables without the marker: read once by ``mazeplan
+study migrate``), and (for writing) a file or folder that cannot be written. Reading never
+writes: the file is opened read-only and, when no writer has it open (no ``-wal`` file beside
+it), as immutable, so that no side files appear either.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import contextlib
 import hashlib
 import json
 import sqlite3
+import time
 from pathlib import Path
 from typing import Any
 
@@ -23,23 +25,16 @@ from mazeplan.errors import MazeplanError
 
 #: ``PRAGMA application_id`` of a mazeplan study store: "MZPL" in ASCII.
 APPLICATION_ID = int.from_bytes(b"MZPL", "big")
-#: Schema version this mazeplan writes (``PRAGMA user_version``).
-SCHEMA_VERSION = 1
-SCHEMA = (
-    "CREATE TABLE IF NOT EXISTS studies (id INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, maze TEXT NOT NULL, "
-    "strategy TEXT NOT NULL, seed INTEGER NOT NULL, space TEXT NOT NULL, scenario TEXT NOT NULL, "
-    "created REAL NOT NULL, maze_hash TEXT NOT NULL DEFAULT '')",
-    "CREATE TABLE IF NOT EXISTS trials (study INTEGER NOT NULL REFERENCES studies(id), number INTEGER NOT NULL, "
-    "design TEXT NOT NULL, outcome TEXT NOT NULL, cache_hit INTEGER NOT NULL, strategy TEXT NOT NULL, "
-    "seed INTEGER NOT NULL, seconds REAL NOT NULL, finished REAL NOT NULL, PRIMARY KEY (study, number))",
-)
-#: Columns of the stores written before the marker (schema 0).
+#: Schema version this mazeplan writes (``PRAGMA user_version``): 2, Optuna's RDB storage.
+SCHEMA_VERSION = 2
+#: Tables and columns of the store mazeplan wrote before it used Optuna's storage: without the marker
+#: (schema 0), and schema 1 (``maze_hash`` added).
 _LEGACY = {"studies": ["id", "key", "maze", "strategy", "seed", "space", "scenario", "created"],
            "trials": ["study", "number", "design", "outcome", "cache_hit", "strategy", "seed", "seconds", "finished"]}
 
 
 class StoreError(MazeplanError):
-    """A store file that cannot be used: not one, another program's, too new, or not writable."""
+    """A store file that cannot be used: not one, another program's, too new or too old, or not writable."""
 
 
 def maze_digest(maze: Any) -> str:
@@ -78,6 +73,11 @@ def describe_scenario(data: dict[str, Any]) -> str:
     return (f"true world {num(dyn.get('connectivity'))}-connected, slip {slip}; reference step {num(ref.get('step'))}"
             f", goal {num(ref.get('goal'))}, wall {num(ref.get('wall_bump'))}{penalty}; horizon "
             f"{'default' if horizon is None else num(horizon)}")
+#: Tables of Optuna's RDB storage that a study storage must hold.
+OPTUNA_TABLES = frozenset({"studies", "trials", "version_info", "alembic_version"})
+#: What to run on a store of the format before (both ends of the message name it).
+MIGRATE = "mazeplan study migrate"
+
 
 def _has_sqlite_header(path: Path) -> bool:
     try:
@@ -87,59 +87,68 @@ def _has_sqlite_header(path: Path) -> bool:
         raise StoreError(f"{path}: cannot read ({err.strerror or err})") from None
 
 
-def open_store(path: str, *, create: bool, read_only: bool) -> sqlite3.Connection:
-    """A connection to the store at ``path``, checked; for writing, with the schema in place.
+def check_store(path: str, *, read_only: bool, hint: str = "", old: bool = False) -> str:
+    """Check the file at ``path`` before it is opened; its kind: ``"ours"``, ``"old"`` (only with
+    ``old``: a store of the format before, for the migration) or ``"empty"`` (only to write: a new
+    or empty file). Anything else is a :class:`StoreError` and the file is left as it was; to
+    write, the marker is set on a new file and the file checked writable.
 
     Args:
-        path: The store file.
-        create: Whether a missing file may be created (only when not ``read_only``).
-        read_only: Open for reading only; nothing is written, not even side files.
+        path: The storage file.
+        read_only: Whether the caller only reads.
+        hint: Appended to the refusal of a file that is not a study store (``"give another --store"``
+            where the command has that option).
+        old: Accept a store of the format before (``mazeplan study migrate`` reads it).
     """
     p = Path(path)
+    tail = f"; it was left untouched{f' ({hint})' if hint else ''}"
     if p.is_dir():
         raise StoreError(f"{path}: is a folder, not a study store")
-    if not p.exists() and (read_only or not create):
+    if not p.exists() and read_only:
         raise StoreError(f"{path}: no such study store")
     if not p.parent.is_dir():
         raise StoreError(f"{path}: the folder {p.parent} does not exist")
     if p.exists() and not p.is_file():
-        raise StoreError(f"{path}: not a mazeplan study store (not a regular file: a pipe, a device or a socket); "
-                         "give a file name for --store")
+        raise StoreError(f"{path}: not a mazeplan study store (not a regular file: a pipe, a device or a socket)"
+                         f"{tail}")
     if read_only and p.stat().st_size == 0:
         raise StoreError(f"{path}: an empty file, not a study store (nothing was written to it)")
     if p.exists() and p.stat().st_size and not _has_sqlite_header(p):
         raise StoreError(f"{path}: not a mazeplan study store (not an SQLite file: it does not start with SQLite's "
-                         "header); it was left untouched (give another --store)")
-    db = _connect(p, read_only)
+                         f"header){tail}")
+    db = connect(p, read_only)
+    try:
+        kind = _classify_once(db, read_only, path, tail)
+        if read_only or kind == "old":
+            if kind == "empty":
+                raise StoreError(f"{path}: an SQLite file with no tables, not a study store")
+            if kind == "old" and not old:
+                raise StoreError(f"{path}: a study store of the format mazeplan wrote before it used Optuna's storage;"
+                                 f" it was left untouched (convert it once: {MIGRATE} {path} NEW.db)")
+            return kind
+        return _set_up(db, path, tail)
+    finally:
+        db.close()
+
+
+def _classify_once(db: sqlite3.Connection, read_only: bool, path: str, tail: str) -> str:
     try:
         db.execute("BEGIN")  # one snapshot for the marker and the tables
         kind = _classify(db)
         db.execute("COMMIT")
     except sqlite3.DatabaseError as err:
-        db.close()
         if not read_only and _cannot_write(err):
             raise unwritable(path, err) from None
-        raise StoreError(f"{path}: not a mazeplan study store ({err})") from None
-    if kind.startswith("foreign"):
-        db.close()
-        raise StoreError(f"{path}: {kind[len('foreign: '):]}, not a mazeplan study store; it was left untouched "
-                         "(give another --store)")
-    if read_only:
-        if kind == "empty":
-            db.close()
-            raise StoreError(f"{path}: an SQLite file with no tables, not a study store")
-        return db
-    try:
-        kind = _set_up(db)
-    except sqlite3.OperationalError as err:
-        db.close()
-        if not _cannot_write(err):
-            raise StoreError(f"{path}: cannot set up the study store ({err})") from None
-        raise unwritable(path, err) from None
-    if kind.startswith("foreign"):  # another process made it something else meanwhile
-        db.close()
-        raise StoreError(f"{path}: {kind[len('foreign: '):]}, not a mazeplan study store; it was left untouched")
-    return db
+        raise StoreError(f"{path}: not a mazeplan study store ({err}){tail}") from None
+    return _refuse_foreign(kind, path, tail)
+
+
+def _refuse_foreign(kind: str, path: str, tail: str) -> str:
+    if kind.startswith("newer:"):
+        raise StoreError(f"{path}: {kind[len('newer: '):]}{tail}")
+    if kind.startswith("foreign:"):
+        raise StoreError(f"{path}: {kind[len('foreign: '):]}, not a mazeplan study store{tail}")
+    return kind
 
 
 def _cannot_write(err: sqlite3.Error) -> bool:
@@ -148,81 +157,88 @@ def _cannot_write(err: sqlite3.Error) -> bool:
     return any(k in text for k in ("readonly", "read-only", "unable to open", "disk I/O", "disk is full"))
 
 
-def unwritable(path: str, err: sqlite3.Error) -> StoreError:
-    """The one-line error for a store that cannot be written (read-only file or folder, full disk)."""
-    return StoreError(f"{path}: the store cannot be written ({err}); tuning stores every trial, so give a --store "
-                      "in a folder you can write")
+def unwritable(path: str, err: object) -> StoreError:
+    """The one-line error for a storage that cannot be written (read-only file or folder, full disk)."""
+    return StoreError(f"{path}: the store cannot be written ({err}); tuning stores every trial, so give a "
+                      "--store in a folder you can write")
 
 
-def _connect(p: Path, read_only: bool) -> sqlite3.Connection:
+def connect(p: Path, read_only: bool) -> sqlite3.Connection:
+    """An SQLite connection to ``p`` (read-only: nothing written, immutable while no writer has it open)."""
     try:
         if not read_only:
             return sqlite3.connect(str(p), timeout=30.0, isolation_level=None)
-        wal = p.with_name(p.name + "-wal")
-        mode = "mode=ro" if wal.exists() else "mode=ro&immutable=1"  # a writer in WAL mode always has the -wal file
-        return sqlite3.connect(f"{p.resolve().as_uri()}?{mode}", uri=True, timeout=30.0, isolation_level=None)
+        return sqlite3.connect(read_only_uri(p), uri=True, timeout=30.0, isolation_level=None)
     except sqlite3.Error as err:
         if not read_only and _cannot_write(err):
             raise unwritable(str(p), err) from None
         raise StoreError(f"{p}: cannot open the study store ({err})") from None
 
 
+def read_only_uri(p: Path) -> str:
+    """SQLite's URI that opens ``p`` read-only; immutable (no locks, no side files) when no ``-wal`` file
+    says that a writer has it open."""
+    wal = p.with_name(p.name + "-wal")
+    mode = "mode=ro" if wal.exists() else "mode=ro&immutable=1"  # a writer in WAL mode always has the -wal file
+    return f"{p.resolve().as_uri()}?{mode}"
+
+
 def _classify(db: sqlite3.Connection) -> str:
-    """``"ours"``, ``"legacy"``, ``"empty"`` or ``"foreign: why"``."""
+    """``"ours"``, ``"old"``, ``"empty"``, ``"newer: why"`` or ``"foreign: why"``."""
     app = db.execute("PRAGMA application_id").fetchone()[0]
     version = db.execute("PRAGMA user_version").fetchone()[0]
     tables = sorted(r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'"))
     if app == APPLICATION_ID:
         if version > SCHEMA_VERSION:
-            return f"foreign: a store of schema {version}, written by a newer mazeplan (this one reads up to " \
-                   f"{SCHEMA_VERSION})"
-        return "ours"
+            return (f"newer: a study store of schema {version}, written by a newer mazeplan (this one reads schema "
+                    f"{SCHEMA_VERSION} and converts 1)")
+        return "ours" if version == SCHEMA_VERSION else "old"  # a new file's marker comes before Optuna's tables
     if app != 0:
         return f"foreign: an SQLite file of another application (application id {app:#x})"
     if not tables:
         return "empty"
     columns = {t: [r[1] for r in db.execute(f"PRAGMA table_info({t})")] for t in tables}
     if columns == _LEGACY:
-        return "legacy"
+        return "old"
     shown = ", ".join(tables[:5]) + (f" and {len(tables) - 5} more" if len(tables) > 5 else "")
-    return f"foreign: an SQLite database of another program (tables {shown})"
+    what = "an Optuna storage not written by mazeplan" if OPTUNA_TABLES <= set(tables) else \
+        "an SQLite database of another program"
+    return f"foreign: {what} (tables {shown})"
 
 
-def _set_up(db: sqlite3.Connection, patience: float = 30.0) -> str:
-    """WAL mode, then the schema and the marker in one transaction (for a store that has them, a
-    check that it can be written); the file's kind as :func:`_classify` found it under the lock.
-    Switching a new file to WAL does not wait for a busy lock: retried here."""
-    import time
-
+def _set_up(db: sqlite3.Connection, path: str, tail: str, patience: float = 30.0) -> str:
+    """WAL mode, the marker on a new file, in one transaction: a check that the file can be written.
+    Its kind as :func:`_classify` found it under the lock. Switching a new file to WAL does not wait
+    for a busy lock: retried here."""
     deadline = time.monotonic() + patience
-    while True:
-        try:
-            db.execute("PRAGMA journal_mode=WAL")
-            db.execute("PRAGMA synchronous=NORMAL")
-            db.execute("BEGIN IMMEDIATE")
-            break
-        except sqlite3.OperationalError as err:
-            if "locked" not in str(err) or time.monotonic() > deadline:
-                raise
-            time.sleep(0.05)
     try:
-        kind = _classify(db)  # again, under the lock: another process may have set the store up meanwhile
-        if kind.startswith("foreign"):
-            db.execute("ROLLBACK")
-            return kind
-        if kind == "legacy":
-            db.execute("ALTER TABLE studies ADD COLUMN maze_hash TEXT NOT NULL DEFAULT ''")
-        for statement in SCHEMA:
-            db.execute(statement)
-        db.execute(f"PRAGMA application_id = {APPLICATION_ID}")
-        db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
-    except BaseException:
-        with contextlib.suppress(sqlite3.Error):
-            db.execute("ROLLBACK")
-        raise
-    db.execute("COMMIT")
+        while True:
+            try:
+                db.execute("PRAGMA journal_mode=WAL")
+                db.execute("BEGIN IMMEDIATE")
+                break
+            except sqlite3.OperationalError as err:
+                if "locked" not in str(err) or time.monotonic() > deadline:
+                    raise
+                time.sleep(0.05)
+        try:
+            kind = _refuse_foreign(_classify(db), path, tail)  # again, under the lock
+            if kind == "old":
+                raise StoreError(f"{path}: a study store of the format mazeplan wrote before it used Optuna's "
+                                 f"storage; it was left untouched (convert it once: {MIGRATE} {path} NEW.db)")
+            db.execute(f"PRAGMA application_id = {APPLICATION_ID}")
+            db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+        except BaseException:
+            with contextlib.suppress(sqlite3.Error):
+                db.execute("ROLLBACK")
+            raise
+        db.execute("COMMIT")
+    except sqlite3.OperationalError as err:
+        if _cannot_write(err):
+            raise unwritable(path, err) from None
+        raise StoreError(f"{path}: cannot set up the study store ({err})") from None
     return kind
 
 
-__all__ = ["APPLICATION_ID", "SCHEMA", "SCHEMA_VERSION", "StoreError", "describe_scenario", "maze_digest", "open_store",
-           "unwritable"]
+__all__ = ["APPLICATION_ID", "SCHEMA_VERSION", "StoreError", "check_store", "connect", "describe_scenario",
+           "maze_digest", "read_only_uri", "unwritable"]

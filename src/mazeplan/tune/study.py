@@ -33,7 +33,7 @@ from mazeplan.tune.engines import Engine, InlineEngine
 from mazeplan.tune.outcome import Outcome, best_outcome, sort_key
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
-from mazeplan.tune.store import Store, StoredTrial
+from mazeplan.tune.storage import StoredTrial, StudyInfo, StudyStorage
 from mazeplan.tune.store_file import maze_digest
 from mazeplan.tune.strategies.base import Strategy
 
@@ -176,12 +176,17 @@ def create_study(scenario: Scenario, space: DesignSpace, strategy: Strategy, see
     seed = int(seed)
     key = hashlib.sha1(json.dumps([scenario.key, scenario.planner, space.to_dict(), strategy.name,
                                    seed, strategy_id, batch]).encode()).hexdigest()
-    opened = Store(store) if store else None
+    opened = StudyStorage(store, hint="give another --store") if store else None
     study_id, stored = 0, {}
     if opened:
-        study_id = opened.study_id(key, scenario.maze.name, strategy.name, seed, space.to_dict(),
-                                   scenario.to_dict(), maze_digest(scenario.maze))
-        stored = {t.number: t for t in opened.trials(study_id)}
+        try:
+            study_id = opened.open_study(StudyInfo(key, scenario.maze.name, maze_digest(scenario.maze), strategy.name,
+                                                   seed, space.to_dict(), scenario.to_dict(), batch, scenario.planner,
+                                                   strategy_id), space)
+            stored = {t.number: t for t in opened.trials(study_id)}
+        except BaseException:
+            opened.close()
+            raise
     strategy.start(space, scenario, seed)
     return Study(scenario, space, strategy, seed, engine or InlineEngine(), batch,
                  as_evaluator(evaluator or PointEvaluator(scenario, space)), opened, study_id, stored)
@@ -191,7 +196,7 @@ class Study:
     """A search of ``space`` on ``scenario`` with ``strategy``, made by :func:`create_study`."""
 
     def __init__(self, scenario: Scenario, space: DesignSpace, strategy: Strategy, seed: int, engine: Engine,
-                 batch: int, evaluator: Evaluator, store: Store | None, study_id: int,
+                 batch: int, evaluator: Evaluator, store: StudyStorage | None, study_id: int,
                  stored: dict[int, StoredTrial]):
         self.scenario, self.space, self.strategy, self.seed = scenario, space, strategy, seed
         self.engine, self.batch, self.evaluator = engine, batch, evaluator
@@ -233,8 +238,10 @@ class Study:
         done = FrozenTrial(trial.number, trial.point, outcome, cache_hit, seconds)
         self._cache.setdefault(k, outcome)
         if self.store and stored is None:
-            self.store.add_trial(self.study_id, trial.number, trial.point, outcome, cache_hit, self.strategy.name,
-                                 self.seed, seconds)
+            held = self.store.add_trial(self.study_id, trial.number, trial.point, outcome, cache_hit, seconds)
+            if held is not None and self.space.key(self.space.check_point(held.design)) != k:
+                raise MazeplanError(f"the store's trial {trial.number} is not what this strategy proposes; "
+                                    "the store belongs to another run")
         self.strategy.tell(trial.point, outcome)
         self.result.trials.append(done)
         if cache_hit:
@@ -242,6 +249,22 @@ class Study:
         else:
             self.result.evaluations += 1
         return done
+
+    def all_trials(self) -> list[FrozenTrial]:
+        """Every trial of the study: the stored ones (those of the runs before, and of other processes
+        running it meanwhile) and those told; in number order."""
+        if not self.store:
+            return list(self.result.trials)
+        return [FrozenTrial(t.number, t.design, t.outcome, t.cache_hit, t.seconds)
+                for t in self.store.trials(self.study_id)]
+
+    def best(self) -> FrozenTrial:
+        """The best trial of the whole study (all its trials, not only this run's): the first of
+        :func:`top_trials`, as ``mazeplan study show`` ranks them."""
+        trials = self.all_trials()
+        if not trials:
+            raise MazeplanError("the study has no trials")
+        return top_trials(trials, 1)[0]
 
     def known(self, trial: Trial) -> tuple[Outcome, float, bool] | None:
         """(outcome, seconds, cache hit) of ``trial`` without planning: the store's (the run being

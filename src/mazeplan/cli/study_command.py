@@ -1,0 +1,141 @@
+"""``mazeplan study``: show, plot, open in optuna-dashboard, and convert a store of the format before."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+from mazeplan.errors import MazeplanError
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add ``study`` and its actions."""
+    s = sub.add_parser("study", help="inspect a study storage (what tune --store or --storage wrote)")
+    ss = s.add_subparsers(dest="study_command", required=True, metavar="ACTION")
+    show = ss.add_parser("show", help="print the top design points (R0..R11) of each study")
+    show.add_argument("store", help="study storage (FILE or sqlite:///FILE)")
+    show.add_argument("--top", type=int, default=12, help="how many design points (default 12)")
+    show.add_argument("--json", action="store_true", help="print JSON")
+    show.set_defaults(handler=study_show)
+
+    plot = ss.add_parser("plot", help="draw each study's optimization history, parallel coordinates over the knobs, "
+                         "parameter importances (Optuna's) and the spider plot of R0..R11")
+    plot.add_argument("store", help="study storage (FILE or sqlite:///FILE)")
+    plot.add_argument("-o", "--out", required=True, metavar="DIR", help="folder for the PNG files (made if missing)")
+    plot.set_defaults(handler=study_plot)
+
+    dash = ss.add_parser("dashboard", help="open the storage in optuna-dashboard on 127.0.0.1 (the [dashboard] "
+                         "extra), read-only: it shows the trials stored when it started, unless a tune was writing")
+    dash.add_argument("store", help="study storage (FILE or sqlite:///FILE)")
+    dash.add_argument("--port", type=int, default=8080, help="port on 127.0.0.1 (default 8080)")
+    dash.set_defaults(handler=study_dashboard)
+
+    mig = ss.add_parser("migrate", help="convert a store of the format mazeplan wrote before it used Optuna's "
+                        "storage (once)")
+    mig.add_argument("old", metavar="OLD", help="store of the format before (left as it is)")
+    mig.add_argument("new", metavar="NEW", help="new study storage file to write (must not exist)")
+    mig.set_defaults(handler=study_migrate)
+
+
+def _read(store: str) -> list[tuple[Any, list[Any]]]:
+    """(info, trials) of every study of a storage, opened read-only."""
+    from mazeplan.tune.storage import StudyStorage
+    from mazeplan.tune.study import FrozenTrial
+
+    with StudyStorage(store, read_only=True) as storage:
+        studies = storage.studies()
+        if not studies:
+            raise MazeplanError(f"{store}: the storage holds no studies")
+        return [(info, [FrozenTrial(t.number, t.design, t.outcome, t.cache_hit, t.seconds)
+                        for t in storage.trials(sid)]) for sid, info in studies]
+
+
+def _options(info: Any) -> str:
+    """Batch, planner and model of a study, as the header shows them."""
+    batch = "not known" if info.batch is None else str(info.batch)
+    model = f", model {info.model[:12]}" if info.model else ""
+    return f"batch {batch}, planner {info.planner or 'not known'}{model}"
+
+
+def study_show(args: argparse.Namespace) -> int:
+    """Print each study's top design points as a table."""
+    from mazeplan.limits import check_count
+    from mazeplan.tune.store_file import describe_scenario
+    from mazeplan.tune.study import top_trials
+
+    check_count("--top", args.top)
+    reports = [(info, trials, top_trials(trials, args.top)) for info, trials in _read(args.store)]
+    if args.json:
+        print(json.dumps([{"study": i.name, "maze": i.maze, "maze_hash": i.maze_hash, "scenario": i.scenario,
+                           "strategy": i.strategy, "seed": i.seed, "batch": i.batch, "planner": i.planner or None,
+                           "model": i.model or None, "trials": len(tr),
+                           "top": [{"rank": f"R{k}", "design": t.point, "outcome": t.outcome.to_dict()}
+                                   for k, t in enumerate(top)]} for i, tr, top in reports]))
+        return 0
+    for info, trials, top in reports:
+        real = sum(not t.cache_hit for t in trials)
+        print(f"{info.maze} (maze {info.maze_hash or 'hash not stored'})  strategy {info.strategy}, seed {info.seed}, "
+              f"{_options(info)}: {len(trials)} trials ({real} evaluations, {len(trials) - real} cache hits)")
+        print(f"  scenario: {describe_scenario(info.scenario)}")
+        if not top:
+            continue
+        knobs = list(top[0].point)
+        short = [k.replace("penalty.", "pen.") for k in knobs]
+        header = ["rank", *short, "success", "true cost", "sweeps"]
+        rows = [[f"R{k}", *(f"{t.point[n]:g}" for n in knobs), f"{t.outcome.success_probability:.4f}",
+                 f"{t.outcome.expected_true_cost:.4g}", str(t.outcome.sweeps)] for k, t in enumerate(top)]
+        widths = [max(len(r[c]) for r in [header, *rows]) for c in range(len(header))]
+        for r in [header, *rows]:
+            print("  " + "  ".join(x.rjust(w) for x, w in zip(r, widths)))
+    return 0
+
+
+def study_plot(args: argparse.Namespace) -> int:
+    """Draw the figures of every study into ``--out``."""
+    from pathlib import Path
+
+    from mazeplan.plot.study import draw_study
+    from mazeplan.tune.storage import StudyStorage
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise MazeplanError(f"-o {out}: not a folder")
+    with StudyStorage(args.store, read_only=True) as storage:
+        studies = storage.studies()
+        if not studies:
+            raise MazeplanError(f"{args.store}: the storage holds no studies")
+        out.mkdir(parents=True, exist_ok=True)
+        for k, (sid, info) in enumerate(studies):
+            drawn = draw_study(storage, sid, info, out / f"study{k}")
+            print(f"{info.name}: " + ", ".join(str(p) for p in drawn.files)
+                  + "".join(f"\n  not drawn: {why}" for why in drawn.skipped))
+    return 0
+
+
+def study_dashboard(args: argparse.Namespace) -> int:
+    """Serve the storage with optuna-dashboard on 127.0.0.1 until Ctrl-C."""
+    from mazeplan.tune.storage import StudyStorage
+
+    if not 0 < args.port < 65536:
+        raise MazeplanError(f"--port {args.port}: must be 1 to 65535")
+    try:
+        import optuna_dashboard
+    except ImportError:
+        raise MazeplanError("study dashboard needs optuna-dashboard: pip install 'mazeplan[dashboard]'") from None
+    with StudyStorage(args.store, read_only=True) as storage:
+        if not storage.studies():
+            raise MazeplanError(f"{args.store}: the storage holds no studies")
+        print(f"optuna-dashboard of {args.store} at http://127.0.0.1:{args.port}/ (Ctrl-C stops it)", flush=True)
+        optuna_dashboard.run_server(storage.optuna_storage, host="127.0.0.1", port=args.port)
+    return 0
+
+
+def study_migrate(args: argparse.Namespace) -> int:
+    """Convert an old-format store into a new study storage."""
+    from mazeplan.tune.store_migrate import migrate
+    from mazeplan.tune.storage import storage_path
+
+    done = migrate(storage_path(args.old), storage_path(args.new))
+    print(f"wrote {args.new}: {done.studies} studies, {done.trials} trials from {args.old} (left as it was)")
+    return 0
