@@ -17,9 +17,11 @@ import signal
 import sqlite3
 import time
 import traceback
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
+import optuna
 import pytest
 
 from mazeplan import parse_text
@@ -76,12 +78,34 @@ def _join(child: multiprocessing.process.BaseProcess, seconds: float = 60.0) -> 
 
 
 def _rows(store: str) -> list[tuple[int, int, str, str]]:
+    """(study id, mazeplan's trial number, design, outcome) of every trial, read with Optuna itself."""
     with contextlib.closing(sqlite3.connect(store)) as db:
         assert db.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
-        if not db.execute("SELECT 1 FROM sqlite_master WHERE name = 'trials'").fetchone():
+        tables = {r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if not {"studies", "trials", "version_info", "alembic_version"} <= tables:
             return []  # killed before the store had its tables
-        rows = db.execute("SELECT study, number, design, outcome FROM trials ORDER BY study, number").fetchall()
-    return [(study, number, json.dumps(json.loads(d)), _outcome(o)) for study, number, d, o in rows]
+    with _optuna(store) as storage:
+        trials = [(s._study_id, t) for s in storage.get_all_studies() for t in storage.get_all_trials(s._study_id)]
+    assert all(t.state == optuna.trial.TrialState.COMPLETE for _, t in trials), "only finished trials are stored"
+    return sorted((sid, t.user_attrs["mazeplan_number"], json.dumps(t.params),
+                   _outcome(json.dumps(t.user_attrs["mazeplan_outcome"]))) for sid, t in trials)
+
+
+@contextlib.contextmanager
+def _optuna(store: str) -> Iterator[optuna.storages.RDBStorage]:
+    """Optuna's own storage on the file, read-only."""
+    storage = optuna.storages.RDBStorage(f"sqlite:///file:{Path(store).resolve()}?mode=ro&uri=true",
+                                         skip_table_creation=True)
+    try:
+        yield storage
+    finally:
+        storage.engine.dispose()
+
+
+def _seeds(store: str) -> dict[int, int]:
+    """Seed -> study id."""
+    with _optuna(store) as storage:
+        return {s.user_attrs["seed"]: s._study_id for s in storage.get_all_studies()}
 
 
 def _as_rows(result: StudyResult) -> list[tuple[int, str, str]]:
@@ -135,8 +159,7 @@ def test_processes_writing_one_store_at_once_do_not_corrupt_it(tmp_path: Path) -
         child.start()
     assert [_join(child, 120) for child in children] == [0, 0, 0, 0]
     rows = _rows(store)
-    with contextlib.closing(sqlite3.connect(store)) as db:
-        ids = dict(db.execute("SELECT seed, id FROM studies").fetchall())
+    ids = _seeds(store)
     assert sorted(ids) == [1, 2]
     for seed in (1, 2):
         mine = [(n, d, o) for study, n, d, o in rows if study == ids[seed]]
@@ -183,7 +206,7 @@ def _session(sid: int) -> list[int]:
 def _stored(store: Path) -> int:
     with contextlib.suppress(sqlite3.Error), contextlib.closing(sqlite3.connect(f"{store.as_uri()}?mode=ro",
                                                                                uri=True)) as db:
-        return int(db.execute("SELECT count(*) FROM trials").fetchone()[0])
+        return int(db.execute("SELECT count(*) FROM trials WHERE state = 'COMPLETE'").fetchone()[0])
     return 0
 
 

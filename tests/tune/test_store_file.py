@@ -1,9 +1,11 @@
-"""The study store's file: marker and version, read-only opening, and refusing anything else untouched."""
+"""The study store's file (Optuna's RDB storage on SQLite): marker and version, read-only opening, refusing anything
+else untouched, and converting the store format before."""
 
 from __future__ import annotations
 
 import contextlib
 import hashlib
+import json
 import os
 import sqlite3
 import stat
@@ -13,8 +15,12 @@ from pathlib import Path
 
 import pytest
 
+import optuna
+
 from mazeplan.cli import main
 from mazeplan.tune.store_file import APPLICATION_ID, SCHEMA_VERSION
+
+OLD_STORE = Path(__file__).resolve().parents[1] / "data" / "study" / "store_v1.db"
 
 MAZE = "S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG\n"
 OTHER = "S..b.....\n.#.#.##o.\n.o..b....\n.#.##.#b.\n..o.....G\n"
@@ -66,12 +72,14 @@ def tune(capsys: pytest.CaptureFixture[str], maze: Path, store: Path, budget: in
                "--no-progress")
 
 
-def test_a_new_store_carries_the_marker_and_version(tmp_path, maze, capsys):
+def test_a_new_store_carries_the_marker_and_version_and_is_an_optuna_storage(tmp_path, maze, capsys):
     store = tmp_path / "s.db"
     assert tune(capsys, maze, store)[0] == 0
     with contextlib.closing(sqlite3.connect(store)) as db:
         assert db.execute("PRAGMA application_id").fetchone()[0] == APPLICATION_ID
-        assert db.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION
+        assert db.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION == 2
+    study = optuna.load_study(study_name=None, storage=f"sqlite:///{store}")
+    assert len(study.trials) == 3 and study.user_attrs["maze"] == "lanes" and study.user_attrs["strategy"] == "random"
 
 
 @pytest.mark.parametrize("tables", [["CREATE TABLE trials (id INTEGER, payload TEXT)"],
@@ -83,10 +91,22 @@ def test_another_programs_database_is_refused_untouched(tmp_path, maze, capsys, 
             db.execute(statement)
         db.commit()
     before = digest(store)
-    one_line_error(*tune(capsys, maze, store)[::2], "not a mazeplan study store; it was left untouched")
-    one_line_error(*cli(capsys, "study", "show", store)[::2], "not a mazeplan study store")
+    one_line_error(*tune(capsys, maze, store)[::2], "not a mazeplan study store; it was left untouched (give another "
+                   "--store)")
+    code, _, err = cli(capsys, "study", "show", store)
+    one_line_error(code, err, "not a mazeplan study store; it was left untouched")
+    assert "--store" not in err  # study show has no such option
     assert digest(store) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["lanes.txt", "theirs.db"]
+
+
+def test_a_plain_optuna_storage_is_refused_untouched(tmp_path, maze, capsys):
+    store = tmp_path / "optuna.db"
+    optuna.create_study(storage=f"sqlite:///{store}", study_name="theirs")
+    before = digest(store)
+    one_line_error(*tune(capsys, maze, store)[::2], "an Optuna storage not written by mazeplan")
+    one_line_error(*cli(capsys, "study", "show", store)[::2], "an Optuna storage not written by mazeplan")
+    assert digest(store) == before
 
 
 def test_a_newer_schema_and_another_application_are_refused(tmp_path, maze, capsys):
@@ -99,7 +119,10 @@ def test_a_newer_schema_and_another_application_are_refused(tmp_path, maze, caps
             db.execute("CREATE TABLE studies (x)")
             db.commit()
         before = digest(store)
-        one_line_error(*tune(capsys, maze, store)[::2], message)
+        code, _, err = tune(capsys, maze, store)
+        one_line_error(code, err, message)
+        if name == "newer.db":  # one story: a store of a newer mazeplan, not "not a store"
+            assert "not a mazeplan study store" not in err and "schema 3" in err
         assert digest(store) == before
 
 
@@ -137,24 +160,62 @@ def test_study_show_in_a_read_only_folder(tmp_path, maze, capsys):
     assert sorted(os.listdir(folder)) == names
 
 
-def test_a_store_from_before_the_marker_is_read_and_upgraded(tmp_path, maze, capsys):
-    store = tmp_path / "old.db"
-    with contextlib.closing(sqlite3.connect(store)) as db:  # the schema mazeplan wrote before the marker
-        db.executescript("""
-            CREATE TABLE studies (id INTEGER PRIMARY KEY, key TEXT UNIQUE NOT NULL, maze TEXT NOT NULL,
-                strategy TEXT NOT NULL, seed INTEGER NOT NULL, space TEXT NOT NULL, scenario TEXT NOT NULL,
-                created REAL NOT NULL);
-            CREATE TABLE trials (study INTEGER NOT NULL REFERENCES studies(id), number INTEGER NOT NULL,
-                design TEXT NOT NULL, outcome TEXT NOT NULL, cache_hit INTEGER NOT NULL, strategy TEXT NOT NULL,
-                seed INTEGER NOT NULL, seconds REAL NOT NULL, finished REAL NOT NULL, PRIMARY KEY (study, number));
-            INSERT INTO studies VALUES (1, 'k', 'old maze', 'random', 0, '{}', '{}', 0);""")
-    code, out, _ = cli(capsys, "study", "show", store)
-    assert code == 0 and "old maze (maze hash not stored)" in out
+def _old_rows(path: Path) -> list[tuple[str, int, str, str]]:
+    """(maze, number, design, outcome) of every trial of an old-format store, read with sqlite3."""
+    with contextlib.closing(sqlite3.connect(f"{path.as_uri()}?mode=ro&immutable=1", uri=True)) as db:
+        rows = db.execute("SELECT s.maze, t.number, t.design, t.outcome FROM trials t JOIN studies s ON s.id = t.study "
+                          "ORDER BY s.id, t.number").fetchall()
+    return [(m, n, json.dumps(json.loads(d), sort_keys=True), json.dumps(json.loads(o), sort_keys=True))
+            for m, n, d, o in rows]
+
+
+def test_a_store_of_the_format_before_is_refused_until_migrated(tmp_path, maze, capsys):
+    old = tmp_path / "old.db"
+    old.write_bytes(OLD_STORE.read_bytes())
+    before = digest(old)
+    for argv in (["study", "show", old], ["tune", maze, "--strategy", "random", "--budget", 3, "--store", old]):
+        one_line_error(*cli(capsys, *argv)[::2], f"convert it once: mazeplan study migrate {old} NEW.db")
+    assert digest(old) == before and sorted(p.name for p in tmp_path.iterdir()) == ["lanes.txt", "old.db"]
+
+
+def test_migrate_converts_every_trial_and_leaves_the_old_store_as_it_was(tmp_path, maze, capsys):
+    old, new = tmp_path / "old.db", tmp_path / "new.db"
+    old.write_bytes(OLD_STORE.read_bytes())
+    before, mtime = digest(old), old.stat().st_mtime_ns
+    code, out, err = cli(capsys, "study", "migrate", old, new)
+    assert code == 0 and "3 studies, 16 trials" in out, err
+    assert digest(old) == before and old.stat().st_mtime_ns == mtime
+    storage = optuna.storages.RDBStorage(f"sqlite:///{new}")
+    rows = sorted((s.user_attrs["maze"], t.user_attrs["mazeplan_number"], json.dumps(t.params, sort_keys=True),
+                   json.dumps(t.user_attrs["mazeplan_outcome"], sort_keys=True))
+                  for s in storage.get_all_studies() for t in storage.get_all_trials(s._study_id))
+    storage.engine.dispose()
+    assert rows == sorted(_old_rows(old))
+    one_line_error(*cli(capsys, "study", "migrate", old, new)[::2], "exists; give a new file")
+    one_line_error(*cli(capsys, "study", "migrate", new, tmp_path / "again.db")[::2], "nothing to convert")
+    # the converted study of lanes (random, seed 0, batch 4) resumes: its 6 trials are not evaluated again
+    code, out, err = cli(capsys, "tune", maze, "--strategy", "random", "--budget", 8, "--batch", 4, "--store", new,
+                         "--workers", 1, "--no-progress", "--json")
+    report = json.loads(out)
+    assert code == 0 and report["resumed_trials"] == 6 and report["study_trials"] == 8, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["lanes.txt", "new.db", "old.db"]
+
+
+def test_reading_never_writes(tmp_path, maze, capsys):
+    store = tmp_path / "s.db"
     assert tune(capsys, maze, store)[0] == 0
-    code, out, _ = cli(capsys, "study", "show", store)
-    assert code == 0 and "old maze (maze hash not stored)" in out and "lanes (maze " in out
-    with contextlib.closing(sqlite3.connect(store)) as db:
-        assert db.execute("PRAGMA application_id").fetchone()[0] == APPLICATION_ID
+    before, mtime, names = digest(store), store.stat().st_mtime_ns, sorted(os.listdir(tmp_path))
+    assert cli(capsys, "study", "show", store)[0] == 0
+    assert cli(capsys, "study", "show", f"sqlite:///{store}", "--json")[0] == 0
+    assert cli(capsys, "study", "plot", store, "-o", tmp_path / "figs")[0] == 0
+    assert digest(store) == before and store.stat().st_mtime_ns == mtime
+    assert sorted(os.listdir(tmp_path)) == sorted([*names, "figs"])
+
+
+def test_study_show_of_a_maze_names_no_option_it_lacks(tmp_path, maze, capsys):
+    code, _, err = cli(capsys, "study", "show", maze)
+    one_line_error(code, err, "not a mazeplan study store (not an SQLite file")
+    assert "--store" not in err and "--storage" not in err
 
 
 def test_study_show_tells_apart_mazes_that_share_a_name(tmp_path, capsys):
