@@ -163,7 +163,7 @@ def test_the_dashboard_shows_the_trials_and_the_best_value_in_chromium(tmp_path,
                 if time.monotonic() > deadline:
                     raise
                 time.sleep(0.5)
-        wanted = (shown["study"], f"Best Trial (number=", f"{best}", f"of {shown['trials']}")
+        wanted = (shown["study"], "Best Trial (number=", f"{best}", f"of {shown['trials']}")
 
         def loaded(d: webdriver.Chrome) -> bool:  # the page fills in as its requests answer
             return all(w in d.find_element("tag name", "body").text for w in wanted)

@@ -13,9 +13,8 @@ import subprocess
 from collections.abc import Iterator
 from pathlib import Path
 
-import pytest
-
 import optuna
+import pytest
 
 from mazeplan.cli import main
 from mazeplan.tune.store_file import APPLICATION_ID, SCHEMA_VERSION

@@ -133,8 +133,8 @@ def study_dashboard(args: argparse.Namespace) -> int:
 
 def study_migrate(args: argparse.Namespace) -> int:
     """Convert an old-format store into a new study storage."""
-    from mazeplan.tune.store_migrate import migrate
     from mazeplan.tune.storage import storage_path
+    from mazeplan.tune.store_migrate import migrate
 
     done = migrate(storage_path(args.old), storage_path(args.new))
     print(f"wrote {args.new}: {done.studies} studies, {done.trials} trials from {args.old} (left as it was)")

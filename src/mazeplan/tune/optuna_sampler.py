@@ -34,7 +34,6 @@ from mazeplan.tune.strategies.ordinal import OrdinalSearch
 from mazeplan.tune.strategies.simple import RandomSearch
 
 
-
 def design_objective(scenario: Scenario, space: DesignSpace | None = None) -> Callable[[optuna.Trial], float]:
     """An Optuna objective (minimise) that plans a design point and judges it in ``scenario``'s true world.
 

@@ -281,8 +281,9 @@ class StudyStorage:
     @staticmethod
     def _stored(t: Any) -> StoredTrial:
         attrs = t.user_attrs
-        return StoredTrial(int(attrs.get(NUMBER_ATTR, t.number)), {k: float(v) for k, v in t.params.items()}, Outcome.from_dict(attrs[OUTCOME_ATTR]),
-                           bool(attrs.get("cache_hit", False)), float(attrs.get("seconds", 0.0)))
+        return StoredTrial(int(attrs.get(NUMBER_ATTR, t.number)), {k: float(v) for k, v in t.params.items()},
+                           Outcome.from_dict(attrs[OUTCOME_ATTR]), bool(attrs.get("cache_hit", False)),
+                           float(attrs.get("seconds", 0.0)))
 
     def add_trial(self, study_id: int, number: int, design: dict[str, float], outcome: Outcome, cache_hit: bool,
                   seconds: float) -> StoredTrial | None:
@@ -316,4 +317,5 @@ class StudyStorage:
         return seen
 
 
-__all__ = ["KEY_ATTR", "NUMBER_ATTR", "OUTCOME_ATTR", "StoredTrial", "StudyInfo", "StudyStorage", "distribution", "storage_path"]
+__all__ = ["KEY_ATTR", "NUMBER_ATTR", "OUTCOME_ATTR", "StoredTrial", "StudyInfo", "StudyStorage", "distribution",
+           "storage_path"]

@@ -201,7 +201,7 @@ def _classify(db: sqlite3.Connection) -> str:
     if columns == _LEGACY:
         return "old"
     shown = ", ".join(tables[:5]) + (f" and {len(tables) - 5} more" if len(tables) > 5 else "")
-    what = "an Optuna storage not written by mazeplan" if OPTUNA_TABLES <= set(tables) else \
+    what = "an Optuna storage not written by mazeplan" if set(tables) >= OPTUNA_TABLES else \
         "an SQLite database of another program"
     return f"foreign: {what} (tables {shown})"
 
