@@ -162,8 +162,15 @@ class StudyStorage:
         url = f"sqlite:///{read_only_uri(p)}&uri=true" if self.read_only else f"sqlite:///{p}"
         try:
             with _quiet():
-                return RDBStorage(url, engine_kwargs={"connect_args": {"timeout": 30.0}},
-                                  skip_table_creation=self.read_only)
+                storage = RDBStorage(url, engine_kwargs={"connect_args": {"timeout": 30.0}},
+                                     skip_table_creation=self.read_only)
+            if not self.read_only:  # WAL's own safe setting: a commit survives a kill, fsync at checkpoints only
+                import sqlalchemy
+
+                sqlalchemy.event.listen(storage.engine, "connect",
+                                        lambda db, _: db.execute("PRAGMA synchronous=NORMAL"))
+                storage.engine.dispose()  # connections made from now on have it
+            return storage
         except RuntimeError as err:  # Optuna's schema check: the tables are of another Optuna version
             raise StoreError(f"{self.path}: {err}") from None
         except Exception as err:
@@ -306,14 +313,18 @@ class StudyStorage:
 
     def _sync(self, study_id: int) -> dict[int, StoredTrial]:
         """The study's stored trials by mazeplan's number, read incrementally (Optuna numbers its trials
-        in the order they were added: only those added since the last call are read)."""
+        0, 1, ... in the order they were added: only those added since the last call are read)."""
         seen = self._seen.setdefault(study_id, {})
-        known = self._counted.get(study_id, 0)
-        for n in range(known, self._storage.get_n_trials(study_id)):
-            t = self._stored(self._storage.get_trial(self._storage.get_trial_id_from_study_id_trial_number(study_id,
-                                                                                                            n)))
+        n = self._counted.get(study_id, 0)
+        while True:
+            try:
+                tid = self._storage.get_trial_id_from_study_id_trial_number(study_id, n)
+            except KeyError:
+                break
+            t = self._stored(self._storage.get_trial(tid))
             seen.setdefault(t.number, t)
-            self._counted[study_id] = n + 1
+            n += 1
+        self._counted[study_id] = n
         return seen
 
 
