@@ -229,3 +229,14 @@ def test_study_show_tells_apart_mazes_that_share_a_name(tmp_path, capsys):
     heads = [line for line in out.splitlines() if line.startswith("m (maze ")]
     assert code == 0 and len(heads) == 2 and heads[0] != heads[1]
     assert out.count("scenario: true world 4-connected, slip oil=0.3") == 2
+
+
+def test_a_study_whose_maze_is_another_is_refused_untouched(tmp_path, maze, capsys):
+    store = tmp_path / "s.db"
+    assert tune(capsys, maze, store)[0] == 0
+    storage = optuna.storages.RDBStorage(f"sqlite:///{store}")
+    storage.set_study_user_attr(storage.get_all_studies()[0]._study_id, "maze_hash", "0123456789ab")  # edited
+    storage.engine.dispose()
+    before = digest(store)
+    one_line_error(*tune(capsys, maze, store, budget=6)[::2], "holds another maze hash ('0123456789ab')")
+    assert digest(store) == before

@@ -251,6 +251,10 @@ class StudyStorage:
                 with _quiet():
                     study_id = self._storage.create_new_study([optuna.study.StudyDirection.MINIMIZE], info.name)
             have = self._storage.get_study_user_attrs(study_id)
+            for key in ("maze_hash", "space", "strategy", "seed"):  # the key says they match: unless edited
+                if have.get(key) not in (None, "") and info.maze_hash and have[key] != getattr(info, key):
+                    raise StoreError(f"{self.path}: the study {info.name!r} holds another {key.replace('_', ' ')} "
+                                     f"({have[key]!r}); it was left untouched")
             for key, value in self._attrs(info).items():
                 if have.get(key) != value and (value not in (None, "") or key not in have):
                     self._storage.set_study_user_attr(study_id, key, value)

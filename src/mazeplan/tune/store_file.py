@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
+import os
 import sqlite3
 import time
 from pathlib import Path
@@ -207,7 +208,7 @@ def _classify(db: sqlite3.Connection) -> str:
 
 
 def _set_up(db: sqlite3.Connection, path: str, tail: str, patience: float = 30.0) -> str:
-    """WAL mode, the marker on a new file, in one transaction: a check that the file can be written.
+    """WAL mode, the marker on a new file, in one transaction; a check that the file and its folder can be written.
     Its kind as :func:`_classify` found it under the lock. Switching a new file to WAL does not wait
     for a busy lock: retried here."""
     deadline = time.monotonic() + patience
@@ -226,8 +227,13 @@ def _set_up(db: sqlite3.Connection, path: str, tail: str, patience: float = 30.0
             if kind == "old":
                 raise StoreError(f"{path}: a study store of the format mazeplan wrote before it used Optuna's "
                                  f"storage; it was left untouched (convert it once: {MIGRATE} {path} NEW.db)")
-            db.execute(f"PRAGMA application_id = {APPLICATION_ID}")
-            db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+            if kind == "empty":
+                db.execute(f"PRAGMA application_id = {APPLICATION_ID}")
+                db.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+            else:  # a store that has the marker is not written here, so that a refusal later leaves it as it was
+                for target in (Path(path), Path(path).resolve().parent):
+                    if not os.access(target, os.W_OK):
+                        raise sqlite3.OperationalError(f"attempt to write a readonly database ({target})")
         except BaseException:
             with contextlib.suppress(sqlite3.Error):
                 db.execute("ROLLBACK")
