@@ -4,13 +4,17 @@ Importing numba and loading compiled kernels from its cache costs more than a sm
 whole run on the twins (tenths of a second), so a small problem takes the twin; the choice depends on
 the problem's size alone (never on what this process loaded before), so the same problem gives the
 same bits in every process, worker and resumed run; ``MAZEPLAN_KERNELS`` overrides. Each twin has the compiled module's
-functions with the same arguments and results, and the same tests run both.
+functions with the same arguments and results, and the same tests run both. Work that solves many small
+problems (a study of hundreds of solves) pays the import once and gains from the compiled kernels:
+inside :func:`compiled_kernels` the automatic choice is the compiled one at every size.
 """
 
 from __future__ import annotations
 
 import importlib
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from types import ModuleType
 
 from mazeplan.errors import MazeplanError
@@ -24,6 +28,30 @@ NUMPY_MAX = 5_000
 #: Values of ``MAZEPLAN_KERNELS``: ``auto`` (:func:`choose`'s rule), ``compiled`` or ``numpy`` (always).
 CHOICES = ("auto", "compiled", "numpy")
 
+#: Set inside :func:`compiled_kernels`: the automatic choice is the compiled module at every size.
+_many_solves = 0
+
+
+@contextmanager
+def compiled_kernels() -> Iterator[None]:
+    """Within this block the automatic choice (``MAZEPLAN_KERNELS`` unset or ``auto``) takes the compiled
+    kernels whatever the problem's size: for work of many small solves, where one import of numba is
+    small beside them (an explicit ``MAZEPLAN_KERNELS=numpy`` still wins). What runs inside depends only
+    on the code that asks for it, never on what ran before.
+
+    Example:
+        >>> with compiled_kernels():
+        ...     inside = choose("mazeplan.bfs", 10).__name__
+        >>> inside == ("mazeplan.bfs_np" if os.environ.get("MAZEPLAN_KERNELS") == "numpy" else "mazeplan.bfs")
+        True
+    """
+    global _many_solves
+    _many_solves += 1
+    try:
+        yield
+    finally:
+        _many_solves -= 1
+
 
 def choose(module: str, size: int) -> ModuleType:
     """The compiled module ``module`` (a full name) or its twin ``module + "_np"`` for a problem of
@@ -36,7 +64,7 @@ def choose(module: str, size: int) -> ModuleType:
     chosen = os.environ.get("MAZEPLAN_KERNELS", "auto")
     if chosen not in CHOICES:
         raise MazeplanError(f"MAZEPLAN_KERNELS must be one of {', '.join(CHOICES)}, got {chosen!r}")
-    small = size <= NUMPY_MAX
+    small = size <= NUMPY_MAX and not _many_solves
     if chosen == "numpy" or (chosen == "auto" and small):
         return importlib.import_module(module + "_np")
     return importlib.import_module(module)

@@ -18,6 +18,8 @@ class PaperConfig:
         high_gamma: The far-sighted discount.
         study_mazes: Number of mazes of the gamma study (the paper uses 8 of one size).
         study_shape: (rows, cols) of those mazes.
+        study_seeds: Tuner seeds of the gamma study (``seed``, ``seed + 1``, ...): each picks its own pool and
+            R0..R11; the verdicts are over all of them.
         top_policies: Reward policies shown per maze (the paper's R0..R11).
         tuner_seeds: Seeds per strategy in the speedup study.
         tuner_budget: Evaluations the tuner spends per maze of the gamma study.
@@ -37,6 +39,7 @@ class PaperConfig:
     high_gamma: float = 0.995
     study_mazes: int = 8
     study_shape: tuple[int, int] = (48, 48)
+    study_seeds: int = 5
     top_policies: int = 12
     tuner_seeds: int = 20
     tuner_budget: int = 120
@@ -50,5 +53,5 @@ class PaperConfig:
     def quick(cls, seed: int = 0) -> PaperConfig:
         """Small mazes and budgets: minutes on 2 cores."""
         return cls(seed=seed, simple_shape=(11, 21), complex_shape=(20, 20), gammas=(0.5, 0.9, 0.95, 0.99, 0.999),
-                   tuner_seeds=5, tuner_budget=40,
+                   tuner_seeds=5, tuner_budget=40, study_seeds=3,
                    rerun_tuner_benchmark=False, seeds=5, judge_seeds=20, repeats=5, quick_mode=True)

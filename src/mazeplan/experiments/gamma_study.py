@@ -18,6 +18,7 @@ the seeds.
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Sequence
 from typing import Any
 
@@ -28,7 +29,9 @@ from mazeplan.errors import MazeplanError
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.numbers import Spread, fmt
 from mazeplan.experiments.report import Section, Table
+from mazeplan.kernel_choice import compiled_kernels
 from mazeplan.plot.radar import plot_radar, radar_data
+from mazeplan.tune.engines import Engine, LocalEngine
 from mazeplan.tune.outcome import FAILURE_LEVEL, Outcome, sort_key
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob, Point, default_space
@@ -110,37 +113,63 @@ def at_gamma(space: DesignSpace, gamma: float) -> DesignSpace:
     return DesignSpace([Knob("gamma", (gamma,)) if k.name == "gamma" else k for k in space.knobs])
 
 
-def _pool(scenarios: Sequence[Scenario], space: DesignSpace, gammas: Sequence[float], budget: int,
-          seed: int) -> tuple[list[Point], list[float]]:
-    """The pool, drawn equally from both arms: the ordinal tuner searches each maze at each discount alone
-    (``budget`` evaluations per maze and discount) and adds the best ``PER_MAZE`` distinct reward policies (by
-    reference reward) of each search. Returns the pool and, per policy, the discount it was first tuned at."""
-    pool: dict[str, tuple[Point, float]] = {}
-    for gamma in gammas:
-        arm = at_gamma(space, gamma)
-        for sc in scenarios:
-            goal = goal_reward(sc)
-            trials = sorted(create_study(sc, arm, make_strategy("ordinal"), seed=seed).run(budget=budget).trials,
-                            key=lambda t: -reference_reward(t.outcome, goal))
-            mine: dict[str, Point] = {}
-            for t in trials:
-                mine.setdefault(_reward_key(t.point), {k: v for k, v in t.point.items() if k != "gamma"})
-                if len(mine) == PER_MAZE:
-                    break
-            for k, p in mine.items():
-                pool.setdefault(k, (p, gamma))
-    return [p for p, _ in pool.values()], [g for _, g in pool.values()]
+def _search(job: tuple[Scenario, DesignSpace, float, int, int]) -> list[Point]:
+    """One search of the pool: the ordinal tuner on one maze at one discount (``budget`` evaluations, one tuner
+    seed); its best ``PER_MAZE`` distinct reward policies (by reference reward), best first."""
+    sc, space, gamma, budget, seed = job
+    goal = goal_reward(sc)
+    with compiled_kernels():  # hundreds of small solves: the compiled kernels pay their import many times over
+        trials = sorted(create_study(sc, at_gamma(space, gamma), make_strategy("ordinal"), seed=seed)
+                        .run(budget=budget).trials, key=lambda t: -reference_reward(t.outcome, goal))
+    mine: dict[str, Point] = {}
+    for t in trials:
+        mine.setdefault(_reward_key(t.point), {k: v for k, v in t.point.items() if k != "gamma"})
+        if len(mine) == PER_MAZE:
+            break
+    return list(mine.values())
 
 
-def judge_pool(scenarios: Sequence[Scenario], space: DesignSpace, pool: Sequence[Point],
-               gammas: Sequence[float]) -> list[list[list[Outcome]]]:
-    """Outcomes [maze][gamma][policy] of every pool policy at every discount (one batch per maze)."""
+def _judge(job: tuple[Scenario, DesignSpace, list[Point], tuple[float, ...]]) -> list[list[Outcome]]:
+    """Outcomes [gamma][policy] of every pool policy on one maze at every discount (one batched solve)."""
+    sc, space, pool, gammas = job
+    with compiled_kernels():
+        flat = sc.evaluate_many([space.to_design({**p, "gamma": g}) for g in gammas for p in pool])
+    return [flat[i * len(pool):(i + 1) * len(pool)] for i in range(len(gammas))]
+
+
+def pools(scenarios: Sequence[Scenario], space: DesignSpace, gammas: Sequence[float], budget: int,
+          seeds: Sequence[int], engine: Engine) -> list[tuple[list[Point], list[float]]]:
+    """Per tuner seed, the pool, drawn equally from both arms: the ordinal tuner searches each maze at each
+    discount alone (``budget`` evaluations per maze and discount) and adds the best ``PER_MAZE`` distinct reward
+    policies (by reference reward) of each search. Returns, per seed, the pool and, per policy, the discount it
+    was first tuned at. Every search is one item of ``engine`` (the results do not depend on it)."""
+    jobs = [(sc, space, g, budget, seed) for seed in seeds for g in gammas for sc in scenarios]
+    found = iter(engine.map(_search, jobs))
     out = []
-    for sc in scenarios:
-        designs = [space.to_design({**p, "gamma": g}) for g in gammas for p in pool]
-        flat = sc.evaluate_many(designs)
-        out.append([flat[i * len(pool):(i + 1) * len(pool)] for i in range(len(gammas))])
+    for _ in seeds:
+        pool: dict[str, tuple[Point, float]] = {}
+        for gamma in gammas:
+            for _sc in scenarios:
+                for p in next(found):
+                    pool.setdefault(_reward_key(p), (p, gamma))
+        out.append(([p for p, _ in pool.values()], [g for _, g in pool.values()]))
     return out
+
+
+def judge_pools(scenarios: Sequence[Scenario], space: DesignSpace, pools: Sequence[Sequence[Point]],
+                gammas: Sequence[float], engine: Engine) -> list[list[list[list[Outcome]]]]:
+    """Outcomes [pool][maze][gamma][policy] of every policy of each pool at every discount (one item of
+    ``engine`` per pool and maze)."""
+    jobs = [(sc, space, list(pool), tuple(gammas)) for pool in pools for sc in scenarios]
+    flat = engine.map(_judge, jobs)
+    n = len(scenarios)
+    return [flat[k * n:(k + 1) * n] for k in range(len(pools))]
+
+
+def study_engine(jobs: int) -> LocalEngine:
+    """The engine of the study's searches: a process per core this process may use (inline on one core)."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return LocalEngine(workers=max(1, min(cores, jobs)))
 
 
 def percent_of_best(rewards: dict[str, list[float]], failed: dict[str, list[bool]]) -> dict[str, list[float]]:
@@ -203,12 +232,13 @@ def gamma_study(config: PaperConfig) -> Section:
     mazes = study_mazes(config)
     names, scenarios = [n for n, _ in mazes], [s for _, s in mazes]
     goals = [goal_reward(sc) for sc in scenarios]
-    seeds = [config.seed + k for k in range(3 if config.quick_mode else 5)]
+    seeds = [config.seed + k for k in range(config.study_seeds)]
     per_seed = []
     tuned_at = []
-    for seed in seeds:
-        pool, origin = _pool(scenarios, space, gammas, config.tuner_budget, seed)
-        judged = judge_pool(scenarios, space, pool, gammas)
+    with study_engine(len(seeds) * len(gammas) * len(scenarios)) as engine:
+        found = pools(scenarios, space, gammas, config.tuner_budget, seeds, engine)
+        all_judged = judge_pools(scenarios, space, [pool for pool, _ in found], gammas, engine)
+    for (pool, origin), judged in zip(found, all_judged):
         top = top_over_suite([[[reference_reward(o, g) for o in cell] for cell in maze]
                               for maze, g in zip(judged, goals)], config.top_policies)
         per_seed.append(([pool[i] for i in top], [[[cell[i] for i in top] for cell in maze] for maze in judged]))
