@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import shlex
+import sys
 from pathlib import Path
 
 from mazeplan.cli.parser import defer
@@ -38,7 +40,15 @@ def paper(args: argparse.Namespace) -> int:
 
     out = check_report_folder(Path(args.out), args.force)
     config = PaperConfig.quick(args.seed) if args.quick else PaperConfig(seed=args.seed)
-    sections, files = run_paper(config, out, args.only, progress=not args.no_progress)
+    command = shlex.join(["mazeplan", "paper", *(["--quick"] if args.quick else []), "--seed", str(args.seed),
+                          *(["--only", *args.only] if args.only else []), "--out", str(args.out)])
+    try:
+        sections, files = run_paper(config, out, args.only, progress=not args.no_progress, command=command)
+    except KeyboardInterrupt:
+        if (out / "report.html").is_file():
+            print(f"mazeplan: the experiments that finished are in {out / 'report.html'} (a partial report)",
+                  file=sys.stderr)
+        raise
     failed = [s.key for s in sections if s.error]
     for s in sections:
         print(f"{'FAILED' if s.error else 'ok':6s} {s.key:16s} {s.data.get('seconds', 0):7.1f} s"
@@ -49,8 +59,9 @@ def paper(args: argparse.Namespace) -> int:
 
 def check_report_folder(out: Path, force: bool) -> Path:
     """``out`` if the report can be written there, checked before the work (minutes of it): a folder that
-    is missing (it is made now), empty or holds an earlier report (``data/meta.json``); another folder with
-    files only with ``force``; never a file."""
+    is missing, empty or holds an earlier report (``data/meta.json``); another folder with files only with
+    ``force``; never a file. The report is staged beside it, so its parent (made now if missing) must be
+    writable too."""
     import tempfile
 
     from mazeplan.errors import MazeplanError
@@ -62,9 +73,10 @@ def check_report_folder(out: Path, force: bool) -> Path:
         raise MazeplanError(f"--out {out}: the folder holds files and no earlier report; kept (give another "
                             "folder, or --force to write the report into it)")
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=out):
-            pass
+        out.parent.mkdir(parents=True, exist_ok=True)
+        for folder in (out.parent, out) if out.is_dir() else (out.parent,):
+            with tempfile.TemporaryFile(dir=folder):
+                pass
     except OSError as err:
         raise MazeplanError(f"--out {out}: cannot write the report there ({err.strerror or err})") from None
     return out

@@ -5,6 +5,7 @@ from __future__ import annotations
 import base64
 import html
 import json
+import shutil
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -34,17 +35,31 @@ class Section:
 
     ``recorded`` says where the section's numbers come from when they are not measured by this
     run (e.g. a recorded full benchmark and the commit that recorded it); the report shows it
-    under the section's title and in the banner.
+    under the section's title and in the banner. A figure given as ``None`` is already drawn: kept
+    from the earlier report in the folder (:func:`kept_section`), like the rest of such a section.
     """
 
     key: str
     title: str
     text: str = ""
-    figures: list[tuple[str, Figure, str]] = field(default_factory=list)  # (file stem, figure, caption)
+    figures: list[tuple[str, Figure | None, str]] = field(default_factory=list)  # (file stem, figure, caption)
     tables: list[Table] = field(default_factory=list)
     data: dict[str, Any] = field(default_factory=dict)
     error: str | None = None
     recorded: str | None = None
+    kept: str | None = None
+
+
+#: Keys of a section's JSON that are not its ``data``.
+_OWN = ("title", "error", "recorded", "kept", "text", "tables", "figures", "meta")
+
+
+def kept_section(key: str, stored: dict[str, Any], why: str) -> Section:
+    """A section of an earlier report, from its JSON (:func:`write_report` stores text, tables and figure
+    captions), kept as it was; ``why`` says so under its title."""
+    return Section(key, stored["title"], stored["text"], [(stem, None, cap) for stem, cap in stored.get("figures", [])],
+                   [Table(**t) for t in stored["tables"]], {k: v for k, v in stored.items() if k not in _OWN},
+                   stored.get("error"), stored.get("recorded"), why)
 
 
 def _cell(x: Any) -> str:
@@ -155,6 +170,9 @@ def _figure_html(png: Path, caption: str) -> str:
 def _section(s: Section, out: Path, md: list[str], body: list[str]) -> None:
     md.append(f"\n## {s.title}\n\n")
     body.append(f"<section id='{s.key}'><h2>{html.escape(s.title)}</h2>")
+    if s.kept:
+        md.append(f"> **Kept from the earlier report in this folder:** {s.kept}\n\n")
+        body.append(f"<p class='recorded'><b>Kept from the earlier report in this folder:</b> {html.escape(s.kept)}</p>")
     if s.recorded:
         md.append(f"> **Not measured by this run:** {s.recorded}\n\n")
         body.append(f"<p class='recorded'><b>Not measured by this run:</b> {html.escape(s.recorded)}</p>")
@@ -171,23 +189,34 @@ def _section(s: Section, out: Path, md: list[str], body: list[str]) -> None:
         md.append(f"\n![{caption}](figures/{stem}.png)\n\n*{caption}*\n")
         body.append(_figure_html(png, caption))
     body.append("</section>")
-    write_atomic(out / "data" / f"{s.key}.json", json.dumps(
-        jsonable({"title": s.title, "error": s.error, "recorded": s.recorded, **s.data}), indent=1, default=str))
+    write_atomic(out / "data" / f"{s.key}.json", json.dumps(jsonable(
+        {"title": s.title, "error": s.error, "recorded": s.recorded, "kept": s.kept, "text": s.text,
+         "tables": [{"columns": t.columns, "rows": [[_cell(x) for x in row] for row in t.rows],
+                     "caption": t.caption} for t in s.tables],
+         "figures": [[stem, cap] for stem, _, cap in s.figures], **s.data}), indent=1, default=str))
 
 
 def write_report(sections: list[Section], out: Path, title: str, meta: dict[str, Any],
-                 banner: str | None = None, started: float | None = None) -> dict[str, Path]:
+                 banner: str | None = None, started: float | None = None,
+                 earlier: Path | None = None) -> dict[str, Path]:
     """Write every figure (PNG and SVG), each section's JSON, ``report.md`` and a self-contained
     ``report.html`` (figures embedded, each opening full size on click) under ``out``; returns the
     main files. ``banner`` (e.g. that this is a quick run) goes at the top of both. With ``started``
     (a ``time.perf_counter()`` reading), ``meta["seconds"]`` is the time from it to the last figure written.
-    ``data/figures.json`` gives each figure's smallest text as displayed (:func:`text_size`)."""
+    ``data/figures.json`` gives each figure's smallest text as displayed (:func:`text_size`). A figure that
+    is ``None`` (a kept section's) is copied, with its sizes, from the report in ``earlier``."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "figures").mkdir(exist_ok=True)
     (out / "data").mkdir(exist_ok=True)
     sizes = {}
+    old_sizes = json.loads((earlier / "data" / "figures.json").read_text()) if earlier else {}
     for s in sections:
         for stem, fig, _ in s.figures:
+            if fig is None:
+                for ext in ("png", "svg"):
+                    shutil.copy2(earlier / "figures" / f"{stem}.{ext}", out / "figures" / f"{stem}.{ext}")  # type: ignore[operator]
+                sizes[stem] = old_sizes[stem]
+                continue
             sizes[stem] = text_size(fig, save_figure(fig, out / "figures" / f"{stem}.png"))
             save_figure(fig, out / "figures" / f"{stem}.svg")
     if started is not None:
@@ -211,6 +240,7 @@ def write_report(sections: list[Section], out: Path, title: str, meta: dict[str,
     page = (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
             f"<style>{STYLE}</style></head><body>{''.join(body)}{lightbox}<script>{SCRIPT}</script></body></html>")
     write_atomic(out / "report.html", page)
-    write_atomic(out / "data" / "meta.json", json.dumps(jsonable(meta), indent=1, default=str))
+    write_atomic(out / "data" / "meta.json", json.dumps(jsonable({**meta, "sections": [s.key for s in sections]}),
+                                                        indent=1, default=str))
     write_atomic(out / "data" / "figures.json", json.dumps(sizes, indent=1))
     return {"html": out / "report.html", "markdown": out / "report.md"}
