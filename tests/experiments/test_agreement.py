@@ -36,15 +36,19 @@ def _row(rows: dict[str, list], words: str) -> list:
     return next(r for k, r in rows.items() if words in k)
 
 
-def test_more_quickly_is_judged_by_the_random_start_sign_test():
-    # 12 cases low fewer, 6 high fewer, 2 tied: not significant (p 0.24), whatever the medians say
+def test_more_quickly_is_judged_on_the_work_by_the_random_start_sign_test():
+    # 'more quickly' is time: judged on the evaluation sweeps (low fewer in all 20: p = 2 / 2^20), with the
+    # improvement steps (12 low fewer, 6 high fewer, 2 tied: p 0.24, not significant) shown beside
     table = [(2, 3, 10, 20)] * 12 + [(3, 2, 10, 20)] * 6 + [(2, 2, 10, 20)] * 2
     row = _row(_rows(_policies(table)), "more quickly")
-    assert row[-1] == "not supported: no significant difference (sign test p = 0.24)"
-    assert "low fewer in 12, high fewer in 6, tied 2 of 20" in row[3]
-    assert "sweeps: median 10 (low) against 20 (high); low fewer in 20" in row[3]  # sweeps shown beside
-    row = _row(_rows(_policies([(5, 2, 10, 20)] * 16 + [(2, 5, 10, 20)] * 4)), "more quickly")
-    assert row[-1] == "agrees (sign test p = 0.012)"
+    assert row[-1] == f"disagrees: the other arm needs fewer (sign test p = {2 / 2 ** 20:.2g})"
+    assert "'more quickly' is time, so the work to converge" in row[1]
+    assert "low fewer in 12, high fewer in 6, tied 2 of 20 (sign test p = 0.24)" in row[3]
+    assert "sweeps: median 10 (low) against 20 (high); low fewer in 20" in row[3]
+    flipped = [(2, 3, 20, 10)] * 20  # high needs fewer sweeps in every case: agrees, whatever the steps say
+    assert _row(_rows(_policies(flipped)), "more quickly")[-1].startswith("agrees (sign test")
+    row = _row(_rows(_policies([(5, 2, 20, 10)] * 16 + [(2, 5, 10, 20)] * 4)), "more quickly")
+    assert row[-1] == "agrees (sign test p = 0.012)"  # high fewer sweeps in 16, low in 4
 
 
 def test_best_path_claim_uses_the_numbers():
@@ -83,7 +87,7 @@ def _gamma(low: list[float], high: list[float], n: int = 8) -> Section:
 def test_one_direction_only_disagrees():
     rows = _rows(_gamma([100.0, 90.0, 80.0], [110.0, 95.0, 85.0]))
     row = _row(rows, "better at low gamma on some mazes")
-    assert row[3] == "low 0, high 8, tied 0 of 8" and row[-1] == "disagrees: only one direction seen"
+    assert row[3] == "low 0, high 8, tied or split 0 of 8" and row[-1] == "disagrees: only one direction seen"
 
 
 def test_varied_significantly_is_a_stated_spread():
@@ -122,3 +126,30 @@ def test_scaling_is_judged_by_the_work_exponent():
     row = _row(_rows(_convergence([10, 20, 40], [1e-3, 1.1e-3, 1.2e-3])), "quadratically")
     assert row[3].startswith("k = 1.50 (sweeps 10, 20, 40; by wall time k = 0.50)") and row[-1] == "ours is lower"
     assert _row(_rows(_convergence([10, 40, 160], [1e-3, 1e-3, 1e-3])), "quadratically")[-1] == "agrees"
+
+
+def _seeded(per_seed: list[tuple[list[float], list[float]]], n: int = 8) -> Section:
+    """Every maze the same in a seed: (low, high) rewards of 3 policies per seed."""
+    data = {"per_seed": {f"seed {k}": {f"m{i}": {"policies": [{}, {}, {}],
+                                                 "reward": {"gamma 0.95": lo, "gamma 0.995": hi}}
+                                      for i in range(n)} for k, (lo, hi) in enumerate(per_seed)}}
+    return Section("gamma_study", "g", data=data)
+
+
+def test_figure_9_is_judged_over_all_seeds_by_majority():
+    low_wins, high_wins = ([110.0, 95.0, 85.0], [100.0, 90.0, 80.0]), ([100.0, 90.0, 80.0], [110.0, 95.0, 85.0])
+    # two of three seeds put every maze low: low counts, high does not (one seed alone does not flip a maze)
+    row = _row(_rows(_seeded([low_wins, high_wins, low_wins])), "better at low gamma on some mazes")
+    assert row[3].startswith("low 8, high 0, tied or split 0 of 8 (per seed: low 0-8, high 0-8)")
+    assert row[-1] == "disagrees: only one direction seen"
+    # a 1-1 split is no majority: the maze counts for neither arm
+    split = _row(_rows(_seeded([low_wins, high_wins])), "better at low gamma on some mazes")
+    assert split[3].startswith("low 0, high 0, tied or split 8 of 8")
+
+
+def test_rows_that_hold_by_construction_are_marked_and_left_out_of_the_totals():
+    s = agreement([_seeded([([110.0, 95.0, 85.0], [100.0, 90.0, 80.0])])])
+    row = next(r for r in s.data["rows"] if "eight large mazes" in r[0])
+    assert row[-1].startswith("by construction (set by the configuration; the rule would say: ")
+    assert s.data["by construction"] == 1 and "by construction" not in s.data["verdicts"]
+    assert "1 by construction, left out" in s.text

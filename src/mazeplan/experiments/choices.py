@@ -98,7 +98,15 @@ def choices(config: PaperConfig) -> Section:
          "goal-directed (a shortest-path tree to the goal) for the figures; the convergence verdict (high against "
          "low penalty) is from a random start, as the paper's, with the goal-directed start beside it"],
         ["Algorithm 1's loop", "printed as 'while Delta < theta'", "sweep until Delta < theta (as printed the loop "
-         "would never run); sweeps alternate forward and backward over the states"],
+         "would never run)"],
+        ["Algorithm 1's sweep direction", "one forward pass over the states per sweep", "sweeps alternate forward "
+         "and backward over the states (Gauss-Seidel in both directions: values flow both ways along a corridor "
+         "in one pair of sweeps)"],
+        ["walled-off cells (pockets that reach no goal)", "not discussed: Algorithm 1 sweeps every state",
+         "solved apart first, exactly (exact policy iteration on the pocket alone: its values do not depend on the "
+         "rest), then the sweeps and improvement steps run over the cells that reach the goal; otherwise a pocket, "
+         "which settles only at rate gamma, would set every sweep count near gamma 1. No arm of the convergence "
+         "study runs Algorithm 1 exactly as printed (forward sweeps over every state)"],
         ["Algorithm 2's stop", "returns inside the loop over states", "after a full pass in which no state changed "
          "its action (an action is kept unless another is better by more than 1e-9, relative)"],
         ["mazes of Figures 2-8", "pictures, no sizes", f"multi-lane {sr} x {sc}, multi-modal {cr} x {cc} (our "

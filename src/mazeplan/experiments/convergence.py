@@ -48,12 +48,13 @@ def convergence(config: PaperConfig) -> Section:
     cost: dict[str, dict[str, list[Any]]] = {k: {label: [] for label in SOLVERS} for k in ("iterations", "sweeps")}
     seconds: dict[str, list[Timing]] = {label: [] for label in SOLVERS}
     gap = dict.fromkeys(SOLVERS, 0.0)  # largest |V - V of exact PI| over the gammas
-    hidden: list[int] = []  # per gamma: cells that could reach the goal but whose optimal policy circles
+    hidden: list[dict[str, Any]] = []  # per gamma: cells that could reach the goal but whose policy does not head there
     for gamma in config.gammas:
         mdp = GridMDP(maze, RewardPolicy.high_penalty(), dynamics, gamma)
         best = SOLVERS[EXACT].solve(mdp)
         exact = best.values
-        hidden.append(hidden_goal(mdp, best).count)
+        h = hidden_goal(mdp, best)
+        hidden.append({"gamma": gamma, "cells": h.count, "cause": h.cause})
         for label, solver in SOLVERS.items():
             sol, t = timed(lambda: solver.solve(mdp), config.repeats)  # noqa: B023 - called at once
             cost["iterations"][label].append(sol.iterations)
@@ -76,8 +77,33 @@ def convergence(config: PaperConfig) -> Section:
                    "iterations": cost["iterations"], "sweeps": cost["sweeps"], "oil_slip": OIL_SLIP,
                    "seconds": {label: [t.to_dict() for t in ts] for label, ts in seconds.items()},
                    "max_value_gap_to_exact": gap, "scaling": scaling, "walled off": walled,
-                   "goal hidden by the discount": hidden})
+                   "goal hidden": hidden})
     return s
+
+
+#: What each cause of :func:`~mazeplan.solve.hidden.hidden_goal` means, in the report's words.
+CAUSES = {"discount": "the discount hides the goal (discounted over the way, it is worth less than the way costs; "
+                      "a higher gamma makes them head for it)",
+          "costs": "the costs on the short way outweigh a long way round or circling, whatever the discount",
+          "reward": "their moves earn reward, so circling pays more than arriving at any gamma"}
+
+
+def hidden_text(hidden: list[dict[str, Any]]) -> str:
+    """The sentence on cells that could reach the goal but whose optimal policy does not head for it, from the
+    cause :func:`~mazeplan.solve.hidden.hidden_goal` found at each gamma (none: no sentence).
+
+    Example:
+        >>> hidden_text([{"gamma": 0.5, "cells": 3, "cause": "costs"}, {"gamma": 0.9, "cells": 0, "cause": ""}])[:63]
+        ' At gamma 0.5 3 cells that could reach the goal do not head for'
+    """
+    parts = []
+    for h in hidden:
+        if h["cells"]:
+            g = h["gamma"]
+            settle = f"; such cells settle only at rate gamma, ln 1e-8 / ln gamma = {np.log(1e-8) / np.log(g):.0f} sweeps"
+            parts.append(f"At gamma {g} {h['cells']} cells that could reach the goal do not head for it: "
+                         f"{CAUSES.get(h['cause'], h['cause'])}" + (settle if h["cause"] == "discount" else ""))
+    return "".join(f" {p}." for p in parts)
 
 
 def _gap(values: np.ndarray, exact: np.ndarray) -> float:
@@ -111,7 +137,7 @@ def _span(xs: list[Any]) -> str:
 
 
 def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]], walled: int,
-          scaling: dict[str, Any], hidden: list[int]) -> str:
+          scaling: dict[str, Any], hidden: list[dict[str, Any]]) -> str:
     g0, g1 = config.gammas[0], config.gammas[-1]
     it, sw = cost["iterations"], cost["sweeps"]
     horizon = (1 - g0) / (1 - g1)
@@ -138,12 +164,7 @@ def _text(config: PaperConfig, cost: dict[str, dict[str, list[Any]]], walled: in
             f"their count at gamma {g0} ({most}, at gamma {peak}), against the {fmt(horizon)}x of 1 / (1 - gamma)"
             + (": with the pockets settled apart, the sweep counts do not follow the horizon 1 / (1 - gamma)."
                if growth[most] < 0.1 * horizon else ".")
-            + (" The discount hides the goal from cells that could reach it (their optimal policy circles: the "
-               "goal, discounted over the way, is worth less than the way costs) at gamma "
-               + ", ".join(f"{g} ({n} cells)" for g, n in zip(config.gammas, hidden) if n)
-               + "; such cells settle only at rate gamma (ln 1e-8 / ln gamma = "
-               + ", ".join(f"{np.log(1e-8) / np.log(g):.0f}" for g, n in zip(config.gammas, hidden) if n)
-               + " sweeps there)." if any(hidden) else "") + "\n\n"
+            + hidden_text(hidden) + "\n\n"
             f"Scaling: the paper's policy iteration (deterministic moves, gamma {PAPER_GAMMA}, theta "
             f"{PAPER_SOLVER.theta}) on multi-modal mazes of {', '.join(map(str, n))} states (of which "
             f"{', '.join(map(str, scaling['walled off']))} walled off, settled apart) takes "

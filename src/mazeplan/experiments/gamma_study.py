@@ -280,6 +280,9 @@ def gamma_study(config: PaperConfig) -> Section:
     section.text += (f" In this run the largest reference reward and the tuner's outcome order pick the same best "
                      f"policy in {same} of {2 * len(names)} (maze, gamma) cells.")
     section.data["seeds"] = seeds
+    section.data["per_seed"] = {  # every seed's panels: the agreement rows are judged over all of them
+        f"seed {sd}": {name: {"policies": pols, **panel([f"R{k}" for k in range(len(pols))], gammas, outs[i], goals[i])}
+                       for i, name in enumerate(names)} for sd, (pols, outs) in zip(seeds, per_seed)}
     section.data["tuned_at"] = {f"seed {sd}": [f"gamma {g}" for g in origin] for sd, origin in zip(seeds, tuned_at)}
     section.text += (" R0..R11 of the figure were first found by the searches at gamma "
                      + ", ".join(f"{g}: {tuned_at[0].count(g)}" for g in gammas) + ".")
@@ -301,8 +304,8 @@ def _text(n_mazes: int, n_policies: int, budget: int, seeds: Sequence[int]) -> s
             f"R0..R{n_policies - 1} for every panel, drawn equally from both discounts: the ordinal auto-tuner "
             f"searches each maze at each of the two discounts alone (the discount fixed, {budget} evaluations each), "
             f"the {PER_MAZE} best distinct reward policies of each search form a pool (so each discount contributes "
-            "alike, and no policy is tuned at one discount and judged at the other by construction), every pool "
-            "policy is judged on every maze at both discounts, and R0..R11 are the 12 with the best mean rank over "
+            "alike: each arm is searched at its own discount), every pool policy is then judged on every maze at "
+            "both discounts, and R0..R11 are the 12 with the best mean rank over "
             "the mazes and discounts (R0 best). Plotted: the accumulated reward under the maze's reference reward, its "
             "true costs (1 a move, the maze's bump cost on entering a speed bump, 2 more for a wall bump) plus a goal "
             "reward for arriving within the deadline, G = the deadline in moves times the largest cost of one move "

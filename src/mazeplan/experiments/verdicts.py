@@ -14,7 +14,9 @@ from scipy.stats import binomtest
 
 #: How every verdict starts (what follows a colon or a parenthesis says why).
 WORDS = ("agrees", "partly", "disagrees", "not supported", "ours is higher", "ours is lower",
-         "direction reproduced, magnitude not comparable", "not measurable")
+         "direction reproduced, magnitude not comparable", "not measurable", "by construction")
+#: The verdict of a row whose claim holds by construction; such rows count in no total.
+BY_CONSTRUCTION = "by construction"
 #: A measured factor within this relative distance of the paper's agrees with it.
 AGREE_WITHIN = 0.1
 #: Significance level of the sign tests.
@@ -216,3 +218,42 @@ def winners_differ(distinct: Sequence[int], untied: Sequence[int]) -> str:
     if all(u > 1 for u in untied):
         return "agrees"
     return "partly: some winners are decided by ties" if any(d > 1 for d in distinct) else "disagrees"
+
+
+def by_construction(why: str, verdict: str) -> str:
+    """A claim that holds by construction (the configuration, a generator or a definition makes it so): said
+    so, with why and what the rule would have said; such rows count in no agreement total.
+
+    Example:
+        >>> by_construction("set by the configuration", "agrees")
+        'by construction (set by the configuration; the rule would say: agrees)'
+    """
+    return f"{BY_CONSTRUCTION} ({why}; the rule would say: {verdict})"
+
+
+def seed_majority(cases: Sequence[object], tie: object) -> object:
+    """What holds in a strict majority of the tuner seeds, else ``tie``: the rule, written before the runs, for a
+    case judged per seed (a maze counts for an arm when it wins in a majority of seeds).
+
+    Example:
+        >>> seed_majority(["low", "low", "high"], "tie"), seed_majority(["low", "high"], "tie")
+        ('low', 'tie')
+        >>> seed_majority([True, False, True], False)
+        True
+    """
+    best = max(set(cases), key=list(cases).count) if cases else tie
+    return best if 2 * list(cases).count(best) > len(cases) else tie
+
+
+def over_seeds(verdicts: Sequence[str]) -> str:
+    """A verdict reached per tuner seed: the one of a strict majority of seeds, else 'partly: the seeds
+    disagree' naming each.
+
+    Example:
+        >>> over_seeds(["agrees", "agrees", "disagrees"]), over_seeds(["agrees"])
+        ('agrees', 'agrees')
+        >>> over_seeds(["agrees", "disagrees"])
+        'partly: the seeds disagree (agrees, disagrees)'
+    """
+    top = seed_majority(verdicts, None)
+    return str(top) if top is not None else f"partly: the seeds disagree ({', '.join(verdicts)})"
