@@ -8,7 +8,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from mazeplan.experiments import verdicts as rule
-from mazeplan.experiments.numbers import fmt
+from mazeplan.experiments.numbers import fmt, ratio
 from mazeplan.experiments.policies import split
 from mazeplan.experiments.report import Section, Table
 from mazeplan.tune.outcome import SUCCESS_TOL
@@ -193,7 +193,7 @@ def _over(test: dict[str, Any], what: str) -> dict[str, float]:
 
 def _factor_range(xs: dict[str, float]) -> str:
     lo, hi = min(xs, key=xs.__getitem__), max(xs, key=xs.__getitem__)
-    return f"{fmt(xs[lo], 2)}x ({lo}) to {fmt(xs[hi], 2)}x ({hi})"
+    return f"{ratio(xs[lo], digits=2)} ({lo}) to {ratio(xs[hi], digits=2)} ({hi})"
 
 
 def _speedup_claims(d: dict[str, Any]) -> list[Row]:
@@ -208,10 +208,10 @@ def _speedup_claims(d: dict[str, Any]) -> list[Row]:
               "given)")
     rows = [
         ["Abstract, Sections I and VII: 1.48x average speedup of design-space exploration over heuristics", metric,
-         f"{PAPER_MEAN}x", f"{fmt(main['geomean'], 2)}x over random at eps 0.01 on the test mazes; range "
+         f"{PAPER_MEAN}x", f"{ratio(main['geomean'], digits=2)} over random at eps 0.01 on the test mazes; range "
          f"{where}: {_factor_range(means)}", rule.direction(list(means.values()))],
         ["Abstract: 1.82x peak speedup", metric.replace("geometric mean over", "largest of"), f"{PAPER_PEAK}x",
-         f"{fmt(main['peak'], 2)}x over random; range: {_factor_range(peaks)}", rule.direction(list(peaks.values()))],
+         f"{ratio(main['peak'], digits=2)} over random; range: {_factor_range(peaks)}", rule.direction(list(peaks.values()))],
     ]
     grid = s["test"].get("ordinal_vs_grid")
     if grid:
@@ -222,7 +222,7 @@ def _speedup_claims(d: dict[str, Any]) -> list[Row]:
                      "test mazes where exhaustive grid search reaches the exact best (eps 0); its evaluations "
                      "against the ordinal tuner's", "yes",
                      f"{len(exact)} of {n}; slower by "
-                     + ", ".join(f"{fmt(x, 3)}x at eps {e}" for e, x in sorted(slower.items())),
+                     + ", ".join(f"{ratio(x)} at eps {e}" for e, x in sorted(slower.items())),
                      rule.by_construction("grid search enumerates the space that defines the best",
                                           rule.brute_force(len(exact), n, list(slower.values())))])
     return rows

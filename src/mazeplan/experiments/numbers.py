@@ -3,6 +3,7 @@ times as the median of repeated runs."""
 
 from __future__ import annotations
 
+import math
 import statistics
 import time
 from collections.abc import Callable, Sequence
@@ -22,6 +23,21 @@ def fmt(x: float, digits: int = 3) -> str:
     if abs(x) >= 10**digits:
         return f"{x:.0f}"
     return f"{x:.{digits}g}"
+
+
+def ratio(x: float, bound: str = "", digits: int = 3) -> str:
+    """A ratio to ``digits`` significant figures (1,190x, never 1191x), after ``bound`` (">=" or "<=") when it is
+    one; "-" when it is not finite.
+
+    Example:
+        >>> ratio(8.133), ratio(0.6114), ratio(1191.474), ratio(24.3, ">="), ratio(2456.0, digits=2)
+        ('8.13x', '0.611x', '1,190x', '>= 24.3x', '2,500x')
+    """
+    if not math.isfinite(x):
+        return "-"
+    places = digits - 1 - math.floor(math.log10(abs(x))) if x else 0
+    text = f"{round(x, places):,.0f}" if places <= 0 else f"{x:.{digits}g}"
+    return (f"{bound} " if bound else "") + text + "x"
 
 
 @dataclass(frozen=True)

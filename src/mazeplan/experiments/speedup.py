@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+import math
 import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 
 from mazeplan.experiments.agreement import PAPER_MEAN, PAPER_PEAK
 from mazeplan.experiments.config import PaperConfig
-from mazeplan.experiments.numbers import fmt
+from mazeplan.experiments.numbers import fmt, ratio
 from mazeplan.experiments.report import Section, Table
 from mazeplan.plot.curves import regret_figure
 from mazeplan.provenance import commit_exists, commit_on_main, landed_on_main
@@ -37,16 +39,6 @@ def _landed() -> str | None:
     return landed_on_main(Path(__file__).resolve().parents[1] / "data" / RECORD_FILE)
 
 
-def _ratio(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
-    """Per maze a / b (e.g. (random/ordinal) / (random/grid) = grid/ordinal), summarised like the benchmark."""
-    out = {}
-    for eps in a:
-        per = [x / y for x, y in zip(a[eps]["per_maze"], b[eps]["per_maze"])]
-        out[eps] = {"geomean": round(float(np.exp(np.mean(np.log(per)))), 3), "peak": round(max(per), 3),
-                    "worst": round(min(per), 3), "per_maze": [round(x, 3) for x in per]}
-    return out
-
-
 def recorded_commit(record: dict[str, Any], landed: str | None = None) -> str:
     """The source commit a benchmark record names, checked against this repository (resolved through the
     record's source tree when it has one), and ``landed``, the commit of main that holds the record, when the
@@ -70,14 +62,55 @@ def recorded_commit(record: dict[str, Any], landed: str | None = None) -> str:
     return f"source commit {commit} (not a commit of this repository, e.g. a hash from before a rebase; {why}){where}"
 
 
-def ratio(x: float) -> str:
-    """A speedup to 3 significant figures (whole numbers from 1,000 up).
+@dataclass(frozen=True)
+class Speedup:
+    """A speedup (baseline's median evaluations / the strategy's) that may be a bound: a median capped by its
+    strategy's budget (censored) is only a lower bound on that strategy's evaluations.
+
+    Attributes:
+        value: The ratio of the medians as recorded (capped medians at their cap).
+        bound: "" (exact), ">=" (the baseline's median is censored: the true speedup is at least this), "<="
+            (the strategy's is), or "?" (both: no ratio).
+    """
+
+    value: float
+    bound: str = ""
+
+    def __str__(self) -> str:
+        return "-" if self.bound == "?" else ratio(self.value, self.bound)
+
+
+def _bound(bounds: Sequence[str]) -> str:
+    """The bound of a product or mean of ratios with these bounds."""
+    kinds = set(bounds) - {""}
+    return "" if not kinds else kinds.pop() if len(kinds) == 1 and "?" not in kinds else "?"
+
+
+def maze_speedup(row: dict[str, Any], strategy: str, baseline: str, eps: str) -> Speedup:
+    """One maze's speedup of ``strategy`` over ``baseline`` at ``eps`` from the unrounded median evaluations of
+    the record (``summary.mazes``), with its bound.
 
     Example:
-        >>> ratio(8.133), ratio(0.6114), ratio(1191.474)
-        ('8.13x', '0.611x', '1191x')
+        >>> row = {"tpe": {"0.0": {"median_evals": 400.0, "censored": True}},
+        ...        "ordinal": {"0.0": {"median_evals": 16.0, "censored": False}}}
+        >>> str(maze_speedup(row, "ordinal", "tpe", "0.0"))
+        '>= 25x'
     """
-    return f"{fmt(x)}x"
+    b, a = row[baseline][eps], row[strategy][eps]
+    bound = "?" if a["censored"] and b["censored"] else ">=" if b["censored"] else "<=" if a["censored"] else ""
+    return Speedup(float(b["median_evals"]) / float(a["median_evals"]), bound)
+
+
+def summarise_speedups(per_maze: Sequence[Speedup]) -> dict[str, Speedup]:
+    """Geometric mean, peak and worst over the mazes, each a bound when a censored maze enters it (the geometric
+    mean of bounds in one direction is a bound in that direction; mixed directions give no number)."""
+    ok = [x for x in per_maze if x.bound != "?"]
+    if not ok:
+        return {k: Speedup(math.nan, "?") for k in ("geomean", "peak", "worst")}
+    mean = Speedup(math.exp(sum(math.log(x.value) for x in ok) / len(ok)),
+                   _bound([x.bound for x in per_maze]))
+    peak, worst = max(ok, key=lambda x: x.value), min(ok, key=lambda x: x.value)
+    return {"geomean": mean, "peak": peak, "worst": worst}
 
 
 def speedup(config: PaperConfig) -> Section:
@@ -85,10 +118,21 @@ def speedup(config: PaperConfig) -> Section:
     result, source = _benchmark(config)
     s_all = result["summary"]["speedup"]
     n_test = len(result["test"])
-    for group in s_all.values():  # the ordinal tuner over every baseline measured against random
-        for name in [k for k in group if k.endswith("_vs_random") and not k.startswith(("ordinal", "oracle"))]:
-            base = name.removesuffix("_vs_random")
-            group.setdefault(f"ordinal_vs_{base}", _ratio(group["ordinal_vs_random"], group[name]))
+    mazes = result["summary"]["mazes"]
+    groups = {"test": result["test"], "ood": result["ood"]}
+    strategies = [k for k in mazes[result["test"][0]] if k != "targets"]
+    eps_all = [str(e) for e in result["epsilons"]]
+    # every ratio computed once, here, from the record's unrounded per-maze medians, censored ones as bounds
+    bounded = {g: {f"{a}_vs_{b}": {e: [maze_speedup(mazes[m], a, b, e) for m in names] for e in eps_all}
+                   for a, b in [("ordinal", x) for x in strategies if x not in ("ordinal", "oracle")]
+                   + [("oracle", "random"), ("grid", "random")]}
+               for g, names in groups.items()}
+    for g, by in bounded.items():  # what the agreement rows read: the same numbers
+        for name, per_eps in by.items():
+            s_all[g][name] = {e: {**{k: v.value for k, v in summarise_speedups(xs).items()},
+                                  "bounds": {k: v.bound for k, v in summarise_speedups(xs).items()},
+                                  "per_maze": [x.value for x in xs], "per_maze_bounds": [x.bound for x in xs]}
+                              for e, xs in per_eps.items()}
     s = Section("speedup", "Design-space exploration speedup (ordinal regression against heuristics)",
                 f"Speedup = median evaluations of the baseline to reach the target / median evaluations of the "
                 f"strategy, over {result['seeds']} seeds per strategy, on {n_test} held-out test mazes (and "
@@ -101,17 +145,25 @@ def speedup(config: PaperConfig) -> Section:
                   f"everything the tuner does included); the paper: {PAPER_MEAN}x mean, {PAPER_PEAK}x peak, over its "
                   "own heuristics on its own problem. Wall clock '-': the record has no wall-clock ratio for that "
                   "comparison at that eps (the rows over grid and QMC search are derived here from two ratios "
-                  "against random, in evaluations only)")
+                  "against random, in evaluations only). Every ratio is computed from the record's per-maze median "
+                  "evaluations; a median capped by its strategy's budget ("
+                  + ", ".join(f"{k.upper()} {v:,}" for k, v in result.get("caps", {}).items())
+                  + " evaluations) is censored, and a ratio that uses one is a bound: '>=' where the baseline was "
+                  "capped, '<=' where the strategy was, '-' where both were; a mean over mazes with bounds in one "
+                  "direction is a bound in that direction")
     seconds = result["summary"].get("speedup_seconds", {})
-    for group in ("test", "ood"):
-        for name, by_eps in s_all[group].items():
-            if not any(k in name for k in ("ordinal", "oracle")):
+    for group, by in bounded.items():
+        for name, per_eps in by.items():
+            if name == "grid_vs_random":
                 continue
-            for eps, v in by_eps.items():
+            for eps, xs in per_eps.items():
                 w = seconds.get(group, {}).get(name, {}).get(eps)
+                summary = summarise_speedups(xs)
                 table.rows.append([group, name.replace("_", " "), eps,
-                                   *(ratio(v[k]) for k in ("geomean", "peak", "worst")),
+                                   *(str(summary[k]) for k in ("geomean", "peak", "worst")),
                                    ratio(w["geomean"]) if w else "-", ratio(w["peak"]) if w else "-"])
+    censored = sum(x.bound != "" for by in bounded.values() for name, per in by.items() if name != "grid_vs_random"
+                   for xs in per.values() for x in xs)
     s.tables.append(table)
     test, ood = result["test"], result["ood"]
     for what, caption in (("evals", "Best-so-far regret against evaluations (median and quartiles over seeds)"),
@@ -124,4 +176,5 @@ def speedup(config: PaperConfig) -> Section:
     if not config.rerun_tuner_benchmark:
         s.recorded = (f"every number of this section is from the recorded full run ('{result.get('command', '?')}', "
                       f"{result['seeds']} seeds), {source}; {recorded_commit(result, _landed())}")
+    s.data["censored ratios"] = censored
     return s
