@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test lint bench bench-tuner paper docs notebook figures clean
+.PHONY: install demo test lint bench bench-tuner paper results docs notebook figures clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -36,6 +36,12 @@ bench-tuner: $(STAMP)
 
 paper: $(STAMP)
 	$(BIN)/mazeplan paper --out out/paper
+
+# Recompute the committed results the README and the report quote (benchmarks/results/paper_quick and
+# paper_full_convergence, each with provenance.json: digests of the code and the model that computed it);
+# tests/experiments/test_results.py fails when one is stale. About 2 minutes on 2 cores.
+results: $(STAMP)
+	$(BIN)/python -m mazeplan.experiments.results
 
 # The documentation site (out/docs/index.html); any Sphinx warning fails the build.
 docs: $(STAMP)
