@@ -10,7 +10,7 @@ Grid arrays are [H, W] with row 0 at the top. Arrow components follow the screen
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from matplotlib.artist import Artist
@@ -31,6 +31,7 @@ from mazeplan.plot.style import (
     PATH_OUTLINE,
     UNREACHABLE_COLOR,
     VALUE_CMAP,
+    VALUE_WALL_COLOR,
     terrain_styles,
 )
 from mazeplan.rollout import GridPath
@@ -303,7 +304,8 @@ def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: GridPath
     """
     shape = data.shape
     ax = _draw.new_axes(ax, shape, extra_width=1.3)
-    styles = terrain_styles(data.legend)
+    styles = tuple(replace(st, color=VALUE_WALL_COLOR) if st.name == "wall" else st
+                   for st in terrain_styles(data.legend))  # walls in a colour outside the value map
     vmin, vmax = value_range(data) if vlim is None else vlim
     cmap = _value_cmap()
     shown_values = np.where(np.asarray(data.unreachable, dtype=bool), np.nan, data.values)

@@ -49,6 +49,8 @@ def fmt(x: float) -> str:
     return f"{x:.4g}"
 
 
+#: Angle (radians) between the clipped marks of neighbouring series on one spoke.
+CLIPPED_OFFSET = 0.16
 #: Line style and marker of each series in turn: apart by shape as well as colour, so that a
 #: polygon lying on another still shows.
 SERIES_STYLES: tuple[tuple[str, str, str], ...] = (("#1f77b4", "--", "o"), ("#d62728", "-", "s"),
@@ -94,10 +96,13 @@ def plot_radar(data: RadarData, ax: Axes | None = None, title: str = "",
         if limits is not None:
             low = ~flags[name] & (values < limits[0])
             shown = np.where(low, limits[0], shown)
+            # each series' clipped marks a little apart along the ring (so one never hides another), each value
+            # just inside its own mark
+            at = CLIPPED_OFFSET * (k - (len(data.series) - 1) / 2)
             for i in np.flatnonzero(low[:-1]):
-                ax.plot(data.angles[i], limits[0], ls="none", marker="v", ms=10, mec="black", color=color,
+                ax.plot(data.angles[i] + at, limits[0], ls="none", marker="v", ms=10, mec="black", color=color,
                         label=clipped_label, clip_on=False, zorder=5)
-                ax.text(data.angles[i], limits[0] - (0.12 + 0.22 * (k % 2)) * span, f"{values[i]:.2g}", fontsize=9,
+                ax.text(data.angles[i] + at, limits[0] - 0.16 * span, f"{values[i]:.2g}", fontsize=9,
                         color=color, ha="center", va="center", clip_on=False)
                 clipped_label = "_nolegend_"
             inner = inner or bool(low.any() or flags[name].any())

@@ -14,6 +14,9 @@ from mazeplan.terrain import Legend
 VALUE_CMAP = "viridis_r"
 #: Solid fill of walls (and the default for other impassable terrain).
 WALL_COLOR = "#1c1c24"
+#: Fill of walls on a value heatmap: a neutral mid grey, outside the value colormap (its dark end, the highest
+#: values, would read like the near-black walls of the path plots).
+VALUE_WALL_COLOR = "#8c8c8c"
 #: Fill of cells whose value is -inf (they cannot reach the goal).
 UNREACHABLE_COLOR = "#c9c9c9"
 #: Fill of free cells in path plots.
