@@ -7,7 +7,8 @@ Usage (on the idle machine; timed runs go under the shared benchmark lock)::
 
 Each run is a fresh process, ``mazeplan paper --quick --no-progress --out TMP/runN`` into a folder that
 does not exist yet, after a first run that warms the compiled kernels' on-disk cache (``--cold``: that
-first run starts from an empty cache and is recorded too, what a fresh clone's first run pays once). Wall time from ``time.perf_counter``
+first run starts from an empty cache and is recorded too, what a fresh clone's first run pays once).
+Wall time from ``time.perf_counter``
 around the process; CPU time (user + system of the process and of its worker processes, which it waits
 for) from ``resource.getrusage(RUSAGE_CHILDREN)``. Records the median [min, max] of ``--repeat`` runs, each
 section's seconds of the median run, the load average before and after, and the number of cores in

@@ -21,13 +21,17 @@ def _paper_options(p: argparse.ArgumentParser) -> None:
     from mazeplan.experiments.paper import EXPERIMENTS
 
     p.add_argument("--out", default="out/paper", help="report folder, written there: report.html, report.md, "
-                   "figures/, data/ (default out/paper, relative to the current folder)")
+                   "figures/, data/ (default out/paper, relative to the current folder); the report is written "
+                   "beside it (.NAME.staging-*) and moved in whole when complete, and a second run writing to the "
+                   "same folder is refused (.NAME.lock)")
     p.add_argument("--quick", action="store_true", help="small mazes and budgets, the recorded tuner benchmark "
-                   "(under a minute); without it the full run also reruns the tuner benchmark, reading and writing "
+                   "(about 45 s on 2 cores; the first run after an install also compiles the solver kernels, about "
+                   "35 s more, once); without it the full run also reruns the tuner benchmark, reading and writing "
                    "its ground-truth cache in benchmarks/tuner relative to the current folder")
     p.add_argument("--seed", type=int, default=0, help="seed of the first maze of each kind and of the tuner "
                    "(default 0)")
-    p.add_argument("--only", nargs="+", choices=sorted(EXPERIMENTS), help="run only these experiments")
+    p.add_argument("--only", nargs="+", choices=sorted(EXPERIMENTS), help="run only these experiments; the "
+                   "other sections of the report already in --out are kept, each marked as kept")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--force", action="store_true", help="write into an existing folder that holds files but no "
                    "report")

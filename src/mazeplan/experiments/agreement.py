@@ -159,7 +159,7 @@ def _gamma_claims(d: dict[str, Any]) -> list[Row]:
          rule.by_construction("set by the configuration", rule.share(int(n == 8) + int(n_policies == [12]), 2))],
         ["Section V: the reward policy with the highest accumulated reward differs from maze to maze",
          "distinct winners (the largest reference reward, Figure 9's table) over the mazes at each gamma, and how "
-         f"many of them win without a tie, per tuner seed; the verdict of the majority of seeds", "yes",
+         "many of them win without a tie, per tuner seed; the verdict of the majority of seeds", "yes",
          "; ".join(f"{g}: {_range([x[g] for x in distinct])} distinct, {_range([x[g] for x in untied])} untied, "
                    f"the most frequent {top[g][0]} on {top[g][1]} of {n}" for g in gammas)
          + (f"{over} (the most frequent: the first seed's)" if k > 1 else ""),
@@ -211,7 +211,8 @@ def _speedup_claims(d: dict[str, Any]) -> list[Row]:
          f"{PAPER_MEAN}x", f"{ratio(main['geomean'], digits=2)} over random at eps 0.01 on the test mazes; range "
          f"{where}: {_factor_range(means)}", rule.direction(list(means.values()))],
         ["Abstract: 1.82x peak speedup", metric.replace("geometric mean over", "largest of"), f"{PAPER_PEAK}x",
-         f"{ratio(main['peak'], digits=2)} over random; range: {_factor_range(peaks)}", rule.direction(list(peaks.values()))],
+         f"{ratio(main['peak'], digits=2)} over random; range: {_factor_range(peaks)}",
+         rule.direction(list(peaks.values()))],
     ]
     grid = s["test"].get("ordinal_vs_grid")
     if grid:

@@ -100,7 +100,8 @@ def hidden_text(hidden: list[dict[str, Any]]) -> str:
     for h in hidden:
         if h["cells"]:
             g = h["gamma"]
-            settle = f"; such cells settle only at rate gamma, ln 1e-8 / ln gamma = {np.log(1e-8) / np.log(g):.0f} sweeps"
+            settle = (f"; such cells settle only at rate gamma, ln 1e-8 / ln gamma = {np.log(1e-8) / np.log(g):.0f} "
+                      "sweeps")
             parts.append(f"At gamma {g} {h['cells']} cells that could reach the goal do not head for it: "
                          f"{CAUSES.get(h['cause'], h['cause'])}" + (settle if h["cause"] == "discount" else ""))
     return "".join(f" {p}." for p in parts)

@@ -43,7 +43,7 @@ def fig9_spider_gamma() -> Figure:
     from mazeplan.experiments.config import PaperConfig
     from mazeplan.experiments.gamma_study import gamma_study
 
-    figures = {stem: fig for stem, fig, _ in gamma_study(PaperConfig.quick()).figures}
+    figures = {stem: fig for stem, fig, _ in gamma_study(PaperConfig.quick()).figures if fig is not None}
     return figures["fig9_spider_gamma"]
 
 

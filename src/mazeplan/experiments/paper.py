@@ -140,7 +140,8 @@ def run_paper(config: PaperConfig, out: Path, only: list[str] | None = None,
                 "commit on main": on_main(commit, tree), **versions(), "config": config.__dict__,
                 "partial": bool(interrupted), "not run (interrupted)": not_run, "kept sections": list(kept)}
         files = write_report(sections, stage, "mazeplan: Path Planning using Reinforcement Learning, reproduced",
-                             meta, banner(config, sections, kept=[s.title for s in kept.values()], not_run=not_run if interrupted else []),
+                             meta, banner(config, sections, kept=[s.title for s in kept.values()],
+                                          not_run=not_run if interrupted else []),
                              started=t0, earlier=out if kept else None)
     files = {k: out / v.relative_to(stage) for k, v in files.items()}
     if interrupted is not None:

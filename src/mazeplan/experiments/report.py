@@ -172,7 +172,8 @@ def _section(s: Section, out: Path, md: list[str], body: list[str]) -> None:
     body.append(f"<section id='{s.key}'><h2>{html.escape(s.title)}</h2>")
     if s.kept:
         md.append(f"> **Kept from the earlier report in this folder:** {s.kept}\n\n")
-        body.append(f"<p class='recorded'><b>Kept from the earlier report in this folder:</b> {html.escape(s.kept)}</p>")
+        body.append(f"<p class='recorded'><b>Kept from the earlier report in this folder:</b> "
+                    f"{html.escape(s.kept)}</p>")
     if s.recorded:
         md.append(f"> **Not measured by this run:** {s.recorded}\n\n")
         body.append(f"<p class='recorded'><b>Not measured by this run:</b> {html.escape(s.recorded)}</p>")

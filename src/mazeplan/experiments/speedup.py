@@ -9,10 +9,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-
 from mazeplan.experiments.agreement import PAPER_MEAN, PAPER_PEAK
 from mazeplan.experiments.config import PaperConfig
-from mazeplan.experiments.numbers import fmt, ratio
+from mazeplan.experiments.numbers import ratio
 from mazeplan.experiments.report import Section, Table
 from mazeplan.plot.curves import regret_figure
 from mazeplan.provenance import commit_exists, commit_on_main, landed_on_main

@@ -10,7 +10,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from typing import TypeVar
+
 from scipy.stats import binomtest
+
+T = TypeVar("T")
 
 #: How every verdict starts (what follows a colon or a parenthesis says why).
 WORDS = ("agrees", "partly", "disagrees", "not supported", "ours is higher", "ours is lower",
@@ -231,7 +235,7 @@ def by_construction(why: str, verdict: str) -> str:
     return f"{BY_CONSTRUCTION} ({why}; the rule would say: {verdict})"
 
 
-def seed_majority(cases: Sequence[object], tie: object) -> object:
+def seed_majority(cases: Sequence[T], tie: T) -> T:
     """What holds in a strict majority of the tuner seeds, else ``tie``: the rule, written before the runs, for a
     case judged per seed (a maze counts for an arm when it wins in a majority of seeds).
 
