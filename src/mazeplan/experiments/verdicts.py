@@ -9,7 +9,6 @@ not comparable' (a speedup on another problem against other baselines), 'not mea
 from __future__ import annotations
 
 from collections.abc import Sequence
-
 from typing import TypeVar
 
 from scipy.stats import binomtest
