@@ -29,7 +29,7 @@ REPORT_ENTRIES = ("report.html", "report.md", "figures", "data")
 
 @contextlib.contextmanager
 def report_folder(out: Path) -> Iterator[Path]:
-    """Lock ``out``, yield a fresh staging folder beside it; on a normal exit move the staged report into
+    """Lock ``out`` (its parent made if missing), yield a fresh staging folder beside it; on a normal exit move the staged report into
     ``out`` (on an exception the staging folder is removed and ``out`` is left as it was).
 
     Example:
@@ -41,6 +41,7 @@ def report_folder(out: Path) -> Iterator[Path]:
         ['report.md']
     """
     parent = out.parent
+    parent.mkdir(parents=True, exist_ok=True)
     lock = parent / f".{out.name}.lock"
     fd = os.open(lock, os.O_CREAT | os.O_RDWR, 0o644)
     try:
