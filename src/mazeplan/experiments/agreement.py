@@ -47,8 +47,7 @@ def _policy_claims(d: dict[str, Any]) -> list[Row]:
          "longer to converge", "'more quickly' is time, so the work to converge: policy-iteration evaluation sweeps "
          "(each visits every state; the wall time follows them) from the paper's random start, low against high "
          "penalty, sign test; improvement steps and our goal-directed start beside", "high faster",
-         f"random start, sweeps: {split(r['sweeps'])}; improvement steps: {split(r['iterations'])} (sign test p = "
-         f"{rule.sign_test(r['iterations']['high_fewer'], r['iterations']['low_fewer']):.2g}); goal-directed "
+         f"random start, sweeps: {split(r['sweeps'])}; improvement steps: {split(r['iterations'])}; goal-directed "
          f"start, improvement steps: {split(g['iterations'])}",
          rule.claimed_fewer(r["sweeps"]["high_fewer"], r["sweeps"]["low_fewer"])],
         ["Figure 8: the best path is the one with the highest reward and the fewest steps", f"multi-modal seeds "

@@ -12,7 +12,9 @@ mean rank over those 16 (maze, discount) cells. Every ranking here (the pool, R0
 best, the figure) is by one value, the maze's reference reward: its true costs plus a goal reward
 for arriving within the deadline that dominates them (:func:`goal_reward`). The figure and the
 per-maze winners are the first seed's; the table gives the spread of each maze's best reward over
-the seeds.
+the seeds, and ``data["per_seed"]`` every seed's panels, over which the agreement rows are judged.
+The searches and the judging batches are items of a process pool (one process per core), on the
+compiled kernels (hundreds of small solves); the results do not depend on the number of processes.
 """
 
 from __future__ import annotations

@@ -169,10 +169,11 @@ def _text(config: PaperConfig, speed: dict[str, Any], cases: dict[str, Any]) -> 
     if lo < hi:
         first += (f" At gamma {TABLE_GAMMAS[0]} a detour loses more of the discounted goal reward than the speed "
                   "bumps of the closest lane cost, even under the high penalty.")
-    verdict = claimed_fewer(r["iterations"]["high_fewer"], r["iterations"]["low_fewer"])
+    verdict = claimed_fewer(r["sweeps"]["high_fewer"], r["sweeps"]["low_fewer"])
     flag = ("The paper says the high-penalty policy finds the optimal path more quickly and the low-penalty one may "
-            "take longer to converge. From the paper's start (a random policy), improvement steps: "
-            f"{split(r['iterations'])}; evaluation sweeps: {split(r['sweeps'])}. Verdict on the improvement steps: "
+            "take longer to converge. 'More quickly' is time, so we judge the work: the evaluation sweeps (each "
+            "visits every state; the wall time follows them). From the paper's start (a random policy), evaluation "
+            f"sweeps: {split(r['sweeps'])}; improvement steps: {split(r['iterations'])}. Verdict on the sweeps: "
             f"{verdict}. From our goal-directed start (a shortest-path tree, close to the low-penalty optimum by "
             f"construction, so it favours low penalty) improvement steps: {split(g['iterations'])}; sweeps: "
             f"{split(g['sweeps'])}.")
