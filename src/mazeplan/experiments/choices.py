@@ -122,7 +122,8 @@ def choices(config: PaperConfig) -> Section:
         ["heuristic baseline of the speedup", "'heuristics', 'the previous state of the art' (unnamed)",
          "random search (also grid search and Optuna's TPE), to reach a design within eps of the exhaustive best"],
         ["tuner budget per maze in Figure 9", "not given", f"{config.tuner_budget} evaluations per maze and "
-                                                              "discount"],
+         f"discount; {config.study_seeds} tuner seeds, each with its own pool and R0..R11 (the figure shows the "
+         "first; the agreement rows are judged over all)"],
         ["Figure 9's pool", "'the top 12 reward policies'", f"each discount tuned alone (gamma fixed), the "
          f"{PER_MAZE} best distinct reward policies of each (maze, discount) search; R0..R11 the best mean rank"],
         ["judge of the low- and high-penalty paths (Figures 6-8)", "'the highest reward'",
