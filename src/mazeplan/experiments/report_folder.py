@@ -29,8 +29,8 @@ REPORT_ENTRIES = ("report.html", "report.md", "figures", "data")
 
 @contextlib.contextmanager
 def report_folder(out: Path) -> Iterator[Path]:
-    """Lock ``out`` (its parent made if missing), yield a fresh staging folder beside it; on a normal exit move the staged report into
-    ``out`` (on an exception the staging folder is removed and ``out`` is left as it was).
+    """Lock ``out`` (its parent made if missing), yield a fresh staging folder beside it; on a normal exit move
+    the staged report into ``out`` (on an exception the staging folder is removed and ``out`` is left as it was).
 
     Example:
         >>> import tempfile
