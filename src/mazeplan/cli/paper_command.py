@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import shlex
+import sys
 from pathlib import Path
 
 from mazeplan.cli.parser import defer
@@ -19,13 +21,17 @@ def _paper_options(p: argparse.ArgumentParser) -> None:
     from mazeplan.experiments.paper import EXPERIMENTS
 
     p.add_argument("--out", default="out/paper", help="report folder, written there: report.html, report.md, "
-                   "figures/, data/ (default out/paper, relative to the current folder)")
+                   "figures/, data/ (default out/paper, relative to the current folder); the report is written "
+                   "beside it (.NAME.staging-*) and moved in whole when complete, and a second run writing to the "
+                   "same folder is refused (.NAME.lock)")
     p.add_argument("--quick", action="store_true", help="small mazes and budgets, the recorded tuner benchmark "
-                   "(under a minute); without it the full run also reruns the tuner benchmark, reading and writing "
+                   "(about 45 s on 2 cores; the first run after an install also compiles the solver kernels, about "
+                   "35 s more, once); without it the full run also reruns the tuner benchmark, reading and writing "
                    "its ground-truth cache in benchmarks/tuner relative to the current folder")
     p.add_argument("--seed", type=int, default=0, help="seed of the first maze of each kind and of the tuner "
                    "(default 0)")
-    p.add_argument("--only", nargs="+", choices=sorted(EXPERIMENTS), help="run only these experiments")
+    p.add_argument("--only", nargs="+", choices=sorted(EXPERIMENTS), help="run only these experiments; the "
+                   "other sections of the report already in --out are kept, each marked as kept")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--force", action="store_true", help="write into an existing folder that holds files but no "
                    "report")
@@ -38,7 +44,15 @@ def paper(args: argparse.Namespace) -> int:
 
     out = check_report_folder(Path(args.out), args.force)
     config = PaperConfig.quick(args.seed) if args.quick else PaperConfig(seed=args.seed)
-    sections, files = run_paper(config, out, args.only, progress=not args.no_progress)
+    command = shlex.join(["mazeplan", "paper", *(["--quick"] if args.quick else []), "--seed", str(args.seed),
+                          *(["--only", *args.only] if args.only else []), "--out", str(args.out)])
+    try:
+        sections, files = run_paper(config, out, args.only, progress=not args.no_progress, command=command)
+    except KeyboardInterrupt:
+        if (out / "report.html").is_file():
+            print(f"mazeplan: the experiments that finished are in {out / 'report.html'} (a partial report)",
+                  file=sys.stderr)
+        raise
     failed = [s.key for s in sections if s.error]
     for s in sections:
         print(f"{'FAILED' if s.error else 'ok':6s} {s.key:16s} {s.data.get('seconds', 0):7.1f} s"
@@ -49,8 +63,9 @@ def paper(args: argparse.Namespace) -> int:
 
 def check_report_folder(out: Path, force: bool) -> Path:
     """``out`` if the report can be written there, checked before the work (minutes of it): a folder that
-    is missing (it is made now), empty or holds an earlier report (``data/meta.json``); another folder with
-    files only with ``force``; never a file."""
+    is missing, empty or holds an earlier report (``data/meta.json``); another folder with files only with
+    ``force``; never a file. The report is staged beside it, so its parent (made now if missing) must be
+    writable too."""
     import tempfile
 
     from mazeplan.errors import MazeplanError
@@ -62,9 +77,10 @@ def check_report_folder(out: Path, force: bool) -> Path:
         raise MazeplanError(f"--out {out}: the folder holds files and no earlier report; kept (give another "
                             "folder, or --force to write the report into it)")
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=out):
-            pass
+        out.parent.mkdir(parents=True, exist_ok=True)
+        for folder in (out.parent, out) if out.is_dir() else (out.parent,):
+            with tempfile.TemporaryFile(dir=folder):
+                pass
     except OSError as err:
         raise MazeplanError(f"--out {out}: cannot write the report there ({err.strerror or err})") from None
     return out
