@@ -8,9 +8,10 @@ import re
 import tempfile
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
+from typing import IO, Any
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.limits import check_file_size
+from mazeplan.limits import BYTES_PER_CHARACTER, check_bytes, check_file_size, format_bytes, memory_budget
 
 _NEWLINE = re.compile(r"\r\n|\r|\n")
 #: Most terrain types one file may declare (codes must fit the grid's int16).
@@ -42,19 +43,67 @@ def without_bom(text: str) -> str:
 
 
 def read_text(path: str | Path) -> str:
-    """The text of a UTF-8 file, without a byte-order mark; a missing, unreadable, too large or non-UTF-8
-    file is a clear error."""
+    """The text of a UTF-8 file (``"-"``: standard input), without a byte-order mark; a missing,
+    unreadable, too large or non-UTF-8 file is a clear error.
+
+    The file is read in chunks against the memory budget (:func:`read_bounded`), whatever it is: a
+    regular file, a device that never ends (``/dev/zero``), a pipe or a FIFO fed forever.
+
+    Example:
+        >>> read_text("/dev/null")
+        ''
+    """
     p = Path(path)
+    name = STDIN_NAME if str(path) == "-" else str(p)
     try:
-        check_file_size(p, p.stat().st_size)  # refuse before reading what cannot be parsed in memory
-        with p.open(encoding="utf-8", newline="") as f:  # keep '\r' so line numbers are the file's
-            return without_bom(f.read())
+        if str(path) == "-":
+            import sys
+
+            data = read_bounded(getattr(sys.stdin, "buffer", sys.stdin), name)  # a text stream in tests
+        else:
+            with p.open("rb") as f:
+                data = read_bounded(f, name, os.fstat(f.fileno()).st_size)
+        return without_bom(data.decode("utf-8") if isinstance(data, bytes) else data)  # '\r' kept, so that line numbers are the file's
     except FileNotFoundError:
         raise MazeplanError(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise MazeplanError(f"{p}: cannot read (is a folder)") from None
     except UnicodeDecodeError as err:
-        raise FormatError(f"not a UTF-8 text file (byte {err.start})", str(p)) from None
+        raise FormatError(f"not a UTF-8 text file (byte {err.start})", name) from None
     except OSError as err:
-        raise MazeplanError(f"{p}: cannot read ({err.strerror or err})") from None
+        raise MazeplanError(f"{name}: cannot read ({err.strerror or err})") from None
+
+
+#: How mazeplan names standard input in messages and as a maze's name.
+STDIN_NAME = "<stdin>"
+#: Bytes read at a time: small enough that a signal (SIGTERM, Ctrl-C) is handled between two reads.
+CHUNK_BYTES = 1 << 20
+
+
+def read_bounded(stream: IO[Any], name: str, size: int = 0, budget: int | None = None) -> Any:
+    """Everything in ``stream`` (bytes, or text from a text stream), read in chunks and refused (:class:`~mazeplan.limits.ResourceLimitError`)
+    once they could not be parsed within the memory budget (about 8 bytes a character,
+    :func:`~mazeplan.limits.check_file_size`). ``size`` (a regular file's size, else 0) refuses a file
+    too large before reading any of it.
+
+    Example:
+        >>> import io
+        >>> read_bounded(io.BytesIO(b"x" * 100), "big.txt", budget=400)
+        Traceback (most recent call last):
+        ...
+        mazeplan.limits.ResourceLimitError: big.txt: a map of over 50 B needs about 408 B to read; the memory \
+budget is 400 B (given); set MAZEPLAN_MEMORY_LIMIT to change it
+    """
+    limit = (budget if budget is not None else memory_budget()[0]) // BYTES_PER_CHARACTER
+    if size > limit:
+        check_file_size(name, size, budget)
+    chunks, total = [], 0
+    while chunk := stream.read(min(CHUNK_BYTES, limit + 1 - total)):
+        chunks.append(chunk)
+        total += len(chunk)
+        if total > limit:
+            check_bytes(f"{name}: a map of over {format_bytes(limit)}", "read", BYTES_PER_CHARACTER * total, budget)
+    return chunks[0][:0].join(chunks) if chunks else b""
 
 
 def check_writable(path: str | Path, what: str, suffixes: Sequence[str] | None = None) -> Path:

@@ -174,12 +174,10 @@ class MazeEnv(gymnasium.Env[Any, np.int64]):
                  dynamics: Dynamics | Mapping[str, Any] | None = None, gamma: float = 0.95, observation: str = "state",
                  max_steps: int | None = None, render_mode: str | None = None, cell_pixels: int = 16,
                  maze_seed: int = 0) -> None:
-        the_maze = _resolve_maze(maze, maze_seed)
+        the_maze = _resolve_maze(maze, maze_seed).check_apart()
         dyn = _as_model(Dynamics, dynamics)
         check_memory(the_maze, dyn)
         self.mdp = GridMDP(the_maze, _as_model(RewardPolicy, rewards), dyn, gamma)
-        if self.mdp.start_state == self.mdp.goal_state:
-            raise MazeplanError(f"maze {the_maze.name!r}: start and goal are the same cell {the_maze.start}")
         if observation not in ("state", "cell"):
             raise MazeplanError(f"observation must be 'state' or 'cell', got {observation!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:

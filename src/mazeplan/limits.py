@@ -178,12 +178,32 @@ def check_memory(maze: Any, dynamics: Any, budget: int | None = None) -> int:
     return need
 
 
+#: Bytes of memory a parse takes per character of a file (the text, its lines, the grid), rounded up.
+BYTES_PER_CHARACTER = 8
+
+
+def check_plan_shape(name: str, shape: tuple[int, int], connectivity: int = 4, budget: int | None = None) -> None:
+    """Refuse, before a maze file is read, a maze of ``shape`` whose plan would not fit the budget even if
+    none of its cells were a state (the least any maze of that shape needs, :func:`estimate_bytes`).
+
+    Example:
+        >>> check_plan_shape("big.txt", (20_000, 20_000), budget=2**30)  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        mazeplan.limits.ResourceLimitError: big.txt: a 20000 x 20000 maze (as its first row and its size imply) \
+needs at least 8.9 GiB to plan; the memory budget is 1.0 GiB (given); ...
+    """
+    need = estimate_bytes(shape, connectivity, slippery=0.0, passable=0.0)
+    check_bytes(f"{name}: a {shape[0]} x {shape[1]} maze (as its first row and its size imply)", "plan", need,
+                budget, at_least=True)
+
+
 def check_file_size(path: str | Path, size: int, budget: int | None = None) -> None:
-    """Refuse a map file whose parse (about 8 bytes per character) would not fit the budget."""
-    check_bytes(f"{path}: a {format_bytes(size)} map", "read", 8 * size, budget)
+    """Refuse a map file whose parse (:data:`BYTES_PER_CHARACTER` a character) would not fit the budget."""
+    check_bytes(f"{path}: a {format_bytes(size)} map", "read", BYTES_PER_CHARACTER * size, budget)
 
 
-def check_bytes(what: str, doing: str, need: float, budget: int | None = None) -> int:
+def check_bytes(what: str, doing: str, need: float, budget: int | None = None, at_least: bool = False) -> int:
     """Refuse, naming both numbers, work that needs ``need`` bytes over the budget; returns ``need``.
 
     Example:
@@ -195,7 +215,8 @@ def check_bytes(what: str, doing: str, need: float, budget: int | None = None) -
     """
     limit, origin = (budget, "given") if budget is not None else memory_budget()
     if need > limit:
-        raise ResourceLimitError(f"{what} needs about {format_bytes(need)} to {doing}; the memory budget is "
+        raise ResourceLimitError(f"{what} needs {'at least' if at_least else 'about'} {format_bytes(need)} to "
+                                 f"{doing}; the memory budget is "
                                  f"{format_bytes(limit)} ({origin}); set {MEMORY_LIMIT_ENV} to change it")
     return int(need)
 
@@ -229,6 +250,6 @@ def check_count(name: str, value: Any) -> int:
     return int(value)
 
 
-__all__ = ["FALLBACK_BUDGET", "MEMORY_LIMIT_ENV", "ResourceLimitError", "available_memory", "check_bytes",
-           "check_count", "check_file_size", "check_grid_memory", "check_memory", "estimate_bytes", "estimate_for",
+__all__ = ["BYTES_PER_CHARACTER", "FALLBACK_BUDGET", "MEMORY_LIMIT_ENV", "ResourceLimitError", "available_memory", "check_bytes",
+           "check_count", "check_file_size", "check_plan_shape", "check_grid_memory", "check_memory", "estimate_bytes", "estimate_for",
            "format_bytes", "memory_budget", "outcomes_per_move", "parse_bytes"]

@@ -90,6 +90,19 @@ class Maze(NotebookPNG):
         """A copy with another start and/or goal."""
         return replace(self, start=start or self.start, goal=goal or self.goal)
 
+    def check_apart(self) -> Maze:
+        """This maze, or a clear error if its start is its goal (nothing to plan: every planner refuses it).
+
+        Example:
+            >>> Maze(np.zeros((1, 2), dtype=np.int8), (0, 0), (0, 0)).check_apart()
+            Traceback (most recent call last):
+            ...
+            mazeplan.errors.MazeplanError: maze 'maze': start and goal are the same cell (0, 0)
+        """
+        if self.start == self.goal:
+            raise MazeplanError(f"maze {self.name!r}: start and goal are the same cell {self.start}")
+        return self
+
 
     def __eq__(self, other: object) -> bool:
         return (

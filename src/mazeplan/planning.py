@@ -57,10 +57,8 @@ def plan(maze: Maze, rewards: RewardPolicy | None = None, dynamics: Dynamics | N
         >>> p.path.reached, p.path.steps
         (True, 5)
     """
-    check_memory(maze, dynamics or Dynamics())  # refuse before allocating the model
+    check_memory(maze.check_apart(), dynamics or Dynamics())  # refuse before allocating the model
     mdp = GridMDP(maze, rewards or RewardPolicy(), dynamics or Dynamics(), gamma)
-    if mdp.start_state == mdp.goal_state:
-        raise MazeplanError(f"maze {maze.name!r}: start and goal are the same cell {maze.start}")
     chosen = solver or PolicyIteration.fast()
     solution = chosen.solve(mdp)
     if solution.unreachable[mdp.start_state]:

@@ -13,6 +13,7 @@ reach the goal; ``paper``: an experiment failed); 2 bad input (one line ``mazepl
 
 from __future__ import annotations
 
+import errno
 import os
 import signal
 import sys
@@ -28,14 +29,21 @@ from mazeplan.errors import MazeplanError
 COMMAND_MODULES = [maze_commands, solve_command, paper_command, tune_command, bench_command]
 
 
+#: Errors of a write to standard output that cannot succeed (a full disk, ``/dev/full``, a quota, an I/O error).
+_FULL = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EIO}
+
+
 class Terminated(KeyboardInterrupt):
     """SIGTERM, raised where the program is so that it stops as cleanly as after Ctrl-C."""
 
 
 def build_parser() -> Parser:
     """The argument parser with every subcommand."""
+    from mazeplan import __version__
+
     parser = Parser(prog="mazeplan", description="Plan paths on grid maps with dynamic programming "
                     "and tune the planner's reward design.")
+    parser.add_argument("--version", action="version", version=f"mazeplan {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in COMMAND_MODULES:
         module.register(sub)
@@ -79,9 +87,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command; errors in the input print one line and return exit code 2."""
     with _command_line():
         try:
-            args = build_parser().parse_args(argv)
+            try:
+                args = build_parser().parse_args(argv)
+            except SystemExit:  # --help, --version or a bad argument, printed: the output must not be lost
+                sys.stdout.flush()
+                raise
             code = int(args.handler(args))
-            sys.stdout.flush()  # here, where a closed pipe is caught, not at exit
+            sys.stdout.flush()  # here, where a closed pipe or a full disk is caught, not at exit
             return code
         except MazeplanError as err:
             print(f"mazeplan: error: {one_line(str(err))}", file=sys.stderr)
@@ -89,6 +101,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         except BrokenPipeError:
             _quiet_stdout()
             return 141
+        except OSError as err:
+            if err.errno not in _FULL:  # files are written by files.write_atomic, whose errors are MazeplanErrors
+                raise
+            _quiet_stdout()
+            print(f"mazeplan: error: cannot write the output ({err.strerror or err})", file=sys.stderr)
+            return 2
         except Terminated:
             print("mazeplan: terminated", file=sys.stderr)
             return 143

@@ -32,9 +32,9 @@ def color(text: str) -> tuple[str, str]:
     return name, value
 
 
-def add_map_options(p: argparse.ArgumentParser) -> None:
-    """The option group for ROS maps and path output."""
-    g = p.add_argument_group("ROS maps (.yaml) and path output")
+def add_map_options(p: argparse.ArgumentParser, path_out: bool = True) -> None:
+    """The option group for ROS maps and (``path_out``) path output."""
+    g = p.add_argument_group("ROS maps (.yaml) and path output" if path_out else "ROS maps (.yaml)")
     add_xy_options(g)
     g.add_argument("--cell-size", type=float, metavar="M", help="plan on cells of M metres, a whole multiple of "
                    "the map's resolution (merged cells keep walls and terrain)")
@@ -43,8 +43,9 @@ def add_map_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--terrain-color", type=color, action="append", default=[], metavar="NAME=COLOR",
                    help="colour of terrain NAME in the layer (repeatable; built-in: speed_bump=#ff8c00, "
                    "oil=#ff33cc)")
-    g.add_argument("--path-out", metavar="FILE", help="write the path: .csv (cells and metres) or .json / .yaml "
-                   "(nav_msgs/Path poses in the map frame)")
+    if path_out:
+        g.add_argument("--path-out", metavar="FILE", help="write the path: .csv (cells and metres) or .json / "
+                       ".yaml (nav_msgs/Path poses in the map frame)")
 
 
 def add_xy_options(g: argparse._ArgumentGroup) -> None:
@@ -68,8 +69,11 @@ def load_endpoints(path: str, args: argparse.Namespace) -> Maze:
     return load_maze(path, start=args.start, goal=args.goal, scen=args.scen, scen_index=scen_index_of(args))
 
 
-def load_for_solve(args: argparse.Namespace) -> tuple[Maze, MapFrame]:
-    """The maze the options name and its metric frame (1 m cells for files that are not ROS maps)."""
+def load_for_solve(args: argparse.Namespace, planned: bool = True) -> tuple[Maze, MapFrame]:
+    """The maze the options name and its metric frame (1 m cells for files that are not ROS maps); a text
+    maze that is to be ``planned`` is refused before it is read if its size alone cannot fit
+    (:func:`~mazeplan.limits.check_plan_shape`)."""
+    from mazeplan.cli.options import connectivity_of
     from mazeplan.cli.options import scen_index_of
     from mazeplan.formats import load_maze
     from mazeplan.formats.frame import MapFrame
@@ -83,7 +87,11 @@ def load_for_solve(args: argparse.Namespace) -> tuple[Maze, MapFrame]:
             if getattr(args, k) is not None] + (["--terrain-color"] if args.terrain_color else [])
     if used:
         raise MazeplanError(f"{used[0]} needs a ROS map (.yaml); {args.maze} is not one")
-    maze = load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=scen_index_of(args))
+    from mazeplan.limits import check_plan_shape
+
+    connectivity = connectivity_of(args)[0]
+    maze = load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=scen_index_of(args),
+                     fits=(lambda shape: check_plan_shape(args.maze, shape, connectivity)) if planned else None)
     return maze, MapFrame.of_maze(maze.shape)
 
 

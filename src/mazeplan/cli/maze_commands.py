@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 
+from mazeplan.cli.map_options import add_map_options, load_for_solve
 from mazeplan.cli.options import (
+    MAZE_HELP,
     add_model_options,
     add_problem_options,
     dynamics_from,
-    load_problem,
     rewards_from,
     whole,
 )
@@ -24,10 +25,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     g.set_defaults(handler=generate)
 
     s = sub.add_parser("show", help="print a maze, optionally with its planned path")
-    s.add_argument("maze")
+    s.add_argument("maze", help=MAZE_HELP)
     s.add_argument("--path", action="store_true", help="solve and draw the path as '*'")
     add_problem_options(s)
     add_model_options(s)
+    add_map_options(s, path_out=False)
     s.set_defaults(handler=show)
 
 
@@ -49,7 +51,8 @@ def _generate_options(g: argparse.ArgumentParser) -> None:
         g.add_argument("--" + name.replace("_", "-"), type=float if "fraction" in name else whole(1),
                        help=f"{name.replace('_', ' ')} (default: {shown(name)})")
     g.add_argument("-o", "--output", required=True, help="file to write; its suffix picks the format: .txt (or "
-                   "any other) mazeplan text, .json, .map Moving AI (no start or goal kept), .yaml a ROS map")
+                   "any other) mazeplan text, .json, .map Moving AI (no start or goal kept), .yaml a ROS map; - "
+                   "writes mazeplan text to standard output")
     g.add_argument("--force", action="store_true", help="overwrite an existing file that is not a maze (or, "
                    "beside a .yaml, not an image)")
 
@@ -61,20 +64,23 @@ def generate(args: argparse.Namespace) -> int:
 
     from mazeplan.errors import MazeplanError
     from mazeplan.files import check_output
-    from mazeplan.formats import is_maze_file, save_maze
+    from mazeplan.formats import format_text, is_maze_file, save_maze
     from mazeplan.formats.ros import SUFFIXES
     from mazeplan.formats.ros.maps import is_map_image, written_beside
     from mazeplan.generate import GENERATORS
 
-    beside = written_beside(Path(args.output)) if Path(args.output).suffix in SUFFIXES else ()
-    out = check_output(args.output, "-o", "a maze", is_maze_file, siblings=beside,
-                       sibling_kind=("a PGM or PNG image", is_map_image), force=args.force)
     make = GENERATORS[args.kind]
     accepted = inspect.signature(make).parameters
     kwargs = {k: getattr(args, k) for k in ("rows", "cols", "seed", *KIND_OPTIONS) if getattr(args, k) is not None}
     unknown = [k for k in kwargs if k not in accepted]
     if unknown:
         raise MazeplanError(f"{args.kind} does not take --{unknown[0].replace('_', '-')}")
+    if args.output == "-":
+        print(format_text(make(**kwargs)), end="")
+        return 0
+    beside = written_beside(Path(args.output)) if Path(args.output).suffix in SUFFIXES else ()
+    out = check_output(args.output, "-o", "a maze", is_maze_file, siblings=beside,
+                       sibling_kind=("a PGM or PNG image", is_map_image), force=args.force)
     maze = make(**kwargs)
     save_maze(maze, out)
     note = f"; a .map keeps no start or goal: solve it with --start {_rc(maze.start)} --goal {_rc(maze.goal)}" \
@@ -97,7 +103,7 @@ def show(args: argparse.Namespace) -> int:
     from mazeplan.formats import format_text
 
     check_model_options_need(args, "--path", args.path)
-    maze = load_problem(args)
+    maze, _ = load_for_solve(args, planned=args.path)
     path = None
     if args.path:
         from mazeplan.planning import plan

@@ -18,6 +18,9 @@ if TYPE_CHECKING:
     from mazeplan.maze import Maze
     from mazeplan.rewards import RewardPolicy
 
+#: Help of a command's maze argument.
+MAZE_HELP = ("maze file: mazeplan text (.txt or any other suffix), .json, Moving AI .map, a ROS map .yaml, or - "
+             "for mazeplan text or JSON on standard input")
 #: Suffixes whose moves default to 8-connected (the Moving AI benchmark's rule).
 EIGHT_CONNECTED_SUFFIXES = (".map",)
 
@@ -99,13 +102,6 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--slip-model", choices=("sideways", "uniform"), default="sideways",
                    help="where a slip goes: to the perpendicular sides (default) or any other direction")
     g.add_argument("--deterministic", action="store_true", help="no slip anywhere unless set by --slip")
-
-
-def load_problem(args: argparse.Namespace) -> Maze:
-    """The maze of ``args.maze`` with the start and goal the options give."""
-    from mazeplan.formats import load_maze
-
-    return load_maze(args.maze, start=args.start, goal=args.goal, scen=args.scen, scen_index=scen_index_of(args))
 
 
 def scen_index_of(args: argparse.Namespace) -> int:

@@ -77,6 +77,11 @@ class Parser(argparse.ArgumentParser):
             return self._get_value(action, "--")
         return super()._get_values(action, arg_strings)
 
+    def _print_message(self, message: str, file: Any = None) -> None:
+        # argparse drops an OSError here (``--help > /dev/full`` exited 0 with its help lost): let it reach main
+        if message:
+            (file if file is not None else sys.stdout).write(message)
+
     def error(self, message: str) -> NoReturn:
         """Print ``mazeplan: error: PROG: MESSAGE (see PROG --help)`` and exit with code 2."""
         where = self.prog.removeprefix("mazeplan").strip()

@@ -11,6 +11,7 @@ from typing import Any
 
 from mazeplan.cli.map_options import add_map_options, load_for_solve, write_path_out
 from mazeplan.cli.options import (
+    MAZE_HELP,
     add_model_options,
     add_problem_options,
     check_gamma,
@@ -24,7 +25,7 @@ from mazeplan.cli.options import (
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Add ``solve``."""
     p = sub.add_parser("solve", help="solve a maze and trace the path")
-    p.add_argument("maze", help="maze file: mazeplan text (.txt), .json, Moving AI .map, or a ROS map .yaml")
+    p.add_argument("maze", help=MAZE_HELP)
     add_solver_options(p)
     add_problem_options(p)
     add_model_options(p)

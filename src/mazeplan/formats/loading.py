@@ -2,21 +2,26 @@
 
 from __future__ import annotations
 
+import os
+import stat
 from collections.abc import Callable
 from pathlib import Path
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.files import read_text, without_bom, write_atomic
+from mazeplan.files import STDIN_NAME, read_text, write_atomic
 from mazeplan.formats import json as json_format
 from mazeplan.formats import movingai, ros, text
-from mazeplan.limits import check_file_size, memory_budget
 from mazeplan.maze import Cell, Maze
 
 
 def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None = None,
-              scen: str | Path | None = None, scen_index: int = 0) -> Maze:
+              scen: str | Path | None = None, scen_index: int = 0,
+              fits: Callable[[tuple[int, int]], object] | None = None) -> Maze:
     """Load a maze: ``.map`` (Moving AI; start and goal from ``scen`` line ``scen_index`` or
     given), ``.json``, ``.yaml`` (a ROS map), or anything else as mazeplan text.
+
+    ``fits`` (a memory check that raises) is called, for a mazeplan text file, with the shape its first
+    grid row and its size imply (:func:`~mazeplan.formats.text.implied_shape`), before the rest is read.
 
     Example:
         >>> import tempfile, pathlib
@@ -32,6 +37,10 @@ def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None 
                             "one; give --start and --goal instead")
     if p.suffix in ros.SUFFIXES:
         return ros.load_ros_maze(p, start, goal)
+    if fits is not None and p.suffix not in (".map", ".json"):
+        shape = _implied_shape(p)
+        if shape is not None:
+            fits(shape)
     body = read_text(p)
     if p.suffix == ".map":
         grid = movingai.parse_map(body, str(p))
@@ -59,17 +68,29 @@ def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None 
 
 def _from_stdin(start: Cell | None, goal: Cell | None) -> Maze:
     """A maze read from standard input: JSON if it starts with ``{``, else mazeplan text."""
-    import sys
-
-    limit = memory_budget()[0] // 8
-    body = without_bom(sys.stdin.read(limit + 1))
-    if len(body) > limit:
-        check_file_size("<stdin>", len(body))
+    body = read_text("-")
     if body.lstrip().startswith("type "):
-        raise MazeplanError("<stdin>: a Moving AI .map has no start or goal; give it as a file with --scen")
-    maze = json_format.parse_json(body, "<stdin>") if body.lstrip().startswith("{") \
-        else text.parse_text(body, "<stdin>", "stdin")
-    return _with_file(Path("<stdin>"), lambda: maze.with_endpoints(start, goal)) if start or goal else maze
+        raise MazeplanError(f"{STDIN_NAME}: a Moving AI .map has no start or goal; give it as a file with --scen")
+    maze = json_format.parse_json(body, STDIN_NAME) if body.lstrip().startswith("{") \
+        else text.parse_text(body, STDIN_NAME)
+    return _with_file(Path(STDIN_NAME), lambda: maze.with_endpoints(start, goal)) if start or goal else maze
+
+
+#: Bytes of a text maze read to find its first grid row (past up to 1000 terrain declarations).
+_HEAD_BYTES = 1 << 17
+
+
+def _implied_shape(p: Path) -> tuple[int, int] | None:
+    """The shape a regular text file's head implies (None for a device, a pipe or a file without a whole row)."""
+    try:
+        with p.open("rb") as f:
+            size = os.fstat(f.fileno()).st_size
+            if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+                return None
+            head = f.read(_HEAD_BYTES).decode("utf-8", "replace")
+    except OSError:
+        return None  # read_text says what is wrong
+    return text.implied_shape(head, size)
 
 
 def _with_file(path: Path, make: Callable[[], Maze]) -> Maze:

@@ -101,6 +101,7 @@ class Scenario:
     planner: str = "fast"
 
     def __post_init__(self) -> None:
+        self.maze.check_apart()
         if self.horizon == 0:
             h, w = self.maze.shape
             object.__setattr__(self, "horizon", 4 * shortest_steps(self.maze) + h + w)
