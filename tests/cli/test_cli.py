@@ -136,7 +136,7 @@ JUNK = bytes(range(256)) * 4
     (["generate", "perfect", "-o", "{tmp}/none/x.txt"], "the folder {tmp}/none does not exist"),
     (["generate", "perfect", "-o", "{tmp}/store.db"], "the file exists and is not a maze; --force overwrites it"),
     (["generate", "multi-modal", "-o", "{tmp}/m.map"], "a Moving AI .map holds only free, wall, swamp, tree, water"),
-    (["generate", "perfect", "--rows=-3", "-o", "{tmp}/x.txt"], "argument --rows: must be >= 1, got -3"),
+    (["generate", "perfect", "--rows=-3", "-o", "{tmp}/x.txt"], "perfect: needs rows >= 3 and cols >= 3"),
     (["tune", "{lanes}", "--seed=-1"], "argument --seed: must be >= 0, got -1"),
     (["tune-train", "{lanes}", "{lanes}", "--seed=-1", "-o", "{tmp}/m.json"], "argument --seed: must be >= 0"),
     (["tune", "{lanes}", "--model", "{tmp}/junk.bin"], "not a UTF-8 text file"),

@@ -44,8 +44,9 @@ def _generate_options(g: argparse.ArgumentParser) -> None:
     def shown(option: str) -> str:
         return ", ".join(f"{k} {d[option]}" for k, d in sorted(defaults.items()) if option in d)
 
-    g.add_argument("--rows", type=whole(1), help=f"grid rows (default: {shown('rows')})")
-    g.add_argument("--cols", type=whole(1), help=f"grid columns (default: {shown('cols')})")
+    g.add_argument("--rows", type=whole(None), help=f"grid rows (default: {shown('rows')}; each kind states its "
+                   "smallest)")
+    g.add_argument("--cols", type=whole(None), help=f"grid columns (default: {shown('cols')})")
     g.add_argument("--seed", type=whole(0), default=0, help="seed of the layout (default 0)")
     for name in KIND_OPTIONS:
         g.add_argument("--" + name.replace("_", "-"), type=float if "fraction" in name else whole(1),
@@ -104,22 +105,21 @@ def show(args: argparse.Namespace) -> int:
 
     check_model_options_need(args, "--path", args.path)
     maze, _ = load_for_solve(args, planned=args.path)
-    path = None
+    result = None
     if args.path:
         from mazeplan.planning import plan
 
-        path = plan(maze, rewards_from(args), dynamics_from(args), check_gamma(args.gamma)).path
-    print(format_text(maze, path.cells if path else None, header=False), end="")
+        result = plan(maze, rewards_from(args), dynamics_from(args), check_gamma(args.gamma))
+    print(format_text(maze, result.path.cells if result else None, header=False), end="")
     names = maze.legend.names
     custom = [maze.legend.terrains[c] for c in sorted(set(np.unique(maze.terrain).tolist()))
               if names[c] not in ("free", "wall", "speed_bump", "oil")]
     if custom:
         print("legend: " + ", ".join(f"{t.symbol} {t.name}" for t in custom))
-    if path is not None and not path.reached:
-        from mazeplan.cli.solve_command import STOPS
+    if result is not None and not result.path.reached:
+        from mazeplan.cli.solve_command import stopped
 
-        print(f"mazeplan: the path drawn does not reach the goal: after {path.steps} steps at {path.cells[-1]} "
-              f"{STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
+        print(f"mazeplan: {stopped(result, 'the path drawn')}; exit code 1", file=sys.stderr)
         return 1
     return 0
 

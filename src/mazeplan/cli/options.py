@@ -55,8 +55,8 @@ def named_number(text: str) -> tuple[str, float]:
         raise argparse.ArgumentTypeError(f"expected NAME=NUMBER, got {text!r}") from None
 
 
-def whole(minimum: int) -> Any:
-    """An argparse type: a whole number >= ``minimum``.
+def whole(minimum: int | None) -> Any:
+    """An argparse type: a whole number >= ``minimum`` (None: any, the command states its own limit).
 
     Example:
         >>> whole(0)("7")
@@ -67,7 +67,7 @@ def whole(minimum: int) -> Any:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-        if value < minimum:
+        if minimum is not None and value < minimum:
             raise argparse.ArgumentTypeError(f"must be >= {minimum}, got {value}")
         return value
 
@@ -95,10 +95,17 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--reward-step", type=float, help="reward per unit of move length (default -1)")
     g.add_argument("--reward-goal", type=float, help="reward on entering the goal (default 200)")
     g.add_argument("--reward-wall", type=float, help="reward for bumping into a wall (default -1)")
+    from mazeplan.terrain import Legend
+
+    built_in = [t for t in Legend.default().terrains if t.passable]
+    penalties = ", ".join(f"{t.name} {t.penalty:g}" for t in built_in if t.penalty)
+    slips = ", ".join(f"{t.name} {t.slip:g}" for t in built_in if t.slip)
     g.add_argument("--penalty", type=named_number, action="append", default=[], metavar="NAME=R",
-                   help="reward on entering terrain NAME (repeatable)")
+                   help=f"reward on entering terrain NAME (repeatable; default: the --preset's, else the terrain's "
+                   f"own: {penalties}, others 0 or as their file declares)")
     g.add_argument("--slip", type=named_number, action="append", default=[], metavar="NAME=P",
-                   help="slip probability on terrain NAME (repeatable)")
+                   help=f"slip probability on terrain NAME (repeatable; default: the terrain's own: {slips}, "
+                   "others 0 or as their file declares)")
     g.add_argument("--slip-model", choices=("sideways", "uniform"), default="sideways",
                    help="where a slip goes: to the perpendicular sides (default) or any other direction")
     g.add_argument("--deterministic", action="store_true", help="no slip anywhere unless set by --slip")

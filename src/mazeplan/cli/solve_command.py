@@ -42,8 +42,8 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--evaluation", choices=("iterative", "exact"), default="exact",
                    help="policy evaluation of pi: exact, block by block (default, the fastest), or the paper's "
                         "iterative sweeps (its Algorithms 1-3)")
-    g.add_argument("--theta", type=float, default=1e-6, help="evaluation threshold of pi / tolerance of vi, mpi "
-                   "(default 1e-06)")
+    g.add_argument("--theta", type=float, default=DEFAULT_THETA, help="evaluation threshold of pi / tolerance of "
+                   f"vi, mpi, below the smallest reward (default {DEFAULT_THETA:g})")
 
 
 def add_output_options(p: argparse.ArgumentParser) -> None:
@@ -57,6 +57,34 @@ def add_output_options(p: argparse.ArgumentParser) -> None:
                    help="replay terrain changes after the solve, one replan per batch (lines 'ROW,COL TERRAIN', "
                         "batches ended by '---'), printing each replan's time and touched states; the path, "
                         "value and plot are the last maze's")
+
+
+#: ``--theta``'s default.
+DEFAULT_THETA = 1e-6
+
+
+def check_theta(theta: float, rewards: Any, maze: Any) -> float:
+    """``theta``, or a clear error if it is not below the smallest reward of the problem (a step, a wall bump, the
+    goal, a terrain's penalty): a tolerance that large cannot tell one move from another.
+
+    Example:
+        >>> from mazeplan import RewardPolicy, parse_text
+        >>> check_theta(100.0, RewardPolicy(), parse_text("S.G"))
+        Traceback (most recent call last):
+        ...
+        mazeplan.errors.MazeplanError: --theta 100 cannot give the values' digits: it is not below the smallest \
+reward of the problem, 1 (a step, a wall bump, the goal or a terrain's penalty); give a smaller one (default 1e-06)
+    """
+    counts = maze.counts()
+    entry = [r for r, t in zip(rewards.entry_rewards(maze.legend), maze.legend.terrains) if counts[t.name]]
+    sizes = [abs(r) for r in (rewards.step, rewards.goal, rewards.wall_bump, *entry) if r]
+    if sizes and math.isfinite(theta) and theta >= min(sizes):
+        from mazeplan.errors import MazeplanError
+
+        raise MazeplanError(f"--theta {theta:g} cannot give the values' digits: it is not below the smallest reward "
+                            f"of the problem, {number(min(sizes))} (a step, a wall bump, the goal or a terrain's "
+                            f"penalty); give a smaller one (default {DEFAULT_THETA:g})")
+    return theta
 
 
 def solver_from(args: argparse.Namespace) -> Any:
@@ -101,6 +129,24 @@ STOPS = {"loop": "it comes back to a cell it visited (a loop)", "dead_end": "it 
          "max_steps": "it ran past the step limit"}
 
 
+def stopped(result: Any, what: str) -> str:
+    """Why ``what`` (a path of ``result``, a :class:`~mazeplan.planning.Plan`) stops short of the goal, in words;
+    when the start's value is 0, that the rewards give no reason to go (staying earns as much).
+
+    Example:
+        >>> from mazeplan import Dynamics, RewardPolicy, parse_text, plan
+        >>> zero = RewardPolicy(step=0, goal=0, wall_bump=0)
+        >>> stopped(plan(parse_text("S.G"), zero, Dynamics.deterministic(), gamma=1.0), "the path")  # doctest: +ELLIPSIS
+        'the path does not reach the goal: the rewards give no reason to move (the best the start can earn, 0, ...'
+    """
+    path = result.path
+    where = f"after {path.steps} steps at {path.cells[-1]} {STOPS.get(path.reason, path.reason)}"
+    if result.value_at_start == 0:
+        return (f"{what} does not reach the goal: the rewards give no reason to move (the best the start can earn, 0, "
+                f"is earned without arriving; give a negative --reward-step or a positive --reward-goal); {where}")
+    return f"{what} does not reach the goal: {where}"
+
+
 def solve(args: argparse.Namespace) -> int:
     """Solve, print the summary or JSON, draw the plot; exit code 1 unless the intended moves reach the goal or
     the policy arrives surely (slips carrying it, the path shown is then its most likely trajectory)."""
@@ -111,6 +157,7 @@ def solve(args: argparse.Namespace) -> int:
     from mazeplan.planning import plan
     from mazeplan.replanning import replan
     from mazeplan.rollout import greedy_path
+    from mazeplan.solve import PolicyIteration
     from mazeplan.solve.hidden import hidden_goal
 
     check_gamma(args.gamma)
@@ -118,6 +165,7 @@ def solve(args: argparse.Namespace) -> int:
     maze, frame = load_for_solve(args)
     batches = load_changes(args.changes, maze) if args.changes else []
     check_terrain_options(args, maze)
+    check_theta(args.theta, rewards_from(args), maze)
     connectivity, why = connectivity_of(args)
     with elapsed(f"solving {maze.shape[0]} x {maze.shape[1]}", enabled=not args.json):
         result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
@@ -157,7 +205,9 @@ def solve(args: argparse.Namespace) -> int:
         "accumulated_reward": result.accumulated_reward(),
         "discounted_reward": result.accumulated_reward(discounted=True),
     }
-    hidden = hidden_goal(result.mdp, sol)
+    # the diagnosis from values to the default tolerance: a loose one's values may blame the wrong cause
+    exact = sol if args.theta <= DEFAULT_THETA else PolicyIteration.fast().solve(result.mdp)
+    hidden = hidden_goal(result.mdp, exact)
     report["hidden_goal"] = {"cells": hidden.count, "cause": hidden.cause, "suggested_gamma": hidden.suggested_gamma,
                              "reward_loop": hidden.reward_loop,
                              **({"min_moves": int(hidden.steps.min()), "median_moves": float(np.median(hidden.steps)),
@@ -199,8 +249,7 @@ def solve(args: argparse.Namespace) -> int:
             print(f"mazeplan: the policy reaches the goal only with probability {arrives.success_probability:.6g} "
                   "and its intended moves do not; exit code 1", file=sys.stderr)
         else:
-            print(f"mazeplan: the greedy path from the start does not reach the goal: after {path.steps} steps at "
-                  f"{path.cells[-1]} {STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
+            print(f"mazeplan: {stopped(result, 'the greedy path from the start')}; exit code 1", file=sys.stderr)
         return 1
     return 0
 

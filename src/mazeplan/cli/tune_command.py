@@ -47,7 +47,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     t.add_argument("-o", "--output", required=True, help="model file to write (.json)")
     t.add_argument("--points", type=int, default=600, help="random design points evaluated per maze (default 600)")
     defer(t, lambda q: q.add_argument("--scenario", help=f"true-world JSON ({_default_world()})"))
-    t.add_argument("--seed", type=whole(0), default=0, help="seed of the point sample and the pair sample")
+    t.add_argument("--seed", type=whole(0), default=0, help="seed of the point sample and the pair sample (default 0)")
     t.add_argument("--workers", type=int, help="worker processes (default: in this process while a chunk takes "
                    "under a second, then all cores)")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")

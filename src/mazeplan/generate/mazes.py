@@ -30,9 +30,13 @@ def _int(name: str, value: object, minimum: int) -> int:
 BYTES_PER_CELL = {"multi_lane": 8, "multi_modal": 330, "perfect": 46, "rooms": 20}
 
 
-def _size(kind: str, rows: object, cols: object, minimum: int) -> tuple[int, int]:
-    """Validated rows and cols, after the memory check."""
-    r, c = _int("rows", rows, minimum), _int("cols", cols, minimum)
+def _size(kind: str, rows: object, cols: object, min_rows: int, min_cols: int, why: str = "",
+          fits: bool = True) -> tuple[int, int]:
+    """Validated rows and cols, after the memory check: the generator's one size limit (at least ``min_rows``
+    x ``min_cols`` and ``fits``), stated once in the message with ``why``."""
+    r, c = _int("rows", rows, -(2**62)), _int("cols", cols, -(2**62))
+    if r < min_rows or c < min_cols or not fits:
+        raise MazeplanError(f"{kind}: needs rows >= {min_rows} and cols >= {min_cols}{why}, got {r} x {c}")
     check_grid_memory(kind, r, c, BYTES_PER_CELL[kind])
     return r, c
 
@@ -158,17 +162,12 @@ def multi_lane(rows: int = 11, cols: int = 21, lanes: int = 3, seed: int = 0, bu
         >>> m.name, m.start, m.goal, m.counts()["speed_bump"]
         ('multi_lane-11x21-s1', (1, 1), (1, 19), 9)
     """
-    rows, cols = _size("multi_lane", rows, cols, 5)
     lanes, width = _int("lanes", lanes, 2), _int("lane_width", lane_width, 1)
+    rows, cols = _size("multi_lane", rows, cols, 2 + lanes * width + lanes - 1, 2 * width + 3,
+                       f" (for {lanes} lanes of lane_width {width}: the lanes, the walls between them and round "
+                       "them, and a lane cell between two corridors)")
     seed, rng = _rng(seed)
-    need = 2 + lanes * width + lanes - 1
-    if rows < need:
-        raise MazeplanError(f"multi_lane: rows={rows} is too small for {lanes} lanes of lane_width={width}: "
-                            f"need rows >= {need}")
     length = cols - 2 - 2 * width  # lane columns between the two corridors
-    if length < 1:
-        raise MazeplanError(f"multi_lane: cols={cols} is too small for lane_width={width}: "
-                            f"need cols >= {2 * width + 3}")
     pitch = width + (rows - 2 - lanes * width) // (lanes - 1)
     if bumps is None:
         counts = [min(length, -(-3 * pitch // 4) * (lanes - 1 - i)) for i in range(lanes)]
@@ -210,7 +209,7 @@ def multi_modal(rows: int = 20, cols: int = 20, seed: int = 0, wall_fraction: fl
         >>> m.name, m.start, m.goal, m.counts()["speed_bump"], m.counts()["oil"]
         ('multi_modal-20x20-s3', (1, 1), (18, 18), 19, 19)
     """
-    rows, cols = _size("multi_modal", rows, cols, 4)
+    rows, cols = _size("multi_modal", rows, cols, 4, 4, " (a start and a goal inside the wall border)")
     _fractions(wall_fraction=wall_fraction, bump_fraction=bump_fraction, oil_fraction=oil_fraction)
     seed, rng = _rng(seed)
     grid = np.full((rows, cols), _WALL, dtype=np.int8)
@@ -223,13 +222,14 @@ def multi_modal(rows: int = 20, cols: int = 20, seed: int = 0, wall_fraction: fl
     return _finish(grid, start, goal, "multi_modal", seed)
 
 
-def _lattice(kind: str, rows: int, cols: int, cell: int, what: str) -> tuple[int, int]:
-    """How many ``cell`` x ``cell`` blocks at pitch ``cell + 1`` fit inside a 1-cell wall frame."""
-    n_r, n_c = (rows - 1) // (cell + 1), (cols - 1) // (cell + 1)
-    if n_r < 1 or n_c < 1 or n_r * n_c * cell * cell < 2:
-        raise MazeplanError(f"{kind}: a {rows}x{cols} grid holds {max(n_r, 0)}x{max(n_c, 0)} blocks of "
-                            f"{what}={cell}; need rows and cols >= {cell + 2} and room for a start and a goal")
-    return n_r, n_c
+def _lattice(kind: str, rows: object, cols: object, cell: int, what: str) -> tuple[int, int, int, int]:
+    """Rows and cols (the generator's one size limit) and how many ``cell`` x ``cell`` blocks at pitch
+    ``cell + 1`` fit inside a 1-cell wall frame: at least one, and two of 1 cell (a start and a goal)."""
+    r, c = _int("rows", rows, -(2**62)), _int("cols", cols, -(2**62))
+    n_r, n_c = (r - 1) // (cell + 1), (c - 1) // (cell + 1)
+    two = f" and, with {what} 1, one of them >= {2 * cell + 3} (two blocks: a start and a goal)" if cell == 1 else ""
+    r, c = _size(kind, r, c, cell + 2, cell + 2, f" ({what} {cell} + 2){two}", n_r * n_c * cell * cell >= 2)
+    return r, c, n_r, n_c
 
 
 def _spanning_tree(n_r: int, n_c: int, rng: np.random.Generator) -> np.ndarray:
@@ -294,11 +294,10 @@ def perfect(rows: int = 21, cols: int = 21, corridor_width: int = 1, seed: int =
         >>> m.name, m.start, m.goal, int(m.passable.sum())  # 16 cells and the 15 openings between them
         ('perfect-9x9-s0', (1, 1), (7, 7), 31)
     """
-    rows, cols = _size("perfect", rows, cols, 3)
     width = _int("corridor_width", corridor_width, 1)
+    rows, cols, n_r, n_c = _lattice("perfect", rows, cols, width, "corridor_width")
     _fractions(bump_fraction=bump_fraction, oil_fraction=oil_fraction)
     seed, rng = _rng(seed)
-    n_r, n_c = _lattice("perfect", rows, cols, width, "corridor_width")
     grid = _carve(rows, cols, width, n_r, n_c, _spanning_tree(n_r, n_c, rng), np.arange(width)[None, :])
     start, goal = (1, 1), (n_r * (width + 1) - 1, n_c * (width + 1) - 1)
     _add_terrain(grid, rng, (start, goal), int((grid == _FREE).sum()), bump_fraction, oil_fraction)
@@ -329,13 +328,12 @@ def rooms(rows: int = 33, cols: int = 33, room_size: int = 7, seed: int = 0, bum
         >>> m.name, m.start, m.goal, int(m.passable.sum())  # 16 rooms of 49 cells and 15 doors
         ('rooms-33x33-s2', (1, 1), (31, 31), 799)
     """
-    rows, cols = _size("rooms", rows, cols, 3)
     size = _int("room_size", room_size, 1)
+    rows, cols, n_r, n_c = _lattice("rooms", rows, cols, size, "room_size")
     _fractions(bump_fraction=bump_fraction, oil_fraction=oil_fraction)
     if isinstance(extra_doors, bool) or not isinstance(extra_doors, _REAL) or not 0.0 <= extra_doors <= 1.0:
         raise MazeplanError(f"extra_doors must be a probability in [0, 1], got {extra_doors!r}")
     seed, rng = _rng(seed)
-    n_r, n_c = _lattice("rooms", rows, cols, size, "room_size")
     blocks = np.arange(n_r * n_c).reshape(n_r, n_c)
     every = np.concatenate([np.stack([blocks[:, :-1].ravel(), blocks[:, 1:].ravel()], axis=1),
                             np.stack([blocks[:-1, :].ravel(), blocks[1:, :].ravel()], axis=1)])
