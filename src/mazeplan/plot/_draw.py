@@ -141,8 +141,8 @@ def finish_axes(ax: Axes, shape: tuple[int, int], title: str | None) -> None:
     ax.set_xlim(-0.5, w - 0.5)
     ax.set_ylim(h - 0.5, -0.5)
     ax.set_aspect("equal")
-    ax.xaxis.set_major_locator(_int_locator())
-    ax.yaxis.set_major_locator(_int_locator())
+    ax.set_xticks(cell_ticks(w))
+    ax.set_yticks(cell_ticks(h))
     ax.set_xlabel("column")
     ax.set_ylabel("row")
     ax.tick_params(labelsize="small")
@@ -150,10 +150,18 @@ def finish_axes(ax: Axes, shape: tuple[int, int], title: str | None) -> None:
         ax.set_title(title)
 
 
-def _int_locator():  # type: ignore[no-untyped-def]
-    from matplotlib.ticker import MaxNLocator
+def cell_ticks(n: int, most: int = 8) -> list[int]:
+    """Ticks for ``n`` cells: whole numbers from 0, at most ``most + 1`` of them, a step of 1, 2 or 5 times a
+    power of ten (so that labels never overlap and never fall between cells).
 
-    return MaxNLocator(nbins=8, integer=True)
+    Example:
+        >>> cell_ticks(1), cell_ticks(2), cell_ticks(167)
+        ([0], [0, 1], [0, 20, 40, 60, 80, 100, 120, 140, 160])
+    """
+    step = 1
+    while (n - 1) // step > most:
+        step = next(k * 10 ** e for e in range(20) for k in (1, 2, 5) if k * 10 ** e > step)
+    return list(range(0, n, step))
 
 
 def add_legend(ax: Axes, handles: Sequence[Artist]) -> None:

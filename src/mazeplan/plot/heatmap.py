@@ -273,6 +273,11 @@ def hidden_goal_grid(source: Plan | GridMDP, solution: Solution | None = None) -
     return np.asarray(mdp.to_grid(per_state, fill=False), dtype=bool)
 
 
+#: Columns per row beyond which a maze is flat: its colour bar goes above it, across (a bar the maze's height
+#: would be too short to read).
+FLAT = 8
+
+
 def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: GridPath | None = None,
                        arrows: bool | None = None, title: str | None = None,
                        vlim: tuple[float, float] | None = None, hidden: np.ndarray | None = None) -> Axes:
@@ -314,7 +319,9 @@ def plot_value_heatmap(data: HeatmapData, ax: Axes | None = None, path: GridPath
                            edgecolor="none", zorder=1.5))  # terminal: no value to show
     shown, hatched = _draw.draw_terrain(ax, np.asarray(data.terrain), styles, zorder=3)
     fig = ax.get_figure()
-    if fig is not None:
+    if fig is not None and shape[0] * FLAT < shape[1]:  # a flat maze: a bar as tall as it would be unreadable
+        fig.colorbar(image, ax=ax, location="top", shrink=0.5, aspect=30, label="state value")
+    elif fig is not None:
         cax = ax.inset_axes((1.03, 0.0, 0.04, 1.0))  # as tall as the maze, whatever its aspect
         fig.colorbar(image, cax=cax, label="state value")
     draw_arrows = max(shape) <= AUTO_ARROW_LIMIT if arrows is None else arrows
