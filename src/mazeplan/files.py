@@ -63,7 +63,8 @@ def read_text(path: str | Path) -> str:
         else:
             with p.open("rb") as f:
                 data = read_bounded(f, name, os.fstat(f.fileno()).st_size)
-        return without_bom(data.decode("utf-8") if isinstance(data, bytes) else data)  # '\r' kept, so that line numbers are the file's
+        # '\r' kept, so that line numbers are the file's
+        return without_bom(data.decode("utf-8") if isinstance(data, bytes) else data)
     except FileNotFoundError:
         raise MazeplanError(f"{p}: no such file") from None
     except IsADirectoryError:
@@ -81,9 +82,9 @@ CHUNK_BYTES = 1 << 20
 
 
 def read_bounded(stream: IO[Any], name: str, size: int = 0, budget: int | None = None) -> Any:
-    """Everything in ``stream`` (bytes, or text from a text stream), read in chunks and refused (:class:`~mazeplan.limits.ResourceLimitError`)
-    once they could not be parsed within the memory budget (about 8 bytes a character,
-    :func:`~mazeplan.limits.check_file_size`). ``size`` (a regular file's size, else 0) refuses a file
+    """Everything in ``stream`` (bytes, or text from a text stream), read in chunks and refused
+    (:class:`~mazeplan.limits.ResourceLimitError`) once they could not be parsed within the memory budget
+    (about 8 bytes a character, :func:`~mazeplan.limits.check_file_size`). ``size`` (a regular file's size, else 0) refuses a file
     too large before reading any of it.
 
     Example:

@@ -250,6 +250,6 @@ def check_count(name: str, value: Any) -> int:
     return int(value)
 
 
-__all__ = ["BYTES_PER_CHARACTER", "FALLBACK_BUDGET", "MEMORY_LIMIT_ENV", "ResourceLimitError", "available_memory", "check_bytes",
-           "check_count", "check_file_size", "check_plan_shape", "check_grid_memory", "check_memory", "estimate_bytes", "estimate_for",
-           "format_bytes", "memory_budget", "outcomes_per_move", "parse_bytes"]
+__all__ = ["BYTES_PER_CHARACTER", "FALLBACK_BUDGET", "MEMORY_LIMIT_ENV", "ResourceLimitError", "available_memory",
+           "check_bytes", "check_count", "check_file_size", "check_grid_memory", "check_memory", "check_plan_shape",
+           "estimate_bytes", "estimate_for", "format_bytes", "memory_budget", "outcomes_per_move", "parse_bytes"]

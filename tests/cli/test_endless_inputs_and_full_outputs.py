@@ -7,7 +7,6 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
@@ -15,7 +14,6 @@ import numpy as np
 import pytest
 from tests.cli import call
 
-from mazeplan.errors import MazeplanError
 from mazeplan.limits import ResourceLimitError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -90,8 +88,8 @@ def test_a_huge_text_maze_is_refused_before_it_is_read(tmp_path):
 
 
 def test_the_text_parser_reports_the_first_problem_as_before():
-    from mazeplan.formats import parse_text
     from mazeplan.errors import FormatError
+    from mazeplan.formats import parse_text
 
     for text, where in [("S.G\n.x.\n", "line 2: unknown cell 'x' at column 1"),
                         ("S.G\n..\nx..\n", "line 2: row has 2 cells"), ("S.S\n..G\n", "line 1: a second start"),
@@ -141,8 +139,8 @@ def test_a_tolerance_not_below_the_smallest_reward_is_refused(capsys, folder, th
 def test_a_loose_tolerance_diagnoses_from_a_converged_solve(capsys, tmp_path):
     import json
 
-    from mazeplan.generate import multi_modal
     from mazeplan.formats import save_maze
+    from mazeplan.generate import multi_modal
 
     save_maze(multi_modal(rows=12, cols=12, seed=3), tmp_path / "mm.txt")
     answers = []

@@ -13,6 +13,7 @@ reach the goal; ``paper``: an experiment failed); 2 bad input (one line ``mazepl
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import os
 import signal
@@ -39,11 +40,11 @@ class Terminated(KeyboardInterrupt):
 
 def build_parser() -> Parser:
     """The argument parser with every subcommand."""
-    from mazeplan import __version__
+    from importlib.metadata import version
 
     parser = Parser(prog="mazeplan", description="Plan paths on grid maps with dynamic programming "
                     "and tune the planner's reward design.")
-    parser.add_argument("--version", action="version", version=f"mazeplan {__version__}")
+    parser.add_argument("--version", action="version", version=f"mazeplan {version('mazeplan')}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in COMMAND_MODULES:
         module.register(sub)
@@ -74,6 +75,12 @@ def _main_thread() -> bool:
     return threading.current_thread() is threading.main_thread()
 
 
+def _say(line: str) -> None:
+    """``line`` on stderr; a stderr that cannot be written (``2> /dev/full``) leaves the exit code to tell."""
+    with contextlib.suppress(OSError, ValueError):
+        print(line, file=sys.stderr)
+
+
 def _quiet_stdout() -> None:
     """Point stdout at /dev/null so that flushing it at exit raises no second broken pipe."""
     try:
@@ -96,7 +103,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             sys.stdout.flush()  # here, where a closed pipe or a full disk is caught, not at exit
             return code
         except MazeplanError as err:
-            print(f"mazeplan: error: {one_line(str(err))}", file=sys.stderr)
+            _say(f"mazeplan: error: {one_line(str(err))}")
             return 2
         except BrokenPipeError:
             _quiet_stdout()
@@ -105,13 +112,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             if err.errno not in _FULL:  # files are written by files.write_atomic, whose errors are MazeplanErrors
                 raise
             _quiet_stdout()
-            print(f"mazeplan: error: cannot write the output ({err.strerror or err})", file=sys.stderr)
+            _say(f"mazeplan: error: cannot write the output ({err.strerror or err})")
             return 2
         except Terminated:
-            print("mazeplan: terminated", file=sys.stderr)
+            _say("mazeplan: terminated")
             return 143
         except KeyboardInterrupt:
-            print("mazeplan: interrupted", file=sys.stderr)
+            _say("mazeplan: interrupted")
             return 130
 
 

@@ -73,8 +73,7 @@ def load_for_solve(args: argparse.Namespace, planned: bool = True) -> tuple[Maze
     """The maze the options name and its metric frame (1 m cells for files that are not ROS maps); a text
     maze that is to be ``planned`` is refused before it is read if its size alone cannot fit
     (:func:`~mazeplan.limits.check_plan_shape`)."""
-    from mazeplan.cli.options import connectivity_of
-    from mazeplan.cli.options import scen_index_of
+    from mazeplan.cli.options import connectivity_of, scen_index_of
     from mazeplan.formats import load_maze
     from mazeplan.formats.frame import MapFrame
     from mazeplan.formats.ros import SUFFIXES, read_ros_map

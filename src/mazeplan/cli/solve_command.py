@@ -136,7 +136,8 @@ def stopped(result: Any, what: str) -> str:
     Example:
         >>> from mazeplan import Dynamics, RewardPolicy, parse_text, plan
         >>> zero = RewardPolicy(step=0, goal=0, wall_bump=0)
-        >>> stopped(plan(parse_text("S.G"), zero, Dynamics.deterministic(), gamma=1.0), "the path")  # doctest: +ELLIPSIS
+        >>> lazy = plan(parse_text("S.G"), zero, Dynamics.deterministic(), gamma=1.0)
+        >>> stopped(lazy, "the path")  # doctest: +ELLIPSIS
         'the path does not reach the goal: the rewards give no reason to move (the best the start can earn, 0, ...'
     """
     path = result.path
