@@ -103,7 +103,8 @@ def test_the_text_parser_reports_the_first_problem_as_before():
 # item 3: an output that cannot be written is one line and a non-zero exit
 @pytest.mark.parametrize("argv", [["--help"], ["solve", "--help"], ["--version"], ["solve", "m.txt"],
                                   ["solve", "m.txt", "--json"], ["show", "m.txt", "--path"],
-                                  ["generate", "rooms", "-o", "-"]])
+                                  ["generate", "rooms", "-o", "-"],
+                                  ["tune", "m.txt", "--strategy", "random", "--budget", "1", "--no-progress"]])
 def test_a_full_standard_output_is_an_error(folder, argv):
     with open("/dev/full", "w") as full:
         done = run(*argv, stdout=full)
