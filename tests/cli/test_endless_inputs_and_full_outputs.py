@@ -137,6 +137,11 @@ def test_a_tolerance_not_below_the_smallest_reward_is_refused(capsys, folder, th
     assert code == 2 and "cannot give the values' digits" in err and "smallest reward of the problem, 1" in err
 
 
+def test_tiny_rewards_under_the_default_tolerance_are_solved(capsys, folder):
+    code, out, err = call(capsys, "solve", "m.txt", "--reward-step", "-1e-9", "--reward-wall", "-1e-9")
+    assert code == 0 and "reached the goal" in out, err
+
+
 def test_a_loose_tolerance_diagnoses_from_a_converged_solve(capsys, tmp_path):
     import json
 

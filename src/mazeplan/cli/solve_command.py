@@ -166,7 +166,8 @@ def solve(args: argparse.Namespace) -> int:
     maze, frame = load_for_solve(args)
     batches = load_changes(args.changes, maze) if args.changes else []
     check_terrain_options(args, maze)
-    check_theta(args.theta, rewards_from(args), maze)
+    if args.theta != DEFAULT_THETA:  # a tolerance the user chose; the default must not refuse tiny rewards
+        check_theta(args.theta, rewards_from(args), maze)
     connectivity, why = connectivity_of(args)
     with elapsed(f"solving {maze.shape[0]} x {maze.shape[1]}", enabled=not args.json):
         result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
