@@ -13,6 +13,8 @@ reach the goal; ``paper``: an experiment failed); 2 bad input (one line ``mazepl
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import os
 import signal
 import sys
@@ -28,14 +30,21 @@ from mazeplan.errors import MazeplanError
 COMMAND_MODULES = [maze_commands, solve_command, paper_command, tune_command, study_command, bench_command]
 
 
+#: Errors of a write to standard output that cannot succeed (a full disk, ``/dev/full``, a quota, an I/O error).
+_FULL = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EIO}
+
+
 class Terminated(KeyboardInterrupt):
     """SIGTERM, raised where the program is so that it stops as cleanly as after Ctrl-C."""
 
 
 def build_parser() -> Parser:
     """The argument parser with every subcommand."""
+    from importlib.metadata import version
+
     parser = Parser(prog="mazeplan", description="Plan paths on grid maps with dynamic programming "
                     "and tune the planner's reward design.")
+    parser.add_argument("--version", action="version", version=f"mazeplan {version('mazeplan')}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in COMMAND_MODULES:
         module.register(sub)
@@ -66,6 +75,12 @@ def _main_thread() -> bool:
     return threading.current_thread() is threading.main_thread()
 
 
+def _say(line: str) -> None:
+    """``line`` on stderr; a stderr that cannot be written (``2> /dev/full``) leaves the exit code to tell."""
+    with contextlib.suppress(OSError, ValueError):
+        print(line, file=sys.stderr)
+
+
 def _quiet_stdout() -> None:
     """Point stdout at /dev/null so that flushing it at exit raises no second broken pipe."""
     try:
@@ -79,21 +94,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command; errors in the input print one line and return exit code 2."""
     with _command_line():
         try:
-            args = build_parser().parse_args(argv)
+            try:
+                args = build_parser().parse_args(argv)
+            except SystemExit:  # --help, --version or a bad argument, printed: the output must not be lost
+                sys.stdout.flush()
+                raise
             code = int(args.handler(args))
-            sys.stdout.flush()  # here, where a closed pipe is caught, not at exit
+            sys.stdout.flush()  # here, where a closed pipe or a full disk is caught, not at exit
             return code
         except MazeplanError as err:
-            print(f"mazeplan: error: {one_line(str(err))}", file=sys.stderr)
+            _say(f"mazeplan: error: {one_line(str(err))}")
             return 2
         except BrokenPipeError:
             _quiet_stdout()
             return 141
+        except OSError as err:
+            if err.errno not in _FULL:  # files are written by files.write_atomic, whose errors are MazeplanErrors
+                raise
+            _quiet_stdout()
+            _say(f"mazeplan: error: cannot write the output ({err.strerror or err})")
+            return 2
         except Terminated:
-            print("mazeplan: terminated", file=sys.stderr)
+            _say("mazeplan: terminated")
             return 143
         except KeyboardInterrupt:
-            print("mazeplan: interrupted", file=sys.stderr)
+            _say("mazeplan: interrupted")
             return 130
 
 

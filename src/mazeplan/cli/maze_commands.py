@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import argparse
 
-from mazeplan.cli.map_options import add_footprint_options, inflate_for
+from mazeplan.cli.map_options import add_footprint_options, add_map_options, inflate_for, load_for_solve
 from mazeplan.cli.options import (
+    MAZE_HELP,
     ROS_SUFFIXES,
     add_model_options,
     add_problem_options,
     dynamics_from,
-    load_problem,
     rewards_from,
     whole,
 )
@@ -26,10 +26,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     g.set_defaults(handler=generate)
 
     s = sub.add_parser("show", help="print a maze, optionally with its planned path")
-    s.add_argument("maze")
+    s.add_argument("maze", help=MAZE_HELP)
     s.add_argument("--path", action="store_true", help="solve and draw the path as '*'")
     add_problem_options(s)
     add_model_options(s)
+    add_map_options(s, path_out=False)
     add_footprint_options(s)
     s.set_defaults(handler=show)
 
@@ -45,14 +46,16 @@ def _generate_options(g: argparse.ArgumentParser) -> None:
     def shown(option: str) -> str:
         return ", ".join(f"{k} {d[option]}" for k, d in sorted(defaults.items()) if option in d)
 
-    g.add_argument("--rows", type=whole(1), help=f"grid rows (default: {shown('rows')})")
-    g.add_argument("--cols", type=whole(1), help=f"grid columns (default: {shown('cols')})")
+    g.add_argument("--rows", type=whole(None), help=f"grid rows (default: {shown('rows')}; each kind states its "
+                   "smallest)")
+    g.add_argument("--cols", type=whole(None), help=f"grid columns (default: {shown('cols')})")
     g.add_argument("--seed", type=whole(0), default=0, help="seed of the layout (default 0)")
     for name in KIND_OPTIONS:
         g.add_argument("--" + name.replace("_", "-"), type=float if "fraction" in name else whole(1),
                        help=f"{name.replace('_', ' ')} (default: {shown(name)})")
     g.add_argument("-o", "--output", required=True, help="file to write; its suffix picks the format: .txt (or "
-                   "any other) mazeplan text, .json, .map Moving AI (no start or goal kept), .yaml a ROS map")
+                   "any other) mazeplan text, .json, .map Moving AI (no start or goal kept), .yaml a ROS map; - "
+                   "writes mazeplan text to standard output")
     g.add_argument("--force", action="store_true", help="overwrite an existing file that is not a maze (or, "
                    "beside a .yaml, not an image)")
 
@@ -64,20 +67,23 @@ def generate(args: argparse.Namespace) -> int:
 
     from mazeplan.errors import MazeplanError
     from mazeplan.files import check_output
-    from mazeplan.formats import is_maze_file, save_maze
+    from mazeplan.formats import format_text, is_maze_file, save_maze
     from mazeplan.formats.ros import SUFFIXES
     from mazeplan.formats.ros.maps import is_map_image, written_beside
     from mazeplan.generate import GENERATORS
 
-    beside = written_beside(Path(args.output)) if Path(args.output).suffix in SUFFIXES else ()
-    out = check_output(args.output, "-o", "a maze", is_maze_file, siblings=beside,
-                       sibling_kind=("a PGM or PNG image", is_map_image), force=args.force)
     make = GENERATORS[args.kind]
     accepted = inspect.signature(make).parameters
     kwargs = {k: getattr(args, k) for k in ("rows", "cols", "seed", *KIND_OPTIONS) if getattr(args, k) is not None}
     unknown = [k for k in kwargs if k not in accepted]
     if unknown:
         raise MazeplanError(f"{args.kind} does not take --{unknown[0].replace('_', '-')}")
+    if args.output == "-":
+        print(format_text(make(**kwargs)), end="")
+        return 0
+    beside = written_beside(Path(args.output)) if Path(args.output).suffix in SUFFIXES else ()
+    out = check_output(args.output, "-o", "a maze", is_maze_file, siblings=beside,
+                       sibling_kind=("a PGM or PNG image", is_map_image), force=args.force)
     maze = make(**kwargs)
     save_maze(maze, out)
     note = f"; a .map keeps no start or goal: solve it with --start {_rc(maze.start)} --goal {_rc(maze.goal)}" \
@@ -101,19 +107,14 @@ def show(args: argparse.Namespace) -> int:
     from mazeplan.inflation import COST_PREFIX
 
     check_model_options_need(args, "--path", args.path)
-    maze = load_problem(args)
-    if str(args.maze).endswith(ROS_SUFFIXES) and args.robot_radius is not None:
-        from mazeplan.formats.ros import read_ros_map
-
-        maze = inflate_for(args, maze, read_ros_map(args.maze).frame)
-    else:
-        maze = inflate_for(args, maze, None)
-    path = None
+    maze, frame = load_for_solve(args, planned=args.path)
+    maze = inflate_for(args, maze, frame if str(args.maze).endswith(ROS_SUFFIXES) else None)
+    result = None
     if args.path:
         from mazeplan.planning import plan
 
-        path = plan(maze, rewards_from(args), dynamics_from(args), check_gamma(args.gamma)).path
-    print(format_text(maze, path.cells if path else None, header=False), end="")
+        result = plan(maze, rewards_from(args), dynamics_from(args), check_gamma(args.gamma))
+    print(format_text(maze, result.path.cells if result else None, header=False), end="")
     names = maze.legend.names
     custom = [maze.legend.terrains[c] for c in sorted(set(np.unique(maze.terrain).tolist()))
               if names[c] not in ("free", "wall", "speed_bump", "oil")]
@@ -124,11 +125,10 @@ def show(args: argparse.Namespace) -> int:
                        f"..{costs[-1].name[len(COST_PREFIX):]} ({len(costs)} levels)")
     if entries:
         print("legend: " + ", ".join(entries))
-    if path is not None and not path.reached:
-        from mazeplan.cli.solve_command import STOPS
+    if result is not None and not result.path.reached:
+        from mazeplan.cli.solve_command import stopped
 
-        print(f"mazeplan: the path drawn does not reach the goal: after {path.steps} steps at {path.cells[-1]} "
-              f"{STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
+        print(f"mazeplan: {stopped(result, 'the path drawn')}; exit code 1", file=sys.stderr)
         return 1
     return 0
 

@@ -106,6 +106,7 @@ class Scenario:
     robot_radius: float = 0.0
 
     def __post_init__(self) -> None:
+        self.maze.check_apart()
         if not (is_number(self.robot_radius) and self.robot_radius >= 0):
             raise MazeplanError(f"robot_radius must be a number of cells >= 0, got {self.robot_radius!r}")
         if self.robot_radius > 0:
