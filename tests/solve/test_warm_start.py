@@ -81,3 +81,21 @@ def test_a_solution_with_unreachable_cells_is_a_valid_start() -> None:
     assert np.isinf(first.values).any()
     again = ValueIteration().solve(mdp, initial_values=first.values)
     np.testing.assert_array_equal(again.values, first.values)
+
+
+def test_a_start_policy_that_may_fall_into_a_state_with_no_proper_policy_is_replaced() -> None:
+    """State 0's given action ends at the terminal state 2 or in the trap 3 (no proper policy: it loses 1 a
+    step for ever), half each; state 1's leads to 0. Both reach the terminal state with positive probability, so
+    the start was kept, and evaluating it took the trap's -inf into the values (NaN). The optimum by hand:
+    state 1 goes to the terminal state (-1), state 0 to state 1 (-1 - 1 = -2)."""
+    from mazeplan.mdp.compact import CompactMDP
+
+    rows = [[(2, .5), (3, .5)], [(1, 1.)], [(2, 1.)], [(0, 1.)], [(2, 1.)], [(2, 1.)], [(3, 1.)], [(3, 1.)]]
+    indptr = np.cumsum([0] + [len(r) for r in rows])
+    succ = np.array([t for r in rows for t, _ in r])
+    prob = np.array([p for r in rows for _, p in r])
+    reward = np.array([[10.0, -1.0], [-1.0, -1.0], [0.0, 0.0], [-1.0, -1.0]])
+    mdp = CompactMDP(indptr, succ, prob, reward, np.array([False, False, True, False]), 1.0)
+    sol = PolicyIteration.fast().solve(mdp, initial_policy=np.array([0, 1, 0, 0]))
+    np.testing.assert_array_equal(sol.values, [-2.0, -1.0, 0.0, -np.inf])
+    np.testing.assert_array_equal(sol.policy[:2], [1, 0])

@@ -195,7 +195,9 @@ class Replanner:
             st.values[region] = -np.inf
             st.update_inside(region)
             return
-        start = np.concatenate([st.policy[region, 0], np.zeros(2, dtype=np.int64)])
+        # the stored policy where it is known; where a cell had no proper policy (walled in, just opened) its
+        # action is stale, so the solver's goal-directed start takes over there (-1)
+        start = np.concatenate([np.where(st.improper[region], -1, st.policy[region, 0]), np.full(2, -1)])
         sol = self.solver.solve(sub, initial_policy=start)
         st.values[region, 0] = sol.values[:region.size]
         st.policy[region, 0] = np.maximum(sol.policy[:region.size], 0)

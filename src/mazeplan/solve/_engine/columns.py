@@ -93,7 +93,9 @@ def check_values(prep: Prepared, values: np.ndarray, points: np.ndarray | None =
 
 def proper_start(prep: Prepared, policy: np.ndarray) -> np.ndarray:
     """``policy`` where it is valid and (gamma = 1) reaches a terminal state surely; the goal-directed
-    policy elsewhere. The mix is proper: the kept part is closed, the rest descends to it or the goal."""
+    policy elsewhere. The mix is proper: the kept part is closed, the rest descends to it or the goal.
+    A state whose action may lead to a state with no proper policy (which never reaches a terminal state,
+    its value -inf) is not kept either, however likely its other outcomes reach one."""
     m = prep.mdp
     out = np.asarray(policy, dtype=np.int64).copy()
     bad = (out < 0) | (out >= m.n_actions)
@@ -103,8 +105,9 @@ def proper_start(prep: Prepared, policy: np.ndarray) -> np.ndarray:
     live = prep.reach.proper & ~m.terminal
     pm = m.policy_matrix(np.where(live, out, -1)).tocsr()
     # states that can reach a terminal state under the policy, then those that can reach one that cannot
+    # (or one with no proper policy at all)
     reach = _backward_closure(pm, m.terminal)
-    doomed = _backward_closure(pm, live & ~reach)
+    doomed = _backward_closure(pm, ~m.terminal & ~(live & reach))
     fix = live & doomed
     out[fix] = prep.reach.policy[fix]
     return out

@@ -142,18 +142,21 @@ class GridStore:
         """Rewrite the rows of the passable cells within 1 of each group's cells ([k, 2] each) from one GridMDP
         of all their windows, stacked with a wall between them (a move never crosses it, and a blocked move is
         the same at a wall as at the border); returns their store indices. The goal is the maze's where a
-        window holds it, else a stand-in cell walled off in the last row, which no move enters."""
+        window holds it (the groups whose windows hold it are merged into one first: otherwise the goal of all
+        but one would be a plain cell, its reward lost), else a stand-in cell walled off in the last row, which no
+        move enters."""
         h, w = self.shape
         if self._passable_code.all():  # no terrain to wall the windows off with: rebuild every row
             everything = np.flatnonzero(self.passable)
             whole = GridMDP(self.maze(), self.rewards, self.dynamics, self.gamma).compact()
             self._write_rows(whole, everything, np.arange(everything.size))
             return everything
-        boxes = []
-        for cells in groups:
-            r0, c0 = np.maximum(cells.min(axis=0) - MARGIN, 0)
-            r1, c1 = np.minimum(cells.max(axis=0) + MARGIN + 1, (h, w))
-            boxes.append((int(r0), int(r1), int(c0), int(c1)))
+        boxes = [self._box(cells) for cells in groups]
+        holding = [k for k, box in enumerate(boxes) if self._holds_goal(box)]
+        if len(holding) > 1:  # one window holds the goal (the windows' GridMDP has one): the groups merge
+            merged = np.concatenate([groups[k] for k in holding])
+            groups = [g for k, g in enumerate(groups) if k not in holding] + [merged]
+            boxes = [b for k, b in enumerate(boxes) if k not in holding] + [self._box(merged)]
         offsets = np.cumsum([0] + [r1 - r0 + 1 for r0, r1, _, _ in boxes])
         wall = int(np.flatnonzero(~self._passable_code)[0])
         width = max(c1 - c0 for _, _, c0, c1 in boxes) + 2
@@ -170,13 +173,24 @@ class GridStore:
                     rr, cc = cells[:, 0] + dr, cells[:, 1] + dc
                     ok = (rr >= r0) & (rr < r1) & (cc >= c0) & (cc < c1)
                     near[rr[ok] - r0 + top, cc[ok] - c0] = True
-            if r0 <= self.goal[0] < r1 and c0 <= self.goal[1] < c1:
+            if self._holds_goal((r0, r1, c0, c1)):
                 goal = (int(top + self.goal[0] - r0), int(self.goal[1] - c0))
         sub = GridMDP(Maze(grid, goal, goal, self.legend, "windows"), self.rewards, self.dynamics, self.gamma)
         cells_of = origin[sub.cells[:, 0], sub.cells[:, 1]]
         wanted = np.flatnonzero(near[sub.cells[:, 0], sub.cells[:, 1]])
         self._write_rows(sub.compact(), cells_of, wanted)
         return cells_of[wanted]
+
+    def _box(self, cells: np.ndarray) -> tuple[int, int, int, int]:
+        """The window (r0, r1, c0, c1, half open) of a group of cells [k, 2]: their box widened by the margin."""
+        h, w = self.shape
+        r0, c0 = np.maximum(cells.min(axis=0) - MARGIN, 0)
+        r1, c1 = np.minimum(cells.max(axis=0) + MARGIN + 1, (h, w))
+        return int(r0), int(r1), int(c0), int(c1)
+
+    def _holds_goal(self, box: tuple[int, int, int, int]) -> bool:
+        r0, r1, c0, c1 = box
+        return r0 <= self.goal[0] < r1 and c0 <= self.goal[1] < c1
 
     def _clear_rows(self, cells: np.ndarray) -> None:
         a, w = self.n_actions, self.width
