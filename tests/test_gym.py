@@ -237,3 +237,10 @@ def test_a_change_mid_episode_replans_as_a_fresh_solve(observation: str) -> None
     assert info["cell"] not in ahead
     with pytest.raises(MazeplanError, match=r"cannot make the agent's cell .* 'wall': it is not passable"):
         env.change({info["cell"]: "wall"})
+
+
+def test_a_change_that_is_not_a_mapping_is_one_clear_error() -> None:
+    env = MazeEnv("corridor", gamma=1.0, observation="cell")
+    env.reset(seed=0)
+    with pytest.raises(MazeplanError, match="changes must be a mapping of cell -> terrain name"):
+        env.change([((0, 3), "oil")])  # type: ignore[arg-type]

@@ -19,7 +19,8 @@ def replan(plan: Plan, changes: Mapping[Cell, str]) -> tuple[Plan, ReplanReport]
 
     The returned plan keeps the replanner, so a sequence of replans pays for setting it up once
     (``plan`` itself is left as it was; replanning it again starts over from it). The start and goal
-    cannot change; a clear error if the goal becomes unreachable from the start.
+    cannot change; a clear error if the goal becomes unreachable from the start (``plan`` and its replanner are
+    then left as they were).
 
     Example:
         >>> from mazeplan import parse_text, plan
@@ -35,10 +36,12 @@ def replan(plan: Plan, changes: Mapping[Cell, str]) -> tuple[Plan, ReplanReport]
         theta = getattr(plan.solver, "theta", 1e-6)
         replanner = Replanner(plan.mdp, plan.solution, theta=theta)
     report = replanner.replan(changes)
-    mdp, solution = replanner.mdp, replanner.solution
-    if solution.unreachable[mdp.start_state]:
-        maze = mdp.maze
+    start = replanner.store.flat(plan.mdp.maze.start)
+    if replanner.store.improper[start]:
+        replanner.undo()  # ``plan`` (and its replanner) stay as they were
+        maze = plan.mdp.maze
         raise MazeplanError(f"maze {maze.name!r}: after the change the goal {maze.goal} cannot be reached from the "
                             f"start {maze.start}")
+    mdp, solution = replanner.mdp, replanner.solution
     return replace(plan, mdp=mdp, solution=solution, path=traced_path(mdp, solution.policy),
                    replanner=replanner), report

@@ -196,3 +196,52 @@ def test_scattered_changes_near_the_border_and_the_goal(connectivity: int) -> No
         replanner.replan(changes)
         sol = replanner.solution
         check_same_as_fresh(new, sol.values, sol.policy, sol.unreachable)
+
+
+def test_a_refused_replan_leaves_the_plan_and_its_replanner_as_they_were() -> None:
+    from mazeplan import plan
+    from mazeplan.replanning import replan
+
+    p1 = plan(parse_text("S.#..\n..#..\n....G"), gamma=1.0)
+    p2, _ = replan(p1, {(0, 1): "oil"})
+    before = p2.replanner
+    assert before is not None
+    value, version, solution = p2.value_at_start, before.version, before.solution
+    with pytest.raises(MazeplanError, match=r"goal \(2, 4\) cannot be reached from the start \(0, 0\)"):
+        replan(p2, {(2, 2): "wall", (2, 1): "wall", (2, 0): "wall"})
+    assert p2.replanner is before and before.version == version and before.solution is solution
+    assert before.value_at((0, 0)) == value == 200 - 6  # 6 steps, round the oil
+    assert before.store.maze() == p2.mdp.maze
+    p3, _ = replan(p2, {(2, 0): "wall"})  # the kept replanner goes on from the old maze
+    assert p3.replanner is before and p3.value_at_start == plan(p3.mdp.maze, gamma=1.0).value_at_start == 194
+    with pytest.raises(MazeplanError, match="nothing to undo"):
+        Replanner(p1.mdp, p1.solution).undo()
+
+
+def test_value_at_and_action_at_refuse_cells_off_the_grid() -> None:
+    mdp = GridMDP(parse_text("S.#.\n....\n...G"), gamma=1.0)
+    replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+    for cell in [(0, 4), (-1, 0), (3, 0)]:
+        for ask in (replanner.value_at, replanner.action_at):
+            with pytest.raises(ValueError, match=rf"cell \({cell[0]}, {cell[1]}\) is outside the 3 x 4 grid"):
+                ask(cell)
+    for cell in [(1.5, 2), (0,), "ab", None]:
+        with pytest.raises(ValueError, match="must be \\(row, col\\), two whole numbers"):
+            replanner.value_at(cell)  # type: ignore[arg-type]
+    assert replanner.value_at((0, 2)) == -np.inf  # a wall: nothing stands there
+    with pytest.raises(MazeplanError, match=r"cell \(0, 2\) is not passable"):
+        replanner.action_at((0, 2))
+    assert replanner.value_at((2, 3)) == 0.0 and replanner.action_at((2, 3)) == -1  # the goal
+    assert replanner.value_at(np.array([1, 3])) == 200 - 1 and replanner.value_at((1.0, 3.0)) == 199
+
+
+def test_fractional_cells_and_a_list_of_changes_are_refused() -> None:
+    mdp = GridMDP(parse_text("S...\n....\n...G"), gamma=1.0)
+    replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+    with pytest.raises(MazeplanError, match=r"changed cell must be \(row, col\), two whole numbers; got \(1.5, 2\)"):
+        replanner.replan({(1.5, 2): "wall"})  # type: ignore[dict-item]
+    with pytest.raises(MazeplanError, match="changes must be a mapping of cell -> terrain name.*got a list"):
+        replanner.replan([((0, 3), "oil")])  # type: ignore[arg-type]
+    with pytest.raises(MazeplanError, match=r"a terrain name must be a string, got 1"):
+        replanner.replan({(0, 3): 1})  # type: ignore[dict-item]
+    assert replanner.version == 0 and replanner.store.maze() == mdp.maze

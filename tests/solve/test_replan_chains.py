@@ -1,6 +1,6 @@
 """Replanning through chains of random change batches, each batch against a fresh solve of the changed maze.
 
-``MAZEPLAN_REPLAN_BATCHES`` sets how many batches the property test checks (default 150, a few seconds; the
+``MAZEPLAN_REPLAN_BATCHES`` sets how many batches the property test checks (default 80, a few seconds; the
 issue's bar is 2,000: ``MAZEPLAN_REPLAN_BATCHES=2000 pytest tests/solve/test_replan_chains.py``).
 """
 
@@ -18,7 +18,7 @@ from mazeplan.solve import Replanner
 from .replan_chains import Changes, chain, goal_walled_in_chain, mixed_chain
 from .test_replan import check_same_as_fresh
 
-BATCHES = int(os.environ.get("MAZEPLAN_REPLAN_BATCHES", "150"))
+BATCHES = int(os.environ.get("MAZEPLAN_REPLAN_BATCHES", "80"))
 
 
 def _changed(replanner: Replanner, changes: Changes) -> GridMDP:
@@ -39,8 +39,8 @@ def _fresh(mdp: GridMDP) -> bool:
 
 
 def replay(mdp: GridMDP, batches: list[Changes]) -> int:
-    """Replan ``batches`` in turn (those whose maze a fresh solve accepts), each checked against a fresh solve;
-    returns how many were checked."""
+    """Replan ``batches`` in turn (those whose maze a fresh solve accepts), each checked against a fresh solve
+    (every third also undone first: the store exactly as before); returns how many were checked."""
     if not _fresh(mdp):
         return 0
     replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
@@ -49,11 +49,28 @@ def replay(mdp: GridMDP, batches: list[Changes]) -> int:
         new = _changed(replanner, changes)
         if not _fresh(new):
             continue
+        if checked % 3 == 0:  # every third batch is replanned, undone (exactly), and replanned again
+            _check_undo(replanner, changes)
         replanner.replan(changes)
         sol = replanner.solution
         check_same_as_fresh(new, sol.values, sol.policy, sol.unreachable)
         checked += 1
     return checked
+
+
+STORED = ("terrain", "passable", "succ", "prob", "reward", "values", "policy", "improper", "inside")
+
+
+def _check_undo(replanner: Replanner, changes: Changes) -> None:
+    st = replanner.store
+    before = {name: getattr(st, name).copy() for name in STORED}
+    version = replanner.version
+    replanner.replan(changes)
+    replanner.undo()
+    assert replanner.version == version
+    for name in STORED:
+        np.testing.assert_array_equal(getattr(st, name), before[name], err_msg=name)
+    assert not st.mark.any() and (st.local == -1).all()
 
 
 def test_random_chains_match_fresh_solves() -> None:

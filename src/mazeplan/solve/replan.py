@@ -87,6 +87,7 @@ class Replanner:
         self._current: tuple[GridMDP, Solution] | None = (mdp, solution)
         self._seconds, self._regions = 0.0, 0
         self.version = 0  # replans done
+        self._before: tuple[tuple[GridMDP, Solution] | None, float, int, int] | None = None  # for undo
 
     @property
     def mdp(self) -> GridMDP:
@@ -105,16 +106,30 @@ class Replanner:
         return self._current
 
     def value_at(self, cell: Cell) -> float:
-        """The current value of a cell (O(1): what a robot asks between replans)."""
-        return float(self.store.values[self.store.flat(cell), 0])
+        """The current value of a cell (O(1): what a robot asks between replans): -inf on a wall (nothing stands
+        there, so a robot comparing its neighbours' values never picks one) and, at gamma = 1, where the goal
+        cannot be reached; 0 at the goal. A clear error (a :class:`~mazeplan.MazeplanError`, a ``ValueError``)
+        naming the cell and the grid's size unless it is (row, col) on the grid."""
+        g = self.store.index_of(cell)
+        return float(self.store.values[g, 0]) if self.store.passable[g] else -np.inf
 
     def action_at(self, cell: Cell) -> int:
-        """The current policy's action at a passable cell, -1 at the goal and where the goal cannot be reached."""
+        """The current policy's action at a passable cell, -1 at the goal and where the goal cannot be reached;
+        a clear error (a ``ValueError``) for a wall or a cell off the grid."""
         st = self.store
-        g = st.flat(cell)
+        g = st.index_of(cell)
         if not st.passable[g]:
-            raise MazeplanError(f"cell {tuple(cell)} is not passable")
+            raise MazeplanError(f"cell {divmod(g, st.shape[1])} is not passable: no action there")
         return -1 if st.terminal[g] or (st.improper[g] and st.gamma == 1.0) else int(st.policy[g, 0])
+
+    def undo(self) -> None:
+        """Undo the last :meth:`replan` (once: what a caller does that refuses its result; O(the states it
+        touched)). The replanner is then as it was before, its :attr:`solution` the same object."""
+        if self._before is None:
+            raise MazeplanError("nothing to undo: no replan since the last undo")
+        self.store.rollback()
+        self._current, self._seconds, self._regions, self.version = self._before
+        self._before = None
 
     def replan(self, changes: Mapping[Cell, str]) -> ReplanReport:
         """Set the terrain of the changed cells (cell -> terrain name of the maze's legend) and re-solve;
@@ -127,6 +142,8 @@ class Replanner:
         t0 = time.perf_counter()
         st = self.store
         codes = st.codes_of(changes)
+        self._before = (self._current, self._seconds, self._regions, self.version)
+        st.journal()
         before = st.terrain.reshape(-1)[list(codes)].copy() if codes else np.zeros(0, dtype=st.terrain.dtype)
         seeds = st.apply(codes)
         solved = regions = 0
@@ -163,6 +180,7 @@ class Replanner:
         an action that keeps its value. Returns the rest of the region, to re-solve, and the ``seeds`` (changed
         states) taken out, whose changed rows may offer a better action.  # [n], [m] int64"""
         st, pi = self.store, self.solver
+        st.save(region)
         st.mark[region] = True
         kept = pick("local", st.inside.size).certify(st.succ, st.prob, st.reward[:, :, 0], st.gamma, st.width,
                                                      st.n_actions, st.shape[1], st.values, st.policy, region, st.mark,
@@ -189,6 +207,7 @@ class Replanner:
     def _solve_region(self, region: np.ndarray) -> None:
         """Re-solve ``region`` with the values around it fixed, from the stored policy."""
         st = self.store
+        st.save(region)
         sub = st.region_mdp(region)
         if not _leaves(sub) and st.gamma == 1.0:  # nothing in it reaches the goal or the values around it
             st.improper[region] = True
@@ -209,6 +228,7 @@ class Replanner:
         st = self.store
         if states.size == 0:
             return states
+        st.save(states)
         before = st.policy[states, 0].copy()
         pi = self.solver
         bellman = pick("bellman", st.inside.size)
@@ -225,6 +245,7 @@ class Replanner:
 
     def _recompute_improper(self) -> None:
         st = self.store
+        st.save(np.arange(st.passable.size))
         whole = CompactMDP(st.indptr, st.succ, st.prob, st.reward[:, :, 0], st.terminal, st.gamma)
         st.improper = st.passable & ~st.terminal & ~analyse(whole).proper
         st.update_inside()

@@ -19,6 +19,7 @@ from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.solve.solution import Solution
+from mazeplan.values import is_number
 
 #: Margin of the window rebuilt around changed cells: rows within 1 of a change depend on cells
 #: within 2 of it.
@@ -74,6 +75,35 @@ class GridStore:
         self.update_inside()
         self.mark = np.zeros(n, dtype=bool)  # scratch of the searches
         self.local = np.full(n, -1, dtype=np.int64)  # scratch of region_mdp
+        self._journal: list[list[np.ndarray]] | None = None  # see journal()
+
+    def journal(self) -> None:
+        """Start a new undo journal: :meth:`save` records there, :meth:`rollback` restores it."""
+        self._journal = []
+
+    def save(self, cells: np.ndarray, rows: bool = False) -> None:
+        """Record the values, policy and flags of ``cells`` (with ``rows``: also their terrain and rows) in the
+        undo journal, before they change."""
+        if self._journal is None:
+            return
+        cells = np.array(cells, dtype=np.int64)
+        entry = [cells, self.values[cells].copy(), self.policy[cells].copy(), self.improper[cells].copy(),
+                 self.inside[cells].copy()]
+        if rows:
+            slots = (cells[:, None] * (self.n_actions * self.width) + np.arange(self.n_actions * self.width)).ravel()
+            entry += [self.terrain.reshape(-1)[cells].copy(), self.passable[cells].copy(), slots,
+                      self.succ[slots].copy(), self.prob[slots].copy(), self.reward[cells].copy()]
+        self._journal.append(entry)
+
+    def rollback(self) -> None:
+        """Restore what the undo journal recorded, newest first, and close it."""
+        for entry in reversed(self._journal or []):
+            cells = entry[0]
+            self.values[cells], self.policy[cells], self.improper[cells], self.inside[cells] = entry[1:5]
+            if len(entry) > 5:
+                self.terrain.reshape(-1)[cells], self.passable[cells], slots = entry[5:8]
+                self.succ[slots], self.prob[slots], self.reward[cells] = entry[8:]
+        self._journal = None
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -81,8 +111,23 @@ class GridStore:
         return self.terrain.shape  # type: ignore[return-value]
 
     def flat(self, cell: Cell) -> int:
-        """The store's index of a cell."""
+        """The store's index of a cell (trusted: see :meth:`index_of` for a user's)."""
         return int(cell[0]) * self.terrain.shape[1] + int(cell[1])
+
+    def index_of(self, cell: object, what: str = "cell") -> int:
+        """The store's index of a user's cell: a clear error unless it is (row, col), two whole numbers on the grid
+        (``(1.5, 2)`` is refused, not truncated)."""
+        h, w = self.shape
+        try:
+            r, c = cell  # type: ignore[misc]
+            ok = is_number(r) and is_number(c) and r == int(r) and c == int(c)
+        except (TypeError, ValueError, OverflowError):
+            ok = False
+        if not ok:
+            raise MazeplanError(f"{what} must be (row, col), two whole numbers; got {cell!r}")
+        if not (0 <= r < h and 0 <= c < w):
+            raise MazeplanError(f"{what} {(int(r), int(c))} is outside the {h} x {w} grid")
+        return int(r) * w + int(c)
 
     def update_inside(self, cells: np.ndarray | None = None) -> None:
         """Recompute :attr:`inside` (on ``cells``, default everywhere): the cells whose values are finite
@@ -98,19 +143,20 @@ class GridStore:
     def codes_of(self, changes: Mapping[Cell, str]) -> dict[int, int]:
         """``changes`` (cell -> terrain name) as store index -> terrain code, only the cells that
         change; a clear error for a cell off the grid, the start or goal, or an unknown terrain."""
-        h, w = self.shape
+        if not isinstance(changes, Mapping):
+            raise MazeplanError("changes must be a mapping of cell -> terrain name, e.g. {(3, 4): 'wall'}; got a "
+                                f"{type(changes).__name__}")
+        w = self.shape[1]
         out: dict[int, int] = {}
         for cell, name in changes.items():
-            try:
-                r, c = (int(x) for x in cell)
-            except (TypeError, ValueError):
-                raise MazeplanError(f"a changed cell must be (row, col), got {cell!r}") from None
-            if not (0 <= r < h and 0 <= c < w):
-                raise MazeplanError(f"changed cell {(r, c)} is outside the {h} x {w} grid")
+            g = self.index_of(cell, "changed cell")
+            r, c = divmod(g, w)
             if (r, c) in (self.start, self.goal):
                 raise MazeplanError(f"changed cell {(r, c)} is the {'start' if (r, c) == self.start else 'goal'}; "
                                     "replanning keeps the start and the goal")
-            code = self.legend.code(str(name))
+            if not isinstance(name, str):
+                raise MazeplanError(f"changed cell {(r, c)}: a terrain name must be a string, got {name!r}")
+            code = self.legend.code(name)
             if code != self.terrain[r, c]:
                 out[r * w + c] = code
         return out
@@ -122,6 +168,7 @@ class GridStore:
             return np.zeros(0, dtype=np.int64)
         h, w = self.shape
         index = np.fromiter(codes.keys(), dtype=np.int64)
+        self.save(np.unique(_around(index, h, w)), rows=True)  # the rows rebuilt are those of cells within 1
         self.terrain.reshape(-1)[index] = np.fromiter(codes.values(), dtype=self.terrain.dtype)
         self.passable[index] = self._passable_code[self.terrain.reshape(-1)[index]]
         walled = index[~self.passable[index]]
@@ -276,3 +323,13 @@ def _clusters(cells: np.ndarray) -> list[np.ndarray]:
             groups.append([int(i)])
             boxes.append([r, r, c, c])
     return [cells[g] for g in groups]
+
+
+def _around(cells: np.ndarray, h: int, w: int) -> np.ndarray:
+    """The cells (store indices) within 1 of ``cells`` on an h x w grid, with repeats.  # [m] int64"""
+    r, c = cells // w, cells % w
+    d = np.arange(-1, 2)
+    rr = np.broadcast_to(r[:, None, None] + d[:, None], (cells.size, 3, 3)).ravel()
+    cc = np.broadcast_to(c[:, None, None] + d[None, :], (cells.size, 3, 3)).ravel()
+    ok = (rr >= 0) & (rr < h) & (cc >= 0) & (cc < w)
+    return rr[ok] * w + cc[ok]
