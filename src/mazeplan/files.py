@@ -10,7 +10,7 @@ from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.limits import check_file_size
+from mazeplan.limits import check_file_size, memory_budget
 
 _NEWLINE = re.compile(r"\r\n|\r|\n")
 #: Most terrain types one file may declare (codes must fit the grid's int16).
@@ -55,6 +55,17 @@ def read_text(path: str | Path) -> str:
         raise FormatError(f"not a UTF-8 text file (byte {err.start})", str(p)) from None
     except OSError as err:
         raise MazeplanError(f"{p}: cannot read ({err.strerror or err})") from None
+
+
+def read_stdin() -> str:
+    """Standard input's text, without a byte-order mark; more than the memory budget allows is a clear error."""
+    import sys
+
+    limit = memory_budget()[0] // 8
+    body = without_bom(sys.stdin.read(limit + 1))
+    if len(body) > limit:
+        check_file_size("<stdin>", len(body))
+    return body
 
 
 def check_writable(path: str | Path, what: str, suffixes: Sequence[str] | None = None) -> Path:

@@ -29,19 +29,41 @@ def replan(plan: Plan, changes: Mapping[Cell, str]) -> tuple[Plan, ReplanReport]
         >>> after.path.steps, before.path.steps, report.changed
         (5, 5, 2)
     """
-    kept = plan.replanner
-    if isinstance(kept, Replanner) and kept.solution is plan.solution:
-        replanner = kept
-    else:
-        theta = getattr(plan.solver, "theta", 1e-6)
-        replanner = Replanner(plan.mdp, plan.solution, theta=theta)
+    replanner = replanner_of(plan)
     report = replanner.replan(changes)
-    start = replanner.store.flat(plan.mdp.maze.start)
-    if replanner.store.improper[start]:
-        replanner.undo()  # ``plan`` (and its replanner) stay as they were
+    if not replanner.reaches_goal(plan.mdp.maze.start):
+        replanner.undo()
         maze = plan.mdp.maze
         raise MazeplanError(f"maze {maze.name!r}: after the change the goal {maze.goal} cannot be reached from the "
                             f"start {maze.start}")
+    return followed(plan, replanner), report
+
+
+def replanner_of(plan: Plan) -> Replanner:
+    """The replanner that follows ``plan``: the one it keeps if it is still at ``plan``'s maze, else a new one.
+
+    Example:
+        >>> from mazeplan import parse_text, plan
+        >>> replanner_of(plan(parse_text("S.G"), gamma=1.0)).value_at((0, 0))
+        198.0
+    """
+    kept = plan.replanner
+    if isinstance(kept, Replanner) and kept.solution is plan.solution:
+        return kept
+    return Replanner(plan.mdp, plan.solution, theta=getattr(plan.solver, "theta", 1e-6))
+
+
+def followed(plan: Plan, replanner: Replanner) -> Plan:
+    """``plan`` moved on to ``replanner``'s current maze (its solution, its path traced again), keeping the
+    replanner; the goal may be cut off from the start there (the path then stops short).
+
+    Example:
+        >>> from mazeplan import parse_text, plan
+        >>> before = plan(parse_text("S..\\n...\\n..G"), gamma=1.0)
+        >>> r = replanner_of(before)
+        >>> _ = r.replan({(0, 1): "wall", (1, 0): "wall"})
+        >>> followed(before, r).path.reached, r.reaches_goal((0, 0))
+        (False, False)
+    """
     mdp, solution = replanner.mdp, replanner.solution
-    return replace(plan, mdp=mdp, solution=solution, path=traced_path(mdp, solution.policy),
-                   replanner=replanner), report
+    return replace(plan, mdp=mdp, solution=solution, path=traced_path(mdp, solution.policy), replanner=replanner)

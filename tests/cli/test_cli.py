@@ -260,14 +260,51 @@ def test_changes_are_replayed_one_replan_per_batch(capsys, tmp_path, lanes):
 @pytest.mark.parametrize(("text", "message"), [
     ("1,2 lava\n", "changes.txt, line 1: unknown terrain 'lava'"),
     ("1,1 wall\n", "changes.txt, line 1: cell (1, 1) is the start"),
-    ("1,3 wall\n---\n3,3 wall\n", "changes.txt, batch 2: maze 'lanes': after the change the goal (1, 5) cannot be "
-                                  "reached from the start (1, 1)"),
+    ("1,2 lava-2\n", "changes.txt, line 1: expected 'ROW,COL TERRAIN'"),
 ])
 def test_bad_changes_are_one_line_exit_2(capsys, tmp_path, lanes, text, message):
     (tmp_path / "changes.txt").write_text(text)
     code, out, err = call(capsys, "solve", lanes, "--gamma", "1", "--changes", tmp_path / "changes.txt")
     assert code == 2 and out == "" and err.startswith("mazeplan: error: ") and err.count("\n") == 1, err
     assert message in err, err
+
+
+def test_a_batch_that_cuts_the_goal_off_is_reported_and_the_replay_goes_on(capsys, tmp_path, lanes):
+    """Lanes, deterministic, gamma 1: (1, 3) and (3, 3) walled cut both lanes; (3, 3) oil reopens the bottom lane,
+    8 steps with the oil entered once: 200 - 8 - 5 = 187."""
+    changes = tmp_path / "changes.txt"
+    changes.write_text("1,3 wall\n3,3 wall\n---\n3,3 oil\n")
+    base = ["solve", lanes, "--gamma", "1", "--deterministic", "--changes", changes]
+    code, out, _ = run(capsys, *base, "--json")
+    report = json.loads(out)
+    assert code == 0 and [(r["reached"], r["value_at_start"], r["path_steps"]) for r in report["replans"]] == \
+        [(False, None, None), (True, 187.0, 8)]
+    assert report["value_at_start"] == 187.0 and report["reached_goal"]
+    code, out, _ = run(capsys, *base)
+    assert code == 0 and "replan 1: 2 cells changed" in out and "the goal is cut off from the start" in out
+    changes.write_text("1,3 wall\n---\n3,3 wall\n")  # cut off at the end: exit 1, the report still printed
+    code, out, err = run(capsys, *base, "--json")
+    report = json.loads(out)
+    assert code == 1 and [r["reached"] for r in report["replans"]] == [True, False]
+    assert report["value_at_start"] is None and not report["reached_goal"]
+    assert "after the last batch of" in err and "the goal (1, 5) cannot be reached from the start (1, 1)" in err
+
+
+def test_changes_name_the_terrain_a_maze_declares_and_come_from_stdin(capsys, monkeypatch, tmp_path):
+    """Terrain names as ``%terrain`` accepts them (not only ASCII, may start with a digit); ``--changes -``."""
+    maze = tmp_path / "mud.txt"
+    maze.write_text("%terrain ümud u penalty=-1\n%terrain 9mud n penalty=-4\n" + LANES)
+    base = ["solve", maze, "--gamma", "1", "--deterministic", "--penalty", "speed_bump=-1"]
+    (tmp_path / "changes.txt").write_text("1,2 ümud\n---\n1,4 9mud\n")
+    code, out, _ = run(capsys, *base, "--changes", tmp_path / "changes.txt", "--json")
+    steps = [(r["value_at_start"], r["path_steps"]) for r in json.loads(out)["replans"]]
+    assert code == 0 and steps == [(200 - 4 - 1 - 1, 4), (200 - 8, 8)]  # the top lane, then (-4 more) the bottom
+    monkeypatch.setattr("sys.stdin", io.StringIO("1,2 ümud\n"))
+    code, out, _ = run(capsys, *base, "--changes", "-", "--json")
+    assert code == 0 and json.loads(out)["value_at_start"] == 200 - 4 - 1 - 1
+    monkeypatch.setattr("sys.stdin", io.StringIO(LANES))
+    code, out, err = call(capsys, "solve", "-", "--changes", "-")
+    assert code == 2 and out == "" and "cannot both be read from standard input" in err
 
 
 def test_a_policy_that_slips_to_the_goal_is_reported_as_arriving(capsys, tmp_path):

@@ -45,3 +45,14 @@ def test_bad_changes_are_one_clear_line(text, message):
 def test_a_missing_file_is_named(tmp_path):
     with pytest.raises(MazeplanError, match="none.txt: no such file"):
         load_changes(tmp_path / "none.txt")
+
+
+def test_terrain_names_as_a_terrain_line_declares_them_and_standard_input(monkeypatch):
+    import io
+
+    assert parse_changes("1,2 ümud\n0,1 9mud\n") == [{(1, 2): "ümud", (0, 1): "9mud"}]
+    monkeypatch.setattr("sys.stdin", io.StringIO("\ufeff0,1 wall\n---\n0,1 free\n"))
+    assert load_changes("-", MAZE) == [{(0, 1): "wall"}, {(0, 1): "free"}]
+    monkeypatch.setattr("sys.stdin", io.StringIO("0,1 lava\n"))
+    with pytest.raises(MazeplanError, match=r"^<stdin>, line 1: unknown terrain 'lava'"):
+        load_changes("-", MAZE)

@@ -54,8 +54,9 @@ def add_output_options(p: argparse.ArgumentParser) -> None:
                    "not a figure or a path mazeplan wrote")
     g.add_argument("--changes", metavar="FILE",
                    help="replay terrain changes after the solve, one replan per batch (lines 'ROW,COL TERRAIN', "
-                        "batches ended by '---'), printing each replan's time and touched states; the path, "
-                        "value and plot are the last maze's")
+                        "batches ended by '---'; '-' reads standard input), printing each replan's time and touched "
+                        "states (a batch that cuts the goal off is reported as such, and the replay goes on); the "
+                        "path, value and plot are the last maze's, the exit code 1 if its goal cannot be reached")
 
 
 def solver_from(args: argparse.Namespace) -> Any:
@@ -108,27 +109,21 @@ def solve(args: argparse.Namespace) -> int:
     from mazeplan.errors import MazeplanError
     from mazeplan.formats.changes import load_changes
     from mazeplan.planning import plan
-    from mazeplan.replanning import replan
     from mazeplan.rollout import greedy_path
     from mazeplan.solve.hidden import hidden_goal
 
     check_gamma(args.gamma)
     check_outputs(args)
+    if args.changes == "-" and args.maze == "-":
+        raise MazeplanError("the maze and --changes cannot both be read from standard input ('-')")
     maze, frame = load_for_solve(args)
     batches = load_changes(args.changes, maze) if args.changes else []
     check_terrain_options(args, maze)
     connectivity, why = connectivity_of(args)
     with elapsed(f"solving {maze.shape[0]} x {maze.shape[1]}", enabled=not args.json):
         result = plan(maze, rewards_from(args), dynamics_from(args), args.gamma, solver_from(args))
-    solved, replans = result.solution, []  # the first solve's figures; the replans report their own
-    for number_of, changes in enumerate(batches, start=1):
-        try:
-            result, done = replan(result, changes)
-        except MazeplanError as err:
-            raise MazeplanError(f"{args.changes}, batch {number_of}: {err}") from None
-        replans.append({"changed": done.changed, "touched": done.touched, "solved": done.solved,
-                        "regions": done.regions, "seconds": round(done.seconds, 6),
-                        "value_at_start": result.value_at_start, "path_steps": result.path.steps})
+    solved = result.solution  # the first solve's figures; the replans report their own
+    result, replans = replay(result, batches)
     sol, path, arrives = result.solution, result.path, result.arrival
     likely = path.reached and not greedy_path(result.mdp, sol.policy).reached  # slips carry it, intended moves do not
     report = {
@@ -144,7 +139,7 @@ def solve(args: argparse.Namespace) -> int:
         **({"changes": args.changes, "replans": replans} if args.changes else {}),
         "start": list(maze.start),
         "goal": list(maze.goal),
-        "value_at_start": result.value_at_start,
+        "value_at_start": result.value_at_start if math.isfinite(result.value_at_start) else None,
         "reached_goal": path.reached,
         "success_probability": arrives.success_probability,
         "expected_steps": arrives.expected_steps if math.isfinite(arrives.expected_steps) else None,
@@ -175,9 +170,10 @@ def solve(args: argparse.Namespace) -> int:
         print(f"{describe(args)}, gamma {args.gamma:g}: {'converged' if solved.converged else 'NOT converged'} "
               f"after {solved.iterations} iterations, {solved.sweeps} sweeps, {solved.seconds:.3f} s")
         for k, r in enumerate(replans, start=1):
+            outcome = (f"value at start {number(r['value_at_start'])}, path {r['path_steps']} steps" if r["reached"]
+                       else "the goal is cut off from the start")
             print(f"replan {k}: {r['changed']} cells changed, {r['touched']} states touched ({r['solved']} re-solved "
-                  f"in {r['regions']} regions), {1000 * r['seconds']:.2f} ms; value at start "
-                  f"{number(r['value_at_start'])}, path {r['path_steps']} steps")
+                  f"in {r['regions']} regions), {1000 * r['seconds']:.2f} ms; {outcome}")
         print(f"value at start {number(result.value_at_start)}")
         kind = " (the most likely trajectory: the intended moves alone do not reach the goal)" if likely else ""
         print(f"path{kind}: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}"
@@ -197,11 +193,35 @@ def solve(args: argparse.Namespace) -> int:
         if path.reached:
             print(f"mazeplan: the policy reaches the goal only with probability {arrives.success_probability:.6g} "
                   "and its intended moves do not; exit code 1", file=sys.stderr)
+        elif replans and not replans[-1]["reached"]:
+            source = "standard input" if args.changes == "-" else args.changes
+            print(f"mazeplan: after the last batch of {source} the goal {maze.goal} cannot be reached from the "
+                  f"start {maze.start}; exit code 1", file=sys.stderr)
         else:
             print(f"mazeplan: the greedy path from the start does not reach the goal: after {path.steps} steps at "
                   f"{path.cells[-1]} {STOPS.get(path.reason, path.reason)}; exit code 1", file=sys.stderr)
         return 1
     return 0
+
+
+def replay(result: Any, batches: list[dict[tuple[int, int], str]]) -> tuple[Any, list[dict[str, Any]]]:
+    """``result`` (a :class:`~mazeplan.planning.Plan`) after each batch of changes in turn, and what each replan
+    did: a batch that cuts the goal off from the start is reported as such (``reached`` false, no value or path)
+    and the replay goes on (a later batch may reopen it); the plan returned is the last maze's."""
+    from mazeplan.replanning import followed, replanner_of
+
+    replanner, start, replans = replanner_of(result), result.mdp.maze.start, []
+    for changes in batches:
+        done = replanner.replan(changes)
+        reached = replanner.reaches_goal(start)
+        row: dict[str, Any] = {"changed": done.changed, "touched": done.touched, "solved": done.solved,
+                               "regions": done.regions, "seconds": round(done.seconds, 6), "reached": reached,
+                               "value_at_start": None, "path_steps": None}
+        if reached:
+            result = followed(result, replanner)
+            row.update(value_at_start=result.value_at_start, path_steps=result.path.steps)
+        replans.append(row)
+    return (followed(result, replanner) if batches and not replans[-1]["reached"] else result), replans
 
 
 def check_outputs(args: argparse.Namespace) -> None:

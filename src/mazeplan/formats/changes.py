@@ -9,7 +9,8 @@ The format (``mazeplan solve --changes FILE`` replays one replan per batch)::
     7,3 free
 
 Each line is ``ROW,COL TERRAIN`` (a cell, 0-based as everywhere in mazeplan, and the name of a
-terrain of the maze's legend, such as ``wall``, ``free``, ``oil``, ``speed_bump``); a line ``---``
+terrain of the maze's legend, such as ``wall``, ``free``, ``oil``, ``speed_bump``, or one a ``%terrain``
+line declares: letters, digits and ``_``); a line ``---``
 ends a batch; ``#`` starts a comment; blank lines are ignored. A cell given twice in one batch is an
 error (which one would hold?). Given the maze, every line is also checked against it before anything
 is solved: the cell on the grid and neither the start nor the goal (replanning keeps both), the
@@ -22,11 +23,11 @@ import re
 from pathlib import Path
 
 from mazeplan.errors import MazeplanError
-from mazeplan.files import read_text, split_lines
+from mazeplan.files import read_stdin, read_text, split_lines
 from mazeplan.maze import Cell, Maze
 
-#: One change: ``ROW,COL TERRAIN``.
-CHANGE_LINE = re.compile(r"^(\d+)\s*,\s*(\d+)\s+([A-Za-z_][\w-]*)$")
+#: One change: ``ROW,COL TERRAIN`` (the name as a terrain's: letters, digits and ``_``, checked apart).
+CHANGE_LINE = re.compile(r"^([0-9]+)\s*,\s*([0-9]+)\s+(\S+)$")
 
 
 def parse_changes(text: str, source: str = "<changes>", maze: Maze | None = None) -> list[dict[Cell, str]]:
@@ -50,7 +51,7 @@ def parse_changes(text: str, source: str = "<changes>", maze: Maze | None = None
             batch = {}
             continue
         match = CHANGE_LINE.match(line)
-        if match is None:
+        if match is None or not match[3].replace("_", "").isalnum():
             raise MazeplanError(f"{source}, line {number}: expected 'ROW,COL TERRAIN' (e.g. '12,40 wall') or '---', "
                                 f"got {line!r}")
         cell = (int(match[1]), int(match[2]))
@@ -80,5 +81,8 @@ def _check(maze: Maze, cell: Cell, name: str, where: str) -> None:
 
 
 def load_changes(path: str | Path, maze: Maze | None = None) -> list[dict[Cell, str]]:
-    """The batches of changes in the file at ``path``, checked against ``maze`` if given (:func:`parse_changes`)."""
+    """The batches of changes in the file at ``path`` (``-``: standard input), checked against ``maze`` if given
+    (:func:`parse_changes`)."""
+    if str(path) == "-":
+        return parse_changes(read_stdin(), "<stdin>", maze)
     return parse_changes(read_text(path), str(path), maze)

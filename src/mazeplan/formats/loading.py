@@ -6,10 +6,9 @@ from collections.abc import Callable
 from pathlib import Path
 
 from mazeplan.errors import FormatError, MazeplanError
-from mazeplan.files import read_text, without_bom, write_atomic
+from mazeplan.files import read_stdin, read_text, write_atomic
 from mazeplan.formats import json as json_format
 from mazeplan.formats import movingai, ros, text
-from mazeplan.limits import check_file_size, memory_budget
 from mazeplan.maze import Cell, Maze
 
 
@@ -59,12 +58,7 @@ def load_maze(path: str | Path, *, start: Cell | None = None, goal: Cell | None 
 
 def _from_stdin(start: Cell | None, goal: Cell | None) -> Maze:
     """A maze read from standard input: JSON if it starts with ``{``, else mazeplan text."""
-    import sys
-
-    limit = memory_budget()[0] // 8
-    body = without_bom(sys.stdin.read(limit + 1))
-    if len(body) > limit:
-        check_file_size("<stdin>", len(body))
+    body = read_stdin()
     if body.lstrip().startswith("type "):
         raise MazeplanError("<stdin>: a Moving AI .map has no start or goal; give it as a file with --scen")
     maze = json_format.parse_json(body, "<stdin>") if body.lstrip().startswith("{") \

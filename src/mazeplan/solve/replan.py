@@ -122,6 +122,20 @@ class Replanner:
             raise MazeplanError(f"cell {divmod(g, st.shape[1])} is not passable: no action there")
         return -1 if st.terminal[g] or (st.improper[g] and st.gamma == 1.0) else int(st.policy[g, 0])
 
+    def reaches_goal(self, cell: Cell) -> bool:
+        """Whether the goal can be reached from ``cell`` in the current maze (False on a wall; O(1)).
+
+        Example:
+            >>> from mazeplan import GridMDP, PolicyIteration, parse_text
+            >>> mdp = GridMDP(parse_text("S.#\\n..G"), gamma=1.0)
+            >>> r = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+            >>> _ = r.replan({(1, 1): "wall"})
+            >>> r.reaches_goal((0, 0)), r.reaches_goal((1, 2))
+            (False, True)
+        """
+        g = self.store.index_of(cell)
+        return bool(self.store.passable[g] and not self.store.improper[g])
+
     def undo(self) -> None:
         """Undo the last :meth:`replan` (once: what a caller does that refuses its result; O(the states it
         touched)). The replanner is then as it was before, its :attr:`solution` the same object."""
