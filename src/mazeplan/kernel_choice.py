@@ -9,8 +9,11 @@ functions with the same arguments and results, and the same tests run both.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import importlib
 import os
+from collections.abc import Iterator
 from types import ModuleType
 
 from mazeplan.errors import MazeplanError
@@ -25,6 +28,27 @@ NUMPY_MAX = 5_000
 CHOICES = ("auto", "compiled", "numpy")
 
 
+_AT_LEAST: contextvars.ContextVar[int] = contextvars.ContextVar("mazeplan_kernel_size", default=0)
+
+
+@contextlib.contextmanager
+def sized_as(size: int) -> Iterator[None]:
+    """Within it, :func:`choose` takes every problem to have at least ``size`` states: a small part of a large
+    problem (a replanner's region of a large grid) runs on the kernels the whole would (still a choice by the
+    problem's size alone).
+
+    Example:
+        >>> with sized_as(10**9):
+        ...     choose("mazeplan.bfs", 1).__name__ if os.environ.get("MAZEPLAN_KERNELS") != "numpy" else "mazeplan.bfs"
+        'mazeplan.bfs'
+    """
+    token = _AT_LEAST.set(size)
+    try:
+        yield
+    finally:
+        _AT_LEAST.reset(token)
+
+
 def choose(module: str, size: int) -> ModuleType:
     """The compiled module ``module`` (a full name) or its twin ``module + "_np"`` for a problem of
     ``size`` states: the twin while ``size`` is at most :data:`NUMPY_MAX`.
@@ -36,7 +60,7 @@ def choose(module: str, size: int) -> ModuleType:
     chosen = os.environ.get("MAZEPLAN_KERNELS", "auto")
     if chosen not in CHOICES:
         raise MazeplanError(f"MAZEPLAN_KERNELS must be one of {', '.join(CHOICES)}, got {chosen!r}")
-    small = size <= NUMPY_MAX
+    small = max(size, _AT_LEAST.get()) <= NUMPY_MAX
     if chosen == "numpy" or (chosen == "auto" and small):
         return importlib.import_module(module + "_np")
     return importlib.import_module(module)

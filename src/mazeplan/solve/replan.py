@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.kernel_choice import sized_as
 from mazeplan.maze import Cell
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
@@ -231,7 +232,8 @@ class Replanner:
         # the stored policy where it is known; where a cell had no proper policy (walled in, just opened) its
         # action is stale, so the solver's goal-directed start takes over there (-1)
         start = np.concatenate([np.where(st.improper[region], -1, st.policy[region, 0]), np.full(2, -1)])
-        sol = self.solver.solve(sub, initial_policy=start)
+        with sized_as(st.passable.size):  # the grid's kernels (compiled on a large one), not a small region's twins
+            sol = self.solver.solve(sub, initial_policy=start)
         st.values[region, 0] = sol.values[:region.size]
         st.policy[region, 0] = np.maximum(sol.policy[:region.size], 0)
         st.improper[region] = sol.unreachable[:region.size] if _leaves(sub) else True

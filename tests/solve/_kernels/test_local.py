@@ -139,3 +139,32 @@ def test_twin_certifies_as_the_compiled_kernel(mdp: GridMDP, seed: int) -> None:
                             policy, up, in_region, s.improper, 1e-9, 5e-7)
         out.append((kept.tolist(), policy[:, 0].tolist(), in_region.tolist()))
     assert out[0] == out[1]
+
+
+@SETTINGS
+@given(mdp=grid_mdps(gammas=(0.9, 1.0)))
+def test_written_rows_are_the_models_rows(mdp: GridMDP) -> None:
+    """Both twins write each passable cell's rows as the compact model's outcomes (then padding that stays put with
+    probability 0), and a wall's rows stay put: checked against the model row by row."""
+    m = mdp.compact()
+    h, w = mdp.maze.shape
+    cells_of = (mdp.cells[:, 0] * w + mdp.cells[:, 1]).astype(np.int64)
+    walls = np.flatnonzero(~mdp.maze.passable.ravel()).astype(np.int64)
+    width = int(np.diff(m.indptr).max())
+    a = m.n_actions
+    for impl in (local, local_np):
+        succ, prob = np.full(h * w * a * width, -7, dtype=np.int64), np.full(h * w * a * width, np.nan)
+        impl.clear_rows(walls, a, width, succ, prob)
+        impl.write_rows(m.indptr, m.succ, m.prob, cells_of, np.arange(m.n_states, dtype=np.int64), a, width, succ,
+                        prob)
+        for s in range(m.n_states):
+            for b in range(a):
+                lo, hi = m.indptr[s * a + b], m.indptr[s * a + b + 1]
+                base = (cells_of[s] * a + b) * width
+                assert succ[base:base + hi - lo].tolist() == cells_of[m.succ[lo:hi]].tolist()
+                assert prob[base:base + hi - lo].tolist() == m.prob[lo:hi].tolist()
+                assert (succ[base + hi - lo:base + width] == cells_of[s]).all()
+                assert (prob[base + hi - lo:base + width] == 0).all()
+        for g in walls:
+            rows = slice(g * a * width, (g + 1) * a * width)
+            assert (succ[rows] == g).all() and not prob[rows].any()

@@ -18,6 +18,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
+from mazeplan.solve._kernels import pick
 from mazeplan.solve.solution import Solution
 from mazeplan.values import is_number
 
@@ -55,14 +56,15 @@ class GridStore:
         self.width = 1 + int((table > 0).sum(axis=1).max()) if np.any(slips > 0) else 1
         dtype = np.int32 if n * a * self.width < 2**31 - 1 else np.int64
         self.indptr = np.arange(0, n * a * self.width + 1, self.width, dtype=np.int64)
-        self.succ = np.repeat(np.arange(n, dtype=dtype), a * self.width)
-        self.prob = np.zeros(n * a * self.width)
+        self.succ = np.empty(n * a * self.width, dtype=dtype)
+        self.prob = np.empty(n * a * self.width)
         self.reward = np.zeros((n, a, 1))
         self.terminal = np.zeros(n, dtype=bool)
         self.terminal[self.flat(self.goal)] = True
         self._passable_code = np.array([t.passable for t in self.legend.terrains], dtype=bool)
         self.passable = self._passable_code[self.terrain].ravel()
         cells = np.flatnonzero(self.passable)
+        self._clear_rows(np.flatnonzero(~self.passable))
         self._write_rows(mdp.compact(), cells, np.arange(cells.size))
         self.values = np.zeros((n, 1))
         self.values[cells, 0] = solution.values
@@ -240,26 +242,16 @@ class GridStore:
         return r0 <= self.goal[0] < r1 and c0 <= self.goal[1] < c1
 
     def _clear_rows(self, cells: np.ndarray) -> None:
-        a, w = self.n_actions, self.width
-        slots = (cells[:, None] * (a * w) + np.arange(a * w)).ravel()
-        self.succ[slots] = np.repeat(cells, a * w)
-        self.prob[slots] = 0.0
+        pick("local", self.passable.size).clear_rows(cells.astype(np.int64), self.n_actions, self.width, self.succ,
+                                                     self.prob)
 
     def _write_rows(self, m: CompactMDP, cells_of: np.ndarray, states: np.ndarray) -> None:
         """Copy the rows of ``m``'s ``states`` to the store (``cells_of``: store index of each of ``m``'s states)."""
-        a, w = self.n_actions, self.width
-        cells = cells_of[states]
-        self._clear_rows(cells)
-        rows = (states[:, None] * a + np.arange(a)).ravel()
-        starts = m.indptr[rows].astype(np.int64)
-        counts = (m.indptr[rows + 1] - m.indptr[rows]).astype(np.int64)
-        first = np.cumsum(counts) - counts
-        step = np.arange(int(counts.sum())) - np.repeat(first, counts)
-        src = np.repeat(starts, counts) + step
-        dest = np.repeat((cells[:, None] * a + np.arange(a)).ravel() * w, counts) + step
-        self.succ[dest] = cells_of[m.succ[src]]
-        self.prob[dest] = m.prob[src]
-        self.reward[cells, :, 0] = m.reward[states]
+        cells_of = cells_of.astype(np.int64, copy=False)
+        states = states.astype(np.int64, copy=False)
+        pick("local", self.passable.size).write_rows(m.indptr, m.succ, m.prob, cells_of, states, self.n_actions,
+                                                     self.width, self.succ, self.prob)
+        self.reward[cells_of[states], :, 0] = m.reward[states]
 
     def region_mdp(self, region: np.ndarray) -> CompactMDP:
         """The MDP on the cells of ``region`` (ascending) with every value outside it held fixed: state

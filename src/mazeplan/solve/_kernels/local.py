@@ -167,3 +167,33 @@ def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy,
                             n += 1
                 break
     return found[:k]
+
+
+@njit(cache=True, nogil=True)
+def write_rows(indptr, succ, prob, cells_of, states, n_actions, width, out_succ, out_prob):  # type: ignore[no-untyped-def]
+    """Copy the rows of ``states`` of a compact model (``indptr``, ``succ``, ``prob``; state ``s``'s cell in the
+    store is ``cells_of[s]``) to the store's rows (``width`` slots each, the unused ones staying put at the cell
+    with probability 0). O(the slots written)."""
+    for i in range(states.shape[0]):
+        s = states[i]
+        g = cells_of[s]
+        for a in range(n_actions):
+            lo, hi = indptr[s * n_actions + a], indptr[s * n_actions + a + 1]
+            base = (g * n_actions + a) * width
+            for k in range(width):
+                if k < hi - lo:
+                    out_succ[base + k] = cells_of[succ[lo + k]]
+                    out_prob[base + k] = prob[lo + k]
+                else:
+                    out_succ[base + k] = g
+                    out_prob[base + k] = 0.0
+
+
+@njit(cache=True, nogil=True)
+def clear_rows(cells, n_actions, width, out_succ, out_prob):  # type: ignore[no-untyped-def]
+    """Set every slot of the rows of ``cells`` to stay put with probability 0 (a wall's rows)."""
+    for i in range(cells.shape[0]):
+        g = cells[i]
+        for j in range(g * n_actions * width, (g + 1) * n_actions * width):
+            out_succ[j] = g
+            out_prob[j] = 0.0

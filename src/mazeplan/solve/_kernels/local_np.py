@@ -109,3 +109,25 @@ def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy,
                             queue.append(rr * n_cols + cc)
                 break
     return np.array(found, dtype=np.int64)
+
+
+def clear_rows(cells, n_actions, width, out_succ, out_prob):  # type: ignore[no-untyped-def]
+    """Twin of :func:`mazeplan.solve._kernels.local.clear_rows`."""
+    slots = (cells[:, None] * (n_actions * width) + np.arange(n_actions * width)).ravel()
+    out_succ[slots] = np.repeat(cells, n_actions * width)
+    out_prob[slots] = 0.0
+
+
+def write_rows(indptr, succ, prob, cells_of, states, n_actions, width, out_succ, out_prob):  # type: ignore[no-untyped-def]
+    """Twin of :func:`mazeplan.solve._kernels.local.write_rows` (whole arrays at a time)."""
+    cells = cells_of[states]
+    clear_rows(cells, n_actions, width, out_succ, out_prob)
+    rows = (states[:, None] * n_actions + np.arange(n_actions)).ravel()
+    starts = indptr[rows].astype(np.int64)
+    counts = (indptr[rows + 1] - indptr[rows]).astype(np.int64)
+    first = np.cumsum(counts) - counts
+    step = np.arange(int(counts.sum())) - np.repeat(first, counts)
+    src = np.repeat(starts, counts) + step
+    dest = np.repeat((cells[:, None] * n_actions + np.arange(n_actions)).ravel() * width, counts) + step
+    out_succ[dest] = cells_of[succ[src]]
+    out_prob[dest] = prob[src]
