@@ -1,7 +1,7 @@
 """Replanning through chains of random change batches, each batch against a fresh solve of the changed maze.
 
-``MAZEPLAN_REPLAN_BATCHES`` sets how many batches the property test checks (default 80, a few seconds; the
-issue's bar is 2,000: ``MAZEPLAN_REPLAN_BATCHES=2000 pytest tests/solve/test_replan_chains.py``).
+``MAZEPLAN_REPLAN_BATCHES`` sets how many batches the property test checks, half with replans that touch most of
+the maze solving afresh and half with every region re-solved (default 80, a few seconds; the issue's bar is 2,000: ``MAZEPLAN_REPLAN_BATCHES=2000 pytest tests/solve/test_replan_chains.py``).
 """
 
 from __future__ import annotations
@@ -73,15 +73,23 @@ def _check_undo(replanner: Replanner, changes: Changes) -> None:
     assert not st.mark.any() and (st.local == -1).all()
 
 
-def test_random_chains_match_fresh_solves() -> None:
-    checked, seed = 0, 0
-    while checked < BATCHES:
+@pytest.fixture(params=["as set", "never"])
+def fresh_share(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """Replans that touch most of the maze solve afresh (as set), or never do (every region re-solved)."""
+    if request.param == "never":
+        monkeypatch.setattr("mazeplan.solve.replan.FRESH_SHARE", np.inf)
+    return str(request.param)
+
+
+def test_random_chains_match_fresh_solves(fresh_share: str) -> None:
+    checked, seed = 0, 0 if fresh_share == "never" else 10**6
+    while checked < BATCHES // 2:
         checked += replay(*chain(seed))
         seed += 1
 
 
 @pytest.mark.parametrize("seed", [70, 140, 205])
-def test_two_windows_holding_the_goal(seed: int) -> None:
+def test_two_windows_holding_the_goal(seed: int, fresh_share: str) -> None:
     """Found by the chains: a batch whose clusters' windows both held the goal lost the goal reward in one."""
     assert replay(*mixed_chain(seed))
 
@@ -97,7 +105,7 @@ def test_two_clusters_near_the_goal_then_one_more_change() -> None:
     assert (p.value_at_start, p.path.steps) == (200.0 - manhattan, manhattan)
 
 
-def test_the_goal_walled_in_and_reopened_with_slip_at_gamma_one() -> None:
+def test_the_goal_walled_in_and_reopened_with_slip_at_gamma_one(fresh_share: str) -> None:
     """Found by the chains: after the goal was walled in, every cell's stored action was stale; the region
     re-solved on reopening started from it, a proper policy that leaves its cycles only by rare slips (values
     about -1e17), and the block solve gave NaN."""

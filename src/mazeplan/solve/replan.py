@@ -39,6 +39,11 @@ from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.solution import Solution
 
 
+#: A replan whose region to re-solve holds more than this share of the passable cells solves the maze afresh
+#: (a region solve costs more per state than a fresh solve: it is cut out and its values held around it).
+FRESH_SHARE = 0.5
+
+
 @dataclass(frozen=True)
 class ReplanReport:
     """What one replan did.
@@ -166,6 +171,12 @@ class Replanner:
         touched = [region]
         # First round only: a widened region is re-solved whole (taking states out again could loop).
         region, near = self._certify(region, seeds)
+        if region.size > FRESH_SHARE * max(int(np.count_nonzero(st.passable)), 1):
+            self._solve_afresh()  # most of the maze: a fresh solve is cheaper than regions
+            self._current, self._seconds, self._regions = None, time.perf_counter() - t0, 1
+            self.version += 1
+            n = int(np.count_nonzero(st.passable))
+            return ReplanReport(len(codes), n, n, 1, self._seconds)
         while region.size or near.size:
             if region.size:
                 self._solve_region(region)
@@ -182,6 +193,19 @@ class Replanner:
         self._current, self._seconds, self._regions = None, time.perf_counter() - t0, regions
         self.version += 1
         return ReplanReport(len(codes), self._count(touched), solved, regions, self._seconds)
+
+    def _solve_afresh(self) -> None:
+        """Solve the current maze from scratch and take its values, policy and flags (the rows are current)."""
+        st = self.store
+        cells = np.flatnonzero(st.passable)
+        st.save(np.arange(st.passable.size))
+        mdp = GridMDP(st.maze(), st.rewards, st.dynamics, st.gamma)
+        sol = self.solver.solve(mdp)
+        st.values[cells, 0] = sol.values
+        st.policy[cells, 0] = np.maximum(sol.policy, 0)
+        st.improper[cells] = sol.unreachable if sol.unreachable.size else False
+        st.improper &= ~st.terminal
+        st.update_inside()
 
     def _upstream(self, seeds: np.ndarray) -> np.ndarray:
         st = self.store
