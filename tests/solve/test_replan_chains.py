@@ -1,7 +1,8 @@
 """Replanning through chains of random change batches, each batch against a fresh solve of the changed maze.
 
 ``MAZEPLAN_REPLAN_BATCHES`` sets how many batches the property test checks, half with replans that touch most of
-the maze solving afresh and half with every region re-solved (default 80, a few seconds; the issue's bar is 2,000: ``MAZEPLAN_REPLAN_BATCHES=2000 pytest tests/solve/test_replan_chains.py``).
+the maze solving afresh and half with every region re-solved (default 80, a few seconds; the issue's bar is
+2,000: ``MAZEPLAN_REPLAN_BATCHES=2000 pytest tests/solve/test_replan_chains.py``).
 """
 
 from __future__ import annotations

@@ -38,7 +38,6 @@ from mazeplan.solve._kernels import pick
 from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.solution import Solution
 
-
 #: A replan whose region to re-solve holds more than this share of the passable cells solves the maze afresh
 #: (a region solve costs more per state than a fresh solve: it is cut out and its values held around it).
 FRESH_SHARE = 0.5
