@@ -8,7 +8,7 @@ from dataclasses import replace
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell
 from mazeplan.planning import Plan
-from mazeplan.rollout import traced_path
+from mazeplan.rollout import path_of_cells, traced_path
 from mazeplan.solve.replan import Replanner, ReplanReport
 
 
@@ -66,4 +66,8 @@ def followed(plan: Plan, replanner: Replanner) -> Plan:
         (False, False)
     """
     mdp, solution = replanner.mdp, replanner.solution
-    return replace(plan, mdp=mdp, solution=solution, path=traced_path(mdp, solution.policy), replanner=replanner)
+    cells, actions, reason = replanner.store.greedy(mdp.maze.start)  # O(the path), as greedy_path would go
+    path = path_of_cells(mdp.maze, mdp.dynamics, cells, actions, reason)
+    if not path.reached:  # the intended moves do not arrive: the most likely trajectory, if one does (O(S))
+        path = traced_path(mdp, solution.policy)
+    return replace(plan, mdp=mdp, solution=solution, path=path, replanner=replanner)

@@ -12,7 +12,7 @@ import numpy as np
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
 from mazeplan.limits import check_count
-from mazeplan.maze import Cell
+from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve.evaluation import expected_moves, reach_probability
@@ -81,11 +81,23 @@ def greedy_path(mdp: GridMDP, policy: np.ndarray, start: Cell | None = None, max
 
 def _traced(mdp: GridMDP, states: list[int], moves: list[int], reason: str) -> GridPath:
     """The :class:`GridPath` of ``states`` reached by ``moves``."""
-    cells = [mdp.cell_of(x) for x in states]
-    lengths = mdp.dynamics.lengths
+    return path_of_cells(mdp.maze, mdp.dynamics, [mdp.cell_of(x) for x in states], moves, reason)
+
+
+def path_of_cells(maze: Maze, dynamics: Dynamics, cells: list[Cell], moves: list[int], reason: str) -> GridPath:
+    """The :class:`GridPath` of ``cells`` (start first) reached by ``moves`` on ``maze``, ending for ``reason``
+    (``"goal"``, ``"loop"``, ...): its length and the terrain entered (O(the path)).
+
+    Example:
+        >>> from mazeplan import Dynamics, parse_text
+        >>> path = path_of_cells(parse_text("SoG"), Dynamics(), [(0, 0), (0, 1), (0, 2)], [1, 1], "goal")
+        >>> path.reached, path.length, path.terrain_hits
+        (True, 2.0, {'oil': 1})
+    """
+    lengths = dynamics.lengths
     hits: dict[str, int] = {}
     for cell in cells[1:]:
-        name = mdp.maze.terrain_name(cell)
+        name = maze.terrain_name(cell)
         if name != "free":
             hits[name] = hits.get(name, 0) + 1
     return GridPath(cells, moves, reason == "goal", reason, float(sum(lengths[a] for a in moves)), hits)

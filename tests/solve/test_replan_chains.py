@@ -14,6 +14,7 @@ import pytest
 
 from mazeplan import GridMDP, Maze, MazeplanError, PolicyIteration, parse_text, plan
 from mazeplan.replanning import replan
+from mazeplan.rollout import greedy_path
 from mazeplan.solve import Replanner
 
 from .replan_chains import Changes, chain, goal_walled_in_chain, mixed_chain
@@ -55,6 +56,9 @@ def replay(mdp: GridMDP, batches: list[Changes]) -> int:
         replanner.replan(changes)
         sol = replanner.solution
         check_same_as_fresh(new, sol.values, sol.policy, sol.unreachable)
+        cells, actions, reason = replanner.store.greedy(new.maze.start)
+        intended = greedy_path(new, sol.policy)
+        assert (cells, actions, reason) == (intended.cells, intended.actions, intended.reason)
         checked += 1
     return checked
 

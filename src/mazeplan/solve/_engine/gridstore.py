@@ -253,6 +253,38 @@ class GridStore:
                                                      self.width, self.succ, self.prob)
         self.reward[cells_of[states], :, 0] = m.reward[states]
 
+    def greedy(self, start: Cell) -> tuple[list[Cell], list[int], str]:
+        """The intended moves of the stored policy from ``start`` (the rule of :func:`~mazeplan.rollout.greedy_path`:
+        no action or a blocked move is a dead end, a cell visited twice a loop): its cells, actions and why it
+        stops. O(the path): the moves are found on the grid, not built for the whole maze."""
+        h, w = self.shape
+        moves = self.dynamics.moves
+        r, c = start
+        cells, actions, seen = [(r, c)], list[int](), {(r, c)}
+        limit = int(np.count_nonzero(self.passable))
+        while len(actions) < limit:
+            g = r * w + c
+            if self.terminal[g]:
+                return cells, actions, "goal"
+            a = -1 if self.improper[g] and self.gamma == 1.0 else int(self.policy[g, 0])
+            dr, dc = moves[a] if a >= 0 else (0, 0)
+            rr, cc = r + dr, c + dc
+            if a < 0 or not self._open(rr, cc) or (dr and dc and not (self._open(rr, c) and self._open(r, cc))):
+                return cells, actions, "dead_end"
+            r, c = rr, cc
+            cells.append((r, c))
+            actions.append(a)
+            if self.terminal[r * w + c]:
+                return cells, actions, "goal"
+            if (r, c) in seen:
+                return cells, actions, "loop"
+            seen.add((r, c))
+        return cells, actions, "max_steps"
+
+    def _open(self, r: int, c: int) -> bool:
+        h, w = self.shape
+        return 0 <= r < h and 0 <= c < w and bool(self.passable[r * w + c])
+
     def region_mdp(self, region: np.ndarray) -> CompactMDP:
         """The MDP on the cells of ``region`` (ascending) with every value outside it held fixed: state
         i is ``region[i]``; an outcome leaving the region goes to state n (terminal), its value folded
