@@ -11,6 +11,7 @@ values around it held fixed, for a solver to re-solve.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -120,6 +121,8 @@ class GridStore:
         """The store's index of a user's cell: a clear error unless it is (row, col), two whole numbers on the grid
         (``(1.5, 2)`` is refused, not truncated)."""
         h, w = self.shape
+        r: Any = None
+        c: Any = None
         try:
             r, c = cell  # type: ignore[misc]
             ok = is_number(r) and is_number(c) and r == int(r) and c == int(c)
