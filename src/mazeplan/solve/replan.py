@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.kernel_choice import expecting
 from mazeplan.maze import Cell
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
@@ -36,6 +37,10 @@ from mazeplan.solve._engine.reachability import analyse
 from mazeplan.solve._kernels import pick
 from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.solution import Solution
+
+#: A replan whose region to re-solve holds more than this share of the passable cells solves the maze afresh
+#: (a region solve costs more per state than a fresh solve: it is cut out and its values held around it).
+FRESH_SHARE = 0.5
 
 
 @dataclass(frozen=True)
@@ -87,6 +92,7 @@ class Replanner:
         self._current: tuple[GridMDP, Solution] | None = (mdp, solution)
         self._seconds, self._regions = 0.0, 0
         self.version = 0  # replans done
+        self._before: tuple[tuple[GridMDP, Solution] | None, float, int, int] | None = None  # for undo
 
     @property
     def mdp(self) -> GridMDP:
@@ -105,16 +111,44 @@ class Replanner:
         return self._current
 
     def value_at(self, cell: Cell) -> float:
-        """The current value of a cell (O(1): what a robot asks between replans)."""
-        return float(self.store.values[self.store.flat(cell), 0])
+        """The current value of a cell (O(1): what a robot asks between replans): -inf on a wall (nothing stands
+        there, so a robot comparing its neighbours' values never picks one) and, at gamma = 1, where the goal
+        cannot be reached; 0 at the goal. A clear error (a :class:`~mazeplan.MazeplanError`, a ``ValueError``)
+        naming the cell and the grid's size unless it is (row, col) on the grid."""
+        g = self.store.index_of(cell)
+        return float(self.store.values[g, 0]) if self.store.passable[g] else -np.inf
 
     def action_at(self, cell: Cell) -> int:
-        """The current policy's action at a passable cell, -1 at the goal and where the goal cannot be reached."""
+        """The current policy's action at a passable cell, -1 at the goal and where the goal cannot be reached;
+        a clear error (a ``ValueError``) for a wall or a cell off the grid."""
         st = self.store
-        g = st.flat(cell)
+        g = st.index_of(cell)
         if not st.passable[g]:
-            raise MazeplanError(f"cell {tuple(cell)} is not passable")
+            raise MazeplanError(f"cell {divmod(g, st.shape[1])} is not passable: no action there")
         return -1 if st.terminal[g] or (st.improper[g] and st.gamma == 1.0) else int(st.policy[g, 0])
+
+    def reaches_goal(self, cell: Cell) -> bool:
+        """Whether the goal can be reached from ``cell`` in the current maze (False on a wall; O(1)).
+
+        Example:
+            >>> from mazeplan import GridMDP, PolicyIteration, parse_text
+            >>> mdp = GridMDP(parse_text("S.#\\n..G"), gamma=1.0)
+            >>> r = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+            >>> _ = r.replan({(1, 1): "wall"})
+            >>> r.reaches_goal((0, 0)), r.reaches_goal((1, 2))
+            (False, True)
+        """
+        g = self.store.index_of(cell)
+        return bool(self.store.passable[g] and not self.store.improper[g])
+
+    def undo(self) -> None:
+        """Undo the last :meth:`replan` (once: what a caller does that refuses its result; O(the states it
+        touched)). The replanner is then as it was before, its :attr:`solution` the same object."""
+        if self._before is None:
+            raise MazeplanError("nothing to undo: no replan since the last undo")
+        self.store.rollback()
+        self._current, self._seconds, self._regions, self.version = self._before
+        self._before = None
 
     def replan(self, changes: Mapping[Cell, str]) -> ReplanReport:
         """Set the terrain of the changed cells (cell -> terrain name of the maze's legend) and re-solve;
@@ -127,6 +161,8 @@ class Replanner:
         t0 = time.perf_counter()
         st = self.store
         codes = st.codes_of(changes)
+        self._before = (self._current, self._seconds, self._regions, self.version)
+        st.journal()
         before = st.terrain.reshape(-1)[list(codes)].copy() if codes else np.zeros(0, dtype=st.terrain.dtype)
         seeds = st.apply(codes)
         solved = regions = 0
@@ -134,6 +170,12 @@ class Replanner:
         touched = [region]
         # First round only: a widened region is re-solved whole (taking states out again could loop).
         region, near = self._certify(region, seeds)
+        if region.size > FRESH_SHARE * max(int(np.count_nonzero(st.passable)), 1):
+            self._solve_afresh()  # most of the maze: a fresh solve is cheaper than regions
+            self._current, self._seconds, self._regions = None, time.perf_counter() - t0, 1
+            self.version += 1
+            n = int(np.count_nonzero(st.passable))
+            return ReplanReport(len(codes), n, n, 1, self._seconds)
         while region.size or near.size:
             if region.size:
                 self._solve_region(region)
@@ -151,6 +193,19 @@ class Replanner:
         self.version += 1
         return ReplanReport(len(codes), self._count(touched), solved, regions, self._seconds)
 
+    def _solve_afresh(self) -> None:
+        """Solve the current maze from scratch and take its values, policy and flags (the rows are current)."""
+        st = self.store
+        cells = np.flatnonzero(st.passable)
+        st.save(np.arange(st.passable.size))
+        mdp = GridMDP(st.maze(), st.rewards, st.dynamics, st.gamma)
+        sol = self.solver.solve(mdp)
+        st.values[cells, 0] = sol.values
+        st.policy[cells, 0] = np.maximum(sol.policy, 0)
+        st.improper[cells] = sol.unreachable if sol.unreachable.size else False
+        st.improper &= ~st.terminal
+        st.update_inside()
+
     def _upstream(self, seeds: np.ndarray) -> np.ndarray:
         st = self.store
         if seeds.size == 0:
@@ -163,6 +218,7 @@ class Replanner:
         an action that keeps its value. Returns the rest of the region, to re-solve, and the ``seeds`` (changed
         states) taken out, whose changed rows may offer a better action.  # [n], [m] int64"""
         st, pi = self.store, self.solver
+        st.save(region)
         st.mark[region] = True
         kept = pick("local", st.inside.size).certify(st.succ, st.prob, st.reward[:, :, 0], st.gamma, st.width,
                                                      st.n_actions, st.shape[1], st.values, st.policy, region, st.mark,
@@ -189,14 +245,19 @@ class Replanner:
     def _solve_region(self, region: np.ndarray) -> None:
         """Re-solve ``region`` with the values around it fixed, from the stored policy."""
         st = self.store
+        st.save(region)
         sub = st.region_mdp(region)
         if not _leaves(sub) and st.gamma == 1.0:  # nothing in it reaches the goal or the values around it
             st.improper[region] = True
             st.values[region] = -np.inf
             st.update_inside(region)
             return
-        start = np.concatenate([st.policy[region, 0], np.zeros(2, dtype=np.int64)])
-        sol = self.solver.solve(sub, initial_policy=start)
+        # the stored policy where it is known; where a cell had no proper policy (walled in, just opened) its
+        # action is stale, so the solver's goal-directed start takes over there (-1)
+        start = np.concatenate([np.where(st.improper[region], -1, st.policy[region, 0]), np.full(2, -1)])
+        # a region of a grid counts as the whole grid's work: a large grid's regions run compiled, not on the twins
+        with expecting(-(-st.passable.size // max(1, region.size))):
+            sol = self.solver.solve(sub, initial_policy=start)
         st.values[region, 0] = sol.values[:region.size]
         st.policy[region, 0] = np.maximum(sol.policy[:region.size], 0)
         st.improper[region] = sol.unreachable[:region.size] if _leaves(sub) else True
@@ -207,6 +268,7 @@ class Replanner:
         st = self.store
         if states.size == 0:
             return states
+        st.save(states)
         before = st.policy[states, 0].copy()
         pi = self.solver
         bellman = pick("bellman", st.inside.size)
@@ -223,6 +285,7 @@ class Replanner:
 
     def _recompute_improper(self) -> None:
         st = self.store
+        st.save(np.arange(st.passable.size))
         whole = CompactMDP(st.indptr, st.succ, st.prob, st.reward[:, :, 0], st.terminal, st.gamma)
         st.improper = st.passable & ~st.terminal & ~analyse(whole).proper
         st.update_inside()

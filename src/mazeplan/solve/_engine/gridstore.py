@@ -11,6 +11,7 @@ values around it held fixed, for a solver to re-solve.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -18,7 +19,9 @@ from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
+from mazeplan.solve._kernels import pick
 from mazeplan.solve.solution import Solution
+from mazeplan.values import is_number
 
 #: Margin of the window rebuilt around changed cells: rows within 1 of a change depend on cells
 #: within 2 of it.
@@ -54,14 +57,15 @@ class GridStore:
         self.width = 1 + int((table > 0).sum(axis=1).max()) if np.any(slips > 0) else 1
         dtype = np.int32 if n * a * self.width < 2**31 - 1 else np.int64
         self.indptr = np.arange(0, n * a * self.width + 1, self.width, dtype=np.int64)
-        self.succ = np.repeat(np.arange(n, dtype=dtype), a * self.width)
-        self.prob = np.zeros(n * a * self.width)
+        self.succ = np.empty(n * a * self.width, dtype=dtype)
+        self.prob = np.empty(n * a * self.width)
         self.reward = np.zeros((n, a, 1))
         self.terminal = np.zeros(n, dtype=bool)
         self.terminal[self.flat(self.goal)] = True
         self._passable_code = np.array([t.passable for t in self.legend.terrains], dtype=bool)
         self.passable = self._passable_code[self.terrain].ravel()
         cells = np.flatnonzero(self.passable)
+        self._clear_rows(np.flatnonzero(~self.passable))
         self._write_rows(mdp.compact(), cells, np.arange(cells.size))
         self.values = np.zeros((n, 1))
         self.values[cells, 0] = solution.values
@@ -74,6 +78,35 @@ class GridStore:
         self.update_inside()
         self.mark = np.zeros(n, dtype=bool)  # scratch of the searches
         self.local = np.full(n, -1, dtype=np.int64)  # scratch of region_mdp
+        self._journal: list[list[np.ndarray]] | None = None  # see journal()
+
+    def journal(self) -> None:
+        """Start a new undo journal: :meth:`save` records there, :meth:`rollback` restores it."""
+        self._journal = []
+
+    def save(self, cells: np.ndarray, rows: bool = False) -> None:
+        """Record the values, policy and flags of ``cells`` (with ``rows``: also their terrain and rows) in the
+        undo journal, before they change."""
+        if self._journal is None:
+            return
+        cells = np.array(cells, dtype=np.int64)
+        entry = [cells, self.values[cells].copy(), self.policy[cells].copy(), self.improper[cells].copy(),
+                 self.inside[cells].copy()]
+        if rows:
+            slots = (cells[:, None] * (self.n_actions * self.width) + np.arange(self.n_actions * self.width)).ravel()
+            entry += [self.terrain.reshape(-1)[cells].copy(), self.passable[cells].copy(), slots,
+                      self.succ[slots].copy(), self.prob[slots].copy(), self.reward[cells].copy()]
+        self._journal.append(entry)
+
+    def rollback(self) -> None:
+        """Restore what the undo journal recorded, newest first, and close it."""
+        for entry in reversed(self._journal or []):
+            cells = entry[0]
+            self.values[cells], self.policy[cells], self.improper[cells], self.inside[cells] = entry[1:5]
+            if len(entry) > 5:
+                self.terrain.reshape(-1)[cells], self.passable[cells], slots = entry[5:8]
+                self.succ[slots], self.prob[slots], self.reward[cells] = entry[8:]
+        self._journal = None
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -81,8 +114,25 @@ class GridStore:
         return self.terrain.shape  # type: ignore[return-value]
 
     def flat(self, cell: Cell) -> int:
-        """The store's index of a cell."""
+        """The store's index of a cell (trusted: see :meth:`index_of` for a user's)."""
         return int(cell[0]) * self.terrain.shape[1] + int(cell[1])
+
+    def index_of(self, cell: object, what: str = "cell") -> int:
+        """The store's index of a user's cell: a clear error unless it is (row, col), two whole numbers on the grid
+        (``(1.5, 2)`` is refused, not truncated)."""
+        h, w = self.shape
+        r: Any = None
+        c: Any = None
+        try:
+            r, c = cell  # type: ignore[misc]
+            ok = is_number(r) and is_number(c) and r == int(r) and c == int(c)
+        except (TypeError, ValueError, OverflowError):
+            ok = False
+        if not ok:
+            raise MazeplanError(f"{what} must be (row, col), two whole numbers; got {cell!r}")
+        if not (0 <= r < h and 0 <= c < w):
+            raise MazeplanError(f"{what} {(int(r), int(c))} is outside the {h} x {w} grid")
+        return int(r) * w + int(c)
 
     def update_inside(self, cells: np.ndarray | None = None) -> None:
         """Recompute :attr:`inside` (on ``cells``, default everywhere): the cells whose values are finite
@@ -98,19 +148,20 @@ class GridStore:
     def codes_of(self, changes: Mapping[Cell, str]) -> dict[int, int]:
         """``changes`` (cell -> terrain name) as store index -> terrain code, only the cells that
         change; a clear error for a cell off the grid, the start or goal, or an unknown terrain."""
-        h, w = self.shape
+        if not isinstance(changes, Mapping):
+            raise MazeplanError("changes must be a mapping of cell -> terrain name, e.g. {(3, 4): 'wall'}; got a "
+                                f"{type(changes).__name__}")
+        w = self.shape[1]
         out: dict[int, int] = {}
         for cell, name in changes.items():
-            try:
-                r, c = (int(x) for x in cell)
-            except (TypeError, ValueError):
-                raise MazeplanError(f"a changed cell must be (row, col), got {cell!r}") from None
-            if not (0 <= r < h and 0 <= c < w):
-                raise MazeplanError(f"changed cell {(r, c)} is outside the {h} x {w} grid")
+            g = self.index_of(cell, "changed cell")
+            r, c = divmod(g, w)
             if (r, c) in (self.start, self.goal):
                 raise MazeplanError(f"changed cell {(r, c)} is the {'start' if (r, c) == self.start else 'goal'}; "
                                     "replanning keeps the start and the goal")
-            code = self.legend.code(str(name))
+            if not isinstance(name, str):
+                raise MazeplanError(f"changed cell {(r, c)}: a terrain name must be a string, got {name!r}")
+            code = self.legend.code(name)
             if code != self.terrain[r, c]:
                 out[r * w + c] = code
         return out
@@ -122,6 +173,7 @@ class GridStore:
             return np.zeros(0, dtype=np.int64)
         h, w = self.shape
         index = np.fromiter(codes.keys(), dtype=np.int64)
+        self.save(np.unique(_around(index, h, w)), rows=True)  # the rows rebuilt are those of cells within 1
         self.terrain.reshape(-1)[index] = np.fromiter(codes.values(), dtype=self.terrain.dtype)
         self.passable[index] = self._passable_code[self.terrain.reshape(-1)[index]]
         walled = index[~self.passable[index]]
@@ -142,18 +194,21 @@ class GridStore:
         """Rewrite the rows of the passable cells within 1 of each group's cells ([k, 2] each) from one GridMDP
         of all their windows, stacked with a wall between them (a move never crosses it, and a blocked move is
         the same at a wall as at the border); returns their store indices. The goal is the maze's where a
-        window holds it, else a stand-in cell walled off in the last row, which no move enters."""
+        window holds it (the groups whose windows hold it are merged into one first: otherwise the goal of all
+        but one would be a plain cell, its reward lost), else a stand-in cell walled off in the last row, which no
+        move enters."""
         h, w = self.shape
         if self._passable_code.all():  # no terrain to wall the windows off with: rebuild every row
             everything = np.flatnonzero(self.passable)
             whole = GridMDP(self.maze(), self.rewards, self.dynamics, self.gamma).compact()
             self._write_rows(whole, everything, np.arange(everything.size))
             return everything
-        boxes = []
-        for cells in groups:
-            r0, c0 = np.maximum(cells.min(axis=0) - MARGIN, 0)
-            r1, c1 = np.minimum(cells.max(axis=0) + MARGIN + 1, (h, w))
-            boxes.append((int(r0), int(r1), int(c0), int(c1)))
+        boxes = [self._box(cells) for cells in groups]
+        holding = [k for k, box in enumerate(boxes) if self._holds_goal(box)]
+        if len(holding) > 1:  # one window holds the goal (the windows' GridMDP has one): the groups merge
+            merged = np.concatenate([groups[k] for k in holding])
+            groups = [g for k, g in enumerate(groups) if k not in holding] + [merged]
+            boxes = [b for k, b in enumerate(boxes) if k not in holding] + [self._box(merged)]
         offsets = np.cumsum([0] + [r1 - r0 + 1 for r0, r1, _, _ in boxes])
         wall = int(np.flatnonzero(~self._passable_code)[0])
         width = max(c1 - c0 for _, _, c0, c1 in boxes) + 2
@@ -170,7 +225,7 @@ class GridStore:
                     rr, cc = cells[:, 0] + dr, cells[:, 1] + dc
                     ok = (rr >= r0) & (rr < r1) & (cc >= c0) & (cc < c1)
                     near[rr[ok] - r0 + top, cc[ok] - c0] = True
-            if r0 <= self.goal[0] < r1 and c0 <= self.goal[1] < c1:
+            if self._holds_goal((r0, r1, c0, c1)):
                 goal = (int(top + self.goal[0] - r0), int(self.goal[1] - c0))
         sub = GridMDP(Maze(grid, goal, goal, self.legend, "windows"), self.rewards, self.dynamics, self.gamma)
         cells_of = origin[sub.cells[:, 0], sub.cells[:, 1]]
@@ -178,27 +233,60 @@ class GridStore:
         self._write_rows(sub.compact(), cells_of, wanted)
         return cells_of[wanted]
 
+    def _box(self, cells: np.ndarray) -> tuple[int, int, int, int]:
+        """The window (r0, r1, c0, c1, half open) of a group of cells [k, 2]: their box widened by the margin."""
+        h, w = self.shape
+        r0, c0 = np.maximum(cells.min(axis=0) - MARGIN, 0)
+        r1, c1 = np.minimum(cells.max(axis=0) + MARGIN + 1, (h, w))
+        return int(r0), int(r1), int(c0), int(c1)
+
+    def _holds_goal(self, box: tuple[int, int, int, int]) -> bool:
+        r0, r1, c0, c1 = box
+        return r0 <= self.goal[0] < r1 and c0 <= self.goal[1] < c1
+
     def _clear_rows(self, cells: np.ndarray) -> None:
-        a, w = self.n_actions, self.width
-        slots = (cells[:, None] * (a * w) + np.arange(a * w)).ravel()
-        self.succ[slots] = np.repeat(cells, a * w)
-        self.prob[slots] = 0.0
+        pick("local", self.passable.size).clear_rows(cells.astype(np.int64), self.n_actions, self.width, self.succ,
+                                                     self.prob)
 
     def _write_rows(self, m: CompactMDP, cells_of: np.ndarray, states: np.ndarray) -> None:
         """Copy the rows of ``m``'s ``states`` to the store (``cells_of``: store index of each of ``m``'s states)."""
-        a, w = self.n_actions, self.width
-        cells = cells_of[states]
-        self._clear_rows(cells)
-        rows = (states[:, None] * a + np.arange(a)).ravel()
-        starts = m.indptr[rows].astype(np.int64)
-        counts = (m.indptr[rows + 1] - m.indptr[rows]).astype(np.int64)
-        first = np.cumsum(counts) - counts
-        step = np.arange(int(counts.sum())) - np.repeat(first, counts)
-        src = np.repeat(starts, counts) + step
-        dest = np.repeat((cells[:, None] * a + np.arange(a)).ravel() * w, counts) + step
-        self.succ[dest] = cells_of[m.succ[src]]
-        self.prob[dest] = m.prob[src]
-        self.reward[cells, :, 0] = m.reward[states]
+        cells_of = cells_of.astype(np.int64, copy=False)
+        states = states.astype(np.int64, copy=False)
+        pick("local", self.passable.size).write_rows(m.indptr, m.succ, m.prob, cells_of, states, self.n_actions,
+                                                     self.width, self.succ, self.prob)
+        self.reward[cells_of[states], :, 0] = m.reward[states]
+
+    def greedy(self, start: Cell) -> tuple[list[Cell], list[int], str]:
+        """The intended moves of the stored policy from ``start`` (the rule of :func:`~mazeplan.rollout.greedy_path`:
+        no action or a blocked move is a dead end, a cell visited twice a loop): its cells, actions and why it
+        stops. O(the path): the moves are found on the grid, not built for the whole maze."""
+        h, w = self.shape
+        moves = self.dynamics.moves
+        r, c = start
+        cells, actions, seen = [(r, c)], list[int](), {(r, c)}
+        limit = int(np.count_nonzero(self.passable))
+        while len(actions) < limit:
+            g = r * w + c
+            if self.terminal[g]:
+                return cells, actions, "goal"
+            a = -1 if self.improper[g] and self.gamma == 1.0 else int(self.policy[g, 0])
+            dr, dc = moves[a] if a >= 0 else (0, 0)
+            rr, cc = r + dr, c + dc
+            if a < 0 or not self._open(rr, cc) or (dr and dc and not (self._open(rr, c) and self._open(r, cc))):
+                return cells, actions, "dead_end"
+            r, c = rr, cc
+            cells.append((r, c))
+            actions.append(a)
+            if self.terminal[r * w + c]:
+                return cells, actions, "goal"
+            if (r, c) in seen:
+                return cells, actions, "loop"
+            seen.add((r, c))
+        return cells, actions, "max_steps"
+
+    def _open(self, r: int, c: int) -> bool:
+        h, w = self.shape
+        return 0 <= r < h and 0 <= c < w and bool(self.passable[r * w + c])
 
     def region_mdp(self, region: np.ndarray) -> CompactMDP:
         """The MDP on the cells of ``region`` (ascending) with every value outside it held fixed: state
@@ -262,3 +350,13 @@ def _clusters(cells: np.ndarray) -> list[np.ndarray]:
             groups.append([int(i)])
             boxes.append([r, r, c, c])
     return [cells[g] for g in groups]
+
+
+def _around(cells: np.ndarray, h: int, w: int) -> np.ndarray:
+    """The cells (store indices) within 1 of ``cells`` on an h x w grid, with repeats.  # [m] int64"""
+    r, c = cells // w, cells % w
+    d = np.arange(-1, 2)
+    rr = np.broadcast_to(r[:, None, None] + d[:, None], (cells.size, 3, 3)).ravel()
+    cc = np.broadcast_to(c[:, None, None] + d[None, :], (cells.size, 3, 3)).ravel()
+    ok = (rr >= 0) & (rr < h) & (cc >= 0) & (cc < w)
+    return rr[ok] * w + cc[ok]
