@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 import threading
 from collections.abc import Callable, Sequence
-from contextvars import ContextVar
+from contextvars import ContextVar, copy_context
 from typing import Any, TypeVar
 
 T = TypeVar("T")
@@ -63,7 +63,9 @@ def run(tasks: Sequence[Callable[[], T]]) -> list[T]:
         finally:
             _nested.reset(token)
 
-    threads = [threading.Thread(target=work, args=(i,), daemon=True) for i in range(1, n)]
+    # each thread runs in a copy of the caller's context, so what the caller declared (the kernel choice's
+    # expected work, :func:`mazeplan.kernel_choice.expecting`) holds there too
+    threads = [threading.Thread(target=copy_context().run, args=(work, i), daemon=True) for i in range(1, n)]
     for t in threads:
         t.start()
     work(0)
