@@ -22,7 +22,7 @@ def _paper_options(p: argparse.ArgumentParser) -> None:
 
     p.add_argument("--out", default="out/paper", help="report folder, written there: report.html, report.md, "
                    "figures/, data/ (default out/paper, relative to the current folder); the report is written "
-                   "beside it (.NAME.staging-*) and moved in whole when complete, and a second run writing to the "
+                   "beside it (.NAME.staging-RANDOM) and moved in whole when complete, and a second run writing to the "
                    "same folder is refused (.NAME.lock)")
     p.add_argument("--quick", action="store_true", help="small mazes and budgets, the recorded tuner benchmark "
                    "(about 45 s on 2 cores; the first run after an install also compiles the solver kernels, about "
