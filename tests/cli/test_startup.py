@@ -47,6 +47,14 @@ def test_light_commands_import_nothing_heavy(tmp_path, args):
 
 
 
+def test_help_does_not_look_up_the_version(tmp_path):
+    """``--version`` reads the installed version (importlib.metadata, tens of milliseconds) only when asked."""
+    code = ("import sys; from mazeplan.cli import build_parser; build_parser(); "
+            "print('importlib.metadata' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert done.stdout.strip() == "False", done.stderr
+
+
 def test_solve_on_64_by_64_imports_nothing_heavy(tmp_path):
     """More than 2,000 states reach the goal and the discount hides it from some: the arrival figures and the
     hidden-goal diagnosis run on the numpy twins too."""

@@ -13,6 +13,7 @@ reach the goal; ``paper``: an experiment failed); 2 bad input (one line ``mazepl
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import errno
 import os
@@ -22,6 +23,7 @@ import warnings
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from types import FrameType
+from typing import Any
 
 from mazeplan.cli import bench_command, maze_commands, paper_command, solve_command, study_command, tune_command
 from mazeplan.cli.parser import Parser, one_line
@@ -38,13 +40,27 @@ class Terminated(KeyboardInterrupt):
     """SIGTERM, raised where the program is so that it stops as cleanly as after Ctrl-C."""
 
 
+class _Version(argparse.Action):
+    """``--version``: the installed version, looked up only when asked (``importlib.metadata`` costs tens of
+    milliseconds, which every other command would pay at start-up)."""
+
+    def __init__(self, option_strings: list[str], dest: str = argparse.SUPPRESS, **kwargs: Any) -> None:
+        super().__init__(option_strings, dest=dest, default=argparse.SUPPRESS, nargs=0,
+                         help="show mazeplan's version and exit")
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: Any,
+                 option_string: str | None = None) -> None:
+        from importlib.metadata import version
+
+        parser._print_message(f"mazeplan {version('mazeplan')}\n", sys.stdout)
+        parser.exit()
+
+
 def build_parser() -> Parser:
     """The argument parser with every subcommand."""
-    from importlib.metadata import version
-
     parser = Parser(prog="mazeplan", description="Plan paths on grid maps with dynamic programming "
                     "and tune the planner's reward design.")
-    parser.add_argument("--version", action="version", version=f"mazeplan {version('mazeplan')}")
+    parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in COMMAND_MODULES:
         module.register(sub)
