@@ -51,6 +51,7 @@ def main() -> None:
     ap.add_argument("--points", type=int, default=10_800)
     ap.add_argument("--out", default="benchmarks/results/kernel_choice")
     args = ap.parse_args()
+    load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         maze = str(Path(tmp) / "m48.txt")
         subprocess.run([sys.executable, "-m", "mazeplan.cli", "generate", "multi-modal", "--rows", "48", "--cols",
@@ -69,16 +70,19 @@ def main() -> None:
         med = {c: statistics.median(v) for c, v in by.items()}
         rows.append({"end": end, **{f"{c}_s": med[c] for c in CHOICES},
                      "auto_vs_best": med["auto"] / min(med["numpy"], med["compiled"]), "runs": by})
-    load = os.getloadavg()[0]
+    from mazeplan.provenance import source_commit
+
+    load, commit = os.getloadavg()[0], source_commit()
     lines = [f"Kernel choice at both ends (48 x 48 multi-modal, seed 0), medians of {args.repeat} fresh processes; "
-             f"load {load:.2f} at the end; `{' '.join(sys.argv)}`", "",
+             f"code {commit}; load {load_before:.2f} before and {load:.2f} at the end; `{' '.join(sys.argv)}`", "",
              "| end | auto (s) | numpy twins (s) | compiled (s) | auto / best fixed |", "|---|---:|---:|---:|---:|"]
     lines += [f"| {r['end']} | {r['auto_s']:.2f} | {r['numpy_s']:.2f} | {r['compiled_s']:.2f} | "
               f"{r['auto_vs_best']:.2f} |" for r in rows]
     text = "\n".join(lines)
     print(text)
     Path(args.out + ".md").write_text(text + "\n")
-    Path(args.out + ".json").write_text(json.dumps({"command": sys.argv, "load": load, "rows": rows}, indent=1))
+    Path(args.out + ".json").write_text(json.dumps({"command": sys.argv, "commit": commit, "load_before": load_before,
+                                                    "load": load, "rows": rows}, indent=1))
 
 
 if __name__ == "__main__":

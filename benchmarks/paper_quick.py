@@ -70,7 +70,10 @@ def main() -> None:
     load_after = os.getloadavg()
     walls, cpus = [r["wall_s"] for r in runs], [r["cpu_s"] for r in runs]
     median_run = sorted(runs, key=lambda r: r["wall_s"])[len(runs) // 2]
-    record = {"command": "mazeplan paper --quick --no-progress --out DIR", "repeat": args.repeat,
+    from mazeplan.provenance import source_commit
+
+    record = {"command": "mazeplan paper --quick --no-progress --out DIR", "commit": source_commit(),
+              "repeat": args.repeat,
               "wall_s": walls, "cpu_s": cpus, "median_wall_s": statistics.median(walls),  # type: ignore[type-var]
               "median_cpu_s": statistics.median(cpus), "goal_wall_s": GOAL_S,  # type: ignore[type-var]
               "all_ok": all(r["returncode"] == 0 for r in [first, *runs]),
@@ -80,7 +83,8 @@ def main() -> None:
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps(record, indent=1) + "\n")
-    lines = [f"`{' '.join(['benchmarks/paper_quick.py', *sys.argv[1:]])}` at {record['date']}, {record['cores']} "
+    lines = [f"`{' '.join(['benchmarks/paper_quick.py', *sys.argv[1:]])}` at {record['date']}, code {record['commit']}, "
+             f"{record['cores']} "
              f"cores, load average {load_before[0]:.2f} before and {load_after[0]:.2f} after:", "",
              "| | median [min, max] of " + f"{args.repeat} runs |", "|---|---:|",
              f"| wall seconds | {_spread(walls)} |", f"| CPU seconds (user + system, with workers) | {_spread(cpus)} |"]  # type: ignore[arg-type]
