@@ -83,9 +83,9 @@ def main() -> None:
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps(record, indent=1) + "\n")
-    lines = [f"`{' '.join(['benchmarks/paper_quick.py', *sys.argv[1:]])}` at {record['date']}, code {record['commit']}, "
-             f"{record['cores']} "
-             f"cores, load average {load_before[0]:.2f} before and {load_after[0]:.2f} after:", "",
+    lines = [f"`{' '.join(['benchmarks/paper_quick.py', *sys.argv[1:]])}` at {record['date']}, "
+             f"code {record['commit']}, {record['cores']} cores, load average {load_before[0]:.2f} before and "
+             f"{load_after[0]:.2f} after:", "",
              "| | median [min, max] of " + f"{args.repeat} runs |", "|---|---:|",
              f"| wall seconds | {_spread(walls)} |", f"| CPU seconds (user + system, with workers) | {_spread(cpus)} |"]  # type: ignore[arg-type]
     if args.cold:
