@@ -1,0 +1,254 @@
+"""Issue 30's open speed goals, every row measured in one run, each beside its peer in the same run.
+
+The rows, their cases and their peers are fixed here, before any run, from the issue's table:
+
+| row | ours | peer | goal |
+|---|---|---|---|
+| pi-512-cost-oil-g0.99 / -g1 | exact PI (the default solver), model build included | plain scipy.sparse VI | >= 20x |
+| vi-512-cost-oil-g0.99 / -g1 | mazeplan's VI, model build included | the same scipy VI runs | >= 10x |
+| solve-512-end-to-end | ``mazeplan solve`` (a fresh process: start-up, read, build, solve, report) | scipy VI | >= 20x |
+| startup-solve-64 | ``mazeplan solve`` on 64 x 64 | ``python -c "import numpy"`` | <= 3x every run |
+| tune-budget-16-48 | ``mazeplan tune --budget 16`` on 48 x 48 (5 mazes) | (seconds) | <= 1.0 s |
+| pi-4096-oil-g0.99 | exact PI, build included | (seconds) | <= 60 s |
+| loitering-512 | exact PI with SciPy's SuperLU alone | the faster of scipy VI and scipy exact PI | >= 8x |
+| batch-64-256-oil | ``solve_batch`` of 64 design points, default solver | the 64 one by one | >= 3x |
+| two-cores-* | ``NUMBA_NUM_THREADS=2`` | ``NUMBA_NUM_THREADS=1`` (batch; 1024 x 1024 solve) | >= 1.7x |
+
+The solver cases are :class:`mazeplan.bench.mazes.Case` (seeded random mazes: 25 % walls, 10 % oil);
+the 64 x 64 and 48 x 48 mazes are ``mazeplan generate multi-modal`` at seeds 0 (and 1-4 for tuning),
+as in ``benchmarks/startup.py``. Solver entrants run in their own process through the benchmark worker
+(``python -m mazeplan.bench.worker``: a 16 x 16 warm-up, then ``--repeat`` timed runs of build + solve);
+commands run in fresh processes, in turns with their peer. Every row reports medians and the worst run.
+
+Usage (alone on an idle machine, under the benchmarks' lock)::
+
+    flock /tmp/mazeplan-bench.lock .venv/bin/python benchmarks/speed_goals.py [--repeat 3] [--only ROW ...]
+
+Writes ``benchmarks/results/speed_goals.{json,md}`` with the commit measured and the load before and after.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+from mazeplan.bench.mazes import Case
+
+PI, VI, SUPERLU = "pi-exact-goal", "vi", "pi-exact-scipy"
+COST = {g: Case(512, "oil", g, 1e-8, slip=0.1, cost=True) for g in (0.99, 1.0)}
+END_TO_END = Case(512, "oil", 0.99, 1e-6, slip=0.1)  # the CLI's defaults: goal +200, theta 1e-6
+LOITERING = Case(512, "slip", 0.99, 1e-8, slip=0.1)
+LARGE = Case(4096, "oil", 0.99, 1e-6, slip=0.2)
+TWO_CORES = Case(1024, "oil", 0.99, 1e-6, slip=0.2)
+BATCH_SIZE, BATCH_POINTS = 256, 64
+TUNE_SEEDS = (0, 1, 2, 3, 4)
+
+
+def worker(name: str, case: Case, repeat: int, env: dict[str, str] | None = None) -> dict[str, Any]:
+    """Entrant ``name`` on ``case`` in its own process: the worker's JSON (median and every run's seconds)."""
+    spec = json.dumps({"name": name, "case": asdict(case), "repeat": repeat})
+    with tempfile.TemporaryDirectory() as tmp:
+        done = subprocess.run([sys.executable, "-m", "mazeplan.bench.worker", spec, f"{tmp}/v.npy"], check=True,
+                              capture_output=True, text=True, env={**os.environ, **(env or {})})
+    out = json.loads(done.stdout.strip().splitlines()[-1])
+    print(f"  {case.label:18s} {name:16s} {' '.join(f'{s:.3f}' for s in out['runs_s'])} s", file=sys.stderr)
+    return out
+
+
+def timed(argv: list[str], env: dict[str, str] | None = None) -> float:
+    """Wall seconds of ``argv`` in a fresh process."""
+    t0 = time.perf_counter()
+    subprocess.run(argv, check=True, capture_output=True, env={**os.environ, **(env or {})})
+    return time.perf_counter() - t0
+
+
+def in_turns(commands: dict[str, list[str]], repeat: int) -> dict[str, list[float]]:
+    """Each command run once untimed, then ``repeat`` timed turns of all of them (load drifts hit all alike)."""
+    for argv in commands.values():
+        subprocess.run(argv, check=True, capture_output=True)
+    times: dict[str, list[float]] = {name: [] for name in commands}
+    for _ in range(repeat):
+        for name, argv in commands.items():
+            times[name].append(timed(argv))
+    return times
+
+
+def row(name: str, goal: str, ours: list[float], peer: list[float] | None, met: Callable[[dict[str, Any]], bool],
+        floor: bool = False, **extra: Any) -> dict[str, Any]:
+    """One row: medians, the speed-up of medians (peer / ours) and the worst run's (slowest of ours against the
+    fastest peer); with ``floor``, the peer is a floor and the ratio is ours / peer, the worst run by run."""
+    r: dict[str, Any] = {"row": name, "goal": goal, "ours_s": ours, "ours_median_s": statistics.median(ours), **extra}
+    if peer is not None and floor:
+        r.update(floor=True, peer_s=peer, peer_median_s=statistics.median(peer),
+                 ratio=statistics.median(ours) / statistics.median(peer),
+                 worst_ratio=max(o / p for o, p in zip(ours, peer)))
+    elif peer is not None:
+        r.update(peer_s=peer, peer_median_s=statistics.median(peer),
+                 ratio=statistics.median(peer) / statistics.median(ours), worst_ratio=min(peer) / max(ours))
+    r["met"] = met(r)
+    print(f"{name:26s} {format_row(r)}", file=sys.stderr)
+    return r
+
+
+def format_row(r: dict[str, Any]) -> str:
+    """The row's figures in words."""
+    text = f"ours {r['ours_median_s']:.3f} s"
+    if "ratio" in r:
+        text += f", peer {r['peer_median_s']:.3f} s: {r['ratio']:.2f}x (worst run {r['worst_ratio']:.2f}x)"
+    return text + f"; goal {r['goal']}: {'met' if r['met'] else 'NOT met'}"
+
+
+def solver_rows(repeat: int) -> list[dict[str, Any]]:
+    """Exact PI and VI against scipy VI on the 512 x 512 expected-cost cases."""
+    rows = []
+    for case in COST.values():
+        peer = worker("scipy-vi", case, repeat)["runs_s"]
+        for name, target in ((PI, 20.0), (VI, 10.0)):
+            label = f"{'pi' if name == PI else 'vi'}-{case.label}"
+            rows.append(row(label, f">= {target:g}x", worker(name, case, repeat)["runs_s"], peer,
+                            lambda r, t=target: r["worst_ratio"] >= t))
+    return rows
+
+
+def end_to_end_rows(repeat: int, folder: Path) -> list[dict[str, Any]]:
+    """``mazeplan solve`` on the 512 x 512 oil maze, a fresh process each run, against scipy VI's build + solve."""
+    from mazeplan.formats.text import format_text
+
+    maze = folder / "m512.txt"
+    maze.write_text(format_text(END_TO_END.maze()))
+    argv = [sys.executable, "-m", "mazeplan.cli", "solve", str(maze), "--slip", "oil=0.1", "--gamma", "0.99",
+            "--json"]
+    subprocess.run(argv, capture_output=True)  # warm-up (exit code 1: the start loiters, which is the answer)
+    ours = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run(argv, capture_output=True)
+        ours.append(time.perf_counter() - t0)
+    peer = worker("scipy-vi", END_TO_END, repeat)["runs_s"]
+    return [row("solve-512-end-to-end", ">= 20x", ours, peer, lambda r: r["worst_ratio"] >= 20.0)]
+
+
+def command_rows(repeat: int, folder: Path) -> list[dict[str, Any]]:
+    """Start-up of ``mazeplan solve`` on 64 x 64 beside ``import numpy``; ``tune --budget 16`` on 48 x 48."""
+    cli = [sys.executable, "-m", "mazeplan.cli"]
+    subprocess.run([*cli, "generate", "multi-modal", "--rows", "64", "--cols", "64", "-o", f"{folder}/m64.txt"],
+                   check=True, capture_output=True)
+    tunes = {}
+    for seed in TUNE_SEEDS:
+        subprocess.run([*cli, "generate", "multi-modal", "--rows", "48", "--cols", "48", "--seed", str(seed),
+                        "-o", f"{folder}/t{seed}.txt"], check=True, capture_output=True)
+        tunes[f"tune-budget-16-48-seed{seed}"] = [*cli, "tune", f"{folder}/t{seed}.txt", "--budget", "16",
+                                                  "--no-progress"]
+    times = in_turns({"numpy": [sys.executable, "-c", "import numpy"], "solve": [*cli, "solve", f"{folder}/m64.txt"],
+                      **tunes}, repeat)
+    rows = [row("startup-solve-64", "<= 3x every run", times["solve"], times["numpy"],
+                lambda r: r["worst_ratio"] <= 3.0, floor=True)]
+    rows += [row(name, "<= 1.0 s", t, None, lambda r: r["ours_median_s"] <= 1.0) for name, t in times.items()
+             if name.startswith("tune")]
+    return rows
+
+
+def large_rows(repeat: int) -> list[dict[str, Any]]:
+    """4096 x 4096 oil at gamma 0.99, one run per process (each run is minutes of the machine)."""
+    runs = [worker(PI, LARGE, 1)["runs_s"][0] for _ in range(repeat)]
+    return [row(f"pi-{LARGE.label}", "<= 60 s", runs, None, lambda r: r["ours_median_s"] <= 60.0)]
+
+
+def loitering_rows(repeat: int) -> list[dict[str, Any]]:
+    """The loitering case, our exact PI on SuperLU alone against the faster scipy peer."""
+    peers = {name: worker(name, LOITERING, repeat)["runs_s"] for name in ("scipy-vi", "scipy-pi-exact")}
+    fastest = min(peers, key=lambda n: statistics.median(peers[n]))
+    return [row(f"loitering-{LOITERING.label}", ">= 8x", worker(SUPERLU, LOITERING, repeat)["runs_s"],
+                peers[fastest], lambda r: r["worst_ratio"] >= 8.0, peer=fastest)]
+
+
+BATCH = ("from mazeplan.bench.batching import design_points, time_both; from mazeplan.bench.mazes import Case; "
+         "from mazeplan.bench.ours import solver_for; import json; "
+         "case = Case({size}, 'oil', 0.99, 1e-8, slip=0.2); p, g = design_points({k}); s = solver_for({name!r}, case); "
+         "time_both(Case(16, 'oil', 0.99, 1e-8, slip=0.2).mdp(), s, p[:2], g[:2], 1); "
+         "print(json.dumps(time_both(case.mdp(), s, p, g, {repeat})))")
+
+
+def batch_rows(repeat: int) -> list[dict[str, Any]]:
+    """64 design points of one 256 x 256 oil maze: one batch against one by one; then on one core and on two."""
+    rows = []
+    by_threads = {}
+    for threads in ("2", "1"):
+        code = BATCH.format(size=BATCH_SIZE, k=BATCH_POINTS, name=PI, repeat=repeat)
+        done = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True,
+                              env={**os.environ, "NUMBA_NUM_THREADS": threads})
+        by_threads[threads] = json.loads(done.stdout.strip().splitlines()[-1])
+    both = by_threads["2"]
+    assert both["agree"], "the batch's values differ from the one-by-one solves"
+    rows.append(row(f"batch-{BATCH_POINTS}-{BATCH_SIZE}-oil", ">= 3x", both["batch_runs_s"], both["separate_runs_s"],
+                    lambda r: r["worst_ratio"] >= 3.0))
+    rows.append(row(f"two-cores-batch-{BATCH_POINTS}-{BATCH_SIZE}-oil", ">= 1.7x", both["batch_runs_s"],
+                    by_threads["1"]["batch_runs_s"], lambda r: r["ratio"] >= 1.7))
+    solve = {t: worker(PI, TWO_CORES, repeat, {"NUMBA_NUM_THREADS": t})["runs_s"] for t in ("2", "1")}
+    rows.append(row(f"two-cores-{TWO_CORES.label}", ">= 1.7x", solve["2"], solve["1"], lambda r: r["ratio"] >= 1.7))
+    return rows
+
+
+GROUPS: dict[str, Callable[..., list[dict[str, Any]]]] = {
+    "solvers": solver_rows, "end-to-end": end_to_end_rows, "commands": command_rows, "loitering": loitering_rows,
+    "batch": batch_rows, "large": large_rows}
+
+
+def markdown(rows: list[dict[str, Any]]) -> str:
+    """The goals table."""
+    lines = ["| row | ours, median s [runs] | peer, median s | peer / ours (worst run) | goal | met |",
+             "|---|---:|---:|---:|---|---|"]
+    for r in rows:
+        runs = ", ".join(f"{s:.3f}" for s in r["ours_s"])
+        peer = f"{r['peer_median_s']:.3f}" + (f" ({r['peer']})" if "peer" in r else "") if "peer_s" in r else ""
+        ratio = f"{r['ratio']:.2f}x ({r['worst_ratio']:.2f}x)" if "ratio" in r else ""
+        ratio += " of the peer" if r.get("floor") else ""
+        lines.append(f"| {r['row']} | {r['ours_median_s']:.3f} [{runs}] | {peer} | {ratio} | {r['goal']} "
+                     f"| {'yes' if r['met'] else 'NO'} |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    """Run the chosen groups of rows; print and write the table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3, help="timed runs of each entrant (default 3)")
+    ap.add_argument("--command-repeat", type=int, default=9, help="timed runs of each command (default 9)")
+    ap.add_argument("--only", nargs="+", choices=list(GROUPS), help="groups of rows to run (default all)")
+    ap.add_argument("--out", default="benchmarks/results/speed_goals")
+    args = ap.parse_args()
+    from mazeplan.provenance import source_commit
+
+    load_before = os.getloadavg()
+    rows: list[dict[str, Any]] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for group in args.only or list(GROUPS):
+            print(f"{group}:", file=sys.stderr)
+            repeat = args.command_repeat if group == "commands" else args.repeat
+            fn = GROUPS[group]
+            rows += fn(repeat, Path(tmp)) if group in ("end-to-end", "commands") else fn(repeat)
+    record = {"command": " ".join([Path(sys.executable).name, *sys.argv]), "commit": source_commit(),
+              "cores": len(os.sched_getaffinity(0)), "load_average_before": load_before,
+              "load_average_after": os.getloadavg(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+              "rows": rows}
+    table = markdown(rows)
+    print(table)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.with_suffix(".json").write_text(json.dumps(record, indent=1) + "\n")
+    out.with_suffix(".md").write_text(
+        f"`{record['command']}` at code {record['commit']} on {record['date']}, {record['cores']} cores, load average "
+        f"{load_before[0]:.2f} before and {record['load_average_after'][0]:.2f} after:\n\n{table}\n")
+
+
+if __name__ == "__main__":
+    main()
