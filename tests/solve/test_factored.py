@@ -35,16 +35,17 @@ def _start(mdp: GridMDP, seed: int) -> tuple[np.ndarray, np.ndarray]:
 @settings(max_examples=30, deadline=None)
 @given(grid_mdps(max_side=8, gammas=(0.9, 0.99, 1.0)), st.integers(0, 999), st.sampled_from([0, 1, 3, 30]))
 def test_successive_policies_equal_exact_values(kind: str, mdp: GridMDP, seed: int, changes: int) -> None:
-    """A new factorization, then a policy differing in a few rows (a Woodbury update) or many."""
+    """A new factorization, then a policy differing in many rows (a factorization in the first one's order),
+    then one differing in a few rows (a Woodbury update of it) or many."""
     policy, states = _start(mdp, seed)
     if states.size == 0:
         return
     c = mdp.compact()
     solver = FactoredPolicies(c.indptr, c.succ, c.prob, states, c.n_actions, kind=kind)
     rng = np.random.default_rng(seed + 1)
-    for step in range(2):
+    for step, size in enumerate([0, 30, changes]):
         if step:
-            moved = rng.choice(states, size=min(changes, states.size), replace=False)
+            moved = rng.choice(states, size=min(size, states.size), replace=False)
             policy = policy.copy()
             policy[moved] = rng.integers(0, c.n_actions, size=moved.size)
             if c.gamma == 1.0:
@@ -55,7 +56,7 @@ def test_successive_policies_equal_exact_values(kind: str, mdp: GridMDP, seed: i
         magnitude = -policy_values(mdp, policy, states, -np.abs(c.reward))
         # the factorizations' error is bounded by the condition number (see test_structured)
         assert np.all(np.abs(values[:, 0] - expect) <= 1e-11 * magnitude + 1e-15 * magnitude.max() ** 2)
-    assert solver.factorizations + solver.updates == 2
+    assert solver.factorizations + solver.updates == 3
     solver.close()
 
 

@@ -82,6 +82,8 @@ class FactoredPolicies:
         self.kind = "superlu"
         self.factored: np.ndarray | None = None  # the data of the matrix last factored
         self._lu: Any = None
+        self._order: np.ndarray | None = None  # SuperLU's fill-reducing order of the pattern, from the first factorization
+        self._permuted = False  # whether the kept SuperLU factors the matrix permuted by ``_order``
         self._pardiso: Any = None
         self.factorizations = 0
         self.updates = 0
@@ -144,7 +146,17 @@ class FactoredPolicies:
 
             # an M-matrix needs no pivoting: diagonal pivots (measured on 512 x 512 with slip and loitering
             # cells, COLAMD with them beat COLAMD with partial pivoting, MMD on A'A and MMD on A' + A)
-            self._lu = spla.splu(matrix.tocsc(), diag_pivot_thresh=0.0)
+            if self._order is None:
+                self._lu = spla.splu(matrix.tocsc(), diag_pivot_thresh=0.0)
+                self._order = np.argsort(self._lu.perm_c)
+                return
+            # every matrix has the union pattern (zeros stored where a policy does not go), so the first
+            # factorization's fill-reducing order serves the later ones: the matrix permuted by it, factored
+            # in its own order (``512-slip-g0.99``: 0.25 s instead of 0.55 s, a fifth more fill)
+            order = self._order
+            self._lu = spla.splu(matrix[order][:, order].tocsc(), permc_spec="NATURAL", diag_pivot_thresh=0.0,
+                                 options={"SymmetricMode": True})
+            self._permuted = True
             return
         if self._pardiso is None:
             self._pardiso = _pardiso_solver(matrix)
@@ -153,6 +165,10 @@ class FactoredPolicies:
 
     def _solve(self, rhs: np.ndarray) -> np.ndarray:
         """The last factorization's solution for [n, m] right-hand sides."""
+        if self.kind == "superlu" and self._permuted:
+            out = np.empty_like(rhs, dtype=np.float64)
+            out[self._order] = self._lu.solve(np.asfortranarray(rhs[self._order]))
+            return out
         if self.kind == "superlu":
             return np.asarray(self._lu.solve(np.asfortranarray(rhs)))
         assert self.factored is not None
