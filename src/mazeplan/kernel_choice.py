@@ -70,10 +70,18 @@ def choose(module: str, size: int) -> ModuleType:
         >>> choose("mazeplan.bfs", 10**9).__name__ if os.environ.get("MAZEPLAN_KERNELS") != "numpy" else "mazeplan.bfs"
         'mazeplan.bfs'
     """
+    return importlib.import_module(module if compiled(size) else module + "_np")
+
+
+def compiled(size: int) -> bool:
+    """Whether :func:`choose` takes the compiled modules for a problem of ``size`` states.
+
+    Example:
+        >>> compiled(10**9) == (os.environ.get("MAZEPLAN_KERNELS") != "numpy")
+        True
+    """
     chosen = os.environ.get("MAZEPLAN_KERNELS", "auto")
     if chosen not in CHOICES:
         raise MazeplanError(f"MAZEPLAN_KERNELS must be one of {', '.join(CHOICES)}, got {chosen!r}")
     small = size <= NUMPY_MAX and size * _SOLVES.get() <= NUMPY_WORK
-    if chosen == "numpy" or (chosen == "auto" and small):
-        return importlib.import_module(module + "_np")
-    return importlib.import_module(module)
+    return not (chosen == "numpy" or (chosen == "auto" and small))

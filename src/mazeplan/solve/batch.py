@@ -1,7 +1,7 @@
 """Solve one maze under many reward policies and discounts in one call, sharing the model.
 
 The transitions, the reachability analysis and the sweep order are built once; the kernels
-then sweep :data:`TILE` value columns at a time (the tiles on the threads of
+then sweep :data:`TILE` value columns at a time (exact policy iteration: one; the tiles on the threads of
 :func:`mazeplan.solve._engine.threads.count`, one each), so each successor lookup serves every column
 of the tile while the tile's values and rewards stay in cache. Each column keeps its own
 stopping rule (and, on stochastic MDPs, its own goal-directed start policy), so column k equals a
@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan.errors import MazeplanError
+from mazeplan.kernel_choice import compiled
 from mazeplan.mdp.compact import CompactMDP, check_gamma
 from mazeplan.mdp.protocol import MDPLike, RewardDesignMDP, state_label
 from mazeplan.rewards import RewardPolicy
@@ -26,6 +27,7 @@ from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import threads
 from mazeplan.solve._engine.prepare import Prepared, as_compact, prepare
 from mazeplan.solve._engine.reachability import analyse
+from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.protocol import DynamicProgramming
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
@@ -96,13 +98,22 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
                                    None if val is None else np.ascontiguousarray(val[tile].T))
             return chosen.run(prep, cols, t0, seed_values=val is None)
 
-        tiles = np.array_split(group, -(-group.size // TILE))
+        tiles = np.array_split(group, -(-group.size // _tile(chosen, base.n_states)))
         # tiles are independent: one per thread (a tile's own work then stays on its thread)
         for tile, sols in zip(tiles, threads.run([partial(run_tile, tile) for tile in tiles])):
             for j, sol in zip(tile, sols):
                 out[int(j)] = sol
     seconds = time.perf_counter() - t0
     return [replace(s, seconds=seconds) for s in out if s is not None]
+
+
+def _tile(solver: DynamicProgramming, n_states: int) -> int:
+    """Columns per tile: :data:`TILE`, or 1 for exact policy iteration on the compiled kernels: it solves a
+    tile's columns one at a time anyway, and a tile of one keeps each column's arrays contiguous (256 x 256
+    with oil, 16 points: 3.5 s instead of 5.5-6.4 s in tiles of 8). On the numpy twins a tile's set-up costs
+    more than the stride."""
+    exact = isinstance(solver, PolicyIteration) and solver.evaluation == "exact"
+    return 1 if exact and compiled(n_states) else TILE
 
 
 def _own_starts(prep: Prepared, rewards: list[np.ndarray]) -> np.ndarray | None:
