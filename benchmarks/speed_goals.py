@@ -6,7 +6,7 @@ The rows, their cases and their peers are fixed here, before any run, from the i
 |---|---|---|---|
 | pi-512-cost-oil-g0.99 / -g1 | exact PI (the default solver), model build included | plain scipy.sparse VI | >= 20x |
 | vi-512-cost-oil-g0.99 / -g1 | mazeplan's VI, model build included | the same scipy VI runs | >= 10x |
-| solve-512-end-to-end | ``mazeplan solve`` (a fresh process: start-up, read, build, solve, report) | scipy VI | >= 20x |
+| solve-512-end-to-end | ``mazeplan solve`` (fresh process: start-up, read, build, solve, report) | scipy VI | >= 20x |
 | startup-solve-64 | ``mazeplan solve`` on 64 x 64 | ``python -c "import numpy"`` | <= 3x every run |
 | tune-budget-16-48 | ``mazeplan tune --budget 16`` on 48 x 48 (5 mazes) | (seconds) | <= 1.0 s |
 | pi-4096-oil-g0.99 | exact PI, build included | (seconds) | <= 60 s |
@@ -135,7 +135,38 @@ def end_to_end_rows(repeat: int, folder: Path) -> list[dict[str, Any]]:
         subprocess.run(argv, capture_output=True)
         ours.append(time.perf_counter() - t0)
     peer = worker("scipy-vi", END_TO_END, repeat)["runs_s"]
-    return [row("solve-512-end-to-end", ">= 20x", ours, peer, lambda r: r["worst_ratio"] >= 20.0)]
+    parts = [json.loads(subprocess.run([sys.executable, "-c", PHASES.format(maze=str(maze))], check=True,
+                                       capture_output=True, text=True).stdout) for _ in range(repeat)]
+    phases = {name: statistics.median(p[name] for p in parts) for name in parts[0]}
+    return [row("solve-512-end-to-end", ">= 20x", ours, peer, lambda r: r["worst_ratio"] >= 20.0, phases_s=phases)]
+
+
+#: Where one ``mazeplan solve`` of the end-to-end row spends its time, phase by phase in one process (the same
+#: calls as the command): the imports, the first solve (numba's start-up and its cached kernels' load
+#: included), the same solve again (warm: the solver's own work), the arrival figures and the hidden-goal check.
+PHASES = """
+import json, time
+t0 = time.perf_counter()
+from mazeplan.dynamics import Dynamics
+from mazeplan.formats.loading import load_maze
+from mazeplan.planning import plan
+from mazeplan.rewards import RewardPolicy
+from mazeplan.solve.hidden import hidden_goal
+t1 = time.perf_counter()
+maze = load_maze({maze!r})
+args = (maze, RewardPolicy(), Dynamics(slip={{"oil": 0.1}}), 0.99)
+t2 = time.perf_counter()
+first = plan(*args)
+t3 = time.perf_counter()
+again = plan(*args)
+t4 = time.perf_counter()
+first.arrival
+t5 = time.perf_counter()
+hidden_goal(first.mdp, first.solution)
+t6 = time.perf_counter()
+print(json.dumps({{"imports": t1 - t0, "read": t2 - t1, "first_plan": t3 - t2, "warm_plan": t4 - t3,
+                  "arrival": t5 - t4, "hidden_goal": t6 - t5}}))
+"""
 
 
 def command_rows(repeat: int, folder: Path) -> list[dict[str, Any]]:
@@ -241,6 +272,10 @@ def main() -> None:
               "load_average_after": os.getloadavg(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
               "rows": rows}
     table = markdown(rows)
+    for r in rows:
+        if "phases_s" in r:
+            table += (f"\n\n{r['row']}, phase by phase in one process (median s): "
+                      + ", ".join(f"{k} {v:.3f}" for k, v in r["phases_s"].items()))
     print(table)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
