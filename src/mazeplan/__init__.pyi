@@ -7,18 +7,15 @@ from .generate import multi_lane, multi_modal, perfect, rooms
 from .maze import Maze
 from .mdp import GridMDP, TabularMDP
 from .planning import Plan, plan
-from .replanning import replan
+from .replanning import Replanner, ReplanReport, replan, replan_solution
 from .rewards import RewardPolicy
 from .solve import (
     ConvergenceWarning,
     ModifiedPolicyIteration,
     PolicyIteration,
-    Replanner,
-    ReplanReport,
     Solution,
     ValueIteration,
     evaluate_policy,
-    replan_solution,
 )
 from .terrain import Legend, Terrain
 

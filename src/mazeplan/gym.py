@@ -39,8 +39,8 @@ from mazeplan.inflation import COST_PREFIX
 from mazeplan.limits import check_count, check_memory
 from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.grid import GridMDP
+from mazeplan.replanning import Replanner, ReplanReport
 from mazeplan.rewards import RewardPolicy
-from mazeplan.solve import PolicyIteration, Replanner, ReplanReport
 
 #: Built-in mazes by name (mazeplan text format). ``exercise`` is the 20 x 20 maze of the
 #: exercise as commonly set: outer and inner walls, oil and speed bumps.
@@ -219,11 +219,11 @@ class MazeEnv(gymnasium.Env[Any, np.int64]):
 
     @property
     def replanner(self) -> Replanner:
-        """The optimal policy of the current maze, kept up to date by :meth:`change` (solved on first use by
-        :meth:`PolicyIteration.fast() <mazeplan.solve.PolicyIteration.fast>`): ``env.unwrapped.replanner.
+        """The optimal policy of the current maze, kept up to date by :meth:`change` (solved on first use,
+        :meth:`Replanner.solving <mazeplan.replanning.Replanner.solving>`): ``env.unwrapped.replanner.
         action_at(info["cell"])`` is the planned move, O(1)."""
         if self._replanner is None:
-            self._replanner = Replanner(self.mdp, PolicyIteration.fast().solve(self.mdp))
+            self._replanner = Replanner.solving(self.mdp)
         return self._replanner
 
     def change(self, changes: Mapping[Cell, str]) -> ReplanReport:

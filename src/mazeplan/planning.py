@@ -12,21 +12,20 @@ from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
 from mazeplan.rollout import Arrival, GridPath, arrival, path_reward, traced_path
-from mazeplan.solve import PolicyIteration, Replanner, Solution, Solver
+from mazeplan.solve import PolicyIteration, Solution, Solver
 
 
 @dataclass(frozen=True, eq=False)
 class Plan(NotebookPNG):
     """A solved maze: the MDP, the solver's result and the path from the start
     (:func:`~mazeplan.rollout.traced_path`: the intended moves, or the most likely trajectory where
-    slips carry the policy to the goal and its intended moves do not); ``replanner``: what
-    :func:`~mazeplan.replanning.replan` keeps for the next change, set on the plans it returns."""
+    slips carry the policy to the goal and its intended moves do not). :func:`~mazeplan.replanning.replan`
+    gives the plan of a changed maze."""
 
     mdp: GridMDP
     solution: Solution
     path: GridPath
     solver: Solver | None = field(default=None)
-    replanner: Replanner | None = field(default=None, repr=False)
 
     @property
     def value_at_start(self) -> float:

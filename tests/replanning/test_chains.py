@@ -2,7 +2,7 @@
 
 ``MAZEPLAN_REPLAN_BATCHES`` sets how many batches the property test checks, half with replans that touch most of
 the maze solving afresh and half with every region re-solved (default 80, a few seconds; the issue's bar is
-2,000: ``MAZEPLAN_REPLAN_BATCHES=2000 pytest tests/solve/test_replan_chains.py``).
+2,000: ``MAZEPLAN_REPLAN_BATCHES=2000 pytest tests/replanning/test_chains.py``).
 """
 
 from __future__ import annotations
@@ -13,12 +13,11 @@ import numpy as np
 import pytest
 
 from mazeplan import GridMDP, Maze, MazeplanError, PolicyIteration, parse_text, plan
-from mazeplan.replanning import replan
+from mazeplan.replanning import Replanner, replan
 from mazeplan.rollout import greedy_path
-from mazeplan.solve import Replanner
 
-from .replan_chains import Changes, chain, goal_walled_in_chain, mixed_chain
-from .test_replan import check_same_as_fresh
+from .chains import Changes, chain, goal_walled_in_chain, mixed_chain
+from .test_replanner import check_same_as_fresh
 
 BATCHES = int(os.environ.get("MAZEPLAN_REPLAN_BATCHES", "80"))
 
@@ -82,7 +81,7 @@ def _check_undo(replanner: Replanner, changes: Changes) -> None:
 def fresh_share(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
     """Replans that touch most of the maze solve afresh (as set), or never do (every region re-solved)."""
     if request.param == "never":
-        monkeypatch.setattr("mazeplan.solve.replan.FRESH_SHARE", np.inf)
+        monkeypatch.setattr("mazeplan.replanning.replanner.FRESH_SHARE", np.inf)
     return str(request.param)
 
 

@@ -1,4 +1,4 @@
-"""Replanning against fresh solves of the changed maze, and against scipy's Dijkstra."""
+"""The replanner against fresh solves of the changed maze, and against scipy's Dijkstra."""
 
 from __future__ import annotations
 
@@ -6,11 +6,10 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from tests.solve.strategies import grid_mdps
 
 from mazeplan import Dynamics, GridMDP, Maze, MazeplanError, PolicyIteration, RewardPolicy, parse_text
-from mazeplan.solve import Replanner, replan_solution
-
-from .strategies import grid_mdps
+from mazeplan.replanning import Replanner, replan_solution
 
 TERRAINS = ("free", "wall", "speed_bump", "oil")
 
@@ -196,26 +195,6 @@ def test_scattered_changes_near_the_border_and_the_goal(connectivity: int) -> No
         replanner.replan(changes)
         sol = replanner.solution
         check_same_as_fresh(new, sol.values, sol.policy, sol.unreachable)
-
-
-def test_a_refused_replan_leaves_the_plan_and_its_replanner_as_they_were() -> None:
-    from mazeplan import plan
-    from mazeplan.replanning import replan
-
-    p1 = plan(parse_text("S.#..\n..#..\n....G"), gamma=1.0)
-    p2, _ = replan(p1, {(0, 1): "oil"})
-    before = p2.replanner
-    assert before is not None
-    value, version, solution = p2.value_at_start, before.version, before.solution
-    with pytest.raises(MazeplanError, match=r"goal \(2, 4\) cannot be reached from the start \(0, 0\)"):
-        replan(p2, {(2, 2): "wall", (2, 1): "wall", (2, 0): "wall"})
-    assert p2.replanner is before and before.version == version and before.solution is solution
-    assert before.value_at((0, 0)) == value == 200 - 6  # 6 steps, round the oil
-    assert before.store.maze() == p2.mdp.maze
-    p3, _ = replan(p2, {(2, 0): "wall"})  # the kept replanner goes on from the old maze
-    assert p3.replanner is before and p3.value_at_start == plan(p3.mdp.maze, gamma=1.0).value_at_start == 194
-    with pytest.raises(MazeplanError, match="nothing to undo"):
-        Replanner(p1.mdp, p1.solution).undo()
 
 
 def test_value_at_and_action_at_refuse_cells_off_the_grid() -> None:

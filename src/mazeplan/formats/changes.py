@@ -1,4 +1,5 @@
-"""Terrain changes for replanning, as a text file: a sequence of batches of changed cells.
+"""Terrain changes for replanning, as a text file: a sequence of batches of changed cells, each a plain
+``{cell: terrain name}`` for :func:`mazeplan.replanning.replan`.
 
 The format (``mazeplan solve --changes FILE`` replays one replan per batch)::
 

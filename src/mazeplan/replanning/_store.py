@@ -4,8 +4,8 @@
 each row ``g * A + a`` (``g = r * W + c``) with :attr:`GridStore.width` outcome slots, and the values
 and policy of the current solution. A changed cell changes the rows of its 3 x 3 neighbourhood; they
 are rebuilt from one :class:`~mazeplan.mdp.grid.GridMDP` of small windows around the changes, so the grid's
-rules live in one place. :meth:`GridStore.region_mdp` cuts out the problem on a set of cells with the
-values around it held fixed, for a solver to re-solve.
+rules live in one place. Undo is a journal of what each change overwrote (:meth:`GridStore.save`). The region
+solve (:mod:`mazeplan.replanning._region`) reads and writes the arrays in place.
 """
 
 from __future__ import annotations
@@ -77,7 +77,7 @@ class GridStore:
         self.inside = np.zeros(n, dtype=bool)
         self.update_inside()
         self.mark = np.zeros(n, dtype=bool)  # scratch of the searches
-        self.local = np.full(n, -1, dtype=np.int64)  # scratch of region_mdp
+        self.local = np.full(n, -1, dtype=np.int64)  # scratch of the region cut-out (_region.region_mdp)
         self._journal: list[list[np.ndarray]] | None = None  # see journal()
 
     def journal(self) -> None:
@@ -287,38 +287,6 @@ class GridStore:
     def _open(self, r: int, c: int) -> bool:
         h, w = self.shape
         return 0 <= r < h and 0 <= c < w and bool(self.passable[r * w + c])
-
-    def region_mdp(self, region: np.ndarray) -> CompactMDP:
-        """The MDP on the cells of ``region`` (ascending) with every value outside it held fixed: state
-        i is ``region[i]``; an outcome leaving the region goes to state n (terminal), its value folded
-        into the reward, or, into a cell with no proper policy, to state n + 1 (a trap that stays put,
-        worth 0: its value is folded in; at gamma = 1, where that cell's value is -inf, it loses 1 a step)."""
-        n, a, w = region.size, self.n_actions, self.width
-        local = self.local
-        local[region] = np.arange(n)
-        slots = ((region[:, None] * a + np.arange(a)).ravel()[:, None] * w + np.arange(w)).ravel()
-        succ, prob = self.succ[slots].astype(np.int64), self.prob[slots]
-        keep = prob > 0
-        row = np.repeat(np.arange(n * a), w)[keep]
-        succ, prob = succ[keep], prob[keep]
-        target = local[succ]
-        local[region] = -1
-        out = target < 0
-        trap = out & self.improper[succ]
-        value = np.where(out & ~trap, self.values[succ, 0], 0.0)
-        if self.gamma < 1.0:
-            value = np.where(trap, self.values[succ, 0], value)
-        reward = self.reward[region, :, 0].reshape(-1) + self.gamma * np.bincount(row, prob * value, minlength=n * a)
-        target = np.where(trap, n + 1, np.where(out, n, target))
-        indptr = np.zeros(n * a + 2 * a + 1, dtype=np.int64)
-        np.cumsum(np.bincount(row, minlength=n * a), out=indptr[1:n * a + 1])
-        indptr[n * a + 1:] = indptr[n * a] + np.arange(1, 2 * a + 1)
-        terminal = np.zeros(n + 2, dtype=bool)
-        terminal[n] = True
-        trap_reward = np.full(a, -1.0 if self.gamma == 1.0 else 0.0)  # at gamma 1 the trap state is improper
-        targets = np.concatenate([target, np.repeat([n, n + 1], a)])
-        return CompactMDP(indptr, targets, np.concatenate([prob, np.ones(2 * a)]),
-                          np.concatenate([reward, np.zeros(a), trap_reward]).reshape(-1, a), terminal, self.gamma)
 
     def solution(self, seconds: float, rounds: int) -> tuple[GridMDP, Solution]:
         """The current maze's GridMDP and the stored solution in its state order."""

@@ -1,4 +1,4 @@
-"""Replanning: the optimal policy of a solved maze after some cells' terrain changed, without solving again.
+"""The replanner: the optimal policy of a solved maze after some cells' terrain changed, without solving again.
 
 Only states whose values can change are touched. After the changed rows are rebuilt, the region of
 states upstream of them in the policy graph (those whose policy leads into a changed row), and the
@@ -16,7 +16,8 @@ a fresh solve's (the same policy up to ties, the values within the solver's tole
 is solved exactly, and every state outside it kept an action that its unchanged Q-values still make
 greedy. At gamma < 1 only :attr:`Solution.unreachable <mazeplan.solve.Solution.unreachable>` needs the
 whole maze; it is kept for the regions re-solved, and recomputed over the grid when a change may cut
-a route (see :meth:`Replanner.replan`).
+a route (see :meth:`Replanner.replan`). The steps are :mod:`mazeplan.replanning._region`'s, on the solved grid
+kept per cell (:mod:`mazeplan.replanning._store`).
 """
 
 from __future__ import annotations
@@ -28,19 +29,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.kernel_choice import expecting
 from mazeplan.maze import Cell
-from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
-from mazeplan.solve._engine.gridstore import GridStore
-from mazeplan.solve._engine.reachability import analyse
-from mazeplan.solve._kernels import pick
+from mazeplan.replanning import _region
+from mazeplan.replanning._store import GridStore
 from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.solution import Solution
 
 #: A replan whose region to re-solve holds more than this share of the passable cells solves the maze afresh
 #: (a region solve costs more per state than a fresh solve: it is cut out and its values held around it).
 FRESH_SHARE = 0.5
+
+#: Tolerance of the region solves unless one is given (:meth:`PolicyIteration.fast`'s default).
+THETA = 1e-6
 
 
 @dataclass(frozen=True)
@@ -79,7 +80,7 @@ class Replanner:
         (2, 195.0)
     """
 
-    def __init__(self, mdp: GridMDP, solution: Solution, theta: float = 1e-6) -> None:
+    def __init__(self, mdp: GridMDP, solution: Solution, theta: float = THETA) -> None:
         if not isinstance(mdp, GridMDP):
             raise MazeplanError(f"replanning needs a GridMDP, got {type(mdp).__name__}")
         if solution.values.shape != (mdp.n_states,):
@@ -93,6 +94,18 @@ class Replanner:
         self._seconds, self._regions = 0.0, 0
         self.version = 0  # replans done
         self._before: tuple[tuple[GridMDP, Solution] | None, float, int, int] | None = None  # for undo
+
+    @classmethod
+    def solving(cls, mdp: GridMDP, theta: float = THETA) -> Replanner:
+        """The replanner of ``mdp`` solved afresh (by :meth:`PolicyIteration.fast(theta)
+        <mazeplan.solve.PolicyIteration.fast>`).
+
+        Example:
+            >>> from mazeplan import GridMDP, parse_text
+            >>> Replanner.solving(GridMDP(parse_text("S..G"), gamma=1.0)).value_at((0, 0))
+            197.0
+        """
+        return cls(mdp, PolicyIteration.fast(theta=theta).solve(mdp), theta)
 
     @property
     def mdp(self) -> GridMDP:
@@ -166,69 +179,31 @@ class Replanner:
         before = st.terrain.reshape(-1)[list(codes)].copy() if codes else np.zeros(0, dtype=st.terrain.dtype)
         seeds = st.apply(codes)
         solved = regions = 0
-        region = self._upstream(seeds)
+        region = _region.upstream(st, seeds)
         touched = [region]
         # First round only: a widened region is re-solved whole (taking states out again could loop).
-        region, near = self._certify(region, seeds)
+        region, near = _region.certify(st, self.solver, region, seeds)
         if region.size > FRESH_SHARE * max(int(np.count_nonzero(st.passable)), 1):
-            self._solve_afresh()  # most of the maze: a fresh solve is cheaper than regions
+            _region.solve_afresh(st, self.solver)  # most of the maze: a fresh solve is cheaper than regions
             self._current, self._seconds, self._regions = None, time.perf_counter() - t0, 1
             self.version += 1
             n = int(np.count_nonzero(st.passable))
             return ReplanReport(len(codes), n, n, 1, self._seconds)
         while region.size or near.size:
             if region.size:
-                self._solve_region(region)
+                _region.solve_region(st, self.solver, region)
                 regions += 1
                 solved += region.size
-            found = pick("local", st.inside.size).touching(st.succ, st.prob, st.width, st.n_actions, st.shape[1],
-                                                           st.inside, region, st.mark)
+            found = _region.touching(st, region)
             near = np.union1d(near, found) if near.size else found
-            region = self._upstream(self._improve(near))
+            region = _region.upstream(st, _region.improve(st, self.solver, near))
             touched += [near, region]
             near = near[:0]
-        if st.gamma < 1.0 and codes and self._may_cut(before, np.fromiter(codes.values(), dtype=before.dtype)):
-            self._recompute_improper()
+        if st.gamma < 1.0 and codes and _region.may_cut(st, before, np.fromiter(codes.values(), dtype=before.dtype)):
+            _region.recompute_improper(st)
         self._current, self._seconds, self._regions = None, time.perf_counter() - t0, regions
         self.version += 1
         return ReplanReport(len(codes), self._count(touched), solved, regions, self._seconds)
-
-    def _solve_afresh(self) -> None:
-        """Solve the current maze from scratch and take its values, policy and flags (the rows are current)."""
-        st = self.store
-        cells = np.flatnonzero(st.passable)
-        st.save(np.arange(st.passable.size))
-        mdp = GridMDP(st.maze(), st.rewards, st.dynamics, st.gamma)
-        sol = self.solver.solve(mdp)
-        st.values[cells, 0] = sol.values
-        st.policy[cells, 0] = np.maximum(sol.policy, 0)
-        st.improper[cells] = sol.unreachable if sol.unreachable.size else False
-        st.improper &= ~st.terminal
-        st.update_inside()
-
-    def _upstream(self, seeds: np.ndarray) -> np.ndarray:
-        st = self.store
-        if seeds.size == 0:
-            return seeds
-        return pick("local", st.inside.size).upstream(st.succ, st.prob, st.width, st.n_actions, st.shape[1],
-                                                      st.policy[:, 0], st.inside, st.improper, seeds, st.mark)
-
-    def _certify(self, region: np.ndarray, seeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Take the states whose values provably stay out of ``region`` (see ``local.certify``), each given
-        an action that keeps its value. Returns the rest of the region, to re-solve, and the ``seeds`` (changed
-        states) taken out, whose changed rows may offer a better action.  # [n], [m] int64"""
-        st, pi = self.store, self.solver
-        st.save(region)
-        st.mark[region] = True
-        kept = pick("local", st.inside.size).certify(st.succ, st.prob, st.reward[:, :, 0], st.gamma, st.width,
-                                                     st.n_actions, st.shape[1], st.values, st.policy, region, st.mark,
-                                                     st.improper, pi.tie_tol, 0.5 * pi.theta)
-        rest = region[st.mark[region]]
-        st.mark[region] = False
-        st.mark[seeds] = True
-        changed_kept = np.sort(kept[st.mark[kept]])
-        st.mark[seeds] = False
-        return rest, changed_kept
 
     def _count(self, parts: list[np.ndarray]) -> int:
         """How many distinct states ``parts`` hold (O(their size), through the store's scratch mark)."""
@@ -242,63 +217,9 @@ class Replanner:
             mark[part] = False
         return n
 
-    def _solve_region(self, region: np.ndarray) -> None:
-        """Re-solve ``region`` with the values around it fixed, from the stored policy."""
-        st = self.store
-        st.save(region)
-        sub = st.region_mdp(region)
-        if not _leaves(sub) and st.gamma == 1.0:  # nothing in it reaches the goal or the values around it
-            st.improper[region] = True
-            st.values[region] = -np.inf
-            st.update_inside(region)
-            return
-        # the stored policy where it is known; where a cell had no proper policy (walled in, just opened) its
-        # action is stale, so the solver's goal-directed start takes over there (-1)
-        start = np.concatenate([np.where(st.improper[region], -1, st.policy[region, 0]), np.full(2, -1)])
-        # a region of a grid counts as the whole grid's work: a large grid's regions run compiled, not on the twins
-        with expecting(-(-st.passable.size // max(1, region.size))):
-            sol = self.solver.solve(sub, initial_policy=start)
-        st.values[region, 0] = sol.values[:region.size]
-        st.policy[region, 0] = np.maximum(sol.policy[:region.size], 0)
-        st.improper[region] = sol.unreachable[:region.size] if _leaves(sub) else True
-        st.update_inside(region)
-
-    def _improve(self, states: np.ndarray) -> np.ndarray:
-        """Greedy improvement of ``states`` (the solver's tie rule); returns those whose action changed."""
-        st = self.store
-        if states.size == 0:
-            return states
-        st.save(states)
-        before = st.policy[states, 0].copy()
-        pi = self.solver
-        bellman = pick("bellman", st.inside.size)
-        bellman.improve(st.indptr, st.succ, st.prob, st.reward, np.array([st.gamma]), st.values, st.policy, states,
-                        pi.tie_tol, 0.5 * pi.theta, np.ones(1, dtype=bool), np.zeros(1, dtype=np.int64), np.zeros(1))
-        return states[st.policy[states, 0] != before]
-
-    def _may_cut(self, before: np.ndarray, after: np.ndarray) -> bool:
-        """Whether changing terrain codes ``before`` to ``after`` may cut a route (a cell closed, a slip changed)."""
-        st = self.store
-        slip = st.dynamics.slip_by_code(st.legend)
-        passable = np.array([t.passable for t in st.legend.terrains])
-        return bool(np.any(passable[before] & ~passable[after]) or np.any(slip[before] != slip[after]))
-
-    def _recompute_improper(self) -> None:
-        st = self.store
-        st.save(np.arange(st.passable.size))
-        whole = CompactMDP(st.indptr, st.succ, st.prob, st.reward[:, :, 0], st.terminal, st.gamma)
-        st.improper = st.passable & ~st.terminal & ~analyse(whole).proper
-        st.update_inside()
-
-
-def _leaves(sub: CompactMDP) -> bool:
-    """Whether any outcome of the region's MDP reaches its terminal state."""
-    n = sub.n_states - 2
-    return bool(np.any(sub.succ[:sub.indptr[n * sub.n_actions]] == n))
-
 
 def replan_solution(mdp: GridMDP, solution: Solution, changes: Mapping[Cell, str],
-                    theta: float = 1e-6) -> tuple[GridMDP, Solution, ReplanReport]:
+                    theta: float = THETA) -> tuple[GridMDP, Solution, ReplanReport]:
     """The new maze's GridMDP and its optimal solution after ``changes`` (cell -> terrain name), re-solved from
     ``solution`` (see :class:`Replanner`, which keeps what it built for the next change).
 

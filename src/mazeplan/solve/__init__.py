@@ -7,14 +7,13 @@ shares) and ``_kernels`` (the compiled kernels and their numpy twins) are intern
 from mazeplan.errors import IllPosedError
 from mazeplan.solve._engine.prepare import ConvergenceWarning
 from mazeplan.solve.batch import solve_batch
-from mazeplan.solve.evaluation import evaluate_policy, goal_directed_policy
+from mazeplan.solve.evaluation import evaluate_policy, goal_directed_policy, unreachable_states
 from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.protocol import Solver
-from mazeplan.solve.replan import Replanner, ReplanReport, replan_solution
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ModifiedPolicyIteration, ValueIteration
 from mazeplan.solve.wellposed import check_well_posed
 
-__all__ = ["ConvergenceWarning", "IllPosedError", "ModifiedPolicyIteration", "PolicyIteration", "ReplanReport",
-           "Replanner", "Solution", "Solver", "ValueIteration", "check_well_posed", "evaluate_policy",
-           "goal_directed_policy", "replan_solution", "solve_batch"]
+__all__ = ["ConvergenceWarning", "IllPosedError", "ModifiedPolicyIteration", "PolicyIteration", "Solution", "Solver",
+           "ValueIteration", "check_well_posed", "evaluate_policy", "goal_directed_policy", "solve_batch",
+           "unreachable_states"]

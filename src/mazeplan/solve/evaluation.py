@@ -28,6 +28,19 @@ def goal_directed_policy(mdp: Any, rewards: np.ndarray | None = None) -> np.ndar
     return analyse(c, None if rewards is None else np.asarray(rewards, dtype=np.float64).reshape(-1)).policy
 
 
+def unreachable_states(mdp: Any) -> np.ndarray:
+    """The states that cannot surely reach a terminal state under any policy (nor, at gamma = 1, rest in a
+    zero-reward end component): what a solve marks :attr:`Solution.unreachable <mazeplan.solve.Solution.unreachable>`,
+    found without solving (one pass of Dijkstra).  # [S] bool
+
+    Example:
+        >>> from mazeplan import GridMDP, parse_text
+        >>> unreachable_states(GridMDP(parse_text("S#.\\n.#G"), gamma=1.0)).tolist()  # cells (0, 0), (0, 2), ...
+        [True, False, True, False]
+    """
+    return ~analyse(as_compact(mdp)).proper
+
+
 def reach_probability(mdp: Any, policy: np.ndarray) -> np.ndarray:
     """Per state, the probability that the deterministic ``policy`` ever reaches a terminal state; a state
     with no action (-1) stays where it is.  # [S]

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mazeplan import GridMDP, PolicyIteration
-from mazeplan.solve._engine.gridstore import GridStore
+from mazeplan.replanning._store import GridStore
 from mazeplan.solve._kernels import local, local_np
 
 from ..strategies import grid_mdps
