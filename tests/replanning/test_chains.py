@@ -81,7 +81,7 @@ def _check_undo(replanner: Replanner, changes: Changes) -> None:
 def fresh_share(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
     """Replans that touch most of the maze solve afresh (as set), or never do (every region re-solved)."""
     if request.param == "never":
-        monkeypatch.setattr("mazeplan.replanning.replanner.FRESH_SHARE", np.inf)
+        monkeypatch.setattr("mazeplan.replanning._replanner.FRESH_SHARE", np.inf)
     return str(request.param)
 
 

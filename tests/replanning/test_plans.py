@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from mazeplan import MazeplanError, Plan, PolicyIteration, ValueIteration, parse_text, plan
-from mazeplan.replanning import ReplannedPlan, Replanner, replan
-from mazeplan.replanning.plans import replanner_of
+from mazeplan.replanning import ReplannedPlan, Replanner, replan, replanner_of
 from mazeplan.solve import Solution
 
 

@@ -294,7 +294,7 @@ def replay(result: Any, batches: list[dict[tuple[int, int], str]]) -> tuple[Any,
     """``result`` (a :class:`~mazeplan.planning.Plan`) after each batch of changes in turn, and what each replan
     did: a batch that cuts the goal off from the start is reported as such (``reached`` false, no value or path)
     and the replay goes on (a later batch may reopen it); the plan returned is the last maze's."""
-    from mazeplan.replanning.plans import followed, replanner_of
+    from mazeplan.replanning import followed, replanner_of
 
     replanner, start, replans = replanner_of(result), result.mdp.maze.start, []
     for changes in batches:

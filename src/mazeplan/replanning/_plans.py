@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell
 from mazeplan.planning import Plan
-from mazeplan.replanning.replanner import THETA, Replanner, ReplanReport
+from mazeplan.replanning._replanner import THETA, Replanner, ReplanReport
 from mazeplan.rollout import path_of_cells, traced_path
 from mazeplan.solve.protocol import DynamicProgramming
 
