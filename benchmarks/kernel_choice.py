@@ -1,6 +1,6 @@
 """Both ends of the kernel choice (issue 25, item 1): a 16-point study's start-up and a whole table.
 
-The kernels are chosen by the work a call declares (:func:`mazeplan.kernel_choice.expecting`): the numpy
+The kernels are chosen by the work a call declares (:func:`mazeplan._kernels.expecting`): the numpy
 twins for a few solves of a small maze (no numba import), the compiled kernels once a study's budget or a
 table's points repay their start-up. Each end runs in a fresh process, as a user runs it, under
 ``MAZEPLAN_KERNELS=auto`` (the rule) and under each fixed choice (``numpy``, ``compiled``), in turns.

@@ -29,7 +29,7 @@ def scipy_distances(ok: np.ndarray, source: tuple[int, int]) -> np.ndarray:
 @pytest.mark.parametrize("kernels", ["compiled", "numpy"])
 @pytest.mark.parametrize("seed", range(6))
 def test_bfs_matches_scipy(seed, kernels, monkeypatch):
-    """The compiled search (:mod:`mazeplan.bfs`) and its numpy twin, against scipy."""
+    """The compiled search (:mod:`mazeplan._kernels.bfs`) and its numpy twin, against scipy."""
     monkeypatch.setenv("MAZEPLAN_KERNELS", kernels)
     maze = multi_modal(rows=17, cols=23, seed=seed, wall_fraction=0.3)
     rng = np.random.default_rng(seed)

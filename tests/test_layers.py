@@ -17,16 +17,15 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Bottom first. A module belongs to the layer of its longest matching prefix; it may import its own layer
 #: and the layers below. Within a layer the imports must not form a cycle either.
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("foundation", ("mazeplan.errors", "mazeplan.frozen", "mazeplan.jitcache", "mazeplan.kernel_choice",
-                    "mazeplan.horizon", "mazeplan.horizon_np",
+    ("foundation", ("mazeplan.errors", "mazeplan.frozen", "mazeplan.jitcache",
                     "mazeplan.provenance", "mazeplan.limits", "mazeplan.files", "mazeplan.jsonfile",
                     "mazeplan.jupyter", "mazeplan.deprecation", "mazeplan.values")),
-    ("grid", ("mazeplan.terrain", "mazeplan.maze", "mazeplan.bfs", "mazeplan.bfs_np",
-              "mazeplan.distances", "mazeplan.dynamics", "mazeplan.rewards", "mazeplan.inflation")),
+    ("kernels", ("mazeplan._kernels",)),
+    ("grid", ("mazeplan.terrain", "mazeplan.maze", "mazeplan.distances", "mazeplan.dynamics", "mazeplan.rewards",
+              "mazeplan.inflation")),
     ("maps", ("mazeplan.formats", "mazeplan.generate")),
     ("models", ("mazeplan.mdp",)),
     ("results", ("mazeplan.solve.solution",)),
-    ("kernels", ("mazeplan.solve._kernels",)),
     ("engine", ("mazeplan.solve._engine",)),
     ("solvers", ("mazeplan.solve",)),
     ("plans", ("mazeplan.rollout", "mazeplan.planning", "mazeplan.replanning")),
@@ -122,16 +121,17 @@ def test_no_import_cycle():
 
 
 def test_no_module_reaches_into_another_packages_private_parts():
-    """``pkg._x`` (a private module or name) is imported only from inside ``pkg``."""
+    """``pkg._x`` (a private module or name) is imported only from inside ``pkg``, the Python convention: a
+    private package of ``mazeplan`` itself (``mazeplan._kernels``) serves every package of mazeplan, a private
+    module of a package (``mazeplan.solve._engine``) only that package, and each private part of a dotted name
+    counts (``mazeplan._kernels.bellman._backup`` stays inside ``mazeplan._kernels.bellman``)."""
     crossing = []
     for m, path in MODULES.items():
         for imported, line in _imports(m, path):
             parts = imported.split(".")
-            private = next((i for i, p in enumerate(parts) if p.startswith("_") and not p.startswith("__")), None)
-            if private is not None:
-                owner = ".".join(parts[:private])
-                if not (m == owner or m.startswith(owner + ".")):
-                    crossing.append(f"{m}:{line} imports {imported}")
+            owners = [".".join(parts[:i]) for i, p in enumerate(parts) if p.startswith("_") and not p.startswith("__")]
+            if any(not (m == owner or m.startswith(owner + ".")) for owner in owners):
+                crossing.append(f"{m}:{line} imports {imported}")
     assert crossing == []
 
 

@@ -9,7 +9,7 @@ import pytest
 import scipy.sparse as sp
 
 from mazeplan import Dynamics, GridMDP, MazeplanError, PolicyIteration, RewardPolicy, parse_text
-from mazeplan.horizon_np import MOVING_EPS
+from mazeplan._kernels.horizon_np import MOVING_EPS
 from mazeplan.planning import plan
 from mazeplan.rollout import greedy_path, path_reward, policy_outcome, simulate, world_like
 
@@ -115,7 +115,7 @@ def _propagate_reference(target: np.ndarray, weight: np.ndarray, step_reward: np
     return min(success, 1.0), ret, steps, hits
 
 
-@pytest.mark.parametrize("twin", ["mazeplan.horizon", "mazeplan.horizon_np"])
+@pytest.mark.parametrize("twin", ["mazeplan._kernels.horizon", "mazeplan._kernels.horizon_np"])
 @pytest.mark.parametrize("seed", range(6))
 def test_propagation_matches_a_sparse_product(seed, twin):
     """The compiled kernel and its numpy twin against the whole-vector scipy.sparse propagation."""

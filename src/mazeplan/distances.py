@@ -1,13 +1,13 @@
 """Grid distances on a maze: 4-connected breadth-first move counts (the ordinal tuner computes six of
-them per maze before its first proposal), by :mod:`mazeplan.bfs` (compiled) or its numpy twin
-:mod:`mazeplan.bfs_np` on small mazes (:mod:`mazeplan.kernel_choice`)."""
+them per maze before its first proposal), by :mod:`mazeplan._kernels.bfs` (compiled) or its numpy twin
+:mod:`mazeplan._kernels.bfs_np` on small mazes (:func:`mazeplan._kernels.pick`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from mazeplan._kernels import pick
 from mazeplan.errors import MazeplanError
-from mazeplan.kernel_choice import choose
 from mazeplan.maze import Cell, Maze
 
 
@@ -22,7 +22,7 @@ def bfs_distances(maze: Maze, source: Cell, allowed: np.ndarray | None = None) -
         [[0, 1, -1], [1, 2, 3]]
     """
     ok = maze.passable if allowed is None else allowed & maze.passable
-    bfs = choose("mazeplan.bfs", ok.size).bfs
+    bfs = pick("bfs", ok.size).bfs
     return bfs(np.ascontiguousarray(ok, dtype=np.bool_), int(source[0]), int(source[1]))
 
 

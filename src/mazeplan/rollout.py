@@ -258,7 +258,7 @@ def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: floa
     but its maze and connectivity must match the MDP the policy was planned on. Moves from a
     state with no action (-1) never happen: that probability mass stays put. The distribution
     is propagated exactly, move by move, over the states that hold mass
-    (:func:`mazeplan.horizon.propagate`).
+    (:func:`mazeplan._kernels.horizon.propagate`).
 
     Example:
         >>> from mazeplan import GridMDP, PolicyIteration, parse_text
@@ -266,7 +266,7 @@ def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: floa
         >>> policy_outcome(mdp, PolicyIteration().solve(mdp).policy, horizon=10).success_probability
         1.0
     """
-    from mazeplan.kernel_choice import choose
+    from mazeplan._kernels import pick
 
     horizon = check_count("horizon", horizon)
     if policy.shape != (world.n_states,):
@@ -275,7 +275,7 @@ def policy_outcome(world: GridMDP, policy: np.ndarray, horizon: int, gamma: floa
     names = list(hit_rate)
     rates = np.stack([hit_rate[n] for n in names], axis=1) if names else np.zeros((world.n_states, 0))
     s0 = world.state_of(start or world.maze.start)
-    propagate = choose("mazeplan.horizon", world.n_states).propagate
+    propagate = pick("horizon", world.n_states).propagate
     success, ret, steps, hits = propagate(target.astype(np.int64), weights, step_reward, np.ascontiguousarray(rates),
                                           policy >= 0, s0, world.goal_state, int(horizon), float(gamma))
     return PolicyOutcome(float(success), float(ret), float(steps), {n: float(h) for n, h in zip(names, hits)},

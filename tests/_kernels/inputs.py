@@ -14,7 +14,7 @@ def pair(name: str) -> list[ModuleType]:
     """The compiled kernel module ``name`` and its numpy twin, as pytest parameters."""
     import importlib
 
-    return [pytest.param(importlib.import_module(f"mazeplan.solve._kernels.{name}{tail}"), id=kind)
+    return [pytest.param(importlib.import_module(f"mazeplan._kernels.{name}{tail}"), id=kind)
             for tail, kind in (("", "compiled"), ("_np", "twin"))]
 
 

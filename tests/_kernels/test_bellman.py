@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from tests.solve.strategies import grid_mdps
 
 from mazeplan import GridMDP, PolicyIteration, evaluate_policy
+from mazeplan._kernels import bellman, bellman_np
 from mazeplan.solve._engine.prepare import prepare
-from mazeplan.solve._kernels import bellman, bellman_np
 
-from ..strategies import grid_mdps
 from .inputs import columns, pair
 
 SETTINGS = settings(max_examples=40, deadline=None)

@@ -11,13 +11,13 @@ import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.sparse.csgraph import connected_components
+from tests.solve.strategies import grid_mdps
 
 from mazeplan import GridMDP
+from mazeplan._kernels import blocks, blocks_np
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine.prepare import prepare
-from mazeplan.solve._kernels import blocks, blocks_np
 
-from ..strategies import grid_mdps
 from .inputs import pair
 
 SETTINGS = settings(max_examples=40, deadline=None)

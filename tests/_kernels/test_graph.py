@@ -11,11 +11,11 @@ import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.sparse.csgraph import dijkstra
+from tests.solve.strategies import grid_mdps
 
 from mazeplan import GridMDP
-from mazeplan.solve._kernels import graph, graph_np
+from mazeplan._kernels import graph, graph_np
 
-from ..strategies import grid_mdps
 from .inputs import pair
 
 SETTINGS = settings(max_examples=40, deadline=None)

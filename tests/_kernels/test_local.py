@@ -1,4 +1,4 @@
-"""The replanning searches (upstream, touching, certify of :mod:`mazeplan.solve._kernels.local`): compiled and
+"""The replanning searches (upstream, touching, certify of :mod:`mazeplan._kernels.local`): compiled and
 numpy twin, on a solved maze's grid store with a few cells' values perturbed as a change would, against plain
 edge relaxation over every row and a sweep to the fixed point (independent of both) and each other."""
 
@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from tests.solve.strategies import grid_mdps
 
 from mazeplan import GridMDP, PolicyIteration
+from mazeplan._kernels import local, local_np
 from mazeplan.solve._engine.gridstore import GridStore
-from mazeplan.solve._kernels import local, local_np
 
-from ..strategies import grid_mdps
 from .inputs import pair
 
 SETTINGS = settings(max_examples=40, deadline=None)

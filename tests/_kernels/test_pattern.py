@@ -10,11 +10,11 @@ import pytest
 import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from tests.solve.strategies import grid_mdps
 
 from mazeplan import GridMDP
-from mazeplan.solve._kernels import blocks_np, pattern, pattern_np
+from mazeplan._kernels import blocks_np, pattern, pattern_np
 
-from ..strategies import grid_mdps
 from .inputs import pair
 
 SETTINGS = settings(max_examples=40, deadline=None)

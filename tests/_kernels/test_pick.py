@@ -1,4 +1,4 @@
-"""The small-problem path: :func:`~mazeplan.solve._kernels.pick`'s rule, and every solver giving the compiled
+"""The small-problem path: :func:`~mazeplan._kernels.pick`'s rule, and every solver giving the compiled
 path's answers on the numpy twins alone."""
 
 from __future__ import annotations
@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from tests.solve.strategies import grid_mdps
 
 from mazeplan import (
     GridMDP,
@@ -20,27 +21,24 @@ from mazeplan import (
     format_text,
     multi_modal,
 )
+from mazeplan._kernels import NUMPY_MAX, NUMPY_WORK, expecting, pick
 from mazeplan.errors import MazeplanError
-from mazeplan.kernel_choice import NUMPY_WORK, expecting
-from mazeplan.solve._kernels import NUMPY_MAX, pick
-
-from ..strategies import grid_mdps
 
 SOLVERS = [PolicyIteration.fast(), PolicyIteration(), ValueIteration(theta=1e-9),
            ModifiedPolicyIteration(theta=1e-9)]
 
 
 def test_pick_follows_the_size_and_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
-    import mazeplan.solve._kernels.graph  # noqa: F401  (loaded: a small problem takes the twin all the same)
+    import mazeplan._kernels.graph  # noqa: F401  (loaded: a small problem takes the twin all the same)
 
     monkeypatch.delenv("MAZEPLAN_KERNELS", raising=False)
-    assert pick("graph", 10).__name__ == "mazeplan.solve._kernels.graph_np"
-    assert pick("graph", NUMPY_MAX).__name__ == "mazeplan.solve._kernels.graph_np"
-    assert pick("graph", NUMPY_MAX + 1).__name__ == "mazeplan.solve._kernels.graph"
+    assert pick("graph", 10).__name__ == "mazeplan._kernels.graph_np"
+    assert pick("graph", NUMPY_MAX).__name__ == "mazeplan._kernels.graph_np"
+    assert pick("graph", NUMPY_MAX + 1).__name__ == "mazeplan._kernels.graph"
     monkeypatch.setenv("MAZEPLAN_KERNELS", "numpy")
-    assert pick("graph", 10**9).__name__ == "mazeplan.solve._kernels.graph_np"
+    assert pick("graph", 10**9).__name__ == "mazeplan._kernels.graph_np"
     monkeypatch.setenv("MAZEPLAN_KERNELS", "compiled")
-    assert pick("graph", 1).__name__ == "mazeplan.solve._kernels.graph"
+    assert pick("graph", 1).__name__ == "mazeplan._kernels.graph"
     monkeypatch.setenv("MAZEPLAN_KERNELS", "fast")
     with pytest.raises(MazeplanError, match="MAZEPLAN_KERNELS must be one of auto, compiled, numpy, got 'fast'"):
         pick("graph", 1)
@@ -52,16 +50,16 @@ def test_pick_follows_the_expected_work(monkeypatch: pytest.MonkeyPatch) -> None
     monkeypatch.delenv("MAZEPLAN_KERNELS", raising=False)
     states = 2_304  # 48 x 48
     with expecting(NUMPY_WORK // states):
-        assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph_np"
+        assert pick("graph", states).__name__ == "mazeplan._kernels.graph_np"
     with expecting(NUMPY_WORK // states + 1):
-        assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph"
+        assert pick("graph", states).__name__ == "mazeplan._kernels.graph"
         with expecting(1):
-            assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph_np"
-        assert pick("graph", NUMPY_MAX + 1).__name__ == "mazeplan.solve._kernels.graph"
-    assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph_np"
+            assert pick("graph", states).__name__ == "mazeplan._kernels.graph_np"
+        assert pick("graph", NUMPY_MAX + 1).__name__ == "mazeplan._kernels.graph"
+    assert pick("graph", states).__name__ == "mazeplan._kernels.graph_np"
     with expecting(10**6):
         monkeypatch.setenv("MAZEPLAN_KERNELS", "numpy")
-        assert pick("graph", states).__name__ == "mazeplan.solve._kernels.graph_np"
+        assert pick("graph", states).__name__ == "mazeplan._kernels.graph_np"
 
 
 def test_a_small_solve_imports_neither_numba_nor_scipy() -> None:

@@ -16,7 +16,7 @@ from mazeplan import (
     ValueIteration,
     evaluate_policy,
 )
-from mazeplan.solve._kernels.bellman_np import q_values
+from mazeplan._kernels.bellman_np import q_values
 
 
 @st.composite

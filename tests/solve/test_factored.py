@@ -11,11 +11,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mazeplan import GridMDP, PolicyIteration
+from mazeplan._kernels.bellman_np import q_values
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import structured
 from mazeplan.solve._engine.factored import FactoredPolicies
 from mazeplan.solve._engine.prepare import prepare
-from mazeplan.solve._kernels.bellman_np import q_values
 
 from .exact import policy_values
 from .strategies import grid_mdps

@@ -8,11 +8,11 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from mazeplan import Dynamics, GridMDP, Maze, PolicyIteration, RewardPolicy
+from mazeplan._kernels.bellman_np import q_values
 from mazeplan.solve import policy_iteration
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import structured
 from mazeplan.solve._engine.prepare import prepare
-from mazeplan.solve._kernels.bellman_np import q_values
 
 from .exact import policy_values
 from .strategies import grid_mdps

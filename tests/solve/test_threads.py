@@ -63,7 +63,7 @@ def test_a_failing_tile_raises_on_the_calling_thread() -> None:
 def test_worker_threads_see_what_the_caller_declared_to_the_kernel_choice(monkeypatch: pytest.MonkeyPatch) -> None:
     """A batch's tiles run on threads; the work the caller declared (a study's budget) must hold there too, or a
     study's solves fall back to the numpy twins on every thread but the caller's."""
-    from mazeplan.kernel_choice import expected_solves, expecting
+    from mazeplan._kernels import expected_solves, expecting
 
     monkeypatch.setattr(engine_threads, "count", lambda: 2)
     with expecting(500):

@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
-from mazeplan.kernel_choice import expected_solves
+from mazeplan._kernels import expected_solves
 from mazeplan.tune.engines import LocalEngine
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario

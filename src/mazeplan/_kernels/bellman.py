@@ -1,6 +1,6 @@
 """Compiled Bellman kernels over the compact MDP (numba, cached on disk).
 
-Every kernel has a plain-numpy twin in :mod:`mazeplan.solve._kernels.bellman_np`, which the tests
+Every kernel has a plain-numpy twin in :mod:`mazeplan._kernels.bellman_np`, which the tests
 compare against. All kernels work on K value columns at once (K reward policies or discounts
 sharing one set of transitions; K = 1 for a single solve), with the column axis innermost so
 that each successor lookup serves every column:

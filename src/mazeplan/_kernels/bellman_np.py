@@ -1,4 +1,4 @@
-"""Numpy twins of :mod:`mazeplan.solve._kernels.bellman` (same arguments, same results; no numba).
+"""Numpy twins of :mod:`mazeplan._kernels.bellman` (same arguments, same results; no numba).
 
 Gauss-Seidel sweeps and the walk along a deterministic policy's graph are sequential: here over
 Python lists, in the compiled kernels' order and arithmetic; the improvement is vectorised.
@@ -7,21 +7,19 @@ Python lists, in the compiled kernels' order and arithmetic; the improvement is 
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
 
-from mazeplan.solve._kernels.upstream_np import gather
-
-if TYPE_CHECKING:
-    from mazeplan.mdp.compact import CompactMDP
+from mazeplan._kernels.upstream_np import gather
 
 #: Below this, 1 - gamma * p(self) counts as zero: the action surely stays put forever.
 _SURE_LOOP = 1e-12
 
 
-def q_values(mdp: CompactMDP, values: np.ndarray) -> np.ndarray:
-    """Q(s, a) = r(s, a) + gamma * sum_s' P(s' | s, a) V(s') for [S] values.  # [S, A]"""
+def q_values(mdp: Any, values: np.ndarray) -> np.ndarray:
+    """Q(s, a) = r(s, a) + gamma * sum_s' P(s' | s, a) V(s') for [S] values of a
+    :class:`~mazeplan.mdp.compact.CompactMDP` (the kernels' floor is below the models').  # [S, A]"""
     contrib = mdp.prob * values[mdp.succ]
     expect = np.add.reduceat(contrib, mdp.indptr[:-1]) if contrib.size else np.zeros(mdp.n_states * mdp.n_actions)
     expect = np.where(np.diff(mdp.indptr) > 0, expect, 0.0)
@@ -29,7 +27,7 @@ def q_values(mdp: CompactMDP, values: np.ndarray) -> np.ndarray:
 
 
 def _backup(ptr, out, pr, v, r, g, s, row, solved, greedy):  # type: ignore[no-untyped-def]
-    """One backup, as :func:`mazeplan.solve._kernels.bellman._backup` (same order of additions)."""
+    """One backup, as :func:`mazeplan._kernels.bellman._backup` (same order of additions)."""
     acc = own = 0.0
     for e in range(ptr[row], ptr[row + 1]):
         t = out[e]
@@ -49,7 +47,7 @@ def _backup(ptr, out, pr, v, r, g, s, row, solved, greedy):  # type: ignore[no-u
 
 def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, order, block_ptr, tol,  # type: ignore[no-untyped-def]
                  max_sweeps, solved, live, residuals, backups, sweeps):
-    """Twin of :func:`mazeplan.solve._kernels.bellman.sweep_blocks`, one column at a time."""
+    """Twin of :func:`mazeplan._kernels.bellman.sweep_blocks`, one column at a time."""
     n_actions = reward.shape[1]
     cap = residuals.shape[0]
     ok = np.ones(values.shape[1], dtype=bool)
@@ -97,7 +95,7 @@ def sweep_blocks(indptr, succ, prob, reward, gamma, values, policy, greedy, orde
 
 def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, tie_cap, live, changed,  # type: ignore[no-untyped-def]
             residual):
-    """Twin of :func:`mazeplan.solve._kernels.bellman.improve`, vectorised per column."""
+    """Twin of :func:`mazeplan._kernels.bellman.improve`, vectorised per column."""
     n_actions = reward.shape[1]
     order = np.asarray(order, dtype=np.int64)
     rows = (order[:, None] * n_actions + np.arange(n_actions)).ravel()
@@ -119,7 +117,7 @@ def improve(indptr, succ, prob, reward, gamma, values, policy, order, tie_tol, t
 
 
 def evaluate_chain(indptr, succ, reward, gamma, policy, values, active, live):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.bellman.evaluate_chain`: the same walk, over Python lists."""
+    """Twin of :func:`mazeplan._kernels.bellman.evaluate_chain`: the same walk, over Python lists."""
     n_actions = reward.shape[1]
     act = active.tolist()
     for k in np.flatnonzero(live).tolist():

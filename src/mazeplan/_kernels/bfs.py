@@ -1,4 +1,4 @@
-"""Compiled breadth-first search on a grid (numba, cached on disk); :mod:`mazeplan.bfs_np` is its twin."""
+"""Compiled breadth-first search on a grid (numba, cached on disk); :mod:`mazeplan._kernels.bfs_np` is its twin."""
 
 from __future__ import annotations
 

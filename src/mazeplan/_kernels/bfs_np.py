@@ -1,4 +1,4 @@
-"""Numpy twin of :mod:`mazeplan.bfs` (same arguments, same results; no numba): one wavefront per
+"""Numpy twin of :mod:`mazeplan._kernels.bfs` (same arguments, same results; no numba): one wavefront per
 move, over the flat indices of a grid padded with a blocked border."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import numpy as np
 
 
 def bfs(ok: np.ndarray, r0: int, c0: int) -> np.ndarray:
-    """Twin of :func:`mazeplan.bfs.bfs`."""
+    """Twin of :func:`mazeplan._kernels.bfs.bfs`."""
     h, w = ok.shape
     padded = np.zeros((h + 2, w + 2), dtype=bool)
     padded[1:-1, 1:-1] = ok

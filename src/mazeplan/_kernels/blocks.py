@@ -6,7 +6,7 @@ can be evaluated one after the other, each from the exact values of the blocks b
 of one state in closed form (its self-loop divided out), a small block by a dense solve, a large
 one by a sparse factorization (done in Python, :mod:`mazeplan.solve._engine.structured`).
 
-Arrays as in :mod:`mazeplan.solve._kernels.bellman`: ``reward`` [S, A, K], ``values`` and ``policy``
+Arrays as in :mod:`mazeplan._kernels.bellman`: ``reward`` [S, A, K], ``values`` and ``policy``
 [S, K], column ``k``; ``inside`` [S] bool marks the states being evaluated (the others keep
 their values and act as boundary values).
 """
@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mazeplan._kernels.blocks_np import state_ids
 from mazeplan.jitcache import njit
-from mazeplan.solve._kernels.blocks_np import state_ids
 
 #: Below this, 1 - gamma * p(self) counts as zero: the action surely stays put forever.
 _SURE_LOOP = 1e-12

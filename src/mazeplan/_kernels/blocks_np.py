@@ -1,4 +1,4 @@
-"""Numpy twins of :mod:`mazeplan.solve._kernels.blocks` (same arguments, same results; no numba).
+"""Numpy twins of :mod:`mazeplan._kernels.blocks` (same arguments, same results; no numba).
 
 Tarjan's search is sequential: here over Python lists, in the compiled kernel's order (so the
 component ids are the same); a block is evaluated by the compiled kernel's elimination (pivots
@@ -20,7 +20,7 @@ def state_ids(n_states: int, size: int) -> np.ndarray:
 
 
 def strong_components(indptr, succ, row_ok, inside, roots, n_actions):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.blocks.strong_components`."""
+    """Twin of :func:`mazeplan._kernels.blocks.strong_components`."""
     comp, _, _ = tarjan(indptr, succ, None, None, None, None, None, -1, row_ok, inside, roots, n_actions, 0,
                         state_ids(inside.shape[0], 1), None, None, None)
     return comp
@@ -28,7 +28,7 @@ def strong_components(indptr, succ, row_ok, inside, roots, n_actions):  # type: 
 
 def tarjan(indptr, succ, prob, reward, gamma, values, policy, k, row_ok, inside, roots, n_actions,  # type: ignore[no-untyped-def]
            dense_max, local, matrix, rhs, profile):
-    """Twin of :func:`mazeplan.solve._kernels.blocks.tarjan` (``matrix``, ``rhs``, ``profile`` unused)."""
+    """Twin of :func:`mazeplan._kernels.blocks.tarjan` (``matrix``, ``rhs``, ``profile`` unused)."""
     n_states = inside.shape[0]
     by_policy = k >= 0
     adj_ptr, adj = _graph(indptr, succ, policy[:, k] if by_policy else None, row_ok, inside, n_actions)
@@ -182,7 +182,7 @@ def _gth_solve(off: np.ndarray, leak: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, local):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.blocks.block_system` (the same CSR arrays, in the same order)."""
+    """Twin of :func:`mazeplan._kernels.blocks.block_system` (the same CSR arrays, in the same order)."""
     g = gamma[k]
     n = states.shape[0]
     where = np.full(reward.shape[0], -1, dtype=np.int64)
@@ -210,7 +210,7 @@ def block_system(indptr, succ, prob, reward, gamma, values, policy, k, states, l
 
 
 def policy_subsystem(indptr, succ, prob, reward, gamma, values, policy, k, states):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.blocks.policy_subsystem` (the same arrays, in the same order)."""
+    """Twin of :func:`mazeplan._kernels.blocks.policy_subsystem` (the same arrays, in the same order)."""
     n_actions = reward.shape[1]
     g = gamma[k]
     n = states.shape[0]

@@ -1,6 +1,6 @@
 """Compiled graph kernels over the compact MDP: Dijkstra to the terminal states, the goal-directed
 policy, grouping states by component (numba, cached on disk; Tarjan's strongly connected
-components are in :mod:`mazeplan.solve._kernels.blocks`).
+components are in :mod:`mazeplan._kernels.blocks`).
 
 The tests compare them with scipy.sparse.csgraph (``dijkstra``, ``connected_components``).
 Outcomes are listed per row ``s * A + a`` as in :class:`~mazeplan.mdp.compact.CompactMDP`;

@@ -1,4 +1,4 @@
-"""Numpy twins of :mod:`mazeplan.solve._kernels.graph` (same arguments, same results; no numba).
+"""Numpy twins of :mod:`mazeplan._kernels.graph` (same arguments, same results; no numba).
 
 Dijkstra is sequential: here with :mod:`heapq` over Python lists (milliseconds on a few thousand
 states); the rest is vectorised.
@@ -16,7 +16,7 @@ def _costs(row_reward: np.ndarray) -> np.ndarray:
 
 
 def dijkstra_to_terminal(indptr, succ, row_reward, safe_row, terminal, n_actions, rev_row):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.graph.dijkstra_to_terminal` (a binary heap with lazy deletion;
+    """Twin of :func:`mazeplan._kernels.graph.dijkstra_to_terminal` (a binary heap with lazy deletion;
     ``rev_row`` is unused). States of equal distance may be settled in another order."""
     n_states = terminal.shape[0]
     rows = np.repeat(np.arange(safe_row.shape[0]), np.diff(indptr))
@@ -51,7 +51,7 @@ def dijkstra_to_terminal(indptr, succ, row_reward, safe_row, terminal, n_actions
 
 
 def drop_unsafe_rows(indptr, succ, proper, safe_row, n_actions):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.graph.drop_unsafe_rows`."""
+    """Twin of :func:`mazeplan._kernels.graph.drop_unsafe_rows`."""
     n_rows = safe_row.shape[0]
     owner = np.arange(n_rows) // n_actions
     outside = np.zeros(n_rows, dtype=bool)
@@ -65,7 +65,7 @@ def drop_unsafe_rows(indptr, succ, proper, safe_row, n_actions):  # type: ignore
 
 
 def descending_policy(indptr, succ, prob, row_reward, safe_row, dist, terminal, n_actions):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.graph.descending_policy`."""
+    """Twin of :func:`mazeplan._kernels.graph.descending_policy`."""
     n_states = terminal.shape[0]
     n_rows = safe_row.shape[0]
     owner = np.arange(n_rows) // n_actions
@@ -83,7 +83,7 @@ def descending_policy(indptr, succ, prob, row_reward, safe_row, dist, terminal, 
 
 
 def group_by_component(comp, ranked):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.graph.group_by_component` (a stable sort by component)."""
+    """Twin of :func:`mazeplan._kernels.graph.group_by_component` (a stable sort by component)."""
     c = comp[ranked].astype(np.int64)
     n_comp = int(c.max()) + 1 if c.size else 0
     ptr = np.concatenate(([0], np.cumsum(np.bincount(c, minlength=n_comp)))).astype(np.int64)

@@ -7,7 +7,7 @@ leaves. Only the states that hold mass are visited (the support of the distribut
 along the policy's route), so a step costs the size of that band, not the maze. States without
 an action (``live`` false) keep their mass in place.
 
-:mod:`mazeplan.horizon_np` is its numpy twin (small problems, see :mod:`mazeplan.kernel_choice`); the
+:mod:`mazeplan._kernels.horizon_np` is its numpy twin (small problems, see :func:`mazeplan._kernels.pick`); the
 tests run both and compare them with a plain sparse-matrix propagation of the whole state vector.
 """
 
@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from mazeplan.horizon_np import MOVING_EPS
+from mazeplan._kernels.horizon_np import MOVING_EPS
 
 
 @njit(cache=True)

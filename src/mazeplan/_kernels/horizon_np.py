@@ -1,4 +1,4 @@
-"""Numpy twin of :mod:`mazeplan.horizon` (same arguments, same results; no numba).
+"""Numpy twin of :mod:`mazeplan._kernels.horizon` (same arguments, same results; no numba).
 
 The whole state vector is pushed forward one move at a time (one :func:`numpy.bincount` per move)
 instead of only the states that hold mass: on a small maze that costs less than importing numba.
@@ -13,7 +13,7 @@ MOVING_EPS = 1e-15
 
 
 def propagate(target, weight, step_reward, hit_rate, live, start, goal, horizon, gamma):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.horizon.propagate`."""
+    """Twin of :func:`mazeplan._kernels.horizon.propagate`."""
     n = target.shape[0]
     hits = np.zeros(hit_rate.shape[1])
     if start == goal:

@@ -4,7 +4,7 @@ The model is stored per cell of an H x W grid (state ``g = r * W + c``, walls in
 ``g * A + a`` with exactly ``width`` outcome slots (unused slots have probability 0). A move only
 ever lands in the 3 x 3 neighbourhood of its cell, so the rows that may lead to a cell are those of
 its neighbours: no reverse adjacency is kept, and editing a cell's rows needs no index rebuilt.
-The numpy twins are in :mod:`mazeplan.solve._kernels.local_np`.
+The numpy twins are in :mod:`mazeplan._kernels.local_np`.
 """
 
 from __future__ import annotations

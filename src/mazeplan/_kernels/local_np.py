@@ -1,4 +1,4 @@
-"""Numpy twins of :mod:`mazeplan.solve._kernels.local` (same arguments, same results; no numba).
+"""Numpy twins of :mod:`mazeplan._kernels.local` (same arguments, same results; no numba).
 
 The grid store as there: each row ``g * A + a`` of an H x W grid has ``width`` outcome slots, and a
 move lands only in its cell's 3 x 3 neighbourhood. :func:`upstream` and :func:`touching` look at the
@@ -29,7 +29,7 @@ def _hits(succ, prob, width, rows, target):  # type: ignore[no-untyped-def]
 
 
 def upstream(succ, prob, width, n_actions, n_cols, policy, inside, loose, seeds, mark):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.local.upstream` (a frontier at a time; ``mark`` unused, left
+    """Twin of :func:`mazeplan._kernels.local.upstream` (a frontier at a time; ``mark`` unused, left
     False)."""
     n = inside.shape[0]
     found = np.zeros(n, dtype=bool)
@@ -53,7 +53,7 @@ def upstream(succ, prob, width, n_actions, n_cols, policy, inside, loose, seeds,
 
 
 def touching(succ, prob, width, n_actions, n_cols, inside, states, mark):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.local.touching` (``mark`` unused, left False)."""
+    """Twin of :func:`mazeplan._kernels.local.touching` (``mark`` unused, left False)."""
     n = inside.shape[0]
     member = np.zeros(n, dtype=bool)
     member[states] = True
@@ -65,7 +65,7 @@ def touching(succ, prob, width, n_actions, n_cols, inside, states, mark):  # typ
 
 def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy, region, in_region, loose,  # type: ignore[no-untyped-def]
             tie_tol, tie_cap):
-    """Twin of :func:`mazeplan.solve._kernels.local.certify`: the same queue, in the same order (so the same
+    """Twin of :func:`mazeplan._kernels.local.certify`: the same queue, in the same order (so the same
     states, actions and order found)."""
     n_rows = in_region.shape[0] // n_cols
     queue = region.tolist()
@@ -112,14 +112,14 @@ def certify(succ, prob, reward, gamma, width, n_actions, n_cols, values, policy,
 
 
 def clear_rows(cells, n_actions, width, out_succ, out_prob):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.local.clear_rows`."""
+    """Twin of :func:`mazeplan._kernels.local.clear_rows`."""
     slots = (cells[:, None] * (n_actions * width) + np.arange(n_actions * width)).ravel()
     out_succ[slots] = np.repeat(cells, n_actions * width)
     out_prob[slots] = 0.0
 
 
 def write_rows(indptr, succ, prob, cells_of, states, n_actions, width, out_succ, out_prob):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.local.write_rows` (whole arrays at a time)."""
+    """Twin of :func:`mazeplan._kernels.local.write_rows` (whole arrays at a time)."""
     cells = cells_of[states]
     clear_rows(cells, n_actions, width, out_succ, out_prob)
     rows = (states[:, None] * n_actions + np.arange(n_actions)).ravel()

@@ -1,14 +1,14 @@
-"""Numpy twins of :mod:`mazeplan.solve._kernels.pattern` (same arguments, same results; no numba)."""
+"""Numpy twins of :mod:`mazeplan._kernels.pattern` (same arguments, same results; no numba)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from mazeplan.solve._kernels.upstream_np import gather
+from mazeplan._kernels.upstream_np import gather
 
 
 def union_pattern(indptr, succ, states, local, n_actions):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.pattern.union_pattern` (the same entries in the same order)."""
+    """Twin of :func:`mazeplan._kernels.pattern.union_pattern` (the same entries in the same order)."""
     m = states.shape[0]
     count = indptr[(states + 1) * n_actions].astype(np.int64) - indptr[states * n_actions]
     cols = local[gather(indptr[::n_actions], succ, states)].astype(np.int64)
@@ -22,7 +22,7 @@ def union_pattern(indptr, succ, states, local, n_actions):  # type: ignore[no-un
 
 
 def scatter(ptr, idx, vals, pattern_ptr, pattern_idx, data):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.pattern.scatter` (one search over row-major keys)."""
+    """Twin of :func:`mazeplan._kernels.pattern.scatter` (one search over row-major keys)."""
     n = ptr.shape[0] - 1
     width = int(max(pattern_idx.max(initial=0), idx.max(initial=0))) + 1
     keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(pattern_ptr[:n + 1])) * width + pattern_idx

@@ -161,7 +161,7 @@ def propagate(indptr, succ, prob, reward, gamma, values, policy, k, in_ptr, in_r
     """Greedy Gauss-Seidel backups of column ``k``, spreading upstream from ``seeds`` (states whose
     action was just improved) through a first-in first-out worklist: a state whose value rises by
     more than ``rise`` queues the ``inside`` states with an outcome at it, and each popped state
-    takes the greedy action (the tie rule of :func:`mazeplan.solve._kernels.bellman.improve`) and
+    takes the greedy action (the tie rule of :func:`mazeplan._kernels.bellman.improve`) and
     its backup with the self-loop divided out when that is higher. From a policy's exact values
     (a lower bound of the optimal ones) values only rise and stay lower bounds; a better route
     crosses the maze in one call instead of one policy-iteration step per few states. Stops after

@@ -1,7 +1,7 @@
-"""Numpy twins of :mod:`mazeplan.solve._kernels.upstream` (same arguments, same results; no numba).
+"""Numpy twins of :mod:`mazeplan._kernels.upstream` (same arguments, same results; no numba).
 
 Each search runs level by level, a whole frontier per numpy call, so a small maze is solved without
-compiling anything (:func:`mazeplan.solve._kernels.pick`).
+compiling anything (:func:`mazeplan._kernels.pick`).
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ def gather(ptr: np.ndarray, data: np.ndarray, states: np.ndarray) -> np.ndarray:
 
 
 def incoming(indptr, succ, rows, ptr):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.upstream.incoming` (a stable sort of the outcomes by successor)."""
+    """Twin of :func:`mazeplan._kernels.upstream.incoming` (a stable sort of the outcomes by successor)."""
     n_states = ptr.shape[0] - 1
     ptr[1:] += np.cumsum(np.bincount(succ, minlength=n_states))
     row_of = np.repeat(np.arange(indptr.shape[0] - 1), np.diff(indptr))
@@ -28,7 +28,7 @@ def incoming(indptr, succ, rows, ptr):  # type: ignore[no-untyped-def]
 
 
 def upstream(in_ptr, in_rows, policy, k, inside, changed, n_actions, mark):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.upstream.upstream` (breadth first, a frontier at a time)."""
+    """Twin of :func:`mazeplan._kernels.upstream.upstream` (breadth first, a frontier at a time)."""
     found = np.zeros(inside.shape[0], dtype=bool)
     front = np.unique(changed[inside[changed]])
     found[front] = True
@@ -42,14 +42,14 @@ def upstream(in_ptr, in_rows, policy, k, inside, changed, n_actions, mark):  # t
 
 
 def touching(in_ptr, in_rows, inside, states, n_actions, mark):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.upstream.touching`."""
+    """Twin of :func:`mazeplan._kernels.upstream.touching`."""
     near = np.concatenate((np.asarray(states, dtype=np.int64),
                            gather(in_ptr, in_rows, states).astype(np.int64) // n_actions))
     return np.unique(near[inside[near]])
 
 
 def moves_to(in_ptr, in_rows, targets, n_actions):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.upstream.moves_to` (breadth first, a level at a time)."""
+    """Twin of :func:`mazeplan._kernels.upstream.moves_to` (breadth first, a level at a time)."""
     dist = np.full(in_ptr.shape[0] - 1, -1, dtype=np.int64)
     front = np.unique(targets)
     level = 0
@@ -62,7 +62,7 @@ def moves_to(in_ptr, in_rows, targets, n_actions):  # type: ignore[no-untyped-de
 
 
 def prune(in_ptr, in_rows, alive, n_actions, n_states):  # type: ignore[no-untyped-def]
-    """Twin of :func:`mazeplan.solve._kernels.upstream.prune` (the same greatest fixed point, a wave at a time)."""
+    """Twin of :func:`mazeplan._kernels.upstream.prune` (the same greatest fixed point, a wave at a time)."""
     kept = np.bincount(np.flatnonzero(alive) // n_actions, minlength=n_states)
     gone = kept == 0
     front = np.flatnonzero(gone)
@@ -77,7 +77,7 @@ def prune(in_ptr, in_rows, alive, n_actions, n_states):  # type: ignore[no-untyp
 
 def propagate(indptr, succ, prob, reward, gamma, values, policy, k, in_ptr, in_rows, inside, seeds,  # type: ignore[no-untyped-def]
               tie_tol, tie_cap, rise, budget, queued, mark):
-    """Twin of :func:`mazeplan.solve._kernels.upstream.propagate`: the same first-in first-out worklist, in
+    """Twin of :func:`mazeplan._kernels.upstream.propagate`: the same first-in first-out worklist, in
     its order and arithmetic, over Python lists (``queued`` and ``mark`` unused, left False)."""
     n_actions = reward.shape[1]
     g = float(gamma[k])

@@ -27,11 +27,11 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from mazeplan._kernels import expecting
 from mazeplan.errors import MazeplanError
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.numbers import Spread, fmt
 from mazeplan.experiments.report import Section, Table
-from mazeplan.kernel_choice import expecting
 from mazeplan.plot.radar import plot_radar, radar_data
 from mazeplan.tune.engines import Engine, LocalEngine
 from mazeplan.tune.outcome import FAILURE_LEVEL, Outcome, sort_key

@@ -6,12 +6,12 @@ from typing import Any
 
 import numpy as np
 
+from mazeplan._kernels import pick
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.solve._engine import structured
 from mazeplan.solve._engine.prepare import as_compact, check_positive, prepare
 from mazeplan.solve._engine.reachability import analyse, incoming
-from mazeplan.solve._kernels import pick
 
 
 def goal_directed_policy(mdp: Any, rewards: np.ndarray | None = None) -> np.ndarray:

@@ -6,12 +6,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mazeplan._kernels import pick
 from mazeplan.errors import MazeplanError
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import resting
 from mazeplan.solve._engine.factored import FactoredPolicies
 from mazeplan.solve._engine.prepare import Prepared, warn_not_converged
-from mazeplan.solve._kernels import pick
 from mazeplan.solve.protocol import DynamicProgramming
 from mazeplan.solve.solution import Solution
 
@@ -136,7 +136,7 @@ class PolicyIteration(DynamicProgramming):
         instead saves fewer steps and costs 4 times as much, a cache miss per state); the next
         evaluation makes the values exact again. Once few actions change, and the states upstream
         of them are not most of the maze, greedy backups spread upstream from the changed states
-        first (:func:`~mazeplan.solve._kernels.upstream.propagate`: 4096 x 4096 with oil at gamma 0.99
+        first (:func:`~mazeplan._kernels.upstream.propagate`: 4096 x 4096 with oil at gamma 0.99
         takes 5 improvements instead of 1,324), then only the states upstream of the changed actions
         are re-evaluated and only the states with an outcome among them re-improved (the others keep
         their values and Q-values). A large block

@@ -27,14 +27,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mazeplan._kernels import expecting, pick
 from mazeplan.errors import MazeplanError
-from mazeplan.kernel_choice import expecting
 from mazeplan.maze import Cell
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.solve._engine.gridstore import GridStore
 from mazeplan.solve._engine.reachability import analyse
-from mazeplan.solve._kernels import pick
 from mazeplan.solve.policy_iteration import PolicyIteration
 from mazeplan.solve.solution import Solution
 

@@ -26,9 +26,9 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from mazeplan._kernels import expecting
 from mazeplan.errors import MazeplanError
 from mazeplan.jupyter import NotebookHTML
-from mazeplan.kernel_choice import expecting
 from mazeplan.limits import check_count
 from mazeplan.tune.engines import Engine, InlineEngine
 from mazeplan.tune.outcome import Outcome, best_outcome, sort_key
@@ -86,7 +86,7 @@ def as_evaluator(fn: Evaluator | Callable[[Point], Outcome]) -> Evaluator:
 
 def _call(job: tuple[Evaluator, Sequence[Point], int]) -> list[tuple[Outcome, float]]:
     """Evaluate a chunk of points in one call: (outcome, its share of the wall time); the kernels are
-    chosen for the whole run's expected solves (:func:`~mazeplan.kernel_choice.expecting`)."""
+    chosen for the whole run's expected solves (:func:`~mazeplan._kernels.expecting`)."""
     evaluator, points, solves = job
     t0 = time.perf_counter()
     with expecting(solves):

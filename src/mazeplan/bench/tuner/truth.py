@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from mazeplan._kernels import expecting
 from mazeplan.errors import MazeplanError
-from mazeplan.kernel_choice import expecting
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point

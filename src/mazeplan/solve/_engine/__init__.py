@@ -5,6 +5,6 @@
 :mod:`~mazeplan.solve._engine.reachability`, :mod:`~mazeplan.solve._engine.structured` and
 :mod:`~mazeplan.solve._engine.factored` (exact evaluation block by block, and the kept factorization),
 :mod:`~mazeplan.solve._engine.wellposed` (the check before solving) and
-:mod:`~mazeplan.solve._engine.threads`. It imports only :mod:`mazeplan.solve._kernels` from ``solve``,
+:mod:`~mazeplan.solve._engine.threads`. It imports only :mod:`mazeplan._kernels` from ``solve``,
 besides the result type :mod:`mazeplan.solve.solution`.
 """

@@ -15,11 +15,11 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
+from mazeplan._kernels import pick
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.protocol import MDPLike, state_label
 from mazeplan.solve._engine import resting, structured, threads
 from mazeplan.solve._engine.prepare import Prepared, prepare
-from mazeplan.solve._kernels import pick
 from mazeplan.solve.solution import Solution
 from mazeplan.values import as_array
 

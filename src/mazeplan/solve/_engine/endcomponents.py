@@ -16,8 +16,8 @@ from collections import deque
 
 import numpy as np
 
+from mazeplan._kernels import pick
 from mazeplan.mdp.compact import CompactMDP
-from mazeplan.solve._kernels import pick
 
 
 def staying_rows(mdp: CompactMDP) -> np.ndarray:

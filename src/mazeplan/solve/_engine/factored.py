@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.solve._kernels import blocks_np, pick
+from mazeplan._kernels import blocks_np, pick
 
 #: Below this many states SuperLU is used even where Pardiso is installed (its analysis costs
 #: about 3 microseconds per state, once; a factorization by either is milliseconds here).

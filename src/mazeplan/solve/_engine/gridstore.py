@@ -15,11 +15,11 @@ from typing import Any
 
 import numpy as np
 
+from mazeplan._kernels import pick
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
-from mazeplan.solve._kernels import pick
 from mazeplan.solve.solution import Solution
 from mazeplan.values import is_number
 

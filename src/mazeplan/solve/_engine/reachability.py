@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mazeplan._kernels import pick
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.solve._engine.endcomponents import end_component_rows, staying_rows
-from mazeplan.solve._kernels import pick
 
 
 @dataclass(frozen=True, eq=False)

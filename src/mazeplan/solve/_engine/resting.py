@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from mazeplan._kernels import pick
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.solve._engine.endcomponents import staying_rows
 from mazeplan.solve._engine.reachability import resting_rows
-from mazeplan.solve._kernels import pick
 
 #: Relative margin within which a Q-value counts as greedy (beside the values' own error).
 MARGIN = 1e-9

@@ -5,7 +5,7 @@ evaluated in topological order from the terminal states, each from the exact val
 blocks it leads to: a block of one state in closed form, a block of up to :data:`DENSE_MAX`
 states by a dense solve, a larger one by a sparse LU factorization. Deterministic dynamics never
 get here: their policy graph is a forest with cycles, evaluated in one pass
-(:func:`mazeplan.solve._kernels.bellman.evaluate_chain`).
+(:func:`mazeplan._kernels.bellman.evaluate_chain`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mazeplan.solve._kernels import blocks_np, pick
+from mazeplan._kernels import blocks_np, pick
 
 if TYPE_CHECKING:
     from mazeplan.solve._engine.factored import FactoredPolicies
@@ -27,7 +27,7 @@ DENSE_MAX = 512
 
 
 #: A set of fewer than 1 / SUBSET of the states is evaluated on its own subsystem
-#: (:func:`~mazeplan.solve._kernels.blocks.policy_subsystem`), in time and memory of its size: policy
+#: (:func:`~mazeplan._kernels.blocks.policy_subsystem`), in time and memory of its size: policy
 #: iteration's late steps re-evaluate a few thousand states of millions, where scratch arrays over
 #: every state cost more than the evaluation (4096 x 4096 with oil at gamma 0.99: 1,324 such steps).
 SUBSET = 16

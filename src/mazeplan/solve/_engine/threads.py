@@ -64,7 +64,7 @@ def run(tasks: Sequence[Callable[[], T]]) -> list[T]:
             _nested.reset(token)
 
     # each thread runs in a copy of the caller's context, so what the caller declared (the kernel choice's
-    # expected work, :func:`mazeplan.kernel_choice.expecting`) holds there too
+    # expected work, :func:`mazeplan._kernels.expecting`) holds there too
     threads = [threading.Thread(target=copy_context().run, args=(work, i), daemon=True) for i in range(1, n)]
     for t in threads:
         t.start()
