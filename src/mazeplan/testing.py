@@ -7,7 +7,7 @@ solver owes: values within its tolerance of the optimal ones (exact policy itera
 turn against a SuperLU solve of its own policy), its policy's own values (exact evaluation) close
 to its values, 0 and action -1 at terminal states, -inf and -1 where the goal cannot surely be
 reached at gamma = 1, the same numbers from :func:`~mazeplan.solve.batch.solve_batch` (for solvers built on
-:class:`~mazeplan.solve.protocol.DynamicProgramming`), and a
+:class:`~mazeplan.solve.dynamic_programming.DynamicProgramming`), and a
 :class:`~mazeplan.solve.ConvergenceWarning` with ``converged=False`` at ``max_iter=1``.
 
 :func:`check_strategy` runs a tuner :class:`~mazeplan.tune.strategies.Strategy` on a small discrete
@@ -32,9 +32,10 @@ from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import ConvergenceWarning
 from mazeplan.solve.batch import solve_batch
+from mazeplan.solve.dynamic_programming import DynamicProgramming
 from mazeplan.solve.evaluation import evaluate_policy
 from mazeplan.solve.policy_iteration import PolicyIteration
-from mazeplan.solve.protocol import DynamicProgramming, Solver
+from mazeplan.solve.protocol import Solver
 from mazeplan.tune.engines import Engine, InlineEngine
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario

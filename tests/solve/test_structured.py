@@ -9,9 +9,8 @@ from hypothesis import strategies as st
 
 from mazeplan import Dynamics, GridMDP, Maze, PolicyIteration, RewardPolicy
 from mazeplan._kernels.bellman_np import q_values
-from mazeplan.solve import policy_iteration
 from mazeplan.solve._engine import columns as cl
-from mazeplan.solve._engine import structured
+from mazeplan.solve._engine import loops, structured
 from mazeplan.solve._engine.prepare import prepare
 
 from .exact import policy_values
@@ -97,7 +96,7 @@ def test_policy_iteration_is_exact_and_greedy(mdp: GridMDP, few: bool) -> None:
     upstream only, each on its subsystem), as in the late steps on large mazes."""
     with pytest.MonkeyPatch.context() as mp:
         if few:
-            mp.setattr(policy_iteration, "FEW", 0)
+            mp.setattr(loops, "FEW", 0)
             mp.setattr(structured, "SUBSET", 0)
         sol = PolicyIteration(evaluation="exact", order="goal", theta=1e-9).solve(mdp)
     assert sol.converged

@@ -26,7 +26,7 @@ from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import threads
 from mazeplan.solve._engine.prepare import Prepared, as_compact, prepare
 from mazeplan.solve._engine.reachability import analyse
-from mazeplan.solve.protocol import DynamicProgramming
+from mazeplan.solve.dynamic_programming import DynamicProgramming
 from mazeplan.solve.solution import Solution
 from mazeplan.solve.value_iteration import ValueIteration
 from mazeplan.solve.wellposed import check_well_posed
@@ -66,6 +66,7 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
     """
     t0 = time.perf_counter()
     chosen = solver or ValueIteration()
+    loop = chosen._loop()
     base = as_compact(mdp)
     arrays = _reward_arrays(mdp, base, rewards)
     discounts = _discounts(base, gammas, len(arrays))
@@ -83,7 +84,7 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
             continue
         g0 = float(discounts[group[0]])
         first = base.with_rewards(arrays[group[0]], g0)
-        prep = prepare(first, chosen.order)
+        prep = prepare(first, loop.order)
         for j in group[1:]:  # prepare checked the first column's rewards and gamma: the others too
             check_well_posed(base.with_rewards(arrays[j], float(discounts[j])), state_label(mdp))
         if val is not None:
@@ -94,7 +95,7 @@ def solve_batch(mdp: MDPLike, rewards: Sequence[RewardPolicy | np.ndarray] | Non
             cols = cl.make_columns(prep, reward, np.array([discounts[j] for j in tile]),
                                    None if start is None else np.ascontiguousarray(start.T),
                                    None if val is None else np.ascontiguousarray(val[tile].T))
-            return chosen.run(prep, cols, t0, seed_values=val is None)
+            return loop.run(prep, cols, t0, seed_values=val is None)
 
         tiles = np.array_split(group, -(-group.size // TILE))
         # tiles are independent: one per thread (a tile's own work then stays on its thread)

@@ -1,4 +1,4 @@
-"""Solution: what a solver returns."""
+"""Solution: what a solver returns, and the warning it gives when it stopped short (``converged=False``)."""
 
 from __future__ import annotations
 
@@ -7,6 +7,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mazeplan.jupyter import NotebookHTML
+
+
+class ConvergenceWarning(UserWarning):
+    """A solver stopped at its iteration limit before its stopping rule was met (its solution has
+    ``converged=False``)."""
 
 
 @dataclass(frozen=True, eq=False)

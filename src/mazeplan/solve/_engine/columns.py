@@ -210,8 +210,9 @@ def solve_closed(prep: Prepared, cols: Columns, tie_tol: float, max_iter: int) -
     return max_iter
 
 
-class ColumnSolver(Protocol):
-    """What solving columns needs of a solver: its sweep order, and ``run`` on prepared columns."""
+class Loop(Protocol):
+    """What the engine runs: a solver's settings with its sweep order and ``run`` on prepared columns (the
+    records of :mod:`~mazeplan.solve._engine.loops`, which a public solver's ``_loop()`` gives)."""
 
     @property
     def order(self) -> str:
@@ -239,18 +240,18 @@ def solutions(prep: Prepared, cols: Columns, iterations: np.ndarray, backups: np
                      seconds, prep.unreachable, algorithm) for k in range(cols.k)]
 
 
-def solve_one(solver: ColumnSolver, mdp: MDPLike, initial_policy: np.ndarray | None,
+def solve_one(loop: Loop, mdp: MDPLike, initial_policy: np.ndarray | None,
               initial_values: np.ndarray | None) -> Solution:
-    """One MDP through a :class:`ColumnSolver`'s ``run``: prepare it, one reward
+    """One MDP through a :class:`Loop`'s ``run``: prepare it, one reward
     column, the warm start (start values given: no seed values)."""
     t0 = time.perf_counter()
-    prep = prepare(mdp, solver.order)
+    prep = prepare(mdp, loop.order)
     start = as_column(initial_values, prep.mdp.n_states, "initial values", np.float64)
     if start is not None:
         check_values(prep, start, label=state_label(mdp))
     cols = make_columns(prep, prep.mdp.reward[:, :, None], np.array([prep.mdp.gamma]),
                         as_column(initial_policy, prep.mdp.n_states, "initial policy", np.int64), start)
-    return solver.run(prep, cols, t0, seed_values=initial_values is None)[0]
+    return loop.run(prep, cols, t0, seed_values=initial_values is None)[0]
 
 
 def as_column(x: np.ndarray | None, n_states: int, what: str, dtype: type) -> np.ndarray | None:

@@ -17,6 +17,7 @@ from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.protocol import MDPLike, state_label
 from mazeplan.solve._engine.reachability import Reach, analyse, incoming
 from mazeplan.solve._engine.wellposed import check_well_posed
+from mazeplan.solve.solution import ConvergenceWarning
 
 T = TypeVar("T")
 
@@ -26,10 +27,6 @@ T = TypeVar("T")
 #: a terminal state (gamma < 1: walled-off pockets) is solved apart by exact policy iteration: its values do not
 #: depend on the rest, and sweeps would settle it only at rate gamma.
 ORDERS = ("index", "goal")
-
-
-class ConvergenceWarning(UserWarning):
-    """A solver stopped at its iteration limit before its stopping rule was met."""
 
 
 def as_compact(mdp: MDPLike) -> CompactMDP:
