@@ -16,10 +16,13 @@ The default true world (:data:`DEFAULT_TRUE_DYNAMICS`, :data:`DEFAULT_REFERENCE`
   robot of radius R (:meth:`Maze.inflated <mazeplan.maze.Maze.inflated>`): the planner plans, and the true
   world judges, the path of the robot's centre, which keeps farther than R from every obstacle.
 
-The planner (``Scenario.planner``): ``"fast"`` (default) is exact policy iteration in goal order,
-the design points of one batch that assume the same dynamics solved together
-(:func:`~mazeplan.solve.batch.solve_batch`, one shared model); ``"paper"`` is the paper's policy
-iteration (Gauss-Seidel evaluation to the design's ``theta`` in index order), one solve per point.
+The planner (``Scenario.planner``) is any :class:`~mazeplan.solve.Solver`. mazeplan's own
+(:class:`~mazeplan.solve.dynamic_programming.DynamicProgramming`) solve the design points of one batch that
+assume the same dynamics together (:func:`~mazeplan.solve.batch.solve_batch`, one shared model, each point from
+its own goal-directed policy); any other solver solves one point at a time. Two are named by a word
+(:data:`PLANNERS`, ``mazeplan tune --planner``): ``"fast"`` (default, :data:`FAST`) is exact policy iteration in
+goal order; ``"paper"`` (:data:`PAPER`) is the paper's policy iteration (Gauss-Seidel evaluation in index order)
+to each design's ``theta``, one solve per point (the one planner the design's ``theta`` reaches).
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ import time
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any
 
@@ -44,8 +47,9 @@ from mazeplan.maze import Maze
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy
 from mazeplan.rollout import policy_outcome, traced_path
-from mazeplan.solve import ConvergenceWarning, PolicyIteration, goal_directed_policy
+from mazeplan.solve import ConvergenceWarning, PolicyIteration, Solver, goal_directed_policy
 from mazeplan.solve.batch import solve_batch
+from mazeplan.solve.dynamic_programming import DynamicProgramming
 from mazeplan.solve.solution import Solution
 from mazeplan.tune.outcome import Outcome
 from mazeplan.values import is_number
@@ -53,8 +57,12 @@ from mazeplan.values import is_number
 DEFAULT_TRUE_DYNAMICS = Dynamics(connectivity=4, slip={"oil": 0.3}, slip_model="sideways", deterministic_all=True)
 DEFAULT_REFERENCE = RewardPolicy(step=-1.0, goal=0.0, wall_bump=-2.0, penalty={"speed_bump": -5.0, "oil": 0.0},
                                  name="reference")
-#: The planners a scenario can use (see the module docstring).
-PLANNERS = ("fast", "paper")
+#: The default planner: exact policy iteration in goal order (see the module docstring).
+FAST = PolicyIteration.fast(max_iter=1000)
+#: The paper's policy iteration; each design's ``theta`` replaces its own (see the module docstring).
+PAPER = PolicyIteration(theta=1e-4, max_iter=1000)
+#: The planners named by a word (``mazeplan tune --planner``).
+PLANNERS: dict[str, Solver] = {"fast": FAST, "paper": PAPER}
 #: Judgements (success, return, steps, hits) of policies this process has judged, by (world, policy) digest.
 _JUDGED: OrderedDict[tuple[str, bytes], tuple[float, float, float, dict[str, float]]] = OrderedDict()
 _JUDGED_SIZE = 4096
@@ -67,7 +75,7 @@ class Design:
     Attributes:
         rewards: The planner's own reward policy.
         gamma: The planner's discount in (0, 1].
-        theta: The policy-evaluation threshold (used by the ``"paper"`` planner).
+        theta: The policy-evaluation threshold (used by the ``"paper"`` planner, :data:`PAPER`).
         dynamics: The dynamics the planner assumes (deterministic by default).
     """
 
@@ -86,7 +94,8 @@ class Scenario:
         true_dynamics: How moves really behave.
         reference: What a trip really costs (its ``step`` per unit length, terrain penalties...).
         horizon: Step horizon of the exact evaluation (0: ``4 * shortest + rows + cols``).
-        planner: ``"fast"`` or ``"paper"`` (see the module docstring).
+        planner: The :class:`~mazeplan.solve.Solver` that plans each design (see the module docstring); a
+            word of :data:`PLANNERS` (``"fast"``, ``"paper"``) is taken as the solver it names.
         robot_radius: The robot's radius in cells (0: a point); the maze given is inflated by it.
 
     Example:
@@ -102,7 +111,7 @@ class Scenario:
     true_dynamics: Dynamics = DEFAULT_TRUE_DYNAMICS
     reference: RewardPolicy = DEFAULT_REFERENCE
     horizon: int = 0
-    planner: str = "fast"
+    planner: Solver = FAST
     robot_radius: float = 0.0
 
     def __post_init__(self) -> None:
@@ -116,8 +125,7 @@ class Scenario:
             object.__setattr__(self, "horizon", 4 * shortest_steps(self.maze) + h + w)
         if not (isinstance(self.horizon, (int, np.integer)) and self.horizon > 0):
             raise MazeplanError(f"scenario horizon must be a positive number of steps, got {self.horizon!r}")
-        if self.planner not in PLANNERS:
-            raise MazeplanError(f"planner must be one of {', '.join(PLANNERS)}, got {self.planner!r}")
+        object.__setattr__(self, "planner", planner_of(self.planner))
         self.reference.entry_rewards(self.maze.legend)
         self.true_dynamics.slip_by_code(self.maze.legend)
 
@@ -129,6 +137,12 @@ class Scenario:
     def world(self) -> GridMDP:
         """The true world as an MDP (gamma 1: the true return is undiscounted)."""
         return GridMDP(self.maze, self.reference, self.true_dynamics, 1.0)
+
+    @property
+    def planner_name(self) -> str:
+        """What identifies the planner in a study's key and store: its word (``"fast"``, ``"paper"``) for the
+        solvers of :data:`PLANNERS`, else the solver's ``repr`` (a frozen config's repr lists its settings)."""
+        return next((word for word, solver in PLANNERS.items() if solver == self.planner), repr(self.planner))
 
     @cached_property
     def key(self) -> str:
@@ -148,15 +162,16 @@ class Scenario:
         out: list[tuple[Solution, GridMDP] | None] = [None] * len(designs)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ConvergenceWarning)
-            if self.planner == "paper":
+            batched = self._batch_solver
+            if batched is None:
                 for i, d in enumerate(designs):
                     mdp = GridMDP(self.maze, d.rewards, d.dynamics, d.gamma)
-                    out[i] = (PolicyIteration(theta=d.theta, max_iter=1000).solve(mdp), mdp)
+                    solver = replace(PAPER, theta=d.theta) if self.planner == PAPER else self.planner
+                    out[i] = (solver.solve(mdp), mdp)
             else:
                 groups: dict[Dynamics, list[int]] = {}
                 for i, d in enumerate(designs):
                     groups.setdefault(d.dynamics, []).append(i)
-                solver = PolicyIteration(evaluation="exact", order="goal", max_iter=1000)
                 for dynamics, rows in groups.items():
                     first = designs[rows[0]]
                     mdp = GridMDP(self.maze, first.rewards, dynamics, first.gamma)
@@ -166,11 +181,19 @@ class Scenario:
                     # planner sees ties the policy it ends with, and so its true outcome, would then
                     # depend on the batch it was solved in)
                     starts = np.array([goal_directed_policy(mdp, r) for r in rewards])
-                    sols = solve_batch(mdp, rewards, [designs[i].gamma for i in rows], solver=solver,
+                    sols = solve_batch(mdp, rewards, [designs[i].gamma for i in rows], solver=batched,
                                        initial_policy=starts)
                     for i, sol in zip(rows, sols):
                         out[i] = (sol, mdp)
         return [o for o in out if o is not None]
+
+    @property
+    def _batch_solver(self) -> DynamicProgramming | None:
+        """The planner if the designs that assume the same dynamics are solved together, else None (see the
+        module docstring)."""
+        if isinstance(self.planner, DynamicProgramming) and self.planner != PAPER:
+            return self.planner
+        return None
 
     def judge(self, policy: np.ndarray) -> tuple[float, float, float, dict[str, float]]:
         """(success probability, expected true return, expected steps, terrain hits) of a policy;
@@ -197,7 +220,7 @@ class Scenario:
         for solution, mdp in planned:
             path = traced_path(mdp, solution.policy)
             sp, ret, steps, hits = self.judge(solution.policy)
-            seconds = solution.seconds if self.planner == "paper" else share
+            seconds = share if self._batch_solver is not None else solution.seconds
             out.append(Outcome(sp, ret, steps, dict(hits), path.steps, path.reached, int(solution.iterations),
                                int(solution.sweeps), seconds, bool(solution.converged)))
         return out
@@ -209,6 +232,24 @@ class Scenario:
     def to_dict(self) -> dict[str, Any]:
         """The true world (not the maze) as JSON-ready data, the ``--scenario FILE`` format."""
         return world_to_dict(self.true_dynamics, self.reference, self.horizon, self.robot_radius)
+
+
+def planner_of(planner: Solver | str) -> Solver:
+    """``planner`` itself if it is a :class:`~mazeplan.solve.Solver`, the solver a word of :data:`PLANNERS`
+    names, or a clear error.
+
+    Example:
+        >>> planner_of("paper") == PAPER, planner_of(FAST) is FAST
+        (True, True)
+    """
+    if isinstance(planner, str):
+        if planner not in PLANNERS:
+            raise MazeplanError(f"planner must be one of {', '.join(PLANNERS)} or a Solver, got {planner!r}")
+        return PLANNERS[planner]
+    if not isinstance(planner, Solver):
+        raise MazeplanError(f"planner must be a Solver (a name and solve(mdp)) or one of {', '.join(PLANNERS)}, "
+                            f"got {type(planner).__name__}")
+    return planner
 
 
 def world_to_dict(dynamics: Dynamics, reference: RewardPolicy, horizon: int | None,
@@ -242,7 +283,7 @@ def default_world_text() -> str:
 
 
 def scenario_from_dict(data: Mapping[str, Any], maze: Maze, source: str = "<scenario>",
-                       planner: str = "fast") -> Scenario:
+                       planner: Solver | str = "fast") -> Scenario:
     """A Scenario on ``maze`` from ``--scenario`` JSON, merged field by field over the documented default
     world (:data:`DEFAULT_TRUE_DYNAMICS`, :data:`DEFAULT_REFERENCE`; the ``slip`` and ``penalty`` maps
     key by key), so that a file naming one field changes that field only. Types are strict: a bool must
@@ -274,7 +315,8 @@ def scenario_from_dict(data: Mapping[str, Any], maze: Maze, source: str = "<scen
         raise MazeplanError(f"{source}: robot_radius must be a number of cells >= 0 (or null: a point), got "
                             f"{radius!r}")
     try:
-        return Scenario(maze, dynamics, reference, 0 if horizon is None else int(horizon), planner, float(radius))
+        return Scenario(maze, dynamics, reference, 0 if horizon is None else int(horizon), planner_of(planner),
+                        float(radius))
     except MazeplanError as err:
         raise MazeplanError(f"{source}: {err}") from None
 

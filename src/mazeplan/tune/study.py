@@ -179,15 +179,15 @@ def create_study(scenario: Scenario, space: DesignSpace, strategy: Strategy, see
     space.check_legend(scenario.maze.legend)
     check_count("batch", batch)
     seed = int(seed)
-    key = hashlib.sha1(json.dumps([scenario.key, scenario.planner, space.to_dict(), strategy.name,
+    key = hashlib.sha1(json.dumps([scenario.key, scenario.planner_name, space.to_dict(), strategy.name,
                                    seed, strategy_id, batch]).encode()).hexdigest()
     opened = StudyStorage(store, hint="give another --store") if store else None
     study_id, stored = 0, {}
     if opened:
         try:
             study_id = opened.open_study(StudyInfo(key, scenario.maze.name, maze_digest(scenario.maze), strategy.name,
-                                                   seed, space.to_dict(), scenario.to_dict(), batch, scenario.planner,
-                                                   strategy_id), space)
+                                                   seed, space.to_dict(), scenario.to_dict(), batch,
+                                                   scenario.planner_name, strategy_id), space)
             stored = {t.number: t for t in opened.trials(study_id)}
         except BaseException:
             opened.close()
