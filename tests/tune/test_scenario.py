@@ -4,10 +4,10 @@ import pickle
 
 import pytest
 
-from mazeplan import MazeplanError, RewardPolicy, parse_text
+from mazeplan import MazeplanError, PolicyIteration, RewardPolicy, ValueIteration, parse_text
 from mazeplan.distances import shortest_steps
 from mazeplan.tune.outcome import Outcome, best_outcome, compare, sort_key, within
-from mazeplan.tune.scenario import Design, Scenario, scenario_from_dict
+from mazeplan.tune.scenario import FAST, PAPER, Design, Scenario, scenario_from_dict
 
 MAZE = parse_text("S.b.\n....\n...G")
 
@@ -102,3 +102,44 @@ def test_a_partial_scenario_merges_over_the_documented_default():
     assert sc.horizon == default.horizon
     assert scenario_from_dict({}, MAZE).to_dict() == default.to_dict()
     assert scenario_from_dict({"horizon": None}, MAZE).horizon == default.horizon
+
+
+class CountingSolver:
+    """A Solver of the user's own (not mazeplan's DynamicProgramming): value iteration, counting its solves."""
+
+    name = "counting-vi"
+
+    def __init__(self):
+        self.solves = 0
+
+    def solve(self, mdp, initial_policy=None, initial_values=None):
+        self.solves += 1
+        return ValueIteration(theta=1e-10).solve(mdp, initial_policy, initial_values)
+
+
+@pytest.mark.parametrize("planner", [ValueIteration(theta=1e-10), CountingSolver(), "paper", "fast"])
+def test_the_tuner_plans_with_any_solver(planner):
+    """Whatever solves the planner's MDP, the careful design's trip costs what the maze says (5: the bump-free
+    route), the bump-happy one no less; a solver of the user's own solves one point at a time."""
+    sc = Scenario(MAZE, planner=planner)
+    cheap, careful = sc.evaluate_many([Design(RewardPolicy(penalty={"speed_bump": 0.0}), gamma=0.99),
+                                       Design(RewardPolicy(penalty={"speed_bump": -10.0}), gamma=0.99)])
+    assert careful.success_probability == 1.0 and careful.expected_true_cost == 5.0
+    assert cheap.expected_true_cost >= careful.expected_true_cost and careful.converged
+    if isinstance(planner, CountingSolver):
+        assert planner.solves == 2
+
+
+def test_planner_words_name_solvers_and_the_study_keeps_the_word():
+    assert Scenario(MAZE).planner is FAST and Scenario(MAZE, planner="paper").planner is PAPER
+    assert FAST == PolicyIteration(evaluation="exact", order="goal", max_iter=1000)
+    assert [Scenario(MAZE, planner=p).planner_name for p in ("fast", "paper", FAST)] == ["fast", "paper", "fast"]
+    vi = ValueIteration(theta=1e-9)
+    sc = Scenario(MAZE, planner=vi)
+    assert sc.planner_name == repr(vi) != Scenario(MAZE, planner=ValueIteration(theta=1e-8)).planner_name
+    back = pickle.loads(pickle.dumps(sc))
+    assert back.planner == vi and back.planner_name == sc.planner_name
+    with pytest.raises(MazeplanError, match="planner must be one of fast, paper or a Solver, got 'quick'"):
+        Scenario(MAZE, planner="quick")
+    with pytest.raises(MazeplanError, match="planner must be a Solver .* got int"):
+        Scenario(MAZE, planner=3)  # type: ignore[arg-type]
