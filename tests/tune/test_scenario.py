@@ -132,7 +132,7 @@ def test_the_tuner_plans_with_any_solver(planner):
 
 def test_planner_words_name_solvers_and_the_study_keeps_the_word():
     assert Scenario(MAZE).planner is FAST and Scenario(MAZE, planner="paper").planner is PAPER
-    assert FAST == PolicyIteration(evaluation="exact", order="goal", max_iter=1000)
+    assert PolicyIteration(evaluation="exact", order="goal", max_iter=1000) == FAST
     assert [Scenario(MAZE, planner=p).planner_name for p in ("fast", "paper", FAST)] == ["fast", "paper", "fast"]
     vi = ValueIteration(theta=1e-9)
     sc = Scenario(MAZE, planner=vi)

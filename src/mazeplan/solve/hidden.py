@@ -18,9 +18,9 @@ import numpy as np
 
 from mazeplan._kernels import pick
 from mazeplan.mdp.protocol import state_label
+from mazeplan.solve._engine.bounded_values import gaining_cycle
 from mazeplan.solve._engine.prepare import as_compact
 from mazeplan.solve._engine.reachability import incoming
-from mazeplan.solve._engine.wellposed import gaining_cycle
 from mazeplan.solve.evaluation import expected_moves
 from mazeplan.solve.solution import Solution
 

@@ -25,6 +25,6 @@ The error names the cells (or states) of the cycle in one line.
 from __future__ import annotations
 
 from mazeplan.errors import IllPosedError
-from mazeplan.solve._engine.wellposed import NAMED, UNDISCOUNTED_HORIZON, VALUE_LIMIT, check_well_posed
+from mazeplan.solve._engine.bounded_values import NAMED, UNDISCOUNTED_HORIZON, VALUE_LIMIT, check_well_posed
 
 __all__ = ["NAMED", "UNDISCOUNTED_HORIZON", "VALUE_LIMIT", "IllPosedError", "check_well_posed"]

@@ -1,4 +1,5 @@
-"""The well-posedness check every solver runs first (public face: :mod:`mazeplan.solve.wellposed`, which says how)."""
+"""Are the values bounded and defined? The proof every solver runs first, or the cycle (or the sum) that breaks
+it, named in the error (public face: :mod:`mazeplan.solve.wellposed`, which says the criterion)."""
 
 from __future__ import annotations
 

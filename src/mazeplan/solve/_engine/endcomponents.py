@@ -4,8 +4,8 @@ At gamma = 1 they decide what the total reward means. A row (state, action) that
 component is taken finitely often under every policy; the rows of an end component can all be
 repeated forever (choose among them at random). So the total reward is bounded exactly when no end
 component offers a policy that gains, and a zero-reward end component is a place to stay at value 0
-(:mod:`mazeplan.solve._engine.wellposed`, :mod:`mazeplan.solve._engine.prepare`). The decomposition is
-the classic one: keep the rows a policy can follow forever, split them into strongly connected
+(:mod:`mazeplan.solve._engine.bounded_values`, :mod:`mazeplan.solve._engine.prepare`). The decomposition
+is the classic one: keep the rows a policy can follow forever, split them into strongly connected
 components, drop the rows that leave theirs, repeat until nothing changes. Each round is O(nnz)
 in compiled code (or its numpy twin on a small problem).
 """

@@ -15,8 +15,8 @@ from mazeplan._kernels import pick
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.protocol import MDPLike, state_label
+from mazeplan.solve._engine.bounded_values import check_well_posed
 from mazeplan.solve._engine.reachability import Reach, analyse, incoming
-from mazeplan.solve._engine.wellposed import check_well_posed
 from mazeplan.solve.solution import ConvergenceWarning
 
 T = TypeVar("T")
