@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from mazeplan.kernel_choice import expecting
+from mazeplan._kernels import expecting, pick
 from mazeplan.mdp.compact import CompactMDP
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.replanning._store import GridStore
-from mazeplan.solve._kernels import pick
 from mazeplan.solve.evaluation import unreachable_states
 from mazeplan.solve.policy_iteration import PolicyIteration
 

@@ -26,9 +26,9 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from mazeplan._kernels import expecting
 from mazeplan.errors import MazeplanError
 from mazeplan.jupyter import NotebookHTML
-from mazeplan.kernel_choice import expecting
 from mazeplan.limits import check_count
 from mazeplan.tune.engines import Engine, InlineEngine
 from mazeplan.tune.outcome import Outcome, best_outcome, sort_key
@@ -86,7 +86,7 @@ def as_evaluator(fn: Evaluator | Callable[[Point], Outcome]) -> Evaluator:
 
 def _call(job: tuple[Evaluator, Sequence[Point], int]) -> list[tuple[Outcome, float]]:
     """Evaluate a chunk of points in one call: (outcome, its share of the wall time); the kernels are
-    chosen for the whole run's expected solves (:func:`~mazeplan.kernel_choice.expecting`)."""
+    chosen for the whole run's expected solves (:func:`~mazeplan._kernels.expecting`)."""
     evaluator, points, solves = job
     t0 = time.perf_counter()
     with expecting(solves):
@@ -179,15 +179,15 @@ def create_study(scenario: Scenario, space: DesignSpace, strategy: Strategy, see
     space.check_legend(scenario.maze.legend)
     check_count("batch", batch)
     seed = int(seed)
-    key = hashlib.sha1(json.dumps([scenario.key, scenario.planner, space.to_dict(), strategy.name,
+    key = hashlib.sha1(json.dumps([scenario.key, scenario.planner_name, space.to_dict(), strategy.name,
                                    seed, strategy_id, batch]).encode()).hexdigest()
     opened = StudyStorage(store, hint="give another --store") if store else None
     study_id, stored = 0, {}
     if opened:
         try:
             study_id = opened.open_study(StudyInfo(key, scenario.maze.name, maze_digest(scenario.maze), strategy.name,
-                                                   seed, space.to_dict(), scenario.to_dict(), batch, scenario.planner,
-                                                   strategy_id), space)
+                                                   seed, space.to_dict(), scenario.to_dict(), batch,
+                                                   scenario.planner_name, strategy_id), space)
             stored = {t.number: t for t in opened.trials(study_id)}
         except BaseException:
             opened.close()

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.solve._kernels import blocks_np, pick
+from mazeplan._kernels import blocks_np, pick
 
 #: Below this many states SuperLU is used even where Pardiso is installed (its analysis costs
 #: about 3 microseconds per state, once; a factorization by either is milliseconds here).
@@ -82,7 +82,7 @@ class FactoredPolicies:
         self.kind = "superlu"
         self.factored: np.ndarray | None = None  # the data of the matrix last factored
         self._lu: Any = None
-        self._order: np.ndarray | None = None  # SuperLU's fill-reducing order of the pattern, from the first factorization
+        self._order: np.ndarray | None = None  # SuperLU's fill-reducing order of the pattern (first factorization)
         self._permuted = False  # whether the kept SuperLU factors the matrix permuted by ``_order``
         self._pardiso: Any = None
         self.factorizations = 0
