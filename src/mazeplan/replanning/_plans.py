@@ -10,7 +10,7 @@ from mazeplan.maze import Cell
 from mazeplan.planning import Plan
 from mazeplan.replanning._replanner import THETA, Replanner, ReplanReport
 from mazeplan.rollout import path_of_cells, traced_path
-from mazeplan.solve.protocol import DynamicProgramming
+from mazeplan.solve.dynamic_programming import DynamicProgramming
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,7 +52,7 @@ def replan(plan: Plan, changes: Mapping[Cell, str], theta: float | None = None) 
 def replanner_of(plan: Plan, theta: float | None = None) -> Replanner:
     """The replanner that follows ``plan``: the one a :class:`ReplannedPlan` keeps if it is still at ``plan``'s
     maze, else a new one, whose region solves stop at ``theta``: by default the tolerance of the solver that made
-    the plan (``theta`` of mazeplan's solvers, :class:`~mazeplan.solve.protocol.DynamicProgramming`), else 1e-6.
+    the plan (``theta`` of mazeplan's solvers, :class:`~mazeplan.solve.dynamic_programming.DynamicProgramming`), else 1e-6.
 
     Example:
         >>> from mazeplan import PolicyIteration, parse_text, plan
