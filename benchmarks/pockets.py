@@ -33,7 +33,7 @@ def measure(label: str, quick: bool = False) -> dict[str, Any]:
     from mazeplan.experiments.config import PaperConfig
     from mazeplan.experiments.convergence import EXACT, OIL_SLIP
     from mazeplan.experiments.convergence import SOLVERS as STUDY
-    from mazeplan.experiments.mazes import PAPER_GAMMA, PAPER_SOLVER
+    from mazeplan.experiments.paper_mazes import PAPER_GAMMA, PAPER_SOLVER
     from mazeplan.generate import multi_modal
     from mazeplan.mdp.grid import GridMDP
     from mazeplan.rewards import RewardPolicy

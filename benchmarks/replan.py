@@ -5,7 +5,7 @@ Usage (one command; timed runs go under the shared benchmark lock)::
 
     flock /tmp/mazeplan-bench.lock .venv/bin/python benchmarks/replan.py [--size 1024] [--repeats 5]
 
-The maze: :func:`mazeplan.bench.mazes.random_maze` (``size x size``, 25 % walls, seed 0; start top left,
+The maze: :func:`mazeplan.bench.cases.random_maze` (``size x size``, 25 % walls, seed 0; start top left,
 goal bottom right), gamma 1, tolerance 1e-6, paper-style rewards (step -1, wall bump -1, oil -5, goal +200),
 deterministic (``det``) and with 10 % oil cells that slip with probability 0.2 (``oil``). Each repeat starts
 from a fresh ``plan()`` (so the first replan pays the replanner's set-up, as a user's does), then, each
@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan import Maze, MazeplanError, plan
-from mazeplan.bench.mazes import Case
+from mazeplan.bench.cases import Case
 from mazeplan.planning import Plan
 from mazeplan.replanning import replan
 

@@ -7,10 +7,10 @@ import json
 import numpy as np
 
 from mazeplan.bench.batching import SOLVERS
-from mazeplan.bench.mazes import Case, default_cases, random_maze
+from mazeplan.bench.cases import Case, default_cases, random_maze
 from mazeplan.bench.ours import OURS, run_ours
 from mazeplan.bench.peers import absorbing, run_peer, why_not
-from mazeplan.bench.report import goal_ratios, markdown_table, plot_data
+from mazeplan.bench.solver_tables import goal_ratios, markdown_table, plot_data
 from mazeplan.cli import main
 from mazeplan.cli.bench_command import SUITES
 

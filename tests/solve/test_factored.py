@@ -61,7 +61,7 @@ def test_successive_policies_equal_exact_values(kind: str, mdp: GridMDP, seed: i
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_woodbury_updates_carry_the_changes_since_the_last_factorization(kind: str) -> None:
-    from mazeplan.bench.mazes import Case
+    from mazeplan.bench.cases import Case
 
     mdp = Case(24, "slip", 0.99, 1e-8).mdp()
     c = mdp.compact()

@@ -38,7 +38,7 @@ def test_one_and_two_threads_agree_exactly(mdp: GridMDP) -> None:
 
 
 def test_batch_tiles_on_threads_agree_exactly() -> None:
-    from mazeplan.bench.mazes import Case
+    from mazeplan.bench.cases import Case
 
     mdp = Case(20, "oil", 0.95, 1e-9, slip=0.3).mdp()
     rewards = [RewardPolicy(step=-1.0, goal=g, penalty={"oil": -o}) for g, o in ((50, 1), (200, 5), (100, 0))]

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.bench.mazes import Case
+from mazeplan.bench.cases import Case
 from mazeplan.bench.ours import solver_for
 from mazeplan.mdp.grid import GridMDP
 from mazeplan.rewards import RewardPolicy

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.bench.mazes import Case
+from mazeplan.bench.cases import Case
 from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
 
 

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
-from mazeplan.bench.mazes import Case
+from mazeplan.bench.cases import Case
 from mazeplan.mdp.compact import CompactMDP
 
 PEERS = ("pymdptoolbox-vi", "pymdptoolbox-pi", "hiive-vi", "hiive-pi", "mdpsolver-vi", "mdpsolver-pi",

@@ -18,10 +18,10 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.bench.mazes import Case, default_cases
+from mazeplan.bench.cases import Case, default_cases
 from mazeplan.bench.ours import OURS
 from mazeplan.bench.peers import PEERS, why_not
-from mazeplan.bench.report import markdown_table, ratio_lines, write_plot
+from mazeplan.bench.solver_tables import markdown_table, ratio_lines, write_plot
 
 DEFAULT_SIZES = [64, 128, 256, 512, 1024, 4096]
 QUICK_SIZES = [32, 64]

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.bench.mazes import Case
+from mazeplan.bench.cases import Case
 
 
 def rss_now() -> int:

@@ -7,8 +7,8 @@ from mazeplan.dynamics import Dynamics
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.convergence import OIL_SLIP, SOLVERS
 from mazeplan.experiments.gamma_study import PER_MAZE, study_mazes
-from mazeplan.experiments.mazes import PAPER_GAMMA, PAPER_SOLVER, paper_mazes
 from mazeplan.experiments.numbers import fmt
+from mazeplan.experiments.paper_mazes import PAPER_GAMMA, PAPER_SOLVER, paper_mazes
 from mazeplan.experiments.policies import JUDGE, TABLE_GAMMAS
 from mazeplan.experiments.report import Section, Table
 from mazeplan.plot.style import VALUE_CMAP

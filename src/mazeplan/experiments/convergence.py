@@ -8,8 +8,8 @@ import numpy as np
 
 from mazeplan.dynamics import Dynamics
 from mazeplan.experiments.config import PaperConfig
-from mazeplan.experiments.mazes import PAPER_GAMMA, PAPER_SOLVER, paper_mazes
 from mazeplan.experiments.numbers import Timing, fmt, timed
+from mazeplan.experiments.paper_mazes import PAPER_GAMMA, PAPER_SOLVER, paper_mazes
 from mazeplan.experiments.report import Section, Table
 from mazeplan.generate import multi_modal
 from mazeplan.mdp.grid import GridMDP

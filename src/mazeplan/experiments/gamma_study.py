@@ -49,7 +49,7 @@ AXIS_PERCENT = (80.0, 101.0)
 
 def study_mazes(config: PaperConfig) -> list[tuple[str, Scenario]]:
     """The first ``config.study_mazes`` mazes of the shipped benchmark record's test suite, with their sites."""
-    from mazeplan.bench.tuner.report import load_record
+    from mazeplan.bench.tuner.record import load_record
     from mazeplan.bench.tuner.suites import Site, candidate
 
     entries = load_record().get("suites", {}).get("test", [])

@@ -19,8 +19,8 @@ from mazeplan.experiments.choices import choices
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.convergence import convergence
 from mazeplan.experiments.gamma_study import gamma_study
-from mazeplan.experiments.mazes import maze_kinds, value_heatmaps
 from mazeplan.experiments.not_reproduced import not_reproduced
+from mazeplan.experiments.paper_mazes import maze_kinds, value_heatmaps
 from mazeplan.experiments.policies import policy_comparison
 from mazeplan.experiments.report import Section, kept_section, write_report
 from mazeplan.experiments.report_folder import earlier_sections, report_folder

@@ -8,7 +8,8 @@ from typing import Any
 import numpy as np
 
 from mazeplan.experiments.config import PaperConfig
-from mazeplan.experiments.mazes import (
+from mazeplan.experiments.numbers import Spread, fmt, jsonable, timed
+from mazeplan.experiments.paper_mazes import (
     KINDS,
     PAPER_GAMMA,
     PAPER_SOLVER,
@@ -18,7 +19,6 @@ from mazeplan.experiments.mazes import (
     seeds,
     solve_presets,
 )
-from mazeplan.experiments.numbers import Spread, fmt, jsonable, timed
 from mazeplan.experiments.report import Section, Table
 from mazeplan.experiments.verdicts import claimed_fewer, sign_test
 from mazeplan.planning import Plan

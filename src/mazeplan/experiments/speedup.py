@@ -22,7 +22,7 @@ CACHE = Path("benchmarks/tuner")
 
 def _benchmark(config: PaperConfig) -> tuple[dict[str, Any], str]:
     from mazeplan.bench.tuner.benchmark import run_benchmark
-    from mazeplan.bench.tuner.report import RECORD_FILE, load_record, record
+    from mazeplan.bench.tuner.record import RECORD_FILE, load_record, record
 
     if config.rerun_tuner_benchmark:
         with tempfile.TemporaryDirectory() as tmp:
@@ -33,7 +33,7 @@ def _benchmark(config: PaperConfig) -> tuple[dict[str, Any], str]:
 
 def _landed() -> str | None:
     """The commit of main that holds the shipped benchmark record."""
-    from mazeplan.bench.tuner.report import RECORD_FILE
+    from mazeplan.bench.tuner.record import RECORD_FILE
 
     return landed_on_main(Path(__file__).resolve().parents[1] / "data" / RECORD_FILE)
 

@@ -152,7 +152,7 @@ def save_regret_figures(curves: Mapping[str, Mapping[str, Any]], folder: Path, t
 
 
 def ecdf_panels(summary: Mapping[str, Any]) -> dict[str, dict[str, tuple[list[int], list[float]]]]:
-    """The runtime ECDFs of a drawn-suite summary (:func:`~mazeplan.bench.tuner.drawn_report.drawn_summary`):
+    """The runtime ECDFs of a drawn-suite summary (:func:`~mazeplan.bench.tuner.summary.drawn_summary`):
     ``suite (stratum, mazes)`` -> strategy -> (evaluations, share of runs at the target).
 
     Example:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mazeplan import MazeplanError
-from mazeplan.bench.tuner.report import markdown_table, per_maze_table
+from mazeplan.bench.tuner.record import markdown_table, per_maze_table
 from mazeplan.bench.tuner.runs import oracle, run_one, summarise
 from mazeplan.bench.tuner.select import Criteria, difficulty, select_suite, table_path, wins
 from mazeplan.bench.tuner.suites import SITE_BUMP, SITE_SLACK, SITE_SLIP, Site, candidate

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from mazeplan.bench.tuner.report import RECORD_FORMAT, load_record, record, slim
+from mazeplan.bench.tuner.record import RECORD_FORMAT, load_record, record, slim
 from mazeplan.errors import MazeplanError
 
 ROOT = Path(__file__).resolve().parents[3]

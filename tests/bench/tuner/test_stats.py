@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.stats import bootstrap, gmean
 
-from mazeplan.bench.tuner.drawn_report import drawn_summary, maze_figures, maze_table, summary_table
 from mazeplan.bench.tuner.stats import art, ecdf, geomean_interval, log_grid, regret_at
+from mazeplan.bench.tuner.summary import drawn_summary, maze_figures, maze_table, summary_table
 
 
 def test_art_counts_capped_runs_at_their_cap():

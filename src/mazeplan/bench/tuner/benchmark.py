@@ -24,7 +24,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from mazeplan.bench.tuner.report import markdown_table, per_maze_table, record, slim
+from mazeplan.bench.tuner.record import markdown_table, per_maze_table, record, slim
 from mazeplan.bench.tuner.runs import EPSILONS, oracle, run_one, summarise
 from mazeplan.bench.tuner.select import chosen, screen_indices, select_all, table_path, taken
 from mazeplan.bench.tuner.suites import Site

@@ -5,7 +5,7 @@ suites of RULES.md's second rule, every maze kept.
 2. The model is trained on the training suite alone (its screening samples).
 3. Each strategy, ``--seeds`` seeds, on each maze of the suites asked for, answered from the
    exhaustive ground truth (:func:`mazeplan.bench.tuner.benchmark.maze_job`).
-4. The figures (:mod:`mazeplan.bench.tuner.drawn_report`), the result JSON and its tables, the ECDF
+4. The figures (:mod:`mazeplan.bench.tuner.summary`), the result JSON and its tables, the ECDF
    figures, and on request the model and the compact record.
 
 Run it under ``flock /tmp/mazeplan-bench.lock`` when the seconds are to be reported.
@@ -24,10 +24,10 @@ from typing import Any
 
 from mazeplan.bench.tuner.benchmark import BATCH, CAPS, maze_job
 from mazeplan.bench.tuner.drawn import build_suite, suite_tables
-from mazeplan.bench.tuner.drawn_report import drawn_summary, maze_table, summary_table
-from mazeplan.bench.tuner.report import record, slim
+from mazeplan.bench.tuner.record import record, slim
 from mazeplan.bench.tuner.runs import EPSILONS, summarise
 from mazeplan.bench.tuner.smac_peer import SMACSearch
+from mazeplan.bench.tuner.summary import drawn_summary, maze_table, summary_table
 from mazeplan.provenance import source_commit
 from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
