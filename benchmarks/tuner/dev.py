@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
+from mazeplan.bench.tuner.first_rule import chosen, training_data
 from mazeplan.bench.tuner.runs import run_one
-from mazeplan.bench.tuner.select import build_table, chosen, table_path
-from mazeplan.bench.tuner.truth import Table
+from mazeplan.bench.tuner.truth import OutcomeTable, build_table, table_path
 from mazeplan.tune.model import TunerModel, train_model
 from mazeplan.tune.space import default_space
 from mazeplan.tune.strategies import register
@@ -44,7 +44,7 @@ def _fold(job):  # type: ignore[no-untyped-def]
     out = {}
     with threadpool_limits(1):
         for maze, site in held:
-            table = Table.load(table_path(CACHE, "training", maze, "full"))
+            table = OutcomeTable.load(table_path(CACHE, "training", maze, "full"))
             sc = site.scenario(maze)
             out[maze.name] = {s: [run_one(sc, table, space, s, seed, None, space.size)["evals"]["0.01"]
                                   for seed in range(seeds)] for s in ("ordinal_dev", "random")}
@@ -66,8 +66,6 @@ def main() -> None:
     mazes = chosen(CACHE, "training")
     with ProcessPoolExecutor(2) as pool:
         list(pool.map(build_table, [("training", m, s, "full", str(CACHE), space) for m, s in mazes]))
-    from mazeplan.bench.tuner.benchmark import training_data
-
     data = training_data(CACHE, space, args.train)
     folds = [list(range(i, len(mazes), 4)) for i in range(4)]
     cached = json.loads(Path(args.random_cache).read_text()) if args.random_cache and Path(

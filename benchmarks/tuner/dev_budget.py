@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 
 from mazeplan.bench.tuner.drawn import suite_tables
+from mazeplan.bench.tuner.first_rule import chosen
 from mazeplan.bench.tuner.runs import run_one
-from mazeplan.bench.tuner.select import chosen, table_path
-from mazeplan.bench.tuner.truth import Table
+from mazeplan.bench.tuner.truth import OutcomeTable, table_path
 from mazeplan.tune.space import default_space
 from mazeplan.tune.strategies import register
 from mazeplan.tune.strategies.ordinal import OrdinalSearch
@@ -37,7 +37,7 @@ def _maze(job):  # type: ignore[no-untyped-def]
     space = default_space()
     for name, options in variants.items():
         register(name, lambda options=options: OrdinalSearch(**options))
-    table = table or Table.load(table_path(V1, "training", maze, "full"))
+    table = table or OutcomeTable.load(table_path(V1, "training", maze, "full"))
     sc = site.scenario(maze)
     with threadpool_limits(1):
         return maze.name, {v: [run_one(sc, table, space, v, seed, None, max(BUDGETS))["evals"]["0.01"]

@@ -21,9 +21,9 @@ from pathlib import Path
 import numpy as np
 
 from mazeplan.bench.tuner.drawn_run import training_data
+from mazeplan.bench.tuner.first_rule import chosen
 from mazeplan.bench.tuner.runs import run_one
-from mazeplan.bench.tuner.select import chosen, table_path
-from mazeplan.bench.tuner.truth import Table
+from mazeplan.bench.tuner.truth import OutcomeTable, table_path
 from mazeplan.tune.model import TunerModel, train_model
 from mazeplan.tune.space import default_space
 from mazeplan.tune.strategies import register
@@ -41,7 +41,7 @@ def _maze(job):  # type: ignore[no-untyped-def]
     model = TunerModel.from_dict(model_dict)
     for name, options in variants.items():
         register(name, lambda options=options: OrdinalSearch(model=model, **options))
-    table = Table.load(table_path(V1, "training", maze, "full"))
+    table = OutcomeTable.load(table_path(V1, "training", maze, "full"))
     sc = site.scenario(maze)
     with threadpool_limits(1):
         return maze.name, {s: [run_one(sc, table, space, s, seed, None, space.size)["evals"]["0.01"]

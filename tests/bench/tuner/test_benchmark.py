@@ -1,21 +1,25 @@
-"""The tuner benchmark's machinery at a tiny size: generators, suite rules, ground truth, runs, summary."""
+"""The tuner benchmark's machinery at a tiny size: generators, ground truth, runs, summary; the first rule's
+suites read back from their data."""
 
 from __future__ import annotations
+
+import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from mazeplan import MazeplanError
-from mazeplan.bench.tuner.record import markdown_table, per_maze_table
-from mazeplan.bench.tuner.runs import oracle, run_one, summarise
-from mazeplan.bench.tuner.select import Criteria, difficulty, select_suite, table_path, wins
+from mazeplan.bench.tuner.first_rule import SUITES, chosen, taken, training_data
+from mazeplan.bench.tuner.runs import oracle, run_one
 from mazeplan.bench.tuner.suites import SITE_BUMP, SITE_SLACK, SITE_SLIP, Site, candidate
-from mazeplan.bench.tuner.truth import CHUNK, LookupEvaluator, Table, evaluate_table
+from mazeplan.bench.tuner.summary import summarise
+from mazeplan.bench.tuner.truth import CHUNK, LookupEvaluator, OutcomeTable, difficulty, evaluate_table, table_path
 from mazeplan.distances import bfs_distances, shortest_steps
 from mazeplan.generate.tradeoff import braided
 from mazeplan.terrain import Legend
 from mazeplan.tune.outcome import Outcome
-from mazeplan.tune.space import DesignSpace, Knob
+from mazeplan.tune.space import DesignSpace, Knob, default_space
 from mazeplan.tune.study import PointEvaluator
 
 SPACE = DesignSpace([Knob("penalty.speed_bump", (0.0, -3.0, -12.0)), Knob("penalty.oil", (0.0, -5.0)),
@@ -72,7 +76,7 @@ def test_difficulty_figures_of_a_known_table():
             "expected_true_return": np.array([o.expected_true_return for o in outs]),
             **{k: np.zeros(len(outs)) for k in ("expected_steps", "path_steps", "iterations", "sweeps", "seconds",
                                                 "cost")}}
-    fig = difficulty(Table("m", np.arange(len(outs)), cols, 1.0))
+    fig = difficulty(OutcomeTable("m", np.arange(len(outs)), cols, 1.0))
     # within 1 % of the best (cost 100, success 1): 100, 100.5, 100.8 (success within 1e-3), 100 again
     assert fig["share_1pct"] == 4 / 8 and fig["share_0"] == 2 / 8
     assert fig["distinct"] == 6 and fig["best_success"] == 1.0 and fig["failed"] == 2 / 8
@@ -91,7 +95,6 @@ def test_difficulty_figures_of_a_small_maze_are_what_its_outcomes_give():
     assert fig["share_1pct"] == round(sum(near) / len(outs), 5) and 0 < sum(near) < len(outs)
     assert fig["distinct"] == len({(f"{o.success_probability:.6g}", f"{o.expected_true_cost:.6g}") for o in outs})
     assert fig["best_success"] == pytest.approx(best.success_probability, abs=1e-3)
-    assert wins(table).tolist() == near
 
 
 def test_ground_truth_table_is_what_evaluating_each_point_gives(maze):
@@ -105,22 +108,18 @@ def test_ground_truth_table_is_what_evaluating_each_point_gives(maze):
     assert (table.columns["cost"] > 0).all() and CHUNK == 8
 
 
-def test_suite_rules_take_and_drop_by_ground_truth(tmp_path):
-    # the rules' own thresholds need the full space; at this size the same rules with looser limits
-    rules = Criteria(max_share=0.15, screen_share=0.4, min_distinct=3, min_best_success=0.5)
-    records = select_suite("test", tmp_path, workers=1, say=lambda _: None, make=tiny, space=SPACE, wanted=2,
-                           criteria=rules)
-    taken = [r for r in records if r.get("taken")]
-    assert len(taken) == 2 and len(records) > 2  # some candidates are dropped
-    for r in records:
-        screen_ok = not rules.fails(r["screen"], rules.screen_share)
-        assert ("exhaustive" in r) == screen_ok
-        if screen_ok:
-            fig = r["exhaustive"]
-            ok = fig["share_1pct"] <= 0.15 and fig["distinct"] >= 3 and fig["best_success"] >= 0.5
-            assert r.get("taken", False) == ok or "test mazes" in r.get("dropped", "")
-        if r.get("taken"):
-            assert table_path(tmp_path, "test", r["maze"], "full").is_file()
+def test_the_first_rules_suites_read_back_from_their_data():
+    cache = Path(__file__).resolve().parents[3] / "benchmarks" / "tuner"
+    decisions = json.loads((cache / "suites.json").read_text())
+    for suite, (_, _, wanted) in SUITES.items():
+        mazes = chosen(cache, suite)
+        names = [r["maze"] for r in decisions[suite] if r.get("taken")]
+        assert [m.name for m, _ in mazes] == names and len(names) == wanted
+        assert all(Site(**r["site"]) == s for r, (_, s) in zip(taken(cache, suite), mazes))  # the recorded worlds
+        which = "screen" if suite == "training" else "full"
+        assert all(table_path(cache, suite, m, which).is_file() for m, _ in mazes)
+    data = training_data(cache, default_space())
+    assert len(data) == 16 and all(len(d.points) == len(d.outcomes) == 10800 // 8 for d in data)
 
 
 def test_runs_count_evaluations_and_seconds_and_summarise(maze):
@@ -146,8 +145,6 @@ def test_runs_count_evaluations_and_seconds_and_summarise(maze):
     assert row["random"]["0.0"]["median_evals"] == np.median([r["evals"]["0.0"] for r in runs["random"]])
     speed = summary["speedup"]["test"]["grid_vs_random"]["0.0"]["geomean"]
     assert speed == pytest.approx(row["random"]["0.0"]["median_evals"] / row["grid"]["0.0"]["median_evals"], rel=1e-3)
-    result = {"summary": summary}
-    assert "grid vs random" in markdown_table(result) and "| m |" in per_maze_table(result)
 
 
 def _within(o, table, eps):

@@ -16,9 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mazeplan.bench.tuner.select import Criteria, build_table, difficulty, table_path
 from mazeplan.bench.tuner.suites import Site, candidate
-from mazeplan.bench.tuner.truth import Table
+from mazeplan.bench.tuner.truth import OutcomeTable, build_table, difficulty, table_path
 from mazeplan.maze import Maze
 from mazeplan.tune.space import DesignSpace, default_space
 
@@ -58,13 +57,41 @@ DRAWN: dict[str, DrawnSuite] = {
     "ood": DrawnSuite(("rooms", "multi_lane", "movingai"), (32, 96, 32), 30000, 9, "full"),
     "large": DrawnSuite(("braided", "multi_modal"), (128,), 40000, 2, "full"),
 }
+
+
+@dataclass(frozen=True)
+class Criteria:
+    """The difficulty criteria of RULES.md on an exhaustive table (the first rule chose its suites
+    by them): most share of the space within 1 % of the best, fewest distinct outcomes, lowest
+    success probability of the best."""
+
+    max_share: float = 0.02
+    min_distinct: int = 30
+    min_best_success: float = 0.5
+
+    def fails(self, fig: dict[str, Any]) -> str:
+        """'' if the figures (:func:`~mazeplan.bench.tuner.truth.difficulty`) meet the criteria, else why not.
+
+        Example:
+            >>> Criteria().fails({"share_1pct": 0.05, "distinct": 40, "best_success": 0.9})
+            'share within 1 % 0.0500 > 0.02'
+        """
+        if fig["share_1pct"] > self.max_share:
+            return f"share within 1 % {fig['share_1pct']:.4f} > {self.max_share}"
+        if fig["distinct"] < self.min_distinct:
+            return f"{fig['distinct']} distinct outcomes < {self.min_distinct}"
+        if fig["best_success"] < self.min_best_success:
+            return f"best success {fig['best_success']:.3f} < {self.min_best_success}"
+        return ""
+
+
 #: What makes a maze ``hard`` (the first rule's difficulty criteria, applied to the exhaustive table).
 HARD = Criteria()
 
 
 def stratum(figures: dict[str, Any]) -> str:
     """``hard`` if a table's difficulty figures meet :data:`HARD`, else ``easy``."""
-    return "easy" if HARD.fails(figures, HARD.max_share) else "hard"
+    return "easy" if HARD.fails(figures) else "hard"
 
 
 def build_suite(suite: str, cache: Path, workers: int = 1, say: Callable[[str], None] = print,
@@ -87,16 +114,16 @@ def build_suite(suite: str, cache: Path, workers: int = 1, say: Callable[[str], 
     out = []
     for (i, (maze, site)), path in zip(drawn, paths):
         kind, size, seed = rule.draw(i)
-        fig = difficulty(Table.load(Path(path)))
+        fig = difficulty(OutcomeTable.load(Path(path)))
         out.append({"maze": maze.name, "kind": kind, "size": size, "seed": seed, "site": site.to_dict(),
                     "default_world": site.is_default, "figures": fig, "stratum": stratum(fig)})
         say(f"  {suite} {maze.name}: {out[-1]['stratum']}, {fig['one_core_seconds']} s")
     return out
 
 
-def suite_tables(suite: str, cache: Path, cached_only: bool = False) -> list[tuple[Maze, Site, Table]]:
+def suite_tables(suite: str, cache: Path, cached_only: bool = False) -> list[tuple[Maze, Site, OutcomeTable]]:
     """Every maze of ``suite`` with its site and its cached table (an error names a missing one;
     with ``cached_only``, the mazes whose table is cached)."""
     rule = DRAWN[suite]
     paths = [(m, s, table_path(cache, suite, m, rule.table)) for m, s in rule.mazes()]
-    return [(m, s, Table.load(p)) for m, s, p in paths if not cached_only or p.is_file()]
+    return [(m, s, OutcomeTable.load(p)) for m, s, p in paths if not cached_only or p.is_file()]

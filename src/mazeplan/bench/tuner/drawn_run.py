@@ -4,7 +4,7 @@ suites of RULES.md's second rule, every maze kept.
 1. Every suite's tables are computed or read from ``--cache`` (:mod:`mazeplan.bench.tuner.drawn`).
 2. The model is trained on the training suite alone (its screening samples).
 3. Each strategy, ``--seeds`` seeds, on each maze of the suites asked for, answered from the
-   exhaustive ground truth (:func:`mazeplan.bench.tuner.benchmark.maze_job`).
+   exhaustive ground truth (:func:`mazeplan.bench.tuner.runs.maze_runs`).
 4. The figures (:mod:`mazeplan.bench.tuner.summary`), the result JSON and its tables, the ECDF
    figures, and on request the model and the compact record.
 
@@ -22,12 +22,11 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from mazeplan.bench.tuner.benchmark import BATCH, CAPS, maze_job
 from mazeplan.bench.tuner.drawn import build_suite, suite_tables
 from mazeplan.bench.tuner.record import record, slim
-from mazeplan.bench.tuner.runs import EPSILONS, summarise
+from mazeplan.bench.tuner.runs import BATCH, CAPS, EPSILONS, maze_runs
 from mazeplan.bench.tuner.smac_peer import SMACSearch
-from mazeplan.bench.tuner.summary import drawn_summary, maze_table, summary_table
+from mazeplan.bench.tuner.summary import drawn_summary, maze_table, summarise, summary_table
 from mazeplan.provenance import source_commit
 from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
@@ -102,8 +101,8 @@ def training_data(cache: Path, space: DesignSpace) -> list[TrainingMaze]:
 
 
 def drawn_job(job: tuple[Any, ...]) -> dict[str, Any]:
-    """:func:`maze_job` in a worker that has this module's strategies registered."""
-    return maze_job(job)  # type: ignore[arg-type]
+    """:func:`~mazeplan.bench.tuner.runs.maze_runs` in a worker that has this module's strategies registered."""
+    return maze_runs(job)  # type: ignore[arg-type]
 
 
 def cached_jobs(jobs: Sequence[tuple[Any, ...]], workers: int, folder: Path | None) -> list[dict[str, Any]]:

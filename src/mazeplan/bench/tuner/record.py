@@ -1,4 +1,5 @@
-"""The tuner benchmark's outputs: the compact record shipped as package data, and the tables."""
+"""The tuner benchmark's result as written: slimmed for disk, and its compact record (shipped as
+package data, what ``mazeplan paper --quick`` shows and Figure 9 takes its test mazes from)."""
 
 from __future__ import annotations
 
@@ -12,10 +13,9 @@ from mazeplan.errors import MazeplanError
 RECORD_FORMAT = "mazeplan-tuner-benchmark/1"
 #: The shipped record, in the package's data folder (what ``mazeplan paper --quick`` shows).
 RECORD_FILE = "tuner_benchmark.json"
-#: The paper's speedup of ordinal regression over heuristics.
-PAPER = {"mean": 1.48, "peak": 1.82}
-
-
+#: The rule of a record that names none: every record written before the drawn suites were the benchmark.
+FIRST_RULE = ("the first rule of benchmarks/tuner/RULES.md (suites chosen for difficulty), with a model trained in "
+              "that run on its 16 training mazes, not the shipped model")
 #: Points per thinned anytime curve.
 CURVE_POINTS = 80
 
@@ -49,7 +49,7 @@ def record(result: dict[str, Any], points: int = CURVE_POINTS) -> dict[str, Any]
     without the per-seed runs (what the paper report shows; tens of kB instead of megabytes)."""
     from mazeplan.plot.curves import benchmark_curves
 
-    keep = ("command", "commit", "tree", "space_points", "seeds", "batch", "epsilons", "caps", "ground_truth",
+    keep = ("command", "commit", "tree", "rule", "space_points", "seeds", "batch", "epsilons", "caps", "ground_truth",
             "training", "summary", "test", "ood", "suites", "seconds")
     curves = result["curves"] if "curves" in result else benchmark_curves(result["per_maze"], points)
     return {"format": RECORD_FORMAT, **{k: result[k] for k in keep if k in result}, "curves": curves}
@@ -72,39 +72,12 @@ def load_record(source: str | Path | None = None) -> dict[str, Any]:
     return data
 
 
-def _cell(figures: dict[str, Any] | None) -> str:
-    return "" if figures is None else f"{figures['geomean']}x / {figures['peak']}x / {figures['worst']}x"
 
+def rule_of(rec: dict[str, Any]) -> str:
+    """Which suite rule (and model) a record's runs used: its ``rule``, else :data:`FIRST_RULE`.
 
-def markdown_table(result: dict[str, Any]) -> str:
-    """The speedup table (geometric mean / peak / worst over the mazes), the oracle's beside each row."""
-    summary = result["summary"]
-    evals, seconds = summary["speedup"], summary.get("speedup_seconds", {})
-    lines = ["| mazes | comparison | eps | evaluations: geo. mean / peak / worst | oracle over random "
-             "| seconds: geo. mean / peak / worst | oracle over random |", "|---|---|---|---|---|---|---|"]
-    for group, comparisons in evals.items():
-        oracle, oracle_s = comparisons.get("oracle_vs_random", {}), seconds.get(group, {}).get("oracle_vs_random", {})
-        for name, by_eps in comparisons.items():
-            if name == "oracle_vs_random":
-                continue
-            secs = seconds.get(group, {}).get(name, {})
-            for eps, figures in by_eps.items():
-                lines.append(f"| {group} | {name.replace('_', ' ')} | {float(eps):g} | {_cell(figures)} "
-                             f"| {_cell(oracle.get(eps))} | {_cell(secs.get(eps))} | {_cell(oracle_s.get(eps))} |")
-    lines.append(f"| paper | ordinal vs heuristics | | {PAPER['mean']}x / {PAPER['peak']}x | | | |")
-    return "\n".join(lines)
-
-
-def per_maze_table(result: dict[str, Any], eps: str = "0.01") -> str:
-    """Median evaluations and seconds to ``eps`` per maze and strategy (censored medians marked >)."""
-    mazes = result["summary"]["mazes"]
-    strategies = [k for k in next(iter(mazes.values())) if k != "targets"]
-    lines = ["| maze | points within eps | " + " | ".join(strategies) + " |", "|---|---:|" + "---:|" * len(strategies)]
-    for name, row in mazes.items():
-        cells = []
-        for s in strategies:
-            v = row[s][eps]
-            secs = "" if v["median_seconds"] is None else f", {v['median_seconds']:.3g} s"
-            cells.append(f"{'>' if v['censored'] else ''}{v['median_evals']:g}{secs}")
-        lines.append(f"| {name} | {row['targets'][eps]} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+    Example:
+        >>> rule_of({"rule": "the drawn suites"}), rule_of({})[:14]
+        ('the drawn suites', 'the first rule')
+    """
+    return str(rec.get("rule") or FIRST_RULE)

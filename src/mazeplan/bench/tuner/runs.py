@@ -1,4 +1,5 @@
-"""One strategy run of the tuner benchmark on a maze's ground truth, and the summary over runs.
+"""Strategy runs of the tuner benchmark on a maze's ground truth: one run, every strategy and seed
+on one maze (:func:`maze_runs`), and the oracle ceiling.
 
 A run is a real :class:`~mazeplan.tune.study.Study` (batches of q points, the study's cache,
 the strategy's asks, tells and refits) whose evaluator answers from the ground-truth table
@@ -13,24 +14,29 @@ evaluated). A run stops at the exact best or at its cap.
 from __future__ import annotations
 
 import contextlib
-import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from mazeplan.bench.tuner.truth import LookupEvaluator, Table
+from mazeplan.bench.tuner.suites import Site
+from mazeplan.bench.tuner.truth import LookupEvaluator, OutcomeTable
+from mazeplan.maze import Maze
 from mazeplan.tune.model import TunerModel
 from mazeplan.tune.outcome import Outcome, best_outcome, within
 from mazeplan.tune.scenario import Scenario
-from mazeplan.tune.space import DesignSpace, Point
+from mazeplan.tune.space import DesignSpace, Point, default_space
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import FrozenTrial, create_study
 
 #: Targets: within 1 %, 0.1 % and 0 of the best outcome.
 EPSILONS = (0.01, 0.001, 0.0)
+#: Caps on real evaluations (RULES.md); the others may search the whole space.
+CAPS = {"tpe": 400, "tpe_mv": 400, "smac": 400, "qmc": 2000}
+#: Points per ask.
+BATCH = 8
 
 
 class _StopError(Exception):
@@ -55,7 +61,7 @@ class ChargingEvaluator:
         return [self.lookup(p) for p in points]
 
 
-def run_one(scenario: Scenario, table: Table, space: DesignSpace, strategy: str, seed: int,
+def run_one(scenario: Scenario, table: OutcomeTable, space: DesignSpace, strategy: str, seed: int,
             model: TunerModel | None, cap: int, batch: int = 8) -> dict[str, Any]:
     """One run: evaluations and seconds to each target, and the best-so-far regret after each evaluation."""
     best = best_outcome(table.outcomes())
@@ -99,7 +105,7 @@ def _regret(b: Outcome, best: Outcome) -> float:
     return min(1.0, (b.expected_true_cost - best.expected_true_cost) / max(abs(best.expected_true_cost), 1e-12))
 
 
-def oracle(table: Table) -> dict[str, Any]:
+def oracle(table: OutcomeTable) -> dict[str, Any]:
     """The ceiling: one evaluation that hits the target, costing a target point's median recorded cost."""
     outcomes = table.outcomes()
     best = best_outcome(outcomes)
@@ -113,45 +119,33 @@ def oracle(table: Table) -> dict[str, Any]:
     return out
 
 
-def _median(values: Sequence[float | None], cap: float) -> tuple[float, bool]:
-    """Median with censored runs (None) counted as ``cap``; whether the median itself is censored."""
-    xs = sorted(cap if v is None else v for v in values)
-    return float(np.median(xs)), sum(v is None for v in values) >= len(values) / 2
 
+def maze_runs(job: tuple[Maze, Site, OutcomeTable, Sequence[str], int, dict[str, Any] | None]) -> dict[str, Any]:
+    """Every strategy and seed on one maze's exhaustive ground truth, ``(maze, site, table,
+    strategies, seeds, model as a dict or None)``, the oracle, and the model's Kendall tau."""
+    from threadpoolctl import threadpool_limits
 
-def geo(ratios: Sequence[float]) -> dict[str, Any]:
-    """Geometric mean, peak and worst of per-maze ratios."""
-    return {"geomean": round(math.exp(float(np.mean(np.log(ratios)))), 3), "peak": round(max(ratios), 3),
-            "worst": round(min(ratios), 3), "per_maze": [round(r, 3) for r in ratios]}
+    from mazeplan.tune.candidates import build_candidates
+    from mazeplan.tune.ranking import mean_kendall_tau, ranking_levels, regret_levels
 
-
-def summarise(per_maze: list[dict[str, Any]], groups: Mapping[str, Sequence[str]]) -> dict[str, Any]:
-    """Medians per maze and strategy; speedups of each strategy over random and TPE and of the oracle
-    over random, per group of mazes, with geometric means and peaks: ``speedup`` in evaluations,
-    ``speedup_seconds`` in wall-clock seconds (group -> comparison -> eps -> figures)."""
-    summary: dict[str, Any] = {"mazes": {}, "speedup": {}, "speedup_seconds": {}}
-    for m in per_maze:
-        row: dict[str, Any] = {"targets": m["oracle"]["targets"]}
-        for s, runs in m["runs"].items():
-            row[s] = {}
-            for e in map(str, EPSILONS):
-                evals, censored = _median([r["evals"][e] for r in runs], m["caps"][s])
-                secs, _ = _median([r["seconds"][e] for r in runs], math.inf)
-                row[s][e] = {"median_evals": evals, "censored": censored,
-                             "median_seconds": None if math.isinf(secs) else round(secs, 5)}
-        row["oracle"] = {e: {"median_evals": 1.0, "censored": False, "median_seconds": m["oracle"]["seconds"][e]}
-                         for e in map(str, EPSILONS)}
-        summary["mazes"][m["maze"]] = row
-    strategies = [*per_maze[0]["runs"], "oracle"]
-    pairs = [(s, b) for s in strategies for b in ("random", "tpe")
-             if s != b and b in per_maze[0]["runs"] and not (s == "oracle" and b != "random")]
-    for group, names in groups.items():
-        rows = [summary["mazes"][n] for n in names]
-        for out_key, key in (("speedup", "median_evals"), ("speedup_seconds", "median_seconds")):
-            out: dict[str, Any] = {}
-            for s, base in pairs:
-                for e in map(str, EPSILONS):
-                    if rows and all(r[base][e][key] is not None and r[s][e][key] is not None for r in rows):
-                        out.setdefault(f"{s}_vs_{base}", {})[e] = geo([r[base][e][key] / r[s][e][key] for r in rows])
-            summary[out_key][group] = out
-    return summary
+    maze, site, table, strategies, seeds, model_dict = job
+    space = default_space()
+    scenario = site.scenario(maze)
+    model = TunerModel.from_dict(model_dict) if model_dict else None
+    out: dict[str, Any] = {"maze": maze.name, "site": site.to_dict(), "runs": {}, "caps": {}, "strategy_seconds": {}}
+    with threadpool_limits(1):
+        for s in strategies:
+            cap = CAPS.get(s, space.size)
+            t0 = time.perf_counter()
+            out["runs"][s] = [run_one(scenario, table, space, s, seed, model, cap, BATCH)
+                              for seed in ([0] if s == "grid" else range(seeds))]
+            out["strategy_seconds"][s] = round(time.perf_counter() - t0, 2)
+            out["caps"][s] = cap
+        out["oracle"] = oracle(table)
+        if model is not None:
+            c = build_candidates(space, model, scenario)
+            scores = c.scores(model.design_weights(maze)).astype(float)[table.indices]
+            outcomes = table.outcomes()
+            out["kendall_tau"] = round(mean_kendall_tau(scores, ranking_levels(outcomes)), 4)
+            out["kendall_tau_regret_levels"] = round(mean_kendall_tau(scores, regret_levels(outcomes)), 4)
+    return out

@@ -1,12 +1,12 @@
-"""The tuner benchmark's suites, generated and chosen by the rules of ``benchmarks/tuner/RULES.md``.
+"""The candidate mazes of the tuner benchmark and their sites (true worlds), by the rules of
+``benchmarks/tuner/RULES.md``.
 
 Every candidate maze is drawn from a fixed seed with its *site*: the true world it is judged in
-(how slippery its oil is, what a speed bump really costs, and the deadline). The first rule's
-training and test mazes are braided trade-off mazes (:func:`mazeplan.generate.tradeoff.braided`),
-its out-of-distribution mazes rooms and multi-modal mazes of the same size; which candidates enter
-a suite is decided from their ground truth alone (:mod:`mazeplan.bench.tuner.select`). The drawn
-suites of the second rule (:mod:`mazeplan.bench.tuner.drawn`) use the same :func:`candidate` at
-other kinds, sizes and worlds, and keep every maze.
+(how slippery its oil is, what a speed bump really costs, and the deadline). The drawn suites
+(:mod:`mazeplan.bench.tuner.drawn`, the rule the benchmark runs) draw :func:`candidate` at their
+kinds, sizes and worlds; the first rule's suites (:mod:`mazeplan.bench.tuner.first_rule`, kept as
+data) are braided trade-off mazes (:func:`mazeplan.generate.tradeoff.braided`), rooms and
+multi-modal mazes at 48 x 48, each in a drawn site.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from mazeplan.maze import Maze
 from mazeplan.rewards import RewardPolicy
 from mazeplan.tune.scenario import DEFAULT_REFERENCE, DEFAULT_TRUE_DYNAMICS, Scenario
 
-#: Side of every suite maze.
+#: Side of a candidate unless another is asked for (every maze of the first rule).
 SIZE = 48
 #: Site levels: true slip on oil (uniform over the other three directions), the extra true cost of
 #: entering a speed bump, and the deadline as a multiple of the obstacle-free shortest path.
@@ -38,12 +38,6 @@ MAPS_DIR = Path(__file__).resolve().parents[4] / "tests" / "data" / "movingai" /
 MOVINGAI_MAPS = ("dao/arena2.map", "da2/ca_cave.map", "bg512/AR0011SR.map")
 #: Kinds :func:`candidate` draws.
 KINDS = ("braided", "rooms", "multi_modal", "multi_lane", "movingai")
-#: Suite -> (maze kinds in turn, first seed, mazes wanted).
-SUITES: dict[str, tuple[tuple[str, ...], int, int]] = {
-    "training": (("braided",), 1000, 16),
-    "test": (("braided",), 2000, 8),
-    "ood": (("rooms", "multi_modal"), 3000, 4),
-}
 
 
 @dataclass(frozen=True)
@@ -167,8 +161,3 @@ def _movingai(size: int, seed: int, rng: np.random.Generator) -> Maze:
                            oil_fraction=float(rng.uniform(0.06, 0.12)), kind="movingai")
     raise MazeplanError(f"no {size} x {size} window of the Moving AI maps is 40 % one passable region")
 
-
-def candidates(suite: str, count: int) -> list[tuple[Maze, Site]]:
-    """The first ``count`` candidates of ``suite``, in the order the rules consider them."""
-    kinds, first, _ = SUITES[suite]
-    return [candidate(kinds[i % len(kinds)], first + i) for i in range(count)]

@@ -1,5 +1,12 @@
-"""The drawn suites' report (RULES.md, second rule): per maze and per stratum, speedups with
-bootstrap 90 % intervals, aRT, runtime ECDFs, regret at budgets 8-64, the best peer and the oracle."""
+"""What the tuner benchmark's runs sum up to, and its Markdown tables.
+
+- :func:`summarise`: per maze and strategy the median evaluations and seconds to each target, and
+  the speedups over random and TPE per group of mazes (the record's ``summary``, what the paper's
+  speedup section reads);
+- :func:`drawn_summary`: per maze and per suite and stratum, speedups with bootstrap 90 %
+  intervals, aRT, runtime ECDFs, regret at budgets 8-64, the best peer and the oracle (the
+  result's ``drawn``), and its tables (:func:`summary_table`, :func:`maze_table`).
+"""
 
 from __future__ import annotations
 
@@ -9,12 +16,57 @@ from typing import Any
 
 import numpy as np
 
+from mazeplan.bench.tuner.runs import EPSILONS
 from mazeplan.bench.tuner.stats import BUDGETS, art, ecdf, geomean_interval, log_grid, regret_at
 
 #: The target the headline figures use (within 1 % of the best).
 EPS = "0.01"
 #: The strategy the report is about; every other one is a peer.
 OURS = "ordinal"
+
+
+def _median(values: Sequence[float | None], cap: float) -> tuple[float, bool]:
+    """Median with censored runs (None) counted as ``cap``; whether the median itself is censored."""
+    xs = sorted(cap if v is None else v for v in values)
+    return float(np.median(xs)), sum(v is None for v in values) >= len(values) / 2
+
+
+def geo(ratios: Sequence[float]) -> dict[str, Any]:
+    """Geometric mean, peak and worst of per-maze ratios."""
+    return {"geomean": round(math.exp(float(np.mean(np.log(ratios)))), 3), "peak": round(max(ratios), 3),
+            "worst": round(min(ratios), 3), "per_maze": [round(r, 3) for r in ratios]}
+
+
+def summarise(per_maze: list[dict[str, Any]], groups: Mapping[str, Sequence[str]]) -> dict[str, Any]:
+    """Medians per maze and strategy; speedups of each strategy over random and TPE and of the oracle
+    over random, per group of mazes, with geometric means and peaks: ``speedup`` in evaluations,
+    ``speedup_seconds`` in wall-clock seconds (group -> comparison -> eps -> figures)."""
+    summary: dict[str, Any] = {"mazes": {}, "speedup": {}, "speedup_seconds": {}}
+    for m in per_maze:
+        row: dict[str, Any] = {"targets": m["oracle"]["targets"]}
+        for s, runs in m["runs"].items():
+            row[s] = {}
+            for e in map(str, EPSILONS):
+                evals, censored = _median([r["evals"][e] for r in runs], m["caps"][s])
+                secs, _ = _median([r["seconds"][e] for r in runs], math.inf)
+                row[s][e] = {"median_evals": evals, "censored": censored,
+                             "median_seconds": None if math.isinf(secs) else round(secs, 5)}
+        row["oracle"] = {e: {"median_evals": 1.0, "censored": False, "median_seconds": m["oracle"]["seconds"][e]}
+                         for e in map(str, EPSILONS)}
+        summary["mazes"][m["maze"]] = row
+    strategies = [*per_maze[0]["runs"], "oracle"]
+    pairs = [(s, b) for s in strategies for b in ("random", "tpe")
+             if s != b and b in per_maze[0]["runs"] and not (s == "oracle" and b != "random")]
+    for group, names in groups.items():
+        rows = [summary["mazes"][n] for n in names]
+        for out_key, key in (("speedup", "median_evals"), ("speedup_seconds", "median_seconds")):
+            out: dict[str, Any] = {}
+            for s, base in pairs:
+                for e in map(str, EPSILONS):
+                    if rows and all(r[base][e][key] is not None and r[s][e][key] is not None for r in rows):
+                        out.setdefault(f"{s}_vs_{base}", {})[e] = geo([r[base][e][key] / r[s][e][key] for r in rows])
+            summary[out_key][group] = out
+    return summary
 
 
 def maze_figures(m: Mapping[str, Any], eps: str = EPS) -> dict[str, Any]:

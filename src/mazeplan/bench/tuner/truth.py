@@ -1,5 +1,6 @@
 """Ground truth of the tuner benchmark: the outcome of design points on a scenario, as a table
-cached as gzipped JSON, and an evaluator that answers from it.
+cached as gzipped JSON (``<cache>/<suite>/<maze>.<screen|full>.json.gz``), its difficulty
+figures, and an evaluator that answers from it.
 
 Points are evaluated as a study evaluates a batch (:meth:`~mazeplan.tune.scenario.Scenario.evaluate_many`):
 grouped by the dynamics the planner assumes, in chunks of :data:`CHUNK` that share one model.
@@ -20,9 +21,11 @@ from typing import Any
 
 import numpy as np
 
+from mazeplan.bench.tuner.suites import Site
 from mazeplan.errors import MazeplanError
 from mazeplan.kernel_choice import expecting
-from mazeplan.tune.outcome import Outcome
+from mazeplan.maze import Maze
+from mazeplan.tune.outcome import Outcome, best_outcome, within
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 
@@ -33,7 +36,7 @@ _COLUMNS = ("success_probability", "expected_true_return", "expected_steps", "pa
 
 
 @dataclass
-class Table:
+class OutcomeTable:
     """Outcomes of ``indices`` (points of a space by :meth:`DesignSpace.point_at`) on one maze.
 
     Attributes:
@@ -71,7 +74,7 @@ class Table:
             json.dump(self.to_dict(), f)
 
     @classmethod
-    def load(cls, path: Path) -> Table:
+    def load(cls, path: Path) -> OutcomeTable:
         """Read gzipped JSON."""
         try:
             with gzip.open(path, "rt") as f:
@@ -83,7 +86,7 @@ class Table:
 
 
 def evaluate_table(scenario: Scenario, space: DesignSpace, indices: Sequence[int] | None = None,
-                   progress: bool = False) -> Table:
+                   progress: bool = False) -> OutcomeTable:
     """Evaluate ``indices`` (default: every point) of ``space`` on ``scenario``, :data:`CHUNK` at a time."""
     from tqdm import tqdm
 
@@ -106,14 +109,52 @@ def evaluate_table(scenario: Scenario, space: DesignSpace, indices: Sequence[int
                     rows[r] = [o.success_probability, o.expected_true_return, o.expected_steps, o.path_steps,
                                o.iterations, o.sweeps, o.seconds, cost]
                 bar.update(len(part))
-    return Table(scenario.maze.name, idx, {c: rows[:, k] for k, c in enumerate(_COLUMNS)}, time.process_time() - t0)
+    return OutcomeTable(scenario.maze.name, idx, {c: rows[:, k] for k, c in enumerate(_COLUMNS)},
+                        time.process_time() - t0)
+
+
+def screen_indices(space: DesignSpace) -> np.ndarray:
+    """The screening sample: a fixed random eighth of the space, sorted.  # [N / 8] int64"""
+    return np.sort(np.random.default_rng(7).choice(space.size, space.size // 8, replace=False))
+
+
+def table_path(cache: Path, suite: str, maze: Maze | str, which: str) -> Path:
+    """Where a maze's ``screen`` or ``full`` table is cached."""
+    name = maze if isinstance(maze, str) else maze.name
+    return cache / suite / f"{name}.{which}.json.gz"
+
+
+def build_table(job: tuple[str, Maze, Site, str, str, DesignSpace]) -> str:
+    """Compute and cache one table, ``(suite, maze, site, "screen" or "full", cache folder, space)``,
+    unless it is cached already; its path (for a process pool)."""
+    suite, maze, site, which, cache, space = job
+    path = table_path(Path(cache), suite, maze, which)
+    if not path.is_file():
+        idx = screen_indices(space) if which == "screen" else None
+        evaluate_table(site.scenario(maze), space, None if idx is None else idx.tolist()).save(path)
+    return str(path)
+
+
+def difficulty(table: OutcomeTable) -> dict[str, Any]:
+    """The table's difficulty figures: share within 1 %, 0.1 % and 0 of its best, distinct outcomes,
+    the best's success probability and true cost, the share of failures, and the one-core seconds."""
+    outcomes = table.outcomes()
+    best = best_outcome(outcomes)
+    distinct = {(float(f"{o.success_probability:.6g}"), float(f"{o.expected_true_cost:.6g}")) for o in outcomes}
+    return {"points": len(outcomes), **{f"share_{name}": round(sum(within(o, best, e) for o in outcomes)
+                                                              / len(outcomes), 5)
+                                        for name, e in (("1pct", 0.01), ("0.1pct", 0.001), ("0", 0.0))},
+            "distinct": len(distinct), "best_success": round(best.success_probability, 6),
+            "best_cost": round(best.expected_true_cost, 4), "failed": round(sum(o.failed for o in outcomes)
+                                                                             / len(outcomes), 4),
+            "one_core_seconds": round(table.seconds, 1)}
 
 
 @dataclass(frozen=True, eq=False)
 class LookupEvaluator:
     """Answers points from a table instead of planning (the benchmark's evaluator)."""
 
-    table: Table
+    table: OutcomeTable
     space: DesignSpace
 
     def __post_init__(self) -> None:
