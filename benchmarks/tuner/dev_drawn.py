@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mazeplan.bench.tuner.drawn_run import training_data
+from mazeplan.bench.tuner.benchmark import training_data
 from mazeplan.bench.tuner.first_rule import chosen
 from mazeplan.bench.tuner.runs import run_one
 from mazeplan.bench.tuner.truth import OutcomeTable, table_path

@@ -18,7 +18,6 @@ SUITES: dict[str, str] = {
     "batch": "mazeplan.bench.batching",
     "tuner": "mazeplan.bench.tuner.benchmark",
     "tuner-ask": "mazeplan.bench.tuner.ask",
-    "tuner-drawn": "mazeplan.bench.tuner.drawn_run",
 }
 
 
