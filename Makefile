@@ -30,8 +30,10 @@ bench: $(STAMP)
 	$(BIN)/mazeplan bench solvers
 	$(BIN)/mazeplan bench batch
 
+# The tuner benchmark on the drawn suites with the shipped model (not retrained: a fit takes minutes), writing the
+# record that 'mazeplan paper --quick' shows and Figure 9 takes its test mazes from (hours on 2 cores, estimated).
 bench-tuner: $(STAMP)
-	$(BIN)/mazeplan bench tuner --write-model src/mazeplan/data/tuner_model.json \
+	$(BIN)/mazeplan bench tuner --read-model src/mazeplan/data/tuner_model.json \
 		--write-record src/mazeplan/data/tuner_benchmark.json
 
 paper: $(STAMP)

@@ -26,8 +26,8 @@ def _paper_options(p: argparse.ArgumentParser) -> None:
                    "same folder is refused (.NAME.lock)")
     p.add_argument("--quick", action="store_true", help="small mazes and budgets, the recorded tuner benchmark "
                    "(about 45 s on 2 cores; the first run after an install also compiles the solver kernels, about "
-                   "20 s more, once); without it the full run also reruns the tuner benchmark, reading and writing "
-                   "its ground-truth cache in benchmarks/tuner relative to the current folder")
+                   "20 s more, once); without it the full run also reruns the tuner benchmark with the shipped model, "
+                   "reading and writing its ground-truth cache in benchmarks/tuner/v2 relative to the current folder")
     p.add_argument("--seed", type=int, default=0, help="seed of the first maze of each kind and of the tuner "
                    "(default 0)")
     p.add_argument("--only", nargs="+", choices=sorted(EXPERIMENTS), help="run only these experiments; the "

@@ -16,19 +16,39 @@ from mazeplan.experiments.report import Section, Table
 from mazeplan.plot.curves import regret_figure
 from mazeplan.provenance import commit_exists, commit_on_main, landed_on_main
 
-#: The ground-truth cache of a rerun (exhaustive evaluation of the space on the test mazes).
-CACHE = Path("benchmarks/tuner")
+#: The ground-truth cache of a rerun (the drawn suites' tables: exhaustive on the test and out-of-distribution mazes).
+CACHE = Path("benchmarks/tuner/v2")
 
 
 def _benchmark(config: PaperConfig) -> tuple[dict[str, Any], str]:
-    from mazeplan.bench.tuner.benchmark import run_benchmark
-    from mazeplan.bench.tuner.record import RECORD_FILE, load_record, record
+    """The tuner benchmark's record and where it comes from: rerun on the drawn suites with the shipped model
+    (the full run), or the record shipped in the package (the quick run)."""
+    from mazeplan.bench.tuner.record import RECORD_FILE, load_record, record, rule_of
 
     if config.rerun_tuner_benchmark:
+        from mazeplan.bench.tuner.benchmark import run_benchmark
+        from mazeplan.tune.model import default_model
+
         with tempfile.TemporaryDirectory() as tmp:
-            result = run_benchmark(CACHE, Path(tmp) / "tuner.json", seeds=config.tuner_seeds, progress=False)
-        return record(result), f"rerun now with {config.tuner_seeds} seeds"
-    return load_record(), f"the recorded run shipped in the package (mazeplan/data/{RECORD_FILE})"
+            result = run_benchmark(CACHE, Path(tmp) / "tuner.json", seeds=config.tuner_seeds, progress=False,
+                                   model=default_model())
+        return record(result), f"rerun now with {config.tuner_seeds} seeds on {rule_of(result)}, the shipped model"
+    rec = load_record()
+    return rec, f"the recorded run shipped in the package (mazeplan/data/{RECORD_FILE}), on {rule_of(rec)}"
+
+
+def seeds_text(result: dict[str, Any]) -> str:
+    """How many seeds each strategy of a benchmark record ran.
+
+    Example:
+        >>> seeds_text({"seeds": 20}), seeds_text({"seeds": 30, "peer_seeds": {"qmc": 10, "tpe": 10}})
+        ('20 seeds per strategy', '30 seeds per strategy (10 for qmc, tpe)')
+    """
+    peers: dict[int, list[str]] = {}
+    for name, n in result.get("peer_seeds", {}).items():
+        peers.setdefault(int(n), []).append(name)
+    extra = "; ".join(f"{n} for {', '.join(names)}" for n, names in peers.items() if n != result["seeds"])
+    return f"{result['seeds']} seeds per strategy" + (f" ({extra})" if extra else "")
 
 
 def _landed() -> str | None:
@@ -134,7 +154,7 @@ def speedup(config: PaperConfig) -> Section:
                               for e, xs in per_eps.items()}
     s = Section("speedup", "Design-space exploration speedup (ordinal regression against heuristics)",
                 f"Speedup = median evaluations of the baseline to reach the target / median evaluations of the "
-                f"strategy, over {result['seeds']} seeds per strategy, on {n_test} held-out test mazes (and "
+                f"strategy, over {seeds_text(result)}, on {n_test} held-out test mazes (and "
                 "out-of-distribution mazes), with the target 'within eps of the best' of "
                 f"an exhaustive ground truth ({result['space_points']} design points per maze). Source: {source}. "
                 f"The paper reports {PAPER_MEAN}x on average and {PAPER_PEAK}x at peak over heuristics; the oracle "
@@ -174,6 +194,6 @@ def speedup(config: PaperConfig) -> Section:
               "training": result.get("training"), "ground_truth": result.get("ground_truth")}
     if not config.rerun_tuner_benchmark:
         s.recorded = (f"every number of this section is from the recorded full run ('{result.get('command', '?')}', "
-                      f"{result['seeds']} seeds), {source}; {recorded_commit(result, _landed())}")
+                      f"{seeds_text(result)}), {source}; {recorded_commit(result, _landed())}")
     s.data["censored ratios"] = censored
     return s

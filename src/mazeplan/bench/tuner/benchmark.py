@@ -1,12 +1,16 @@
-"""The ``tuner-drawn`` suite (``mazeplan bench tuner-drawn``): the tuner benchmark on the drawn
-suites of RULES.md's second rule, every maze kept.
+"""The tuner benchmark (``mazeplan bench tuner``): how fast each strategy finds a near-best design,
+on the drawn suites of ``benchmarks/tuner/RULES.md`` (its second rule), every drawn maze kept.
 
 1. Every suite's tables are computed or read from ``--cache`` (:mod:`mazeplan.bench.tuner.drawn`).
-2. The model is trained on the training suite alone (its screening samples).
-3. Each strategy, ``--seeds`` seeds, on each maze of the suites asked for, answered from the
-   exhaustive ground truth (:func:`mazeplan.bench.tuner.runs.maze_runs`).
+2. The model is trained on the training suite alone (its screening samples), or read
+   (``--read-model``: ``make bench-tuner`` reads the shipped one).
+3. Each strategy, ``--seeds`` seeds (``--peer-seeds`` for the costly peers), on each maze of the
+   suites asked for, answered from the exhaustive ground truth
+   (:func:`mazeplan.bench.tuner.runs.maze_runs`).
 4. The figures (:mod:`mazeplan.bench.tuner.summary`), the result JSON and its tables, the ECDF
-   figures, and on request the model and the compact record.
+   figures, and on request the model and the compact record (:mod:`mazeplan.bench.tuner.record`).
+
+The first rule's suites and runs are kept as data (:mod:`mazeplan.bench.tuner.first_rule`).
 
 Run it under ``flock /tmp/mazeplan-bench.lock`` when the seconds are to be reported.
 """
@@ -27,7 +31,8 @@ from mazeplan.bench.tuner.record import record, slim
 from mazeplan.bench.tuner.runs import BATCH, CAPS, EPSILONS, maze_runs
 from mazeplan.bench.tuner.smac_peer import SMACSearch
 from mazeplan.bench.tuner.summary import drawn_summary, maze_table, summarise, summary_table
-from mazeplan.provenance import source_commit
+from mazeplan.bench.tuner.truth import training_maze
+from mazeplan.provenance import source_commit, source_tree
 from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
 from mazeplan.tune.strategies import register
@@ -45,6 +50,8 @@ OPTIONAL = ("smac",)
 COSTLY = ("qmc", "tpe", "tpe_mv", "smac")
 #: The suites searched (``large`` only on request: its tables cost minutes each).
 SEARCHED = ("test", "ood")
+#: The rule a result names (:func:`~mazeplan.bench.tuner.record.rule_of`).
+RULE = "the drawn suites of benchmarks/tuner/RULES.md (its second rule), with the model trained on its training suite"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -84,11 +91,11 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix != ".json":
         raise MazeplanError(f"--out {out}: expected a .json file (its tables and figures are written beside it)")
-    result = run_drawn(Path(args.cache), out, args.seeds, args.peer_seeds, args.workers, args.strategies, args.suites,
-                       Path(args.write_model) if args.write_model else None,
-                       Path(args.write_record) if args.write_record else None, cached_only=args.cached_only,
-                       runs_cache=Path(args.runs_cache) if args.runs_cache else None,
-                       model_in=Path(args.read_model) if args.read_model else None)
+    result = run_benchmark(Path(args.cache), out, args.seeds, args.peer_seeds, args.workers, args.strategies,
+                           args.suites, Path(args.write_model) if args.write_model else None,
+                           Path(args.write_record) if args.write_record else None, cached_only=args.cached_only,
+                           runs_cache=Path(args.runs_cache) if args.runs_cache else None,
+                           model=TunerModel.load(args.read_model) if args.read_model else None)
     print(summary_table(result["drawn"]))
     print(f"wrote {out} in {result['seconds']} s")
     return 0
@@ -96,17 +103,16 @@ def run(args: argparse.Namespace) -> int:
 
 def training_data(cache: Path, space: DesignSpace) -> list[TrainingMaze]:
     """The drawn training suite's screening samples as training data."""
-    return [TrainingMaze(m, [space.point_at(int(i)) for i in t.indices], t.outcomes(), s.scenario(m))
-            for m, s, t in suite_tables("training", cache)]
+    return [training_maze(m, s, t, space) for m, s, t in suite_tables("training", cache)]
 
 
-def drawn_job(job: tuple[Any, ...]) -> dict[str, Any]:
+def benchmark_job(job: tuple[Any, ...]) -> dict[str, Any]:
     """:func:`~mazeplan.bench.tuner.runs.maze_runs` in a worker that has this module's strategies registered."""
     return maze_runs(job)  # type: ignore[arg-type]
 
 
 def cached_jobs(jobs: Sequence[tuple[Any, ...]], workers: int, folder: Path | None) -> list[dict[str, Any]]:
-    """:func:`drawn_job` of every job, in order, in ``workers`` processes; with ``folder``, each
+    """:func:`benchmark_job` of every job, in order, in ``workers`` processes; with ``folder``, each
     result is kept there as JSON and read back instead of rerun (the key: maze, strategies, seeds
     and a digest of the model)."""
     import hashlib
@@ -122,7 +128,7 @@ def cached_jobs(jobs: Sequence[tuple[Any, ...]], workers: int, folder: Path | No
     kept = [p is not None and p.is_file() for p in paths]
     out = []
     with ProcessPoolExecutor(workers) as pool:
-        fresh = pool.map(drawn_job, [j for j, k in zip(jobs, kept) if not k])
+        fresh = pool.map(benchmark_job, [j for j, k in zip(jobs, kept) if not k])
         for p, k in zip(paths, kept):
             if k and p is not None:
                 out.append(json.loads(p.read_text()))
@@ -135,17 +141,18 @@ def cached_jobs(jobs: Sequence[tuple[Any, ...]], workers: int, folder: Path | No
     return out
 
 
-def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, workers: int = 2,
-              strategies: Sequence[str] = STRATEGIES,
-              suites: Sequence[str] = SEARCHED, model_out: Path | None = None, record_out: Path | None = None,
-              progress: bool = True, cached_only: bool = False, runs_cache: Path | None = None,
-              model_in: Path | None = None) -> dict[str, Any]:
+def run_benchmark(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, workers: int = 2,
+                  strategies: Sequence[str] = STRATEGIES,
+                  suites: Sequence[str] = SEARCHED, model_out: Path | None = None, record_out: Path | None = None,
+                  progress: bool = True, cached_only: bool = False, runs_cache: Path | None = None,
+                  model: TunerModel | None = None) -> dict[str, Any]:
     """Build the tables, train, run every strategy, write the JSON, the tables and the figures.
 
     ``cached_only``: only the searched suites' mazes whose tables are cached (a partial run,
     recorded as such); ``runs_cache``: a folder where each maze's runs are kept and read back (same maze,
-    strategies, seeds and model), so that an interrupted run resumes; ``model_in``: a model saved
-    by an earlier run on the same training suite, used instead of training one.
+    strategies, seeds and model), so that an interrupted run resumes; ``model``: a model trained on
+    the drawn training suite (the shipped one, or one saved by ``--write-model``), used instead of
+    training one.
     """
 
     def say(msg: str) -> None:
@@ -153,23 +160,20 @@ def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, wor
             print(msg, flush=True)
 
     t0 = time.perf_counter()
-    commit = source_commit()  # before this run writes its model and record into the checkout
+    commit, tree = source_commit(), source_tree()  # before this run writes its model and record into the checkout
     space = default_space()
     records = {s: build_suite(s, cache, workers, say, space, s != "training" and cached_only)
                for s in ("training", *suites)}
-    data = training_data(cache, space)
-    t1 = time.perf_counter()
-    if model_in:
-        model = TunerModel.load(model_in)
-    else:
+    if model is None:
+        data = training_data(cache, space)
         model = train_model(data, space)
         model.info.update({"training_evaluations": sum(len(d.points) for d in data),
                            "training_evaluation_seconds": round(sum(r["figures"]["one_core_seconds"]
                                                                     for r in records["training"]), 1)})
-    fit_seconds = model.info["fit_seconds"] if model_in else time.perf_counter() - t1
+    fit_seconds = float(model.info["fit_seconds"])
     if model_out:
         model.save(model_out)
-    say(f"model trained in {fit_seconds:.1f} s on {len(data)} mazes")
+    say(f"model trained in {fit_seconds:.1f} s on {len(model.info['mazes'])} mazes")
     cheap, costly = [s for s in strategies if s not in COSTLY], [s for s in strategies if s in COSTLY]
     jobs = [(m, s, t, group, n, model.to_dict()) for g in suites for m, s, t in suite_tables(g, cache, cached_only)
             for group, n in ((cheap, seeds), (costly, peer_seeds)) if group]
@@ -185,15 +189,15 @@ def run_drawn(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, wor
     names = {g: [r["maze"] for r in records[g]] for g in suites}
     drawn = drawn_summary(per_maze, {g: records[g] for g in suites})
     result: dict[str, Any] = {
-        "command": " ".join(["mazeplan", "bench", "tuner-drawn", *sys.argv[3:]])
-        if sys.argv[1:3] == ["bench", "tuner-drawn"] else "mazeplan bench tuner-drawn",
-        "commit": commit, "rule": "benchmarks/tuner/RULES.md, second rule (drawn suites)",
+        "command": " ".join(["mazeplan", "bench", "tuner", *sys.argv[3:]])
+        if sys.argv[1:3] == ["bench", "tuner"] else "mazeplan bench tuner",
+        "commit": commit, "tree": tree, "rule": RULE,
         "partial": "only the mazes whose tables were cached" if cached_only else None,
         "space_points": space.size, "seeds": seeds, "peer_seeds": {s: peer_seeds for s in costly},
         "batch": BATCH, "epsilons": list(EPSILONS), "caps": CAPS,
         "ground_truth": {g: {"mazes": len(records[g]), "one_core_seconds": round(
             sum(r["figures"]["one_core_seconds"] for r in records[g]), 1)} for g in records},
-        "training": {"mazes": len(data), "evaluations": model.info["training_evaluations"],
+        "training": {"mazes": len(model.info["mazes"]), "evaluations": model.info["training_evaluations"],
                      "fit_seconds": round(fit_seconds, 2), "C": model.C, "members": int(model.members.shape[0]),
                      "portfolio": model.portfolio},
         "suites": records, "summary": summarise(per_maze, names), "drawn": drawn,

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from mazeplan.bench.tuner.suites import Site, candidate
-from mazeplan.bench.tuner.truth import OutcomeTable, table_path
+from mazeplan.bench.tuner.truth import OutcomeTable, table_path, training_maze
 from mazeplan.maze import Maze
 from mazeplan.tune.model import TrainingMaze
 from mazeplan.tune.space import DesignSpace
@@ -44,8 +44,5 @@ def chosen(cache: Path, suite: str) -> list[tuple[Maze, Site]]:
 def training_data(cache: Path, space: DesignSpace, table: str = "screen") -> list[TrainingMaze]:
     """The training suite's tables as training data: the screening samples, or (``table="full"``)
     the exhaustive tables."""
-    out = []
-    for maze, site in chosen(cache, "training"):
-        t = OutcomeTable.load(table_path(cache, "training", maze, table))
-        out.append(TrainingMaze(maze, [space.point_at(int(i)) for i in t.indices], t.outcomes(), site.scenario(maze)))
-    return out
+    return [training_maze(m, s, OutcomeTable.load(table_path(cache, "training", m, table)), space)
+            for m, s in chosen(cache, "training")]

@@ -49,8 +49,8 @@ def record(result: dict[str, Any], points: int = CURVE_POINTS) -> dict[str, Any]
     without the per-seed runs (what the paper report shows; tens of kB instead of megabytes)."""
     from mazeplan.plot.curves import benchmark_curves
 
-    keep = ("command", "commit", "tree", "rule", "space_points", "seeds", "batch", "epsilons", "caps", "ground_truth",
-            "training", "summary", "test", "ood", "suites", "seconds")
+    keep = ("command", "commit", "tree", "rule", "space_points", "seeds", "peer_seeds", "batch", "epsilons", "caps",
+            "ground_truth", "training", "summary", "test", "ood", "suites", "seconds")
     curves = result["curves"] if "curves" in result else benchmark_curves(result["per_maze"], points)
     return {"format": RECORD_FORMAT, **{k: result[k] for k in keep if k in result}, "curves": curves}
 

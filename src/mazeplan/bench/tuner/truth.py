@@ -25,6 +25,7 @@ from mazeplan.bench.tuner.suites import Site
 from mazeplan.errors import MazeplanError
 from mazeplan.kernel_choice import expecting
 from mazeplan.maze import Maze
+from mazeplan.tune.model import TrainingMaze
 from mazeplan.tune.outcome import Outcome, best_outcome, within
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
@@ -148,6 +149,11 @@ def difficulty(table: OutcomeTable) -> dict[str, Any]:
             "best_cost": round(best.expected_true_cost, 4), "failed": round(sum(o.failed for o in outcomes)
                                                                              / len(outcomes), 4),
             "one_core_seconds": round(table.seconds, 1)}
+
+
+def training_maze(maze: Maze, site: Site, table: OutcomeTable, space: DesignSpace) -> TrainingMaze:
+    """``table`` (of ``maze`` in ``site``, points of ``space``) as the ranking model's training data."""
+    return TrainingMaze(maze, [space.point_at(int(i)) for i in table.indices], table.outcomes(), site.scenario(maze))
 
 
 @dataclass(frozen=True, eq=False)
