@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 import tomllib
@@ -11,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from mazeplan.bench.tuner.record import RECORD_FORMAT, load_record, record, slim
+from mazeplan.bench.tuner.record import FIRST_RULE, RECORD_FORMAT, load_record, record, rule_of, slim
 from mazeplan.errors import MazeplanError
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -30,6 +31,24 @@ def test_shipped_record_is_compact_and_complete():
     assert set(rec["curves"]) == set(rec["test"]) | set(rec["ood"])
     assert "ordinal_vs_random" in rec["summary"]["speedup"]["test"]
     assert "per_maze" not in rec
+
+
+def test_the_shipped_record_is_labelled_as_the_first_rules_run():
+    # its 16 training mazes are the first rule's (benchmarks/tuner/suites.json), not the shipped model's 36
+    rec = load_record()
+    decisions = json.loads((ROOT / "benchmarks" / "tuner" / "suites.json").read_text())
+    assert rec["training"]["mazes"] == sum(bool(r.get("taken")) for r in decisions["training"]) == 16
+    assert rule_of(rec) == FIRST_RULE and "not the shipped model" in FIRST_RULE
+    model = json.loads((ROOT / "src" / "mazeplan" / "data" / "tuner_model.json").read_text())
+    assert len(model["info"]["mazes"]) == 36
+
+
+def test_the_package_docstring_names_every_module():
+    import mazeplan.bench.tuner as package
+
+    modules = {p.stem for p in Path(package.__file__).parent.glob("*.py")} - {"__init__"}
+    named = set(re.findall(r"mazeplan\.bench\.tuner\.(\w+)", package.__doc__ or ""))
+    assert named == modules
 
 
 def test_record_keeps_summary_and_thins_curves():

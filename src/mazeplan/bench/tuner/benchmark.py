@@ -120,7 +120,7 @@ def cached_jobs(jobs: Sequence[tuple[Any, ...]], workers: int, folder: Path | No
     def path(job: tuple[Any, ...]) -> Path | None:
         if folder is None:
             return None
-        maze, _, _, group, n, model_dict = job
+        maze, _, _, group, n, model_dict, _ = job
         digest = hashlib.sha256(json.dumps(model_dict, sort_keys=True).encode()).hexdigest()[:12]
         return folder / f"{maze.name}.{'+'.join(group)}.{n}.{digest}.json"
 
@@ -145,14 +145,15 @@ def run_benchmark(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10,
                   strategies: Sequence[str] = STRATEGIES,
                   suites: Sequence[str] = SEARCHED, model_out: Path | None = None, record_out: Path | None = None,
                   progress: bool = True, cached_only: bool = False, runs_cache: Path | None = None,
-                  model: TunerModel | None = None) -> dict[str, Any]:
+                  model: TunerModel | None = None, space: DesignSpace | None = None) -> dict[str, Any]:
     """Build the tables, train, run every strategy, write the JSON, the tables and the figures.
 
     ``cached_only``: only the searched suites' mazes whose tables are cached (a partial run,
     recorded as such); ``runs_cache``: a folder where each maze's runs are kept and read back (same maze,
     strategies, seeds and model), so that an interrupted run resumes; ``model``: a model trained on
     the drawn training suite (the shipped one, or one saved by ``--write-model``), used instead of
-    training one.
+    training one; ``space``: the design space (default :func:`~mazeplan.tune.space.default_space`, the
+    model's).
     """
 
     def say(msg: str) -> None:
@@ -161,7 +162,7 @@ def run_benchmark(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10,
 
     t0 = time.perf_counter()
     commit, tree = source_commit(), source_tree()  # before this run writes its model and record into the checkout
-    space = default_space()
+    space = default_space() if space is None else space
     records = {s: build_suite(s, cache, workers, say, space, s != "training" and cached_only)
                for s in ("training", *suites)}
     if model is None:
@@ -175,8 +176,9 @@ def run_benchmark(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10,
         model.save(model_out)
     say(f"model trained in {fit_seconds:.1f} s on {len(model.info['mazes'])} mazes")
     cheap, costly = [s for s in strategies if s not in COSTLY], [s for s in strategies if s in COSTLY]
-    jobs = [(m, s, t, group, n, model.to_dict()) for g in suites for m, s, t in suite_tables(g, cache, cached_only)
-            for group, n in ((cheap, seeds), (costly, peer_seeds)) if group]
+    jobs = [(m, s, t, group, n, model.to_dict(), space) for g in suites
+            for m, s, t in suite_tables(g, cache, cached_only) for group, n in ((cheap, seeds), (costly, peer_seeds))
+            if group]
     parts: dict[str, dict[str, Any]] = {}
     for r in cached_jobs(jobs, workers, runs_cache):
         say(f"  {r['maze']}: {r['strategy_seconds']}")

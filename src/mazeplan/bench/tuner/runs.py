@@ -27,7 +27,7 @@ from mazeplan.maze import Maze
 from mazeplan.tune.model import TunerModel
 from mazeplan.tune.outcome import Outcome, best_outcome, within
 from mazeplan.tune.scenario import Scenario
-from mazeplan.tune.space import DesignSpace, Point, default_space
+from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import FrozenTrial, create_study
 
@@ -120,16 +120,16 @@ def oracle(table: OutcomeTable) -> dict[str, Any]:
 
 
 
-def maze_runs(job: tuple[Maze, Site, OutcomeTable, Sequence[str], int, dict[str, Any] | None]) -> dict[str, Any]:
+def maze_runs(job: tuple[Maze, Site, OutcomeTable, Sequence[str], int, dict[str, Any] | None, DesignSpace]
+              ) -> dict[str, Any]:
     """Every strategy and seed on one maze's exhaustive ground truth, ``(maze, site, table,
-    strategies, seeds, model as a dict or None)``, the oracle, and the model's Kendall tau."""
+    strategies, seeds, model as a dict or None, space)``, the oracle, and the model's Kendall tau."""
     from threadpoolctl import threadpool_limits
 
     from mazeplan.tune.candidates import build_candidates
     from mazeplan.tune.ranking import mean_kendall_tau, ranking_levels, regret_levels
 
-    maze, site, table, strategies, seeds, model_dict = job
-    space = default_space()
+    maze, site, table, strategies, seeds, model_dict, space = job
     scenario = site.scenario(maze)
     model = TunerModel.from_dict(model_dict) if model_dict else None
     out: dict[str, Any] = {"maze": maze.name, "site": site.to_dict(), "runs": {}, "caps": {}, "strategy_seconds": {}}
