@@ -41,3 +41,12 @@ def test_the_benchmark_runs_every_strategy_on_every_drawn_maze_and_records_it(tm
     for e, name in zip(rec["suites"]["test"], test):
         maze, _ = candidate(e["kind"], e["seed"], e["size"])
         assert maze.name == name and Site(**e["site"]).scenario(maze).maze is maze
+    # the paper's speedup section shows such a record (as it shows the shipped one), naming its rule and seeds
+    from mazeplan.bench.tuner import record
+    from mazeplan.experiments.config import PaperConfig
+    from mazeplan.experiments.speedup import speedup
+
+    monkeypatch.setattr(record, "load_record", lambda: rec)
+    section = speedup(PaperConfig.quick())
+    assert benchmark.RULE in section.data["source"] and "2 seeds per strategy (1 for qmc)" in section.recorded
+    assert any(row[:3] == ["test", "ordinal vs qmc", "0.01"] for row in section.tables[0].rows)
