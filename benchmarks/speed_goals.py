@@ -14,7 +14,7 @@ The rows, their cases and their peers are fixed here, before any run, from the i
 | batch-64-256-oil | ``solve_batch`` of 64 design points, default solver | the 64 one by one | >= 3x |
 | two-cores-* | ``NUMBA_NUM_THREADS=2`` | ``NUMBA_NUM_THREADS=1`` (batch; 1024 x 1024 solve) | >= 1.7x |
 
-The solver cases are :class:`mazeplan.bench.mazes.Case` (seeded random mazes: 25 % walls, 10 % oil);
+The solver cases are :class:`mazeplan.bench.cases.Case` (seeded random mazes: 25 % walls, 10 % oil);
 the 64 x 64 and 48 x 48 mazes are ``mazeplan generate multi-modal`` at seeds 0 (and 1-4 for tuning),
 as in ``benchmarks/startup.py``. Solver entrants run in their own process through the benchmark worker
 (``python -m mazeplan.bench.worker``: a 16 x 16 warm-up, then ``--repeat`` timed runs of build + solve);
@@ -42,7 +42,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from mazeplan.bench.mazes import Case
+from mazeplan.bench.cases import Case
 
 PI, VI, SUPERLU = "pi-exact-goal", "vi", "pi-exact-scipy"
 COST = {g: Case(512, "oil", g, 1e-8, slip=0.1, cost=True) for g in (0.99, 1.0)}
@@ -203,7 +203,7 @@ def loitering_rows(repeat: int) -> list[dict[str, Any]]:
                 peers[fastest], lambda r: r["worst_ratio"] >= 8.0, peer=fastest)]
 
 
-BATCH = ("from mazeplan.bench.batching import design_points, time_both; from mazeplan.bench.mazes import Case; "
+BATCH = ("from mazeplan.bench.batching import design_points, time_both; from mazeplan.bench.cases import Case; "
          "from mazeplan.bench.ours import solver_for; import json; "
          "case = Case({size}, 'oil', 0.99, 1e-8, slip=0.2); p, g = design_points({k}); s = solver_for({name!r}, case); "
          "time_both(Case(16, 'oil', 0.99, 1e-8, slip=0.2).mdp(), s, p[:2], g[:2], 1); "

@@ -1,14 +1,16 @@
-"""The ``tuner`` suite (``mazeplan bench tuner``): how fast each strategy finds a near-best design.
+"""The tuner benchmark (``mazeplan bench tuner``): how fast each strategy finds a near-best design,
+on the drawn suites of ``benchmarks/tuner/RULES.md`` (its second rule), every drawn maze kept.
 
-1. The suites are chosen from ground truth alone (:mod:`mazeplan.bench.tuner.select`, the rules
-   of ``benchmarks/tuner/RULES.md``); their tables are cached under ``--cache``.
-2. The ranking model is trained on the training suite's tables (its cost reported apart).
-3. Each strategy, ``--seeds`` seeds, on each test and out-of-distribution maze, answered from the
-   exhaustive ground truth (:mod:`mazeplan.bench.tuner.runs`): evaluations and wall-clock seconds
-   to within eps = 1 %, 0.1 % and 0 of the best, beside the oracle ceiling.
-4. The result JSON (per run: evaluations and seconds to each target; the anytime curves thinned,
-   the raw per-evaluation traces dropped), its compact record (``--write-record``, shipped as package data), the
-   anytime curves and the tables.
+1. Every suite's tables are computed or read from ``--cache`` (:mod:`mazeplan.bench.tuner.drawn`).
+2. The model is trained on the training suite alone (its screening samples), or read
+   (``--read-model``: ``make bench-tuner`` reads the shipped one).
+3. Each strategy, ``--seeds`` seeds (``--peer-seeds`` for the costly peers), on each maze of the
+   suites asked for, answered from the exhaustive ground truth
+   (:func:`mazeplan.bench.tuner.runs.maze_runs`).
+4. The figures (:mod:`mazeplan.bench.tuner.summary`), the result JSON and its tables, the ECDF
+   figures, and on request the model and the compact record (:mod:`mazeplan.bench.tuner.record`).
+
+The first rule's suites and runs are kept as data (:mod:`mazeplan.bench.tuner.first_rule`).
 
 Run it under ``flock /tmp/mazeplan-bench.lock`` when the seconds are to be reported.
 """
@@ -24,103 +26,135 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from mazeplan.bench.tuner.report import markdown_table, per_maze_table, record, slim
-from mazeplan.bench.tuner.runs import EPSILONS, oracle, run_one, summarise
-from mazeplan.bench.tuner.select import chosen, screen_indices, select_all, table_path, taken
-from mazeplan.bench.tuner.suites import Site
-from mazeplan.bench.tuner.truth import Table
-from mazeplan.limits import check_count
-from mazeplan.maze import Maze
+from mazeplan.bench.tuner.drawn import build_suite, suite_tables
+from mazeplan.bench.tuner.record import record, slim
+from mazeplan.bench.tuner.runs import BATCH, CAPS, EPSILONS, maze_runs
+from mazeplan.bench.tuner.smac_peer import SMACSearch
+from mazeplan.bench.tuner.summary import drawn_summary, maze_table, summarise, summary_table
+from mazeplan.bench.tuner.truth import training_maze
 from mazeplan.provenance import source_commit, source_tree
 from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
-from mazeplan.tune.strategies import STRATEGY_NAMES
+from mazeplan.tune.strategies import register
+from mazeplan.tune.strategies.tpe import TPESearch
 
-#: The strategies run, in table order.
-STRATEGIES = ("random", *(name for name in STRATEGY_NAMES if name != "random"))
-#: Caps on real evaluations (RULES.md); the others may search the whole space.
-CAPS = {"tpe": 400, "tpe_mv": 400, "smac": 400, "qmc": 2000}
-#: Points per ask.
-BATCH = 8
+#: Optuna's TPE with a joint density over the knobs (the peer's best settings tried).
+register("tpe_mv", lambda: TPESearch(multivariate=True, group=True))
+#: SMAC3's random-forest optimiser (an optional install; run only when asked for).
+register("smac", SMACSearch)
+#: The strategies run by default, in table order (``tpe_mv``: Optuna TPE, ``multivariate=True, group=True``).
+STRATEGIES = ("random", "grid", "qmc", "tpe", "tpe_mv", "ordinal")
+#: Strategies run only when named in ``--strategies``.
+OPTIONAL = ("smac",)
+#: Strategies run with fewer seeds (``--peer-seeds``, RULES.md): their asks are the costly ones.
+COSTLY = ("qmc", "tpe", "tpe_mv", "smac")
+#: The suites searched (``large`` only on request: its tables cost minutes each).
+SEARCHED = ("test", "ood")
+#: The rule a result names (:func:`~mazeplan.bench.tuner.record.rule_of`).
+RULE = "the drawn suites of benchmarks/tuner/RULES.md (its second rule), with the model trained on its training suite"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The suite's options."""
-    p.add_argument("--seeds", type=int, default=20, help="seeds per strategy and maze (default 20)")
+    p.add_argument("--seeds", type=int, default=30, help="seeds per strategy and maze (default 30)")
+    p.add_argument("--peer-seeds", type=int, default=10, help=f"seeds for {', '.join(COSTLY)} (default 10)")
     p.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
-    p.add_argument("--strategies", nargs="+", default=list(STRATEGIES), help=f"default: {' '.join(STRATEGIES)}")
-    p.add_argument("--cache", default="benchmarks/tuner", help="ground-truth cache folder, read and written "
-                   "(default benchmarks/tuner, relative to the current folder)")
-    p.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON, tables and curves beside it "
-                   "(default benchmarks/results/tuner.json, relative to the current folder)")
+    p.add_argument("--strategies", nargs="+", default=list(STRATEGIES),
+                   help=f"default: {' '.join(STRATEGIES)}; also {' '.join(OPTIONAL)}")
+    p.add_argument("--suites", nargs="+", default=list(SEARCHED), choices=("test", "ood", "large"),
+                   help="suites searched (default: test ood)")
+    p.add_argument("--cache", default="benchmarks/tuner/v2", help="ground-truth cache folder, read and written "
+                   "(default benchmarks/tuner/v2, relative to the current folder)")
+    p.add_argument("--out", default="benchmarks/results/tuner.json", help="result JSON, tables and figures beside "
+                   "it (default benchmarks/results/tuner.json, relative to the current folder)")
     p.add_argument("--write-model", metavar="PATH", help="also save the trained model there")
-    p.add_argument("--write-record", metavar="PATH", help="also save the compact record (summary and curves, "
-                   "what 'mazeplan paper --quick' shows) there")
+    p.add_argument("--read-model", metavar="PATH", help="use this model (saved by --write-model on the same "
+                   "training suite) instead of training one")
+    p.add_argument("--write-record", metavar="PATH", help="also save the compact record there")
+    p.add_argument("--cached-only", action="store_true", help="search only the mazes whose tables are cached, "
+                   "computing none (a partial run, recorded as such)")
+    p.add_argument("--runs-cache", metavar="DIR", help="keep each maze's runs there and read them back "
+                   "(resumes an interrupted run)")
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the benchmark, print its tables; the exit code."""
     from mazeplan.errors import MazeplanError
 
-    for name in ("seeds", "workers"):
-        check_count(f"--{name}", getattr(args, name))
-    unknown = set(args.strategies) - set(STRATEGIES)
+    for name in ("seeds", "peer_seeds", "workers"):
+        if getattr(args, name) < 1:
+            raise MazeplanError(f"--{name.replace('_', '-')} must be a positive number, got {getattr(args, name)}")
+    unknown = set(args.strategies) - set(STRATEGIES) - set(OPTIONAL)
     if unknown:
-        raise MazeplanError(f"unknown strategies {sorted(unknown)}; expected some of {', '.join(STRATEGIES)}")
-    result = run_benchmark(Path(args.cache), Path(args.out), args.seeds, args.workers, args.strategies,
-                           Path(args.write_model) if args.write_model else None,
-                           Path(args.write_record) if args.write_record else None)
-    print(markdown_table(result))
-    print(f"wrote {args.out} in {result['seconds']} s")
+        raise MazeplanError(f"unknown strategies {sorted(unknown)}; expected some of "
+                            f"{', '.join(STRATEGIES + OPTIONAL)}")
+    out = Path(args.out)
+    if out.suffix != ".json":
+        raise MazeplanError(f"--out {out}: expected a .json file (its tables and figures are written beside it)")
+    result = run_benchmark(Path(args.cache), out, args.seeds, args.peer_seeds, args.workers, args.strategies,
+                           args.suites, Path(args.write_model) if args.write_model else None,
+                           Path(args.write_record) if args.write_record else None, cached_only=args.cached_only,
+                           runs_cache=Path(args.runs_cache) if args.runs_cache else None,
+                           model=TunerModel.load(args.read_model) if args.read_model else None)
+    print(summary_table(result["drawn"]))
+    print(f"wrote {out} in {result['seconds']} s")
     return 0
 
 
-def training_data(cache: Path, space: DesignSpace, table: str = "screen") -> list[TrainingMaze]:
-    """The training suite's tables as training data: the screening samples, or (``table="full"``)
-    the exhaustive tables."""
-    idx = screen_indices(space)
+def training_data(cache: Path, space: DesignSpace) -> list[TrainingMaze]:
+    """The drawn training suite's screening samples as training data."""
+    return [training_maze(m, s, t, space) for m, s, t in suite_tables("training", cache)]
+
+
+def benchmark_job(job: tuple[Any, ...]) -> dict[str, Any]:
+    """:func:`~mazeplan.bench.tuner.runs.maze_runs` in a worker that has this module's strategies registered."""
+    return maze_runs(job)  # type: ignore[arg-type]
+
+
+def cached_jobs(jobs: Sequence[tuple[Any, ...]], workers: int, folder: Path | None) -> list[dict[str, Any]]:
+    """:func:`benchmark_job` of every job, in order, in ``workers`` processes; with ``folder``, each
+    result is kept there as JSON and read back instead of rerun (the key: maze, strategies, seeds
+    and a digest of the model)."""
+    import hashlib
+
+    def path(job: tuple[Any, ...]) -> Path | None:
+        if folder is None:
+            return None
+        maze, _, _, group, n, model_dict, _ = job
+        digest = hashlib.sha256(json.dumps(model_dict, sort_keys=True).encode()).hexdigest()[:12]
+        return folder / f"{maze.name}.{'+'.join(group)}.{n}.{digest}.json"
+
+    paths = [path(j) for j in jobs]
+    kept = [p is not None and p.is_file() for p in paths]
     out = []
-    for maze, site in chosen(cache, "training"):
-        t = Table.load(table_path(cache, "training", maze, table))
-        assert table != "screen" or list(t.indices) == list(idx)
-        out.append(TrainingMaze(maze, [space.point_at(int(i)) for i in t.indices], t.outcomes(), site.scenario(maze)))
+    with ProcessPoolExecutor(workers) as pool:
+        fresh = pool.map(benchmark_job, [j for j, k in zip(jobs, kept) if not k])
+        for p, k in zip(paths, kept):
+            if k and p is not None:
+                out.append(json.loads(p.read_text()))
+                continue
+            r = next(fresh)
+            if p is not None:
+                p.parent.mkdir(parents=True, exist_ok=True)
+                p.write_text(json.dumps(r))
+            out.append(r)
     return out
 
 
-def maze_job(job: tuple[Maze, Site, Table, Sequence[str], int, dict[str, Any] | None]) -> dict[str, Any]:
-    """Every strategy and seed on one maze's exhaustive ground truth, the oracle, and the model's Kendall tau."""
-    from threadpoolctl import threadpool_limits
+def run_benchmark(cache: Path, out: Path, seeds: int = 30, peer_seeds: int = 10, workers: int = 2,
+                  strategies: Sequence[str] = STRATEGIES,
+                  suites: Sequence[str] = SEARCHED, model_out: Path | None = None, record_out: Path | None = None,
+                  progress: bool = True, cached_only: bool = False, runs_cache: Path | None = None,
+                  model: TunerModel | None = None, space: DesignSpace | None = None) -> dict[str, Any]:
+    """Build the tables, train, run every strategy, write the JSON, the tables and the figures.
 
-    from mazeplan.tune.candidates import build_candidates
-    from mazeplan.tune.ranking import mean_kendall_tau, ranking_levels, regret_levels
-
-    maze, site, table, strategies, seeds, model_dict = job
-    space = default_space()
-    scenario = site.scenario(maze)
-    model = TunerModel.from_dict(model_dict) if model_dict else None
-    out: dict[str, Any] = {"maze": maze.name, "site": site.to_dict(), "runs": {}, "caps": {}, "strategy_seconds": {}}
-    with threadpool_limits(1):
-        for s in strategies:
-            cap = CAPS.get(s, space.size)
-            t0 = time.perf_counter()
-            out["runs"][s] = [run_one(scenario, table, space, s, seed, model, cap, BATCH)
-                              for seed in ([0] if s == "grid" else range(seeds))]
-            out["strategy_seconds"][s] = round(time.perf_counter() - t0, 2)
-            out["caps"][s] = cap
-        out["oracle"] = oracle(table)
-        if model is not None:
-            c = build_candidates(space, model, scenario)
-            scores = c.scores(model.design_weights(maze)).astype(float)[table.indices]
-            outcomes = table.outcomes()
-            out["kendall_tau"] = round(mean_kendall_tau(scores, ranking_levels(outcomes)), 4)
-            out["kendall_tau_regret_levels"] = round(mean_kendall_tau(scores, regret_levels(outcomes)), 4)
-    return out
-
-
-def run_benchmark(cache: Path, out: Path, seeds: int = 20, workers: int = 2,
-                  strategies: Sequence[str] = STRATEGIES, model_out: Path | None = None,
-                  record_out: Path | None = None, progress: bool = True) -> dict[str, Any]:
-    """Choose the suites, train, run every strategy, write the JSON, the record, the tables and the curves."""
+    ``cached_only``: only the searched suites' mazes whose tables are cached (a partial run,
+    recorded as such); ``runs_cache``: a folder where each maze's runs are kept and read back (same maze,
+    strategies, seeds and model), so that an interrupted run resumes; ``model``: a model trained on
+    the drawn training suite (the shipped one, or one saved by ``--write-model``), used instead of
+    training one; ``space``: the design space (default :func:`~mazeplan.tune.space.default_space`, the
+    model's).
+    """
 
     def say(msg: str) -> None:
         if progress:
@@ -128,62 +162,62 @@ def run_benchmark(cache: Path, out: Path, seeds: int = 20, workers: int = 2,
 
     t0 = time.perf_counter()
     commit, tree = source_commit(), source_tree()  # before this run writes its model and record into the checkout
-    space = default_space()
-    selection = select_all(cache, workers, say=say)
-    say(f"suites ready ({time.perf_counter() - t0:.1f} s)")
-    data = training_data(cache, space)
-    t1 = time.perf_counter()
-    model = train_model(data, space)
-    fit_seconds = time.perf_counter() - t1
-    training_cost = sum(Table.load(table_path(cache, "training", d.maze, "screen")).seconds for d in data)
-    model.info.update({"training_evaluations": sum(len(d.points) for d in data),
-                       "training_evaluation_seconds": round(training_cost, 1)})
+    space = default_space() if space is None else space
+    records = {s: build_suite(s, cache, workers, say, space, s != "training" and cached_only)
+               for s in ("training", *suites)}
+    if model is None:
+        data = training_data(cache, space)
+        model = train_model(data, space)
+        model.info.update({"training_evaluations": sum(len(d.points) for d in data),
+                           "training_evaluation_seconds": round(sum(r["figures"]["one_core_seconds"]
+                                                                    for r in records["training"]), 1)})
+    fit_seconds = float(model.info["fit_seconds"])
     if model_out:
         model.save(model_out)
-    say(f"model trained in {fit_seconds:.1f} s, C = {model.C}, CV tau {model.info['cv_kendall_tau']}")
-    groups = {g: chosen(cache, g) for g in ("test", "ood")}
-    tables = {g: [Table.load(table_path(cache, g, m, "full")) for m, _ in ms] for g, ms in groups.items()}
-    jobs = [(m, s, t, list(strategies), seeds, model.to_dict())
-            for g in ("test", "ood") for (m, s), t in zip(groups[g], tables[g])]
-    per_maze = []
-    with ProcessPoolExecutor(workers) as pool:
-        for r in pool.map(maze_job, jobs):
-            say(f"  {r['maze']}: {r['strategy_seconds']}")
-            per_maze.append(r)
-    names = {g: [m.name for m, _ in ms] for g, ms in groups.items()}
-    summary = summarise(per_maze, names)
-    for g in ("test", "ood"):
-        for key in ("kendall_tau", "kendall_tau_regret_levels"):
-            taus = [m[key] for m in per_maze if key in m and m["maze"] in names[g]]
-            summary[f"{key}_{g}_mean"] = round(sum(taus) / len(taus), 4) if taus else None
-    result = {
-        "command": " ".join(["mazeplan", "bench", "tuner", *sys.argv[3:]]) if sys.argv[1:3] == ["bench", "tuner"]
-        else "mazeplan bench tuner",
-        "commit": commit, "tree": tree,
-        "space_points": space.size, "seeds": seeds, "batch": BATCH, "epsilons": list(EPSILONS), "caps": CAPS,
-        "ground_truth": {"mazes": sum(len(t) for t in tables.values()),
-                         "one_core_seconds": round(sum(t.seconds for ts in tables.values() for t in ts), 1)},
-        "training": {"mazes": len(data), "evaluations": model.info["training_evaluations"],
-                     "evaluation_one_core_seconds": round(training_cost, 1), "fit_seconds": round(fit_seconds, 2),
-                     "C": model.C, "cv_kendall_tau": model.info["cv_kendall_tau"]},
-        "suites": {g: [{k: r[k] for k in ("maze", "kind", "seed", "site", "exhaustive", "screen") if k in r}
-                       for r in taken(cache, g)] for g in selection},
-        "summary": summary, "test": names["test"], "ood": names["ood"], "per_maze": per_maze,
-        "seconds": round(time.perf_counter() - t0, 1),
+    say(f"model trained in {fit_seconds:.1f} s on {len(model.info['mazes'])} mazes")
+    cheap, costly = [s for s in strategies if s not in COSTLY], [s for s in strategies if s in COSTLY]
+    jobs = [(m, s, t, group, n, model.to_dict(), space) for g in suites
+            for m, s, t in suite_tables(g, cache, cached_only) for group, n in ((cheap, seeds), (costly, peer_seeds))
+            if group]
+    parts: dict[str, dict[str, Any]] = {}
+    for r in cached_jobs(jobs, workers, runs_cache):
+        say(f"  {r['maze']}: {r['strategy_seconds']}")
+        if r["maze"] in parts:  # the same maze's other strategies: one record
+            for key in ("runs", "caps", "strategy_seconds"):
+                parts[r["maze"]][key].update(r[key])
+        else:
+            parts[r["maze"]] = r
+    per_maze = [{**m, "runs": {s: m["runs"][s] for s in strategies}} for m in parts.values()]
+    names = {g: [r["maze"] for r in records[g]] for g in suites}
+    drawn = drawn_summary(per_maze, {g: records[g] for g in suites})
+    result: dict[str, Any] = {
+        "command": " ".join(["mazeplan", "bench", "tuner", *sys.argv[3:]])
+        if sys.argv[1:3] == ["bench", "tuner"] else "mazeplan bench tuner",
+        "commit": commit, "tree": tree, "rule": RULE,
+        "partial": "only the mazes whose tables were cached" if cached_only else None,
+        "space_points": space.size, "seeds": seeds, "peer_seeds": {s: peer_seeds for s in costly},
+        "batch": BATCH, "epsilons": list(EPSILONS), "caps": CAPS,
+        "ground_truth": {g: {"mazes": len(records[g]), "one_core_seconds": round(
+            sum(r["figures"]["one_core_seconds"] for r in records[g]), 1)} for g in records},
+        "training": {"mazes": len(model.info["mazes"]), "evaluations": model.info["training_evaluations"],
+                     "fit_seconds": round(fit_seconds, 2), "C": model.C, "members": int(model.members.shape[0]),
+                     "portfolio": model.portfolio},
+        "suites": records, "summary": summarise(per_maze, names), "drawn": drawn,
+        "test": names.get("test", []), "ood": names.get("ood", []), "per_maze": per_maze,
     }
     slim(result)
+    result["seconds"] = round(time.perf_counter() - t0, 1)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1))
-    compact = record(result)
+    out.with_suffix(".md").write_text(f"{result['command']} (commit {commit})\n\n{summary_table(drawn)}\n\n"
+                                      f"Per maze, median evaluations to within 1 % of the best ({seeds} seeds):\n\n"
+                                      f"{maze_table(drawn, {g: records[g] for g in suites})}\n")
     if record_out:
-        record_out.write_text(json.dumps(compact, separators=(",", ":")))
-    (out.with_suffix(".md")).write_text(f"{result['command']}\n\n{markdown_table(result)}\n\n"
-                                        + "\n\n".join(f"eps = {float(e):g}:\n\n{per_maze_table(result, str(e))}"
-                                                      for e in EPSILONS) + "\n")
+        record_out.write_text(json.dumps(record(result), separators=(",", ":")))
     try:
-        from mazeplan.plot.curves import save_regret_figures
+        from mazeplan.plot.curves import save_ecdf_figures
 
-        save_regret_figures(compact["curves"], out.parent, names["test"], names["ood"])
+        save_ecdf_figures(drawn, out.parent / f"{out.stem}_ecdf.png")
     except ImportError:  # matplotlib missing
         pass
     return result
