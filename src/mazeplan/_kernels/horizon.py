@@ -14,9 +14,9 @@ tests run both and compare them with a plain sparse-matrix propagation of the wh
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from mazeplan._kernels.horizon_np import MOVING_EPS
+from mazeplan.jitcache import njit
 
 
 @njit(cache=True)
