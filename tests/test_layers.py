@@ -29,7 +29,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("kernels", ("mazeplan.solve._kernels",)),
     ("engine", ("mazeplan.solve._engine",)),
     ("solvers", ("mazeplan.solve",)),
-    ("plans", ("mazeplan.rollout", "mazeplan.planning", "mazeplan.replanning")),
+    ("plans", ("mazeplan.rollout", "mazeplan.planning", "mazeplan.replanning", "mazeplan.plan_summary")),
     ("uses", ("mazeplan.gym",)),
     ("tuner", ("mazeplan.tune",)),
     ("checks", ("mazeplan.testing",)),

@@ -126,7 +126,7 @@ def show(args: argparse.Namespace) -> int:
     if entries:
         print("legend: " + ", ".join(entries))
     if result is not None and not result.path.reached:
-        from mazeplan.cli.solve_command import stopped
+        from mazeplan.plan_summary import stopped
 
         print(f"mazeplan: {stopped(result, 'the path drawn')}; exit code 1", file=sys.stderr)
         return 1
