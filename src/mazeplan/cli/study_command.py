@@ -41,14 +41,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def _read(store: str) -> list[tuple[Any, list[Any]]]:
     """(info, trials) of every study of a storage, opened read-only."""
     from mazeplan.tune.storage import StudyStorage
-    from mazeplan.tune.study import FrozenTrial
+    from mazeplan.tune.study import frozen_trials
 
     with StudyStorage(store, read_only=True) as storage:
         studies = storage.studies()
         if not studies:
             raise MazeplanError(f"{store}: the storage holds no studies")
-        return [(info, [FrozenTrial(t.number, t.design, t.outcome, t.cache_hit, t.seconds)
-                        for t in storage.trials(sid)]) for sid, info in studies]
+        return [(info, frozen_trials(storage, sid)) for sid, info in studies]
 
 
 def _options(info: Any) -> str:

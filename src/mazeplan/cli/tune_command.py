@@ -162,14 +162,13 @@ def tune(args: argparse.Namespace) -> int:
 
 
 def tune_train(args: argparse.Namespace) -> int:
-    """Evaluate random points on each maze, fit the ranking model, save it."""
-    import numpy as np
-
+    """Evaluate random points on each maze (:func:`~mazeplan.tune.training.training_data`), fit the ranking model,
+    save it."""
     from mazeplan.formats import load_maze
     from mazeplan.tune.engines import LocalEngine
-    from mazeplan.tune.model import TrainingMaze, train_model
+    from mazeplan.tune.model import train_model
     from mazeplan.tune.space import default_space
-    from mazeplan.tune.study import PointEvaluator, evaluate_points
+    from mazeplan.tune.training import training_data
 
     _check_positive("--points", args.points)
     _check_positive("--workers", args.workers)
@@ -189,19 +188,10 @@ def tune_train(args: argparse.Namespace) -> int:
     for maze in mazes:
         space.check_legend(maze.legend)
     t0 = time.perf_counter()
-    data = []
-    count = min(args.points, space.size)
-    with LocalEngine(args.workers) as engine, tqdm(total=count * len(mazes), unit="eval", desc="tune-train",
+    with LocalEngine(args.workers) as engine, tqdm(total=min(args.points, space.size) * len(mazes), unit="eval",
+                                                   desc="tune-train",
                                                    disable=args.no_progress or not sys.stderr.isatty()) as bar:
-        for i, (maze, sc) in enumerate(zip(mazes, scenarios)):
-            rng = np.random.default_rng([args.seed, i])
-            points = [space.point_at(int(j)) for j in rng.permutation(space.size)[:count]]
-            ev = PointEvaluator(sc, space)
-            outcomes = []
-            for k in range(0, count, 64):  # in chunks, for the progress bar
-                outcomes += [o for o, _ in evaluate_points(ev, points[k:k + 64], engine, count)]
-                bar.update(len(points[k:k + 64]))
-            data.append(TrainingMaze(maze, points, outcomes, sc))
+        data = training_data(scenarios, space, args.points, args.seed, engine, progress=bar.update)
     eval_seconds = time.perf_counter() - t0
     model = train_model(data, space, seed=args.seed)
     model.info["training_evaluations"] = sum(len(d.points) for d in data)

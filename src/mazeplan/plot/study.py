@@ -13,7 +13,7 @@ from typing import Any
 from mazeplan.plot.radar import plot_radar, radar_data
 from mazeplan.tune.outcome import FAILURE_LEVEL
 from mazeplan.tune.storage import StudyInfo, StudyStorage
-from mazeplan.tune.study import FrozenTrial, top_trials
+from mazeplan.tune.study import FrozenTrial, frozen_trials, top_trials
 
 
 @dataclass(frozen=True)
@@ -71,7 +71,7 @@ def draw_study(storage: StudyStorage, study_id: int, info: StudyInfo, prefix: Pa
         fig.savefig(path, dpi=100, bbox_inches="tight")
         plt.close(fig)
         files.append(path)
-    trials = [FrozenTrial(t.number, t.design, t.outcome, t.cache_hit, t.seconds) for t in storage.trials(study_id)]
+    trials = frozen_trials(storage, study_id)
     ax = spider(trials, f"{info.maze}: R0..R{min(12, len(trials)) - 1}, {info.strategy} seed {info.seed}")
     path = prefix.with_name(f"{prefix.name}_spider.png")
     ax.figure.savefig(path, dpi=100, bbox_inches="tight")

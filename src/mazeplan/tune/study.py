@@ -159,6 +159,12 @@ def top_trials(trials: list[FrozenTrial], n: int = 12) -> list[FrozenTrial]:
     return sorted(seen.values(), key=lambda t: sort_key(t.outcome))[:n]
 
 
+def frozen_trials(storage: StudyStorage, study_id: int) -> list[FrozenTrial]:
+    """The trials ``storage`` holds of the study ``study_id`` (:meth:`~mazeplan.tune.storage.StudyStorage.trials`)
+    as :class:`FrozenTrial`, in number order."""
+    return [FrozenTrial(t.number, t.design, t.outcome, t.cache_hit, t.seconds) for t in storage.trials(study_id)]
+
+
 def create_study(scenario: Scenario, space: DesignSpace, strategy: Strategy, seed: int = 0,
                  store: str | None = None, engine: Engine | None = None, batch: int = DEFAULT_BATCH,
                  evaluator: Evaluator | Callable[[Point], Outcome] | None = None, strategy_id: str = "") -> Study:
@@ -261,8 +267,7 @@ class Study:
         running it meanwhile) and those told; in number order."""
         if not self.store:
             return list(self.result.trials)
-        return [FrozenTrial(t.number, t.design, t.outcome, t.cache_hit, t.seconds)
-                for t in self.store.trials(self.study_id)]
+        return frozen_trials(self.store, self.study_id)
 
     def best(self) -> FrozenTrial:
         """The best trial of the whole study (all its trials, not only this run's): the first of
