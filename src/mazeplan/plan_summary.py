@@ -220,8 +220,8 @@ class PlanSummary:
         out += [r.line(k) for k, r in enumerate(self.replans, start=1)]
         out.append(f"value at start {number(result.value_at_start)}")
         kind = " (the most likely trajectory: the intended moves alone do not reach the goal)" if self.likely else ""
-        out.append(f"path{kind}: {'reached the goal' if path.reached else 'did not reach the goal (' + path.reason + ')'}"
-                   f", {path.steps} steps, length {number(path.length)}, terrain entered: "
+        reached = "reached the goal" if path.reached else f"did not reach the goal ({path.reason})"
+        out.append(f"path{kind}: {reached}, {path.steps} steps, length {number(path.length)}, terrain entered: "
                    f"{terrain_entered(path.terrain_hits)}")
         out.append(f"the policy arrives with probability {arrives.success_probability:.6g}"
                    + (f", in {number(arrives.expected_steps)} moves on average" if arrives.sure else ""))
@@ -241,7 +241,8 @@ class PlanSummary:
                     "and its intended moves do not")
         if self.replans and not self.replans[-1].reached:
             source = "standard input" if self.changes == "-" else self.changes
-            return f"after the last batch of {source} the goal {maze.goal} cannot be reached from the start {maze.start}"
+            return (f"after the last batch of {source} the goal {maze.goal} cannot be reached from the start "
+                    f"{maze.start}")
         return stopped(result, "the greedy path from the start")
 
 
