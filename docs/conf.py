@@ -35,9 +35,6 @@ autodoc_typehints = "description"
 # scikit-learn's generated metadata-routing methods carry docstrings that refer to its own glossary
 autodoc_default_options = {"members": True, "exclude-members": "set_fit_request,set_score_request,"
                            "set_predict_request,set_params,get_params,get_metadata_routing"}
-# An unqualified annotation such as ``Scenario`` names two classes (the tuner's and Moving AI's); Sphinx
-# warns that it picks one. Only that ambiguity warning is silenced.
-suppress_warnings = ["ref.python"]
 
 
 #: The public API a user calls: the top-level package, then the public subpackages and modules. Everything

@@ -35,10 +35,10 @@ from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
 from mazeplan.formats.text import parse_text
 from mazeplan.generate import GENERATORS
-from mazeplan.inflation import COST_PREFIX
 from mazeplan.limits import check_count, check_memory
 from mazeplan.maze import Cell, Maze
 from mazeplan.mdp.grid import GridMDP
+from mazeplan.palette import GOAL_COLOR, START_COLOR, rgb, terrain_colors
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import PolicyIteration, Replanner, ReplanReport
 
@@ -90,20 +90,8 @@ BUILTIN_MAZES: dict[str, str] = {
     ),
 }
 
-#: RGB colour of each terrain name when rendering; other terrain gets a colour from its name.
-COLOURS: dict[str, tuple[int, int, int]] = {
-    "free": (245, 245, 240),
-    "wall": (60, 60, 70),
-    "speed_bump": (240, 170, 60),
-    "oil": (110, 70, 150),
-    "swamp": (120, 160, 110),
-    "tree": (40, 110, 50),
-    "water": (70, 120, 200),
-    "inscribed": (224, 123, 123),
-}
-#: Colour of every level of an inflation cost (terrain ``inflation_<cost>``).
-COST_COLOUR = (250, 215, 160)
-_START, _GOAL, _AGENT = (80, 180, 90), (220, 60, 60), (30, 90, 220)
+#: The agent's disc when rendering (terrain, start and goal in :mod:`mazeplan.palette`'s colours, as the plots).
+_AGENT = (30, 90, 220)
 
 
 def builtin_maze(name: str, seed: int = 0) -> Maze:
@@ -314,11 +302,10 @@ class MazeEnv(gymnasium.Env[Any, np.int64]):
 
     def _image(self) -> np.ndarray:
         maze, px = self.mdp.maze, self.cell_pixels
-        palette = np.array([COLOURS.get(t.name, COST_COLOUR if t.name.startswith(COST_PREFIX) else _colour_of(t.name))
-                            for t in maze.legend.terrains], dtype=np.uint8)
+        palette = np.array([rgb(c) for c in terrain_colors(maze.legend)], dtype=np.uint8)
         cells = palette[maze.terrain]  # [H, W, 3]
-        for cell, colour in ((maze.start, _START), (maze.goal, _GOAL)):
-            cells[cell] = colour
+        for cell, colour in ((maze.start, START_COLOR), (maze.goal, GOAL_COLOR)):
+            cells[cell] = rgb(colour)
         image = np.repeat(np.repeat(cells, px, axis=0), px, axis=1)
         if px >= 4:  # grid lines
             image[::px, :, :] = (image[::px, :, :] * 0.85).astype(np.uint8)
@@ -328,12 +315,6 @@ class MazeEnv(gymnasium.Env[Any, np.int64]):
         disc = (yy - (px - 1) / 2) ** 2 + (xx - (px - 1) / 2) ** 2 <= (0.35 * px) ** 2 + 0.25
         image[r * px:(r + 1) * px, c * px:(c + 1) * px][disc] = _AGENT
         return image
-
-
-def _colour_of(name: str) -> tuple[int, int, int]:
-    """A stable colour for a terrain with no entry in :data:`COLOURS`."""
-    h = sum((i + 1) * ord(ch) for i, ch in enumerate(name))
-    return (80 + h * 37 % 150, 80 + h * 71 % 150, 80 + h * 113 % 150)
 
 
 #: The environment ids this module registers: the general one, and one per built-in maze.
@@ -351,4 +332,4 @@ def register_envs() -> None:
 
 register_envs()
 
-__all__ = ["BUILTIN_MAZES", "COLOURS", "COST_COLOUR", "ENV_IDS", "MazeEnv", "builtin_maze", "register_envs"]
+__all__ = ["BUILTIN_MAZES", "ENV_IDS", "MazeEnv", "builtin_maze", "register_envs"]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mazeplan.plot.convergence import ResidualCurve, plot_against_gamma, plot_residuals
+from mazeplan.plot.solver_curves import ResidualCurve, plot_against_gamma, plot_residuals
 from mazeplan.plot.style import series_style
 
 

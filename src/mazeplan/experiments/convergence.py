@@ -13,7 +13,7 @@ from mazeplan.experiments.numbers import Timing, fmt, timed
 from mazeplan.experiments.report import Section, Table
 from mazeplan.generate import multi_modal
 from mazeplan.mdp.grid import GridMDP
-from mazeplan.plot.convergence import plot_against_gamma, plot_residuals, residual_curve
+from mazeplan.plot.solver_curves import plot_against_gamma, plot_residuals, residual_curve
 from mazeplan.rewards import RewardPolicy
 from mazeplan.solve import ModifiedPolicyIteration, PolicyIteration, ValueIteration
 from mazeplan.solve.hidden import hidden_goal

@@ -70,7 +70,7 @@ def parse_map(text: str, source: str = "<string>") -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class Scenario:
+class MovingAIScenario:
     """One problem line of a .scen file. Cells are (row, col), i.e. (y, x) of the file."""
 
     bucket: int
@@ -82,7 +82,7 @@ class Scenario:
     optimal_length: float
 
 
-def parse_scen(text: str, source: str = "<string>") -> list[Scenario]:
+def parse_scen(text: str, source: str = "<string>") -> list[MovingAIScenario]:
     """Parse a .scen file (version 1 or 1.0, tab- or space-separated)."""
     lines = split_lines(text)
     if not lines or not lines[0].startswith("version"):
@@ -107,11 +107,11 @@ def parse_scen(text: str, source: str = "<string>") -> list[Scenario]:
                               source, n)
         if not (math.isfinite(length) and length >= 0):
             raise FormatError(f"the optimal length must be a finite number >= 0, got {f[8]!r}", source, n)
-        out.append(Scenario(bucket, f[1], w, h, (sy, sx), (gy, gx), length))
+        out.append(MovingAIScenario(bucket, f[1], w, h, (sy, sx), (gy, gx), length))
     return out
 
 
-def read_scen(path: str | Path) -> list[Scenario]:
+def read_scen(path: str | Path) -> list[MovingAIScenario]:
     """Read a .scen file."""
     p = Path(path)
     return parse_scen(read_text(p), str(p))
@@ -150,5 +150,5 @@ def format_map(maze: Maze) -> str:
     return f"type octile\nheight {maze.shape[0]}\nwidth {maze.shape[1]}\nmap\n" + "".join(r + "\n" for r in rows)
 
 
-__all__ = ["MOVINGAI_LEGEND", "Scenario", "format_map", "maze_from_map", "parse_map", "parse_scen", "read_scen",
-           "WALL"]
+__all__ = ["MOVINGAI_LEGEND", "MovingAIScenario", "format_map", "maze_from_map", "parse_map", "parse_scen",
+           "read_scen", "WALL"]

@@ -20,7 +20,8 @@ from matplotlib.patches import Patch
 from matplotlib.transforms import offset_copy
 
 from mazeplan.maze import Cell
-from mazeplan.plot.style import GOAL_COLOR, START_COLOR, TerrainStyle, figure_size
+from mazeplan.palette import GOAL_COLOR, START_COLOR
+from mazeplan.plot.style import TerrainStyle, figure_size
 
 
 def new_axes(ax: Axes | None, shape: tuple[int, int], extra_width: float = 0.0) -> Axes:

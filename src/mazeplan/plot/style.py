@@ -1,4 +1,5 @@
-"""How mazeplan's plots look: colours and hatches per terrain, and figure sizing.
+"""How mazeplan's plots look: hatches and labels per terrain (its colours from :mod:`mazeplan.palette`), and figure
+sizing.
 
 Everything here is plain data (no drawing), so the look can be tested and reused by every renderer.
 """
@@ -8,23 +9,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from mazeplan.inflation import COST_PREFIX, INSCRIBED
+from mazeplan.palette import terrain_colors
 from mazeplan.terrain import Legend
 
 #: Colormap of state values (perceptually uniform, readable in grey scale), reversed so that the darker
 #: the colour, the higher the value, as in the paper.
 VALUE_CMAP = "viridis_r"
-#: Solid fill of walls (and the default for other impassable terrain).
-WALL_COLOR = "#1c1c24"
 #: Fill of walls on a value heatmap: a neutral mid grey, outside the value colormap (its dark end, the highest
 #: values, would read like the near-black walls of the path plots).
 VALUE_WALL_COLOR = "#8c8c8c"
 #: Fill of cells whose value is -inf (they cannot reach the goal).
 UNREACHABLE_COLOR = "#c9c9c9"
-#: Fill of free cells in path plots.
-FREE_COLOR = "#ffffff"
-#: Start and goal markers.
-START_COLOR = "#00c853"
-GOAL_COLOR = "#ff1744"
 #: Path line on the heatmap (with a dark outline so it reads on every value colour).
 PATH_COLOR = "#ffffff"
 PATH_OUTLINE = "#111111"
@@ -34,19 +29,13 @@ PATH_COLORS = ("#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#8c564b", "#e377c2",
 ARROW_COLOR = "#ffffff"
 ARROW_EDGE = "#000000"
 
-_BUILTIN = {
-    "free": ("free", FREE_COLOR, ""),
-    "wall": ("wall", WALL_COLOR, ""),
-    "speed_bump": ("speed bump", "#ff8c00", "////"),
-    "oil": ("oil", "#ff33cc", "xxx"),
-}
+#: Legend label and hatch of the built-in terrain; their colours, and every other terrain's, are those of
+#: :func:`mazeplan.palette.terrain_colors`.
+_BUILTIN = {"free": ("free", ""), "wall": ("wall", ""), "speed_bump": ("speed bump", "////"), "oil": ("oil", "xxx")}
 #: A robot's footprint (:meth:`Maze.inflated <mazeplan.maze.Maze.inflated>`): the inscribed ring, solid, and every
 #: level of the inflation cost as one translucent tint (its effect shows in the values under it).
-_FOOTPRINT = {INSCRIBED: ("inscribed (robot radius)", "#e07b7b", ""),
-              COST_PREFIX: ("inflation cost", "#ff980055", "..")}
-_CUSTOM_COLORS = ("#00e5ff", "#ff3d00", "#76ff03", "#ffea00", "#a1887f", "#b388ff")
+_FOOTPRINT = {INSCRIBED: ("inscribed (robot radius)", ""), COST_PREFIX: ("inflation cost", "..")}
 _CUSTOM_HATCHES = ("\\\\\\\\", "++", "...", "--", "||", "oo")
-_IMPASSABLE_COLORS = ("#4a4a55", "#6b4f3a", "#37474f")
 
 
 @dataclass(frozen=True)
@@ -82,22 +71,17 @@ def terrain_styles(legend: Legend) -> tuple[TerrainStyle, ...]:
         [('free', ''), ('wall', ''), ('speed bump', '////'), ('oil', 'xxx')]
     """
     styles = []
-    custom = impassable = 0
-    for code, t in enumerate(legend.terrains):
+    custom = 0
+    for code, (t, color) in enumerate(zip(legend.terrains, terrain_colors(legend))):
         if t.name in _BUILTIN:
-            label, color, hatch = _BUILTIN[t.name]
+            label, hatch = _BUILTIN[t.name]
         elif t.name == INSCRIBED or t.name.startswith(COST_PREFIX):
-            label, color, hatch = _FOOTPRINT[INSCRIBED if t.name == INSCRIBED else COST_PREFIX]
+            label, hatch = _FOOTPRINT[INSCRIBED if t.name == INSCRIBED else COST_PREFIX]
         elif t.passable:
-            label = t.name.replace("_", " ")
-            color = _CUSTOM_COLORS[custom % len(_CUSTOM_COLORS)]
-            hatch = _CUSTOM_HATCHES[custom % len(_CUSTOM_HATCHES)]
+            label, hatch = t.name.replace("_", " "), _CUSTOM_HATCHES[custom % len(_CUSTOM_HATCHES)]
             custom += 1
         else:
-            label = t.name.replace("_", " ")
-            color = _IMPASSABLE_COLORS[impassable % len(_IMPASSABLE_COLORS)]
-            hatch = ""
-            impassable += 1
+            label, hatch = t.name.replace("_", " "), ""
         styles.append(TerrainStyle(code, t.name, label, t.passable, color, hatch))
     return tuple(styles)
 

@@ -17,8 +17,8 @@ from mazeplan.solve._engine.factored import FactoredPolicies
 from mazeplan.solve._engine.prepare import prepare
 from mazeplan.solve._kernels.bellman_np import q_values
 
-from .exact import policy_values
-from .strategies import grid_mdps
+from ..exact import policy_values
+from ..strategies import grid_mdps
 
 KINDS = ["superlu", pytest.param("pardiso", marks=pytest.mark.skipif(importlib.util.find_spec("pypardiso") is None,
                                                                        reason="the pardiso extra is not installed"))]

@@ -14,8 +14,8 @@ from mazeplan.solve._engine import structured
 from mazeplan.solve._engine.prepare import prepare
 from mazeplan.solve._kernels.bellman_np import q_values
 
-from .exact import policy_values
-from .strategies import grid_mdps
+from ..exact import policy_values
+from ..strategies import grid_mdps
 
 
 def _policy(mdp: GridMDP, seed: int) -> tuple[np.ndarray, np.ndarray]:

@@ -12,7 +12,7 @@ from mazeplan.solve import batch, solve_batch
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import threads as engine_threads
 
-from .strategies import grid_mdps
+from ..strategies import grid_mdps
 
 SOLVERS = [PolicyIteration.fast(theta=1e-9), PolicyIteration(theta=1e-9), ValueIteration(theta=1e-9),
            ModifiedPolicyIteration(theta=1e-9)]

@@ -4,7 +4,7 @@
   ``RosMap.maze(start_xy=..., goal_xy=...)`` places the endpoints in metres.
 - :func:`write_ros_map`: a maze as a map (YAML, trinary PGM, terrain layer).
 - :mod:`~mazeplan.formats.ros.occupancy`: the pixel rules (thresholds, ``negate``, trinary, scale, raw).
-- :mod:`~mazeplan.formats.ros.terrain`: colour layers for speed bumps, oil and custom terrain; downsampling.
+- :mod:`~mazeplan.formats.ros.terrain_layer`: colour layers for speed bumps, oil and custom terrain; downsampling.
 """
 
 from mazeplan.formats.ros.maps import SUFFIXES, RosMap, load_ros_maze, read_ros_map, write_ros_map

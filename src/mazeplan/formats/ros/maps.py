@@ -11,7 +11,7 @@ import numpy as np
 from mazeplan.errors import FormatError, MazeplanError
 from mazeplan.files import read_text, write_atomic
 from mazeplan.formats.frame import MapFrame, Pose2D
-from mazeplan.formats.ros import terrain as ros_terrain
+from mazeplan.formats.ros import terrain_layer
 from mazeplan.formats.ros.metadata import XY, MapMetadata, MazeplanSection, parse_map_yaml
 from mazeplan.formats.ros.occupancy import FREE, OCCUPIED, read_image, trinary_grid
 from mazeplan.maze import Cell, Maze
@@ -120,22 +120,22 @@ def read_ros_map(path: str | Path, *, unknown: str | None = None, terrain_image:
         raise MazeplanError(f"{p}: unknown cells: {err}") from None
     grid = np.where(state == OCCUPIED, legend.code("wall"), np.where(state == FREE, legend.code("free"), fill))
     grid = grid.astype(np.int16 if len(legend) > 127 else np.int8)
-    explicit = {**section.colors, **{k: ros_terrain.parse_color(v, f"--terrain-color {k}")
+    explicit = {**section.colors, **{k: terrain_layer.parse_color(v, f"--terrain-color {k}")
                                      for k, v in (colors or {}).items()}}
     layer_path = Path(terrain_image) if terrain_image is not None else (
         None if section.terrain_image is None else _beside(p, section.terrain_image))
     if layer_path is not None or explicit:
-        table = {k: v for k, v in ros_terrain.DEFAULT_COLORS.items() if k in legend.names} if layer_path else {}
+        table = {k: v for k, v in terrain_layer.DEFAULT_COLORS.items() if k in legend.names} if layer_path else {}
         table.update(explicit)
         layer, layer_alpha = (rgb, alpha) if layer_path is None else read_image(layer_path)
         opaque = None if layer_alpha is None else layer_alpha > 0
         try:
-            grid = ros_terrain.paint(grid, layer, opaque, table, legend, str(layer_path or meta.image))
+            grid = terrain_layer.paint(grid, layer, opaque, table, legend, str(layer_path or meta.image))
         except MazeplanError as err:
             raise MazeplanError(f"{p}: {err}") from None
     frame = MapFrame(grid.shape[0], grid.shape[1], meta.resolution, meta.origin)
     if cell_size is not None:
-        grid, frame = ros_terrain.downsample(grid, legend, frame, ros_terrain.cell_factor(cell_size, meta.resolution))
+        grid, frame = terrain_layer.downsample(grid, legend, frame, terrain_layer.cell_factor(cell_size, meta.resolution))
     grid.setflags(write=False)
     return RosMap(grid, legend, frame, meta, section.start_xy, section.goal_xy, p.stem, str(p))
 
@@ -199,7 +199,7 @@ def write_ros_map(maze: Maze, path: str | Path, *, resolution: float = 0.05, ori
     section: dict[str, object] = {"start_xy": list(frame.xy(maze.start)), "goal_xy": list(frame.xy(maze.goal))}
     painted = [t for t in maze.legend.terrains if t.name not in ("free", "wall")]
     if painted:
-        colors = ros_terrain.distinct_colors([t.name for t in painted])
+        colors = terrain_layer.distinct_colors([t.name for t in painted])
         layer = np.zeros(maze.shape + (4,), dtype=np.uint8)
         for t in painted:
             layer[maze.terrain == maze.legend.code(t.name)] = (*colors[t.name], 255)
@@ -236,7 +236,7 @@ def _save_image(image: object, path: Path, fmt: str) -> None:
     write_atomic(path, buf.getvalue())
 
 
-def _entry(t: Terrain, rgb: ros_terrain.RGB) -> dict[str, object]:
+def _entry(t: Terrain, rgb: terrain_layer.RGB) -> dict[str, object]:
     color = "#{:02x}{:02x}{:02x}".format(*rgb)
     if t in DEFAULT_TERRAIN:
         return {"name": t.name, "color": color}

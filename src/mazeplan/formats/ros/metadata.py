@@ -19,7 +19,7 @@ from mazeplan.errors import FormatError
 from mazeplan.files import split_lines
 from mazeplan.formats.frame import Pose2D
 from mazeplan.formats.json import terrain_entry
-from mazeplan.formats.ros import terrain as ros_terrain
+from mazeplan.formats.ros import terrain_layer
 from mazeplan.terrain import DEFAULT_TERRAIN, Terrain
 
 MODES = ("trinary", "scale", "raw")
@@ -55,7 +55,7 @@ class MazeplanSection:
 
     unknown: str = "wall"
     terrain_image: Path | None = None
-    colors: dict[str, ros_terrain.RGB] = field(default_factory=dict)
+    colors: dict[str, terrain_layer.RGB] = field(default_factory=dict)
     terrains: tuple[Terrain, ...] = ()
     start_xy: XY | None = None
     goal_xy: XY | None = None
@@ -151,7 +151,7 @@ def _section(sec: Any, source: str) -> MazeplanSection:
             raise FormatError(f"mazeplan.terrain entry {k}: needs 'name' and 'color'", source)
         rest = {key: v for key, v in entry.items() if key != "color"}
         name = str(entry["name"])
-        colors[name] = ros_terrain.parse_color(entry["color"], f"{source}: mazeplan.terrain {name!r}")
+        colors[name] = terrain_layer.parse_color(entry["color"], f"{source}: mazeplan.terrain {name!r}")
         terrains.append(builtin[name] if set(rest) == {"name"} and name in builtin else terrain_entry(rest, k, source))
     image = sec.get("terrain_image")
     if image is not None and not (isinstance(image, str) and image):

@@ -18,12 +18,13 @@ import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.formats.frame import MapFrame
+from mazeplan.palette import TERRAIN_COLORS, rgb
 from mazeplan.terrain import Legend
 
 RGB = tuple[int, int, int]
 
-#: Colours of the built-in terrain in a terrain layer: those of mazeplan's figures.
-DEFAULT_COLORS: dict[str, RGB] = {"speed_bump": (0xFF, 0x8C, 0x00), "oil": (0xFF, 0x33, 0xCC)}
+#: Colours of the built-in terrain in a terrain layer: those of mazeplan's figures (:mod:`mazeplan.palette`).
+DEFAULT_COLORS: dict[str, RGB] = {name: rgb(TERRAIN_COLORS[name]) for name in ("speed_bump", "oil")}
 
 
 def parse_color(text: object, what: str) -> RGB:
