@@ -42,5 +42,5 @@ def test_a_gym_frame_has_the_palettes_colours():
 
 
 def test_a_ros_terrain_layer_paints_in_the_palettes_colours():
-    assert DEFAULT_COLORS == {n: over_white(TERRAIN_COLORS[n]) for n in ("speed_bump", "oil")}
+    assert {n: over_white(TERRAIN_COLORS[n]) for n in ("speed_bump", "oil")} == DEFAULT_COLORS
     assert np.array_equal(np.array(DEFAULT_COLORS["oil"]), [255, 51, 204])

@@ -135,7 +135,8 @@ def read_ros_map(path: str | Path, *, unknown: str | None = None, terrain_image:
             raise MazeplanError(f"{p}: {err}") from None
     frame = MapFrame(grid.shape[0], grid.shape[1], meta.resolution, meta.origin)
     if cell_size is not None:
-        grid, frame = terrain_layer.downsample(grid, legend, frame, terrain_layer.cell_factor(cell_size, meta.resolution))
+        factor = terrain_layer.cell_factor(cell_size, meta.resolution)
+        grid, frame = terrain_layer.downsample(grid, legend, frame, factor)
     grid.setflags(write=False)
     return RosMap(grid, legend, frame, meta, section.start_xy, section.goal_xy, p.stem, str(p))
 

@@ -16,15 +16,15 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from mazeplan import palette
 from mazeplan.errors import MazeplanError
 from mazeplan.formats.frame import MapFrame
-from mazeplan.palette import TERRAIN_COLORS, rgb
 from mazeplan.terrain import Legend
 
 RGB = tuple[int, int, int]
 
 #: Colours of the built-in terrain in a terrain layer: those of mazeplan's figures (:mod:`mazeplan.palette`).
-DEFAULT_COLORS: dict[str, RGB] = {name: rgb(TERRAIN_COLORS[name]) for name in ("speed_bump", "oil")}
+DEFAULT_COLORS: dict[str, RGB] = {name: palette.rgb(palette.TERRAIN_COLORS[name]) for name in ("speed_bump", "oil")}
 
 
 def parse_color(text: object, what: str) -> RGB:
