@@ -1,5 +1,6 @@
 """mazeplan's import layers, written once (:data:`LAYERS`): every import points down the list, none is a cycle,
-no module reaches into another package's private modules or names, and docs/architecture.md shows this order."""
+no module reaches into another package's private modules or names, docs/architecture.md shows this order, and the
+test folders mirror the source packages both ways (each test folder names a package, each package has its folder)."""
 
 from __future__ import annotations
 
@@ -155,3 +156,23 @@ def test_test_folders_mirror_the_source_layout(folder: Path):
     for sub in [folder, *(p for p in folder.rglob("*") if p.is_dir() and p.name != "__pycache__")]:
         assert (SRC / sub.relative_to(ROOT / "tests")).is_dir(), f"tests/{sub.relative_to(ROOT / 'tests')} has no " \
                                                                   "source package of that name"
+
+
+#: Source packages whose tests do not have a folder of their own yet (the tuner's wings are being moved: the lead
+#: empties this when merging issue 29).
+NOT_MIRRORED = {"tune/strategies"}
+
+
+def _source_packages() -> list[str]:
+    return sorted(str(p.parent.relative_to(SRC)) for p in SRC.rglob("__init__.py") if p.parent != SRC)
+
+
+@pytest.mark.parametrize("package", _source_packages())
+def test_every_source_package_has_a_mirrored_test_folder(package: str):
+    if package in NOT_MIRRORED:
+        pytest.skip(f"{package}: its tests have no folder of their own yet (NOT_MIRRORED)")
+    assert (ROOT / "tests" / package).is_dir(), f"src/mazeplan/{package} has no tests/{package} folder"
+
+
+def test_the_mirror_exceptions_are_still_needed():
+    assert [p for p in NOT_MIRRORED if (ROOT / "tests" / p).is_dir() or p not in _source_packages()] == []
