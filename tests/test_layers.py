@@ -21,7 +21,7 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("foundation", ("mazeplan.errors", "mazeplan.frozen", "mazeplan.jitcache", "mazeplan.kernel_choice",
                     "mazeplan.horizon", "mazeplan.horizon_np",
                     "mazeplan.provenance", "mazeplan.limits", "mazeplan.files", "mazeplan.jsonfile",
-                    "mazeplan.jupyter", "mazeplan.deprecation", "mazeplan.values")),
+                    "mazeplan.jupyter", "mazeplan.values")),
     ("grid", ("mazeplan.terrain", "mazeplan.maze", "mazeplan.bfs", "mazeplan.bfs_np",
               "mazeplan.distances", "mazeplan.dynamics", "mazeplan.rewards", "mazeplan.inflation",
               "mazeplan.palette")),

@@ -3,9 +3,7 @@ and seeded Monte-Carlo rollouts."""
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -326,12 +324,3 @@ def world_like(mdp: GridMDP, dynamics: Dynamics | None = None, rewards: RewardPo
     if dyn.connectivity != mdp.dynamics.connectivity:
         raise MazeplanError("the true world must have the planner's connectivity")
     return GridMDP(mdp.maze, rewards or mdp.rewards, dyn, mdp.gamma)
-
-
-def __getattr__(name: str) -> Any:
-    """``Path``, the old name of :class:`GridPath` (it shadowed :class:`pathlib.Path`), for one release."""
-    if name == "Path":
-        warnings.warn("mazeplan.rollout.Path is now GridPath; the old name goes in the next release",
-                      DeprecationWarning, stacklevel=2)
-        return GridPath
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

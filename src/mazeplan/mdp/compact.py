@@ -10,12 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
 from mazeplan.values import is_number, shown
 
 
-@renamed(discount="gamma")
 @dataclass(frozen=True, eq=False)
 class CompactMDP:
     """A finite MDP as flat arrays (no S x S matrix).
@@ -26,7 +24,7 @@ class CompactMDP:
         prob: Probability of each outcome; each row sums to 1.  # [nnz] float64
         reward: Expected immediate reward of (s, a).  # [S, A] float64
         terminal: States whose value is 0 and after which nothing is earned.  # [S] bool
-        gamma: The discount factor, in (0, 1] (``discount`` is its old name, read and given, for one release).
+        gamma: The discount factor, in (0, 1].
     """
 
     indptr: np.ndarray  # [S*A + 1]

@@ -9,7 +9,6 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
-from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
 from mazeplan.mdp.compact import CompactMDP, check_gamma
 from mazeplan.values import as_array
@@ -46,7 +45,6 @@ def _convert_action_matrices(transitions: Any) -> list[sp.csr_matrix]:
     return mats
 
 
-@renamed(discount="gamma")
 @dataclass(frozen=True, eq=False)
 class TabularMDP:
     """A finite MDP as transition matrices and rewards (pymdptoolbox's array layout).
@@ -55,7 +53,7 @@ class TabularMDP:
         transitions: P[a][s, s'], dense [A, S, S] or a sequence of A scipy.sparse S x S matrices;
             each row a probability distribution.
         rewards: [S, A] expected rewards, or [A, S, S] reward of each transition.
-        gamma: The discount factor, in (0, 1] (``discount`` is its old name, for one release).
+        gamma: The discount factor, in (0, 1].
         terminal: [S] bool, states whose value is 0 (the reward of entering one is earned,
             nothing after it).
 
@@ -153,7 +151,6 @@ class TabularMDP:
                           stacked.data[keep][order].astype(np.float64), reward, terminal.copy(), self.gamma)
 
     @classmethod
-    @renamed(discount="gamma")
     def from_pymdptoolbox(cls, P: Any, R: Any, gamma: float, terminal: Any = None) -> TabularMDP:  # noqa: N803
         """Build from the arrays pymdptoolbox and mdptoolbox-hiive solvers take.
 

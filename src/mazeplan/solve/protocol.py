@@ -44,8 +44,7 @@ class DynamicProgramming:
     """What mazeplan's solvers share (a frozen config; the result never lives on it).
 
     Attributes:
-        theta: The stopping tolerance (each solver says on what; ``tol`` is its old name in
-            :class:`~mazeplan.solve.ValueIteration` and :class:`~mazeplan.solve.ModifiedPolicyIteration`).
+        theta: The stopping tolerance (each solver says on what).
         max_iter: Iteration limit; hitting it warns (:class:`~mazeplan.solve.ConvergenceWarning`) and sets
             ``converged=False``.
         tie_tol: Policy improvement keeps the current action unless another is better by more than this

@@ -6,7 +6,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
 from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import structured
@@ -15,7 +14,6 @@ from mazeplan.solve.protocol import DynamicProgramming
 from mazeplan.solve.solution import Solution
 
 
-@renamed(tol="theta")
 @dataclass(frozen=True, kw_only=True)
 class ValueIteration(DynamicProgramming):
     """Gauss-Seidel value iteration, sweeps alternating forward and backward.
@@ -100,7 +98,6 @@ class ValueIteration(DynamicProgramming):
         return cl.solutions(prep, cols, passes, backups, residuals, ok, t0, self.name)
 
 
-@renamed(tol="theta")
 @dataclass(frozen=True, kw_only=True)
 class ModifiedPolicyIteration(DynamicProgramming):
     """Modified policy iteration: greedy improvement, then ``sweeps_per_eval`` evaluation sweeps.
