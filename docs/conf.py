@@ -40,8 +40,9 @@ autodoc_default_options = {"members": True, "exclude-members": "set_fit_request,
 #: The public API a user calls: the top-level package, then the public subpackages and modules. Everything
 #: else (the solver engine and kernels, the CLI handlers, the benchmarks, the experiments) is internal; its
 #: docstrings are for contributors (docs/architecture.md shows where each part lives).
-PUBLIC = ("mazeplan.solve", "mazeplan.mdp", "mazeplan.rollout", "mazeplan.formats", "mazeplan.generate",
-          "mazeplan.plot", "mazeplan.tune", "mazeplan.tune.strategies", "mazeplan.gym", "mazeplan.testing")
+PUBLIC = ("mazeplan.solve", "mazeplan.mdp", "mazeplan.rollout", "mazeplan.plan_summary", "mazeplan.formats",
+          "mazeplan.generate", "mazeplan.plot", "mazeplan.tune", "mazeplan.tune.strategies", "mazeplan.gym",
+          "mazeplan.testing")
 
 
 def _public_home(name: str) -> str | None:
