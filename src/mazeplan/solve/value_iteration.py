@@ -4,13 +4,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mazeplan.deprecation import renamed
 from mazeplan.errors import MazeplanError
 from mazeplan.solve._engine.loops import ModifiedPolicyIterationLoop, ValueIterationLoop
 from mazeplan.solve.dynamic_programming import DynamicProgramming
 
 
-@renamed(tol="theta")
 @dataclass(frozen=True, kw_only=True)
 class ValueIteration(DynamicProgramming):
     """Gauss-Seidel value iteration, sweeps alternating forward and backward.
@@ -42,7 +40,6 @@ class ValueIteration(DynamicProgramming):
                                   tie_tol=self.tie_tol)
 
 
-@renamed(tol="theta")
 @dataclass(frozen=True, kw_only=True)
 class ModifiedPolicyIteration(DynamicProgramming):
     """Modified policy iteration: greedy improvement, then ``sweeps_per_eval`` evaluation sweeps.

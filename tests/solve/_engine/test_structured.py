@@ -13,8 +13,8 @@ from mazeplan.solve._engine import columns as cl
 from mazeplan.solve._engine import loops, structured
 from mazeplan.solve._engine.prepare import prepare
 
-from .exact import policy_values
-from .strategies import grid_mdps
+from ..exact import policy_values
+from ..strategies import grid_mdps
 
 
 def _policy(mdp: GridMDP, seed: int) -> tuple[np.ndarray, np.ndarray]:
