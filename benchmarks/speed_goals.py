@@ -200,7 +200,7 @@ def loitering_rows(repeat: int) -> list[dict[str, Any]]:
     peers = {name: worker(name, LOITERING, repeat)["runs_s"] for name in ("scipy-vi", "scipy-pi-exact")}
     fastest = min(peers, key=lambda n: statistics.median(peers[n]))
     return [row(f"loitering-{LOITERING.label}", ">= 8x", worker(SUPERLU, LOITERING, repeat)["runs_s"],
-                peers[fastest], lambda r: r["worst_ratio"] >= 8.0, peer=fastest)]
+                peers[fastest], lambda r: r["worst_ratio"] >= 8.0, peer_name=fastest)]
 
 
 BATCH = ("from mazeplan.bench.batching import design_points, time_both; from mazeplan.bench.cases import Case; "
@@ -241,7 +241,8 @@ def markdown(rows: list[dict[str, Any]]) -> str:
              "|---|---:|---:|---:|---|---|"]
     for r in rows:
         runs = ", ".join(f"{s:.3f}" for s in r["ours_s"])
-        peer = f"{r['peer_median_s']:.3f}" + (f" ({r['peer']})" if "peer" in r else "") if "peer_s" in r else ""
+        peer = f"{r['peer_median_s']:.3f}" if "peer_s" in r else ""
+        peer += f" ({r['peer_name']})" if "peer_name" in r else ""
         ratio = f"{r['ratio']:.2f}x ({r['worst_ratio']:.2f}x)" if "ratio" in r else ""
         ratio += " of the peer" if r.get("floor") else ""
         lines.append(f"| {r['row']} | {r['ours_median_s']:.3f} [{runs}] | {peer} | {ratio} | {r['goal']} "
