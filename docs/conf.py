@@ -40,11 +40,13 @@ autodoc_default_options = {"members": True, "exclude-members": "set_fit_request,
 suppress_warnings = ["ref.python"]
 
 
-#: The public API a user calls: the top-level package, then the public subpackages and modules. Everything
-#: else (the solver engine and kernels, the CLI handlers, the benchmarks, the experiments) is internal; its
+#: The public API a user calls: the top-level package, then the public subpackages and modules (the tuner's
+#: wings by their curated ``__init__``). Everything else (the solver engine and kernels, the tuner wings' private
+#: modules, the CLI handlers, the benchmarks, the experiments) is internal; its
 #: docstrings are for contributors (docs/architecture.md shows where each part lives).
 PUBLIC = ("mazeplan.solve", "mazeplan.mdp", "mazeplan.rollout", "mazeplan.formats", "mazeplan.generate",
-          "mazeplan.plot", "mazeplan.tune", "mazeplan.tune.strategies", "mazeplan.gym", "mazeplan.testing")
+          "mazeplan.plot", "mazeplan.tune", "mazeplan.tune.strategies", "mazeplan.tune.ordinal",
+          "mazeplan.tune.engines", "mazeplan.tune.store", "mazeplan.gym", "mazeplan.testing")
 
 
 def _public_home(name: str) -> str | None:

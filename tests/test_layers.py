@@ -31,6 +31,9 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("solvers", ("mazeplan.solve",)),
     ("plans", ("mazeplan.rollout", "mazeplan.planning", "mazeplan.replanning")),
     ("uses", ("mazeplan.gym",)),
+    ("tuner terms", ("mazeplan.tune.outcome", "mazeplan.tune.scenario", "mazeplan.tune.space")),
+    ("tuner wings", ("mazeplan.tune.engines", "mazeplan.tune.store", "mazeplan.tune.strategies")),
+    ("ordinal model", ("mazeplan.tune.ordinal",)),
     ("tuner", ("mazeplan.tune",)),
     ("checks", ("mazeplan.testing",)),
     ("pictures", ("mazeplan.plot",)),
@@ -38,6 +41,10 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("command line", ("mazeplan.cli",)),
     ("package", ("mazeplan",)),
 )
+
+#: The tuner's wings of one layer (:data:`LAYERS`, "tuner wings") import none of one another: each stands on the
+#: tuner's terms alone, so a new engine, storage backend or strategy touches its own wing only.
+TUNER_WINGS = ("mazeplan.tune.engines", "mazeplan.tune.store", "mazeplan.tune.strategies")
 
 #: The one import that runs up the layers: a Jupyter repr is drawn by plot/notebook (see mazeplan/jupyter.py).
 UPWARD = {("mazeplan.jupyter", "mazeplan.plot.notebook")}
@@ -119,6 +126,15 @@ def test_no_import_cycle():
         if m not in state:
             visit(m, [m])
     assert cycles == []
+
+
+def test_the_tuner_wings_stand_apart():
+    def wing(module: str) -> str | None:
+        return next((w for w in TUNER_WINGS if module == w or module.startswith(w + ".")), None)
+
+    across = [f"{m}:{line} imports {t}" for m, edges in EDGES.items() for t, line in edges
+              if wing(m) and wing(t) and wing(m) != wing(t)]
+    assert across == []
 
 
 def test_no_module_reaches_into_another_packages_private_parts():

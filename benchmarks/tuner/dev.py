@@ -26,10 +26,10 @@ import numpy as np
 from mazeplan.bench.tuner.runs import run_one
 from mazeplan.bench.tuner.select import build_table, chosen, table_path
 from mazeplan.bench.tuner.truth import Table
-from mazeplan.tune.model import TunerModel, train_model
+from mazeplan.tune.ordinal.model import TunerModel, train_model
+from mazeplan.tune.ordinal.search import OrdinalSearch
 from mazeplan.tune.space import default_space
 from mazeplan.tune.strategies import register
-from mazeplan.tune.strategies.ordinal import OrdinalSearch
 
 CACHE = Path("benchmarks/tuner")
 

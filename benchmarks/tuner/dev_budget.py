@@ -22,9 +22,9 @@ from mazeplan.bench.tuner.drawn import suite_tables
 from mazeplan.bench.tuner.runs import run_one
 from mazeplan.bench.tuner.select import chosen, table_path
 from mazeplan.bench.tuner.truth import Table
+from mazeplan.tune.ordinal.search import OrdinalSearch
 from mazeplan.tune.space import default_space
 from mazeplan.tune.strategies import register
-from mazeplan.tune.strategies.ordinal import OrdinalSearch
 
 V1 = Path("benchmarks/tuner")
 BUDGETS = (8, 16, 32)

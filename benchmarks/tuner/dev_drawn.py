@@ -24,10 +24,10 @@ from mazeplan.bench.tuner.drawn_run import training_data
 from mazeplan.bench.tuner.runs import run_one
 from mazeplan.bench.tuner.select import chosen, table_path
 from mazeplan.bench.tuner.truth import Table
-from mazeplan.tune.model import TunerModel, train_model
+from mazeplan.tune.ordinal.model import TunerModel, train_model
+from mazeplan.tune.ordinal.search import OrdinalSearch
 from mazeplan.tune.space import default_space
 from mazeplan.tune.strategies import register
-from mazeplan.tune.strategies.ordinal import OrdinalSearch
 
 V1 = Path("benchmarks/tuner")
 V2 = Path("benchmarks/tuner/v2")

@@ -183,7 +183,7 @@ def test_a_study_is_keyed_on_the_models_content_not_its_path(capsys, folder):
     """'./model.json' and 'model.json' were two studies; a model retrained in place resumed the old one."""
     import json
 
-    from mazeplan.tune.model import default_model
+    from mazeplan.tune.ordinal.model import default_model
 
     default_model().save(folder / "model.json")
     tune = ["tune", "m.txt", "--store", "s.db", "--budget", "2", "--workers", "1", "--no-progress", "--json"]

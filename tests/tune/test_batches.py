@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import pytest
 
+from mazeplan.tune.evaluation import PointEvaluator
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.strategies.base import Strategy
-from mazeplan.tune.study import PointEvaluator, create_study
+from mazeplan.tune.study import create_study
 
 
 def trials(result):
@@ -74,8 +75,8 @@ def test_a_batch_with_duplicates_solves_each_point_once_and_serves_the_rest_from
 
 
 def test_an_ordinal_batch_spreads_its_model_picks(maze):
+    from mazeplan.tune.ordinal.search import OrdinalSearch
     from mazeplan.tune.space import default_space
-    from mazeplan.tune.strategies.ordinal import OrdinalSearch
 
     space = default_space()
 

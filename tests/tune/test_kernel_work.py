@@ -8,11 +8,12 @@ from dataclasses import dataclass, replace
 
 from mazeplan.kernel_choice import expected_solves
 from mazeplan.tune.engines import LocalEngine
+from mazeplan.tune.evaluation import PointEvaluator, evaluate_points
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import Point
 from mazeplan.tune.strategies import make_strategy
-from mazeplan.tune.study import PointEvaluator, create_study, evaluate_points
+from mazeplan.tune.study import create_study
 
 
 @dataclass(frozen=True)

@@ -11,9 +11,10 @@ import pytest
 from mazeplan import MazeplanError
 from mazeplan.rollout import policy_outcome
 from mazeplan.tune.engines import InlineEngine, LocalEngine, RayEngine
+from mazeplan.tune.evaluation import PointEvaluator
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
-from mazeplan.tune.study import PointEvaluator, create_study
+from mazeplan.tune.study import create_study
 
 
 def designs(result):

@@ -40,7 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def _read(store: str) -> list[tuple[Any, list[Any]]]:
     """(info, trials) of every study of a storage, opened read-only."""
-    from mazeplan.tune.storage import StudyStorage
+    from mazeplan.tune.store.storage import StudyStorage
     from mazeplan.tune.study import FrozenTrial
 
     with StudyStorage(store, read_only=True) as storage:
@@ -61,7 +61,7 @@ def _options(info: Any) -> str:
 def study_show(args: argparse.Namespace) -> int:
     """Print each study's top design points as a table."""
     from mazeplan.limits import check_count
-    from mazeplan.tune.store_file import describe_scenario
+    from mazeplan.tune.store import describe_scenario
     from mazeplan.tune.study import top_trials
 
     check_count("--top", args.top)
@@ -96,7 +96,7 @@ def study_plot(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from mazeplan.plot.study import draw_study
-    from mazeplan.tune.storage import StudyStorage
+    from mazeplan.tune.store.storage import StudyStorage
 
     out = Path(args.out)
     if out.exists() and not out.is_dir():
@@ -115,7 +115,7 @@ def study_plot(args: argparse.Namespace) -> int:
 
 def study_dashboard(args: argparse.Namespace) -> int:
     """Serve the storage with optuna-dashboard on 127.0.0.1 until Ctrl-C."""
-    from mazeplan.tune.storage import StudyStorage
+    from mazeplan.tune.store.storage import StudyStorage
 
     if not 0 < args.port < 65536:
         raise MazeplanError(f"--port {args.port}: must be 1 to 65535")
@@ -133,8 +133,8 @@ def study_dashboard(args: argparse.Namespace) -> int:
 
 def study_migrate(args: argparse.Namespace) -> int:
     """Convert an old-format store into a new study storage."""
-    from mazeplan.tune.storage import storage_path
-    from mazeplan.tune.store_migrate import migrate
+    from mazeplan.tune.store.migrate import migrate
+    from mazeplan.tune.store.storage import storage_path
 
     done = migrate(storage_path(args.old), storage_path(args.new))
     print(f"wrote {args.new}: {done.studies} studies, {done.trials} trials from {args.old} (left as it was)")

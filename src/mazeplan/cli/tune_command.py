@@ -89,7 +89,7 @@ def _check_positive(name: str, value: int | None) -> None:
 def tune(args: argparse.Namespace) -> int:
     """Tune each maze; print a summary or JSON lines."""
     from mazeplan.tune.engines import make_engine
-    from mazeplan.tune.model import TunerModel, default_model
+    from mazeplan.tune.ordinal.model import TunerModel, default_model
     from mazeplan.tune.space import default_space
     from mazeplan.tune.strategies import make_strategy
     from mazeplan.tune.study import create_study
@@ -104,7 +104,7 @@ def tune(args: argparse.Namespace) -> int:
 
         check_ray_address(args.address)  # before the work: Ray itself retries for minutes
     if args.storage:
-        from mazeplan.tune.storage import storage_path
+        from mazeplan.tune.store.storage import storage_path
 
         args.store = storage_path(args.storage)
     if args.store and not Path(args.store).resolve().parent.is_dir():
@@ -167,9 +167,9 @@ def tune_train(args: argparse.Namespace) -> int:
 
     from mazeplan.formats import load_maze
     from mazeplan.tune.engines import LocalEngine
-    from mazeplan.tune.model import TrainingMaze, train_model
+    from mazeplan.tune.evaluation import PointEvaluator, evaluate_points
+    from mazeplan.tune.ordinal.model import TrainingMaze, train_model
     from mazeplan.tune.space import default_space
-    from mazeplan.tune.study import PointEvaluator, evaluate_points
 
     _check_positive("--points", args.points)
     _check_positive("--workers", args.workers)
@@ -178,7 +178,7 @@ def tune_train(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from mazeplan.files import check_output
-    from mazeplan.tune.model import is_model_file
+    from mazeplan.tune.ordinal.model import is_model_file
 
     out = check_output(args.output, "-o", "a tuner model", is_model_file, inputs=[*args.mazes, args.scenario],
                        force=args.force, suffixes=(".json",))  # before the training work, not after

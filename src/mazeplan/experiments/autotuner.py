@@ -10,10 +10,10 @@ from typing import Any
 from mazeplan.experiments.config import PaperConfig
 from mazeplan.experiments.numbers import fmt
 from mazeplan.experiments.report import Section, Table
-from mazeplan.tune.model import DEFAULT_MODEL_FILE, default_model
-from mazeplan.tune.strategies.ordinal import OrdinalSearch
+from mazeplan.tune.ordinal.model import DEFAULT_MODEL_FILE, default_model
+from mazeplan.tune.ordinal.search import OrdinalSearch
 
-#: What each feature map of :func:`mazeplan.tune.features.joint_features` holds.
+#: What each feature map of :func:`mazeplan.tune.ordinal.features.joint_features` holds.
 MAPS = {"relative": "t, t squared, the products t_a t_b, and t x q (each design term times each maze feature)",
         "joint": "t, t squared, t_a t_b, t x q and t squared x q", "concat": "[q, t] side by side"}
 

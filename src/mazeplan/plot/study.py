@@ -12,7 +12,7 @@ from typing import Any
 
 from mazeplan.plot.radar import plot_radar, radar_data
 from mazeplan.tune.outcome import FAILURE_LEVEL
-from mazeplan.tune.storage import StudyInfo, StudyStorage
+from mazeplan.tune.store.storage import StudyInfo, StudyStorage
 from mazeplan.tune.study import FrozenTrial, top_trials
 
 

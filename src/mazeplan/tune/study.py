@@ -6,9 +6,9 @@
 the store, in its own transaction, and to the strategy) and returns its :class:`FrozenTrial`, in
 whatever order trials are told. :meth:`Study.run` is built on them: ask a batch; serve points already evaluated from
 the cache (``cache_hits``, no solve); evaluate the rest on the engine in one batched solve per
-worker (``evaluations``, real planner solves); tell every result in proposal order. Proposals
-therefore depend only on the seed, the batch size and the results, never on the engine or the
-number of workers.
+worker (``evaluations``, real planner solves, by the evaluators of :mod:`mazeplan.tune.evaluation`);
+tell every result in proposal order. Proposals therefore depend only on the seed, the batch size and
+the results, never on the engine or the number of workers.
 
 Resuming: a study is identified by (maze, scenario, space, strategy, seed, strategy options,
 batch); opening it again replays the stored trials (the strategy re-proposes them, the store
@@ -22,92 +22,20 @@ import json
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
-
-import numpy as np
 
 from mazeplan.errors import MazeplanError
 from mazeplan.jupyter import NotebookHTML
-from mazeplan.kernel_choice import expecting
 from mazeplan.limits import check_count
 from mazeplan.tune.engines import Engine, InlineEngine
+from mazeplan.tune.evaluation import Evaluator, PointEvaluator, as_evaluator, evaluate_points
 from mazeplan.tune.outcome import Outcome, best_outcome, sort_key
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
-from mazeplan.tune.storage import StoredTrial, StudyInfo, StudyStorage
-from mazeplan.tune.store_file import maze_digest
+from mazeplan.tune.store import StoredTrial, StudyInfo, StudyStorage, maze_digest
 from mazeplan.tune.strategies.base import Strategy
 
 #: The default number of points proposed and evaluated together.
 DEFAULT_BATCH = 8
-
-
-@runtime_checkable
-class Evaluator(Protocol):
-    """Plans with design points and judges them: what a study evaluates with (picklable, for workers)."""
-
-    def evaluate_many(self, points: Sequence[Point]) -> list[Outcome]:
-        """The outcomes of ``points``, in order."""
-        ...
-
-
-@dataclass(frozen=True, eq=False)
-class PointEvaluator:
-    """The scenario's evaluator: plans a list of points with one batched solve
-    (:meth:`~mazeplan.tune.scenario.Scenario.evaluate_many`) and judges them in its true world;
-    calling it evaluates one point."""
-
-    scenario: Scenario
-    space: DesignSpace
-
-    def __call__(self, point: Point) -> Outcome:
-        return self.evaluate_many([point])[0]
-
-    def evaluate_many(self, points: Sequence[Point]) -> list[Outcome]:
-        """The outcomes of ``points``, in order."""
-        return self.scenario.evaluate_many([self.space.to_design(p) for p in points])
-
-
-@dataclass(frozen=True)
-class OneByOne:
-    """An :class:`Evaluator` made of a function that evaluates one point."""
-
-    fn: Callable[[Point], Outcome]
-
-    def evaluate_many(self, points: Sequence[Point]) -> list[Outcome]:
-        """``[fn(p) for p in points]``."""
-        return [self.fn(p) for p in points]
-
-
-def as_evaluator(fn: Evaluator | Callable[[Point], Outcome]) -> Evaluator:
-    """``fn`` if it is an :class:`Evaluator`, else a one-point function wrapped in :class:`OneByOne`."""
-    return fn if isinstance(fn, Evaluator) else OneByOne(fn)
-
-
-def _call(job: tuple[Evaluator, Sequence[Point], int]) -> list[tuple[Outcome, float]]:
-    """Evaluate a chunk of points in one call: (outcome, its share of the wall time); the kernels are
-    chosen for the whole run's expected solves (:func:`~mazeplan.kernel_choice.expecting`)."""
-    evaluator, points, solves = job
-    t0 = time.perf_counter()
-    with expecting(solves):
-        outs = list(evaluator.evaluate_many(points))
-    share = (time.perf_counter() - t0) / max(1, len(points))
-    return [(o, share) for o in outs]
-
-
-def evaluate_points(evaluator: Evaluator | Callable[[Point], Outcome], points: Sequence[Point],
-                    engine: Engine | None = None, solves: int | None = None) -> list[tuple[Outcome, float]]:
-    """(outcome, seconds) of each point, in order: the points split into one chunk per worker of
-    ``engine`` (default inline), each chunk one call of the evaluator; ``solves`` is how many points
-    the whole run will evaluate (default: these), which picks the kernels every worker uses."""
-    if not points:
-        return []
-    engine = engine or InlineEngine()
-    ev = as_evaluator(evaluator)
-    total = len(points) if solves is None else solves
-    parts = np.array_split(np.arange(len(points)), min(len(points), engine.workers))
-    chunks = engine.map(_call, [(ev, [points[int(i)] for i in part], total) for part in parts])
-    return [pair for chunk in chunks for pair in chunk]
 
 
 @dataclass(frozen=True)

@@ -14,9 +14,9 @@ from mazeplan.bench.tuner.truth import CHUNK, LookupEvaluator, Table, evaluate_t
 from mazeplan.distances import bfs_distances, shortest_steps
 from mazeplan.generate.tradeoff import braided
 from mazeplan.terrain import Legend
+from mazeplan.tune.evaluation import PointEvaluator
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.space import DesignSpace, Knob
-from mazeplan.tune.study import PointEvaluator
 
 SPACE = DesignSpace([Knob("penalty.speed_bump", (0.0, -3.0, -12.0)), Knob("penalty.oil", (0.0, -5.0)),
                      Knob("gamma", (0.8, 0.95, 0.99)), Knob("slip.oil", (0.0, 0.3))])

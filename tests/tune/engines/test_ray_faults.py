@@ -11,11 +11,12 @@ from pathlib import Path
 import pytest
 
 from mazeplan import parse_text
+from mazeplan.tune.evaluation import PointEvaluator
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob, Point
 from mazeplan.tune.strategies import make_strategy
-from mazeplan.tune.study import PointEvaluator, create_study
+from mazeplan.tune.study import create_study
 
 ray = pytest.importorskip("ray")
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from mazeplan.tune import raywatch
+from mazeplan.tune.engines import _raywatch as raywatch
 
 pytest.importorskip("ray")
 pytestmark = pytest.mark.skipif(not raywatch.supported(), reason="the watchdog reads /proc (Linux)")

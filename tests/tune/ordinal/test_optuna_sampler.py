@@ -6,10 +6,10 @@ import optuna
 import pytest
 
 from mazeplan.generate import multi_modal
-from mazeplan.tune.optuna_sampler import OUTCOME_ATTR, OrdinalSampler, design_objective
+from mazeplan.tune.ordinal.optuna_sampler import OUTCOME_ATTR, OrdinalSampler, design_objective
+from mazeplan.tune.ordinal.search import OrdinalSearch
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import default_space
-from mazeplan.tune.strategies.ordinal import OrdinalSearch
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
 

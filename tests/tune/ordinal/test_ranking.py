@@ -2,10 +2,10 @@ import numpy as np
 import pytest
 
 from mazeplan import MazeplanError
-from mazeplan.tune.features import joint_features
+from mazeplan.tune.ordinal.features import joint_features
+from mazeplan.tune.ordinal.ranking import fit_ranker, kendall_tau_b, mean_kendall_tau, ranking_levels, ranking_pairs
+from mazeplan.tune.ordinal.ranksvm import RankSVM, select_c
 from mazeplan.tune.outcome import Outcome
-from mazeplan.tune.ranking import fit_ranker, kendall_tau_b, mean_kendall_tau, ranking_levels, ranking_pairs
-from mazeplan.tune.ranksvm import RankSVM, select_c
 
 
 def out(sp, cost, sweeps=10):
@@ -81,7 +81,7 @@ def test_numpy_ranker_is_linearsvc_squared_hinge_optimum(seed):
     """``fit_ranker`` (numpy) against scikit-learn's LinearSVC on the same pairs, run to a tight tolerance."""
     from sklearn.svm import LinearSVC
 
-    from mazeplan.tune.ranking import pair_differences
+    from mazeplan.tune.ordinal.ranking import pair_differences
 
     rng = np.random.default_rng(seed)
     X = rng.normal(size=(12, 4))

@@ -6,10 +6,10 @@ import pytest
 from mazeplan import MazeplanError
 from mazeplan.rewards import RewardPolicy
 from mazeplan.tune.engines import InlineEngine, LocalEngine
-from mazeplan.tune.features import CONTEXT_NAMES, context_features
-from mazeplan.tune.model import TunerModel
+from mazeplan.tune.ordinal.features import CONTEXT_NAMES, context_features
+from mazeplan.tune.ordinal.model import TunerModel
+from mazeplan.tune.ordinal.ranking import ranking_pairs, regret_levels
 from mazeplan.tune.outcome import Outcome
-from mazeplan.tune.ranking import ranking_pairs, regret_levels
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob
 from mazeplan.tune.strategies import make_strategy

@@ -6,7 +6,7 @@ import itertools
 
 import numpy as np
 
-from mazeplan.tune.transfer import ensemble_weights, explore_share, greedy_portfolio, ranking_mistakes
+from mazeplan.tune.ordinal._transfer import ensemble_weights, explore_share, greedy_portfolio, ranking_mistakes
 
 
 def test_greedy_portfolio_covers_a_small_table_as_the_best_cover_does():

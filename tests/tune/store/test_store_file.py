@@ -17,9 +17,9 @@ import optuna
 import pytest
 
 from mazeplan.cli import main
-from mazeplan.tune.store_file import APPLICATION_ID, SCHEMA_VERSION
+from mazeplan.tune.store._file import APPLICATION_ID, SCHEMA_VERSION
 
-OLD_STORE = Path(__file__).resolve().parents[1] / "data" / "study" / "store_v1.db"
+OLD_STORE = Path(__file__).resolve().parents[2] / "data" / "study" / "store_v1.db"
 
 MAZE = "S...#....\n.##.#.b#.\n.o..b..o.\n.#b##.#..\n...o...bG\n"
 OTHER = "S..b.....\n.#.#.##o.\n.o..b....\n.#.##.#b.\n..o.....G\n"

@@ -50,8 +50,8 @@ def _stats(xs: list[float]) -> dict[str, float]:
 def time_space(name: str, repeat: int) -> dict[str, Any]:
     """Timings of the ordinal strategy's steps on space ``name``."""
     from mazeplan.bench.tuner.suites import candidate
+    from mazeplan.tune.ordinal.search import OrdinalSearch
     from mazeplan.tune.outcome import Outcome
-    from mazeplan.tune.strategies.ordinal import OrdinalSearch
 
     space = space_of(name)
     maze, site = candidate("braided", 2002)

@@ -32,7 +32,7 @@ from mazeplan.bench.tuner.truth import Table
 from mazeplan.limits import check_count
 from mazeplan.maze import Maze
 from mazeplan.provenance import source_commit, source_tree
-from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
+from mazeplan.tune.ordinal.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
 from mazeplan.tune.strategies import STRATEGY_NAMES
 
@@ -91,8 +91,8 @@ def maze_job(job: tuple[Maze, Site, Table, Sequence[str], int, dict[str, Any] | 
     """Every strategy and seed on one maze's exhaustive ground truth, the oracle, and the model's Kendall tau."""
     from threadpoolctl import threadpool_limits
 
-    from mazeplan.tune.candidates import build_candidates
-    from mazeplan.tune.ranking import mean_kendall_tau, ranking_levels, regret_levels
+    from mazeplan.tune.ordinal import build_candidates
+    from mazeplan.tune.ordinal.ranking import mean_kendall_tau, ranking_levels, regret_levels
 
     maze, site, table, strategies, seeds, model_dict = job
     space = default_space()

@@ -29,7 +29,7 @@ from mazeplan.bench.tuner.report import record, slim
 from mazeplan.bench.tuner.runs import EPSILONS, summarise
 from mazeplan.bench.tuner.smac_peer import SMACSearch
 from mazeplan.provenance import source_commit
-from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
+from mazeplan.tune.ordinal.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
 from mazeplan.tune.strategies import register
 from mazeplan.tune.strategies.tpe import TPESearch

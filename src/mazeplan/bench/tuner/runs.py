@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from mazeplan.bench.tuner.truth import LookupEvaluator, Table
-from mazeplan.tune.model import TunerModel
+from mazeplan.tune.ordinal.model import TunerModel
 from mazeplan.tune.outcome import Outcome, best_outcome, within
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point

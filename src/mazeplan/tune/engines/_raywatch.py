@@ -152,7 +152,7 @@ def start_watchdog(ray_dir: str) -> subprocess.Popen[bytes] | None:
     unsupported. Close the returned process's ``stdin`` to stop them (the driver's death closes it too)."""
     if not supported():
         return None
-    return subprocess.Popen([sys.executable, "-c", "import sys; from mazeplan.tune.raywatch import _watch; "
+    return subprocess.Popen([sys.executable, "-c", "import sys; from mazeplan.tune.engines._raywatch import _watch; "
                              "_watch(int(sys.argv[1]), sys.argv[2])", str(os.getpid()), ray_dir],
                             stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)

@@ -1,6 +1,6 @@
 """Candidates: the design points a model-ranked search chooses from, with their features precomputed.
 
-Every candidate's design terms ``D`` (:func:`~mazeplan.tune.features.design_terms` of its
+Every candidate's design terms ``D`` (:func:`~mazeplan.tune.ordinal.features.design_terms` of its
 encoding and its features relative to the true world) are computed once per study; a linear
 score of all candidates is then one matrix-vector product ``D @ v`` (float32), and so is a
 standardised blend of several linear scores, because the mean and the standard deviation of
@@ -17,8 +17,8 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from mazeplan.errors import MazeplanError
-from mazeplan.tune.features import design_terms
-from mazeplan.tune.model import TunerModel
+from mazeplan.tune.ordinal.features import design_terms
+from mazeplan.tune.ordinal.model import TunerModel
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 
@@ -78,7 +78,7 @@ def build_candidates(space: DesignSpace, model: TunerModel, scenario: Scenario, 
 
     Example:
         >>> from mazeplan import parse_text
-        >>> from mazeplan.tune.model import default_model
+        >>> from mazeplan.tune.ordinal.model import default_model
         >>> from mazeplan.tune.space import default_space
         >>> model = default_model()
         >>> sc = Scenario.default(parse_text("S.b.o\\n.....\\n.o.bG"))

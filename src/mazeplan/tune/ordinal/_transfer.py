@@ -19,8 +19,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from mazeplan.tune.ordinal.ranking import regret_levels
 from mazeplan.tune.outcome import Outcome, best_outcome, within
-from mazeplan.tune.ranking import regret_levels
 
 
 def greedy_portfolio(hits: np.ndarray, quality: np.ndarray, k: int) -> list[int]:
@@ -80,7 +80,7 @@ def fit_members(terms: Sequence[np.ndarray], levels: Sequence[np.ndarray], n_des
     their context in that maze's world, no maze features) and regret levels ``levels[m]``; its
     weights, one row per maze that has two levels at least (training: scikit-learn's, which a study never
     imports).  # [M, D]"""
-    from mazeplan.tune.ranksvm import RankSVM
+    from mazeplan.tune.ordinal.ranksvm import RankSVM
 
     rows = [RankSVM(C=C, max_pairs_per_group=3000, random_state=seed, loss="squared_hinge").fit(t, y).coef_
             for t, y in zip(terms, levels) if np.unique(y).size >= 2]

@@ -1,11 +1,11 @@
 """TunerModel: a trained ranking model over (maze, design point), saved as JSON.
 
-``train_model`` fits :class:`~mazeplan.tune.ranksvm.RankSVM` on the joint feature map of
+``train_model`` fits :class:`~mazeplan.tune.ordinal.ranksvm.RankSVM` on the joint feature map of
 training mazes' partial rankings, with C = 100 by default (given several, C is chosen by
 cross-validation across mazes on Kendall tau). Maze features are scaled robustly (median and
 inter-quartile range of the training mazes, clipped to +-3), so a maze unlike every training one
 is not scored 13 standard deviations out. Beside the global ranker a model holds, for transfer
-(:mod:`mazeplan.tune.transfer`), one small ranker per training maze (weights over design terms:
+(:mod:`mazeplan.tune.ordinal._transfer`), one small ranker per training maze (weights over design terms:
 an ensemble weighted by how well each ranks the maze in front of it) and a zero-shot portfolio
 (points chosen greedily so that one is near-best on as many training mazes as possible). The
 package ships one trained on the built-in training suite (:func:`default_model`).
@@ -28,7 +28,8 @@ from mazeplan.errors import MazeplanError
 from mazeplan.files import read_text, write_atomic
 from mazeplan.jsonfile import read_json
 from mazeplan.maze import Maze
-from mazeplan.tune.features import (
+from mazeplan.tune.ordinal._transfer import fit_members, greedy_portfolio, portfolio_tables
+from mazeplan.tune.ordinal.features import (
     CONTEXT_NAMES,
     FEATURE_NAMES,
     context_features,
@@ -37,11 +38,10 @@ from mazeplan.tune.features import (
     joint_features,
     maze_features,
 )
+from mazeplan.tune.ordinal.ranking import REGRET_BOUNDS, ranking_levels, regret_levels
 from mazeplan.tune.outcome import Outcome
-from mazeplan.tune.ranking import REGRET_BOUNDS, ranking_levels, regret_levels
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
-from mazeplan.tune.transfer import fit_members, greedy_portfolio, portfolio_tables
 
 FORMAT = "mazeplan-tuner-model/4"
 #: Robustly scaled maze features are clipped to this many scale units.
@@ -96,7 +96,7 @@ class TunerModel:
     def encode_values(self, space: DesignSpace, values: np.ndarray, scenario: Scenario | None = None) -> np.ndarray:
         """Design encodings t of knob-value rows of ``space`` (:meth:`DesignSpace.values`) on this model's
         knob scales, followed (``kind="relative"``) by their
-        :func:`~mazeplan.tune.features.context_features` in ``scenario``.  # [N, K (+ R)]"""
+        :func:`~mazeplan.tune.ordinal.features.context_features` in ``scenario``.  # [N, K (+ R)]"""
         missing = set(self.space.names) - set(space.names)
         if missing:
             raise MazeplanError(f"the model was trained on knobs {list(self.space.names)}; "
@@ -125,7 +125,7 @@ class TunerModel:
 
     def design_weights(self, maze: Maze) -> np.ndarray:
         """Weights over ``design_terms(t)`` that score ``maze``'s candidates in one product
-        (:func:`~mazeplan.tune.features.fold_weights`; a ``relative`` model only).  # [D]"""
+        (:func:`~mazeplan.tune.ordinal.features.fold_weights`; a ``relative`` model only).  # [D]"""
         if self.kind != "relative":
             raise MazeplanError(f"only a 'relative' model scores by design terms alone, this one is {self.kind!r}")
         return fold_weights(self.coef, self.maze_q(maze), self.n_design, len(self.space.knobs) + len(CONTEXT_NAMES))
@@ -248,12 +248,12 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
     by search speed (``benchmarks/tuner/dev.py``: 9.5x over random against 5.9-6.9x with C picked
     from 0.1-10 by Kendall tau, which prefers C = 10 although its top picks are worse).
 
-    ``levels="regret"`` trains on :func:`~mazeplan.tune.ranking.regret_levels` (how close each
+    ``levels="regret"`` trains on :func:`~mazeplan.tune.ordinal.ranking.regret_levels` (how close each
     point comes to the maze's best), ``"ranking"`` on the full partial ranking
-    (:func:`~mazeplan.tune.ranking.ranking_levels`); ``regret_bounds`` are the regret levels'
-    bounds, ``kind`` the feature map (:func:`~mazeplan.tune.features.joint_features`), ``loss``
+    (:func:`~mazeplan.tune.ordinal.ranking.ranking_levels`); ``regret_bounds`` are the regret levels'
+    bounds, ``kind`` the feature map (:func:`~mazeplan.tune.ordinal.features.joint_features`), ``loss``
     the RankSVM loss; ``members`` whether to fit one ranker per training maze, ``portfolio`` how
-    many zero-shot points to choose (:mod:`mazeplan.tune.transfer`; both need ``kind="relative"``).
+    many zero-shot points to choose (:mod:`mazeplan.tune.ordinal._transfer`; both need ``kind="relative"``).
     """
     if levels not in ("regret", "ranking"):
         raise MazeplanError(f"levels must be 'regret' or 'ranking', got {levels!r}")
@@ -264,7 +264,7 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
     X, y, groups = training_matrix(data, space, q_mean, q_scale, kind)  # noqa: N806
     if levels == "regret":
         y = np.concatenate([regret_levels(d.outcomes, regret_bounds) for d in data])
-    from mazeplan.tune.ranksvm import RankSVM, select_c  # scikit-learn: training only
+    from mazeplan.tune.ordinal.ranksvm import RankSVM, select_c  # scikit-learn: training only
 
     params = {"max_pairs_per_group": max_pairs_per_group, "random_state": seed, "loss": loss}
     best_c, table = select_c(X, y, groups, cs, **params)  # type: ignore[arg-type]

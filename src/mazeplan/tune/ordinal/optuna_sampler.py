@@ -26,11 +26,11 @@ from optuna.trial import FrozenTrial, TrialState
 
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
+from mazeplan.tune.ordinal.search import OrdinalSearch
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, default_space
-from mazeplan.tune.storage import OUTCOME_ATTR
-from mazeplan.tune.strategies.ordinal import OrdinalSearch
+from mazeplan.tune.store.storage import OUTCOME_ATTR
 from mazeplan.tune.strategies.simple import RandomSearch
 
 
@@ -91,7 +91,7 @@ class OrdinalSampler(optuna.samplers.BaseSampler):
         self._proposed: set[int] = set()  # trial numbers this instance proposed a point for
 
     def _strategy(self) -> OrdinalSearch | RandomSearch:
-        from mazeplan.tune.model import default_model
+        from mazeplan.tune.ordinal.model import default_model
 
         model = default_model() if self._model == "default" or self._model is None else self._model
         if set(model.space.names) != set(self.space.names):

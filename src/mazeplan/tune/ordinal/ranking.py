@@ -2,7 +2,7 @@
 
 Numpy only, so that a study scores, judges and refits without importing scikit-learn or
 scipy.stats (about a second of start-up; issue 18). The ranking SVM trained on many mazes
-(:class:`~mazeplan.tune.ranksvm.RankSVM`, scikit-learn's LinearSVC) fits the same pairs.
+(:class:`~mazeplan.tune.ordinal.ranksvm.RankSVM`, scikit-learn's LinearSVC) fits the same pairs.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ The model minimises ``1/2 w'w + C/m' sum xi_jk`` over the pairs (j, k) of each m
 ranking P_i, subject to ``w'Phi(q_i, t_j) >= w'Phi(q_i, t_k) + 1 - xi_jk``: a linear SVM with
 hinge loss and no intercept on the pair differences ``Phi_j - Phi_k`` (half of them negated and
 labelled -1 so that both classes exist). It follows scikit-learn's estimator contract; only
-training imports it (a study scores and refits with :mod:`mazeplan.tune.ranking`, numpy alone).
+training imports it (a study scores and refits with :mod:`mazeplan.tune.ordinal.ranking`, numpy alone).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from sklearn.exceptions import ConvergenceWarning
 from sklearn.svm import LinearSVC
 
 from mazeplan.errors import MazeplanError
-from mazeplan.tune.ranking import mean_kendall_tau, pair_differences
+from mazeplan.tune.ordinal.ranking import mean_kendall_tau, pair_differences
 
 
 class RankSVM(BaseEstimator):  # type: ignore[misc]

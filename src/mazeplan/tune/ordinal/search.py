@@ -1,8 +1,8 @@
 """The paper's strategy: rank every candidate with the trained ordinal model, evaluate in order,
-with transfer that adapts to the maze in front of it (:mod:`mazeplan.tune.transfer`).
+with transfer that adapts to the maze in front of it (:mod:`mazeplan.tune.ordinal._transfer`).
 
 On a new maze: every candidate point (all points of a discrete space, else a seeded pool) gets
-its design terms once (:mod:`mazeplan.tune.candidates`), in the study's scenario (a ``relative``
+its design terms once (:mod:`mazeplan.tune.ordinal._candidates`), in the study's scenario (a ``relative``
 model sees each point relative to the true world); from then on, scoring every candidate is one
 matrix-vector product. The first proposals are the model's zero-shot portfolio (points near-best
 on as many training mazes as possible). The next ``trust`` model picks search the best point's
@@ -28,14 +28,14 @@ from __future__ import annotations
 import numpy as np
 
 from mazeplan.errors import MazeplanError
-from mazeplan.tune.candidates import Candidates, build_candidates
-from mazeplan.tune.model import TunerModel, default_model
+from mazeplan.tune.ordinal._candidates import Candidates, build_candidates
+from mazeplan.tune.ordinal._transfer import ensemble_weights, explore_share
+from mazeplan.tune.ordinal.model import TunerModel, default_model
+from mazeplan.tune.ordinal.ranking import fit_ranker, ranking_levels
 from mazeplan.tune.outcome import Outcome, best_outcome
-from mazeplan.tune.ranking import fit_ranker, ranking_levels
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
 from mazeplan.tune.strategies.base import Strategy
-from mazeplan.tune.transfer import ensemble_weights, explore_share
 
 
 class OrdinalSearch(Strategy):

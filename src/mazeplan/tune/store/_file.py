@@ -1,6 +1,6 @@
 """The study storage's file: a marker and version, and checks that refuse anything else untouched.
 
-A study storage is an SQLite file holding Optuna's RDB schema (see :mod:`mazeplan.tune.storage`)
+A study storage is an SQLite file holding Optuna's RDB schema (see :mod:`mazeplan.tune.store.storage`)
 whose header carries mazeplan's application id (:data:`APPLICATION_ID`, ``PRAGMA
 application_id``) and schema version :data:`SCHEMA_VERSION` (``PRAGMA user_version``).
 :func:`check_store` refuses, before writing anything, a file that is not SQLite, another

@@ -15,8 +15,8 @@ from pathlib import Path
 
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.space import DesignSpace
-from mazeplan.tune.storage import StoredTrial, StudyInfo, StudyStorage
-from mazeplan.tune.store_file import StoreError, check_store, connect
+from mazeplan.tune.store._file import StoreError, check_store, connect
+from mazeplan.tune.store.storage import StoredTrial, StudyInfo, StudyStorage
 
 
 @dataclass(frozen=True)

@@ -31,9 +31,9 @@ from typing import Any
 from mazeplan.errors import MazeplanError
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.space import DesignSpace, Knob
-from mazeplan.tune.store_file import StoreError, check_store, read_only_uri, unwritable
+from mazeplan.tune.store._file import StoreError, check_store, read_only_uri, unwritable
 
-#: The trial's user attribute holding its whole outcome (as :mod:`mazeplan.tune.optuna_sampler` reads it).
+#: The trial's user attribute holding its whole outcome (as :mod:`mazeplan.tune.ordinal.optuna_sampler` reads it).
 OUTCOME_ATTR = "mazeplan_outcome"
 #: The trial's user attribute holding mazeplan's trial number (the order it was asked in; Optuna numbers
 #: trials in the order they were told).

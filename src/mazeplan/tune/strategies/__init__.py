@@ -1,5 +1,12 @@
 """Search strategies behind one ask/tell interface, from a registry: ``grid``, ``random``, ``tpe``,
-``qmc`` and ``ordinal`` (and any a user registers)."""
+``qmc`` and ``ordinal`` (and any a user registers).
+
+A new search strategy goes here: a :class:`Strategy` subclass (``base``: ``start``, ``ask``/``ask_batch``,
+``tell``; ``check_strategy`` in :mod:`mazeplan.testing` checks one) in a module of this package, and its
+name in :data:`REGISTRY`. A strategy that brings its own model lives in that model's wing and is registered
+here by name: ``ordinal`` is :class:`~mazeplan.tune.ordinal.search.OrdinalSearch`, imported when first made,
+so choosing ``random`` never loads the ranking model.
+"""
 
 from __future__ import annotations
 
@@ -18,7 +25,7 @@ REGISTRY: dict[str, str | Callable[..., Strategy]] = {
     "random": "mazeplan.tune.strategies.simple:RandomSearch",
     "tpe": "mazeplan.tune.strategies.tpe:TPESearch",
     "qmc": "mazeplan.tune.strategies.tpe:QMCSearch",
-    "ordinal": "mazeplan.tune.strategies.ordinal:OrdinalSearch",
+    "ordinal": "mazeplan.tune.ordinal.search:OrdinalSearch",
 }
 #: The built-in strategies' names.
 STRATEGY_NAMES = tuple(REGISTRY)
