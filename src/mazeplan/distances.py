@@ -1,4 +1,4 @@
-"""Grid distances on a maze: 4-connected breadth-first move counts (the ordinal tuner computes six of
+"""Grid distances on a maze: 4-connected breadth-first move counts (the ordinal tuner makes five of
 them per maze before its first proposal), by :mod:`mazeplan.bfs` (compiled) or its numpy twin
 :mod:`mazeplan.bfs_np` on small mazes (:mod:`mazeplan.kernel_choice`)."""
 
@@ -26,15 +26,17 @@ def bfs_distances(maze: Maze, source: Cell, allowed: np.ndarray | None = None) -
     return bfs(np.ascontiguousarray(ok, dtype=np.bool_), int(source[0]), int(source[1]))
 
 
-def shortest_steps(maze: Maze) -> int:
+def shortest_steps(maze: Maze, from_start: np.ndarray | None = None) -> int:
     """Fewest 4-connected moves from start to goal, ignoring terrain costs; a clear error if none.
+
+    ``from_start`` [H, W] is :func:`bfs_distances` from the start where the caller holds it already (no search then).
 
     Example:
         >>> from mazeplan import parse_text
         >>> shortest_steps(parse_text("S.b\\n#.G"))
         3
     """
-    d = int(bfs_distances(maze, maze.start)[maze.goal])
+    d = int((bfs_distances(maze, maze.start) if from_start is None else from_start)[maze.goal])
     if d < 0:
         raise MazeplanError(f"maze {maze.name!r}: the goal {maze.goal} cannot be reached from the start {maze.start}")
     return d

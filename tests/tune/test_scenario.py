@@ -2,6 +2,7 @@
 
 import pickle
 
+import numpy as np
 import pytest
 
 from mazeplan import MazeplanError, RewardPolicy, parse_text
@@ -46,8 +47,10 @@ def test_evaluate_detours_around_bump_with_high_penalty():
 def test_scenario_pickles_and_round_trips():
     sc = scenario_from_dict({"true_dynamics": {"slip": {"oil": 0.5}, "deterministic_all": True},
                              "reference": {"step": -2.0, "penalty": {"speed_bump": -1.0}}, "horizon": 30}, MAZE)
+    assert sc.shortest == 5 and "from_start" in vars(sc)  # searched once, then kept
     back = pickle.loads(pickle.dumps(sc))
     assert back.to_dict() == sc.to_dict() and back.horizon == 30 and back.maze == MAZE
+    assert "from_start" not in vars(back) and np.array_equal(back.from_start, sc.from_start)  # not sent to workers
 
 
 @pytest.mark.parametrize("data, message", [

@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from mazeplan.distances import shortest_steps
+from mazeplan.distances import bfs_distances, shortest_steps
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
@@ -113,7 +113,7 @@ class Scenario:
             object.__setattr__(self, "maze", self.maze.inflated(float(self.robot_radius)))
         if self.horizon == 0:
             h, w = self.maze.shape
-            object.__setattr__(self, "horizon", 4 * shortest_steps(self.maze) + h + w)
+            object.__setattr__(self, "horizon", 4 * self.shortest + h + w)
         if not (isinstance(self.horizon, (int, np.integer)) and self.horizon > 0):
             raise MazeplanError(f"scenario horizon must be a positive number of steps, got {self.horizon!r}")
         if self.planner not in PLANNERS:
@@ -125,6 +125,22 @@ class Scenario:
     def default(cls, maze: Maze) -> Scenario:
         """The documented default true world on ``maze``."""
         return cls(maze)
+
+    @cached_property
+    def from_start(self) -> np.ndarray:
+        """4-connected move counts from the start to every cell (-1 where unreachable), searched once per
+        scenario: the default horizon and the ordinal model's maze and context features read it (a pickled
+        scenario leaves it behind: workers never read it).  # [H, W]"""
+        return bfs_distances(self.maze, self.maze.start)
+
+    @property
+    def shortest(self) -> int:
+        """Fewest 4-connected moves from start to goal, ignoring terrain costs; a clear error if none."""
+        return shortest_steps(self.maze, self.from_start)
+
+    def __getstate__(self) -> dict[str, Any]:
+        """The fields and caches but :attr:`from_start` (a pickled scenario goes to workers)."""
+        return {k: v for k, v in self.__dict__.items() if k != "from_start"}
 
     def world(self) -> GridMDP:
         """The true world as an MDP (gamma 1: the true return is undiscounted)."""

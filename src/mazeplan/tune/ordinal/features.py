@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from mazeplan.distances import bfs_distances, shortest_steps
+from mazeplan.distances import bfs_distances
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
 from mazeplan.tune.scenario import Scenario
@@ -49,8 +49,12 @@ def _min_on_shortest(maze: Maze, mask: np.ndarray, ds: np.ndarray, dg: np.ndarra
     return int(best[maze.goal]), math.log1p(float(count[maze.goal]))
 
 
-def maze_features(maze: Maze) -> np.ndarray:
+def maze_features(maze: Maze, from_start: np.ndarray | None = None) -> np.ndarray:
     """The maze's feature vector q, in :data:`FEATURE_NAMES` order.  # [Q]
+
+    ``from_start`` [H, W] is :func:`~mazeplan.distances.bfs_distances` from the start where the caller holds it
+    already (a study's :attr:`Scenario.from_start <mazeplan.tune.scenario.Scenario.from_start>`); the other four
+    searches (from the goal, and the three detours) are the features' own.
 
     Example:
         >>> from mazeplan import parse_text
@@ -65,7 +69,7 @@ def maze_features(maze: Maze) -> np.ndarray:
     bump = grid == names.index("speed_bump") if "speed_bump" in names else np.zeros_like(passable)
     oil = grid == names.index("oil") if "oil" in names else np.zeros_like(passable)
     cells = float(h * w)
-    ds = bfs_distances(maze, maze.start)
+    ds = bfs_distances(maze, maze.start) if from_start is None else from_start
     dg = bfs_distances(maze, maze.goal)
     d = int(ds[maze.goal])
     manhattan = max(1, abs(maze.start[0] - maze.goal[0]) + abs(maze.start[1] - maze.goal[1]))
@@ -189,7 +193,7 @@ def context_features(space: DesignSpace, values: np.ndarray, scenario: Scenario)
     """
     ref = scenario.reference
     true_slip = dict(scenario.true_dynamics.slip)
-    d = max(1, shortest_steps(scenario.maze))
+    d = max(1, scenario.shortest)
     step = space.knob_column(values, "step", -1.0)
     cols: list[np.ndarray] = []
     for name in ("speed_bump", "oil"):

@@ -84,9 +84,10 @@ class TunerModel:
     members: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     portfolio: list[Point] = field(default_factory=list)
 
-    def maze_q(self, maze: Maze) -> np.ndarray:
-        """Robustly scaled maze features, clipped to +-:data:`Q_CLIP`.  # [Q]"""
-        return np.clip((maze_features(maze) - self.q_mean) / self.q_scale, -Q_CLIP, Q_CLIP)
+    def maze_q(self, maze: Maze, from_start: np.ndarray | None = None) -> np.ndarray:
+        """Robustly scaled maze features (``from_start``: as :func:`~mazeplan.tune.ordinal.features.maze_features`
+        takes it), clipped to +-:data:`Q_CLIP`.  # [Q]"""
+        return np.clip((maze_features(maze, from_start) - self.q_mean) / self.q_scale, -Q_CLIP, Q_CLIP)
 
     @property
     def pairs(self) -> int | None:
@@ -123,12 +124,14 @@ class TunerModel:
         """Number of design terms of a ``relative`` model (the length of :meth:`design_weights`)."""
         return int(design_terms(np.zeros((1, len(self.space.knobs) + len(CONTEXT_NAMES))), self.pairs).shape[1])
 
-    def design_weights(self, maze: Maze) -> np.ndarray:
+    def design_weights(self, maze: Maze, from_start: np.ndarray | None = None) -> np.ndarray:
         """Weights over ``design_terms(t)`` that score ``maze``'s candidates in one product
-        (:func:`~mazeplan.tune.ordinal.features.fold_weights`; a ``relative`` model only).  # [D]"""
+        (:func:`~mazeplan.tune.ordinal.features.fold_weights`; a ``relative`` model only; ``from_start`` as
+        :meth:`maze_q` takes it).  # [D]"""
         if self.kind != "relative":
             raise MazeplanError(f"only a 'relative' model scores by design terms alone, this one is {self.kind!r}")
-        return fold_weights(self.coef, self.maze_q(maze), self.n_design, len(self.space.knobs) + len(CONTEXT_NAMES))
+        return fold_weights(self.coef, self.maze_q(maze, from_start), self.n_design,
+                            len(self.space.knobs) + len(CONTEXT_NAMES))
 
     def scores(self, maze: Maze, points: Sequence[Mapping[str, float]], scenario: Scenario | None = None
                ) -> np.ndarray:
@@ -204,12 +207,13 @@ class TrainingMaze:
     scenario: Scenario | None = None  # None: the default true world on ``maze``
 
 
-def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np.ndarray, q_scale: np.ndarray,
-                    kind: str = "joint") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(X [N, F], levels y [N], groups [N]) of the training data."""
+def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, features: np.ndarray, q_mean: np.ndarray,
+                    q_scale: np.ndarray, kind: str = "joint") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(X [N, F], levels y [N], groups [N]) of the training data, whose mazes' :func:`maze_features` are the
+    rows of ``features`` [M, Q]."""
     xs, ys, gs = [], [], []
     for g, d in enumerate(data):
-        q = np.clip((maze_features(d.maze) - q_mean) / q_scale, -Q_CLIP, Q_CLIP)
+        q = np.clip((features[g] - q_mean) / q_scale, -Q_CLIP, Q_CLIP)
         sc = d.scenario if d.scenario is not None else Scenario.default(d.maze)
         values = space.values(d.points)
         t = space.encode_values(values)
@@ -260,8 +264,9 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
     if len(data) < 2:
         raise MazeplanError(f"training needs at least 2 mazes, got {len(data)}")
     t0 = time.perf_counter()
-    q_mean, q_scale = robust_scale(np.array([maze_features(d.maze) for d in data]))
-    X, y, groups = training_matrix(data, space, q_mean, q_scale, kind)  # noqa: N806
+    features = np.array([maze_features(d.maze) for d in data])
+    q_mean, q_scale = robust_scale(features)
+    X, y, groups = training_matrix(data, space, features, q_mean, q_scale, kind)  # noqa: N806
     if levels == "regret":
         y = np.concatenate([regret_levels(d.outcomes, regret_bounds) for d in data])
     from mazeplan.tune.ordinal.ranksvm import RankSVM, select_c  # scikit-learn: training only

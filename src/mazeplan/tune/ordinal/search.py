@@ -90,7 +90,7 @@ class OrdinalSearch(Strategy):
             raise MazeplanError(f"the model was trained on knobs {list(model.space.names)}, "
                                 f"the space has {list(space.names)}")
         self.candidates: Candidates = build_candidates(space, model, self.scenario, self.pool, seed)
-        rankers = [model.design_weights(scenario.maze), *(model.members if self.ensemble else [])]
+        rankers = [model.design_weights(scenario.maze, scenario.from_start), *(model.members if self.ensemble else [])]
         self._rankers = np.array([w / (self.candidates.spread(w)[1] or 1.0) for w in rankers])  # standardised
         self._w_global = self._rankers[0]
         self._weights = self._w_global  # the blend of global and per-maze scores, as one weight vector
