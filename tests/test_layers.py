@@ -170,3 +170,14 @@ def test_test_folders_mirror_the_source_layout(folder: Path):
     for sub in [folder, *(p for p in folder.rglob("*") if p.is_dir() and p.name != "__pycache__")]:
         assert (SRC / sub.relative_to(ROOT / "tests")).is_dir(), f"tests/{sub.relative_to(ROOT / 'tests')} has no " \
                                                                   "source package of that name"
+
+
+#: Source packages whose tests are still to come (issue 29, item 8); one leaves this set when its tests arrive.
+UNMIRRORED = {"formats/ros", "solve/_engine"}
+
+
+@pytest.mark.parametrize("package", sorted(str(p.parent.relative_to(SRC)) for p in SRC.rglob("*/__init__.py")))
+def test_source_packages_are_mirrored_by_test_folders(package: str):
+    mirrored = (ROOT / "tests" / package).is_dir()
+    assert mirrored != (package in UNMIRRORED), f"tests/{package} {'is missing' if not mirrored else 'exists'}" + \
+        ("" if not mirrored else ": drop it from UNMIRRORED")

@@ -24,11 +24,11 @@ def test_every_engine_keeps_the_contract(make):
 def test_the_automatic_engine_runs_inline_until_a_call_is_slow(monkeypatch):
     """``LocalEngine()`` evaluates in this process (no pool) while calls are quick, starts the pool of all cores
     after one (not the first) that took longer than ``POOL_AFTER_S``, and keeps the contract across the switch."""
-    from mazeplan.tune.engines import local
+    from mazeplan.tune.engines import pool
 
     engine = LocalEngine()
     try:
-        monkeypatch.setattr(local, "POOL_AFTER_S", -1.0)
+        monkeypatch.setattr(pool, "POOL_AFTER_S", -1.0)
         assert engine.map(abs, [-1, 2]) == [1, 2] and engine.workers == 1  # the first call does not count
         engine.map(abs, [-3])
         assert engine.workers == engine.cores == (os.cpu_count() or 1)

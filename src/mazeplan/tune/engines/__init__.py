@@ -1,15 +1,15 @@
 """Where a study's work runs: in this process, a local process pool, or Ray tasks.
 
 A new engine goes here, one module each: a class with ``name``, ``workers``, ``map(fn, items)`` (results in
-the order of ``items``) and ``close()`` (:class:`~mazeplan.tune.engines.base.Engine`; ``check_engine`` in
+the order of ``items``) and ``close()`` (:class:`~mazeplan.tune.engines.inline.Engine`; ``check_engine`` in
 :mod:`mazeplan.testing` checks one), and its name in :func:`make_engine`. The engines know nothing of
 studies, strategies or stores: they run a function over items. Private: ``_lifetime`` (pool workers that die
 with their parent) and ``_raywatch`` (a local Ray cluster that goes with the program that started it).
 """
 
 from mazeplan.errors import MazeplanError
-from mazeplan.tune.engines.base import Engine, InlineEngine
-from mazeplan.tune.engines.local import LocalEngine
+from mazeplan.tune.engines.inline import Engine, InlineEngine
+from mazeplan.tune.engines.pool import LocalEngine
 from mazeplan.tune.engines.ray import RayEngine, check_ray_address
 
 

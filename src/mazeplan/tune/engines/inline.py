@@ -1,4 +1,4 @@
-"""What every engine is: :class:`Engine` (``map`` in order, ``workers``, ``close``), and the inline one.
+"""What every engine is, :class:`Engine` (``map`` in order, ``workers``, ``close``), and the simplest one: inline.
 
 Every engine has ``map(fn, items) -> list`` returning results in the order of ``items``, so the
 study's proposals never depend on the engine or the number of workers.
