@@ -33,6 +33,9 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("replanning", ("mazeplan.replanning",)),
     ("reports", ("mazeplan.plan_summary",)),
     ("uses", ("mazeplan.gym",)),
+    ("tuner terms", ("mazeplan.tune.outcome", "mazeplan.tune.scenario", "mazeplan.tune.space")),
+    ("tuner wings", ("mazeplan.tune.engines", "mazeplan.tune.store", "mazeplan.tune.strategies")),
+    ("ordinal model", ("mazeplan.tune.ordinal",)),
     ("tuner", ("mazeplan.tune",)),
     ("checks", ("mazeplan.testing",)),
     ("pictures", ("mazeplan.plot",)),
@@ -40,6 +43,10 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("command line", ("mazeplan.cli",)),
     ("package", ("mazeplan",)),
 )
+
+#: The tuner's wings of one layer (:data:`LAYERS`, "tuner wings") import none of one another: each stands on the
+#: tuner's terms alone, so a new engine, storage backend or strategy touches its own wing only.
+TUNER_WINGS = ("mazeplan.tune.engines", "mazeplan.tune.store", "mazeplan.tune.strategies")
 
 #: The one import that runs up the layers: a Jupyter repr is drawn by plot/notebook (see mazeplan/jupyter.py).
 UPWARD = {("mazeplan.jupyter", "mazeplan.plot.notebook")}
@@ -123,6 +130,15 @@ def test_no_import_cycle():
     assert cycles == []
 
 
+def test_the_tuner_wings_stand_apart():
+    def wing(module: str) -> str | None:
+        return next((w for w in TUNER_WINGS if module == w or module.startswith(w + ".")), None)
+
+    across = [f"{m}:{line} imports {t}" for m, edges in EDGES.items() for t, line in edges
+              if wing(m) and wing(t) and wing(m) != wing(t)]
+    assert across == []
+
+
 def test_no_module_reaches_into_another_packages_private_parts():
     """``pkg._x`` (a private module or name) is imported only from inside ``pkg``, the Python convention: a
     private package of ``mazeplan`` itself (``mazeplan._kernels``) serves every package of mazeplan, a private
@@ -159,21 +175,10 @@ def test_test_folders_mirror_the_source_layout(folder: Path):
                                                                   "source package of that name"
 
 
-#: Source packages whose tests do not have a folder of their own yet (the tuner's wings are being moved: the lead
-#: empties this when merging issue 29).
-NOT_MIRRORED = {"tune/strategies"}
-
-
 def _source_packages() -> list[str]:
     return sorted(str(p.parent.relative_to(SRC)) for p in SRC.rglob("__init__.py") if p.parent != SRC)
 
 
 @pytest.mark.parametrize("package", _source_packages())
 def test_every_source_package_has_a_mirrored_test_folder(package: str):
-    if package in NOT_MIRRORED:
-        pytest.skip(f"{package}: its tests have no folder of their own yet (NOT_MIRRORED)")
     assert (ROOT / "tests" / package).is_dir(), f"src/mazeplan/{package} has no tests/{package} folder"
-
-
-def test_the_mirror_exceptions_are_still_needed():
-    assert [p for p in NOT_MIRRORED if (ROOT / "tests" / p).is_dir() or p not in _source_packages()] == []

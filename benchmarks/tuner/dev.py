@@ -26,10 +26,10 @@ import numpy as np
 from mazeplan.bench.tuner.first_rule import chosen, training_data
 from mazeplan.bench.tuner.runs import run_one
 from mazeplan.bench.tuner.truth import OutcomeTable, build_table, table_path
-from mazeplan.tune.model import TunerModel, train_model
+from mazeplan.tune.ordinal.model import TunerModel, train_model
+from mazeplan.tune.ordinal.search import OrdinalSearch
 from mazeplan.tune.space import default_space
 from mazeplan.tune.strategies import register
-from mazeplan.tune.strategies.ordinal import OrdinalSearch
 
 CACHE = Path("benchmarks/tuner")
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from mazeplan import parse_text
 from mazeplan.tune.scenario import Scenario
-from mazeplan.tune.storage import StudyStorage
+from mazeplan.tune.store.storage import StudyStorage
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import create_study, frozen_trials
 

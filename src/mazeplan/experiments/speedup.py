@@ -27,7 +27,7 @@ def _benchmark(config: PaperConfig) -> tuple[dict[str, Any], str]:
 
     if config.rerun_tuner_benchmark:
         from mazeplan.bench.tuner.benchmark import run_benchmark
-        from mazeplan.tune.model import default_model
+        from mazeplan.tune.ordinal.model import default_model
 
         with tempfile.TemporaryDirectory() as tmp:
             result = run_benchmark(CACHE, Path(tmp) / "tuner.json", seeds=config.tuner_seeds, progress=False,

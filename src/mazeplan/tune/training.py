@@ -1,5 +1,5 @@
 """The ranking model's training data: a seeded sample of design points on each training maze, evaluated in its
-true world (what ``mazeplan tune-train`` fits :func:`~mazeplan.tune.model.train_model` to)."""
+true world (what ``mazeplan tune-train`` fits :func:`~mazeplan.tune.ordinal.model.train_model` to)."""
 
 from __future__ import annotations
 
@@ -8,10 +8,10 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from mazeplan.tune.engines import Engine
-from mazeplan.tune.model import TrainingMaze
+from mazeplan.tune.evaluation import PointEvaluator, evaluate_points
+from mazeplan.tune.ordinal.model import TrainingMaze
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
-from mazeplan.tune.study import PointEvaluator, evaluate_points
 
 #: Points evaluated between two calls of the progress callback.
 CHUNK = 64

@@ -33,7 +33,7 @@ from mazeplan.bench.tuner.smac_peer import SMACSearch
 from mazeplan.bench.tuner.summary import drawn_summary, maze_table, summarise, summary_table
 from mazeplan.bench.tuner.truth import training_maze
 from mazeplan.provenance import source_commit, source_tree
-from mazeplan.tune.model import TrainingMaze, TunerModel, train_model
+from mazeplan.tune.ordinal.model import TrainingMaze, TunerModel, train_model
 from mazeplan.tune.space import DesignSpace, default_space
 from mazeplan.tune.strategies import register
 from mazeplan.tune.strategies.tpe import TPESearch

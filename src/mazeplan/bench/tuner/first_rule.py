@@ -17,7 +17,7 @@ from typing import Any
 from mazeplan.bench.tuner.suites import Site, candidate
 from mazeplan.bench.tuner.truth import OutcomeTable, table_path, training_maze
 from mazeplan.maze import Maze
-from mazeplan.tune.model import TrainingMaze
+from mazeplan.tune.ordinal.model import TrainingMaze
 from mazeplan.tune.space import DesignSpace
 
 #: Suite -> (maze kinds in turn, first seed, mazes taken).

@@ -24,7 +24,7 @@ import numpy as np
 from mazeplan.bench.tuner.suites import Site
 from mazeplan.bench.tuner.truth import LookupEvaluator, OutcomeTable
 from mazeplan.maze import Maze
-from mazeplan.tune.model import TunerModel
+from mazeplan.tune.ordinal.model import TunerModel
 from mazeplan.tune.outcome import Outcome, best_outcome, within
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
@@ -126,8 +126,8 @@ def maze_runs(job: tuple[Maze, Site, OutcomeTable, Sequence[str], int, dict[str,
     strategies, seeds, model as a dict or None, space)``, the oracle, and the model's Kendall tau."""
     from threadpoolctl import threadpool_limits
 
-    from mazeplan.tune.candidates import build_candidates
-    from mazeplan.tune.ranking import mean_kendall_tau, ranking_levels, regret_levels
+    from mazeplan.tune.ordinal import build_candidates
+    from mazeplan.tune.ordinal.ranking import mean_kendall_tau, ranking_levels, regret_levels
 
     maze, site, table, strategies, seeds, model_dict, space = job
     scenario = site.scenario(maze)

@@ -25,7 +25,7 @@ from mazeplan._kernels import expecting
 from mazeplan.bench.tuner.suites import Site
 from mazeplan.errors import MazeplanError
 from mazeplan.maze import Maze
-from mazeplan.tune.model import TrainingMaze
+from mazeplan.tune.ordinal.model import TrainingMaze
 from mazeplan.tune.outcome import Outcome, best_outcome, within
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point

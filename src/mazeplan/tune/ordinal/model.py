@@ -1,11 +1,11 @@
 """TunerModel: a trained ranking model over (maze, design point), saved as JSON.
 
-``train_model`` fits :class:`~mazeplan.tune.ranksvm.RankSVM` on the joint feature map of
+``train_model`` fits :class:`~mazeplan.tune.ordinal.ranksvm.RankSVM` on the joint feature map of
 training mazes' partial rankings, with C = 100 by default (given several, C is chosen by
 cross-validation across mazes on Kendall tau). Maze features are scaled robustly (median and
 inter-quartile range of the training mazes, clipped to +-3), so a maze unlike every training one
 is not scored 13 standard deviations out. Beside the global ranker a model holds, for transfer
-(:mod:`mazeplan.tune.transfer`), one small ranker per training maze (weights over design terms:
+(:mod:`mazeplan.tune.ordinal._transfer`), one small ranker per training maze (weights over design terms:
 an ensemble weighted by how well each ranks the maze in front of it) and a zero-shot portfolio
 (points chosen greedily so that one is near-best on as many training mazes as possible). The
 package ships one trained on the built-in training suite (:func:`default_model`).
@@ -28,7 +28,8 @@ from mazeplan.errors import MazeplanError
 from mazeplan.files import read_text, write_atomic
 from mazeplan.jsonfile import read_json
 from mazeplan.maze import Maze
-from mazeplan.tune.features import (
+from mazeplan.tune.ordinal._transfer import fit_members, greedy_portfolio, portfolio_tables
+from mazeplan.tune.ordinal.features import (
     CONTEXT_NAMES,
     FEATURE_NAMES,
     context_features,
@@ -37,11 +38,10 @@ from mazeplan.tune.features import (
     joint_features,
     maze_features,
 )
+from mazeplan.tune.ordinal.ranking import REGRET_BOUNDS, ranking_levels, regret_levels
 from mazeplan.tune.outcome import Outcome
-from mazeplan.tune.ranking import REGRET_BOUNDS, ranking_levels, regret_levels
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point
-from mazeplan.tune.transfer import fit_members, greedy_portfolio, portfolio_tables
 
 FORMAT = "mazeplan-tuner-model/4"
 #: Robustly scaled maze features are clipped to this many scale units.
@@ -84,9 +84,10 @@ class TunerModel:
     members: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     portfolio: list[Point] = field(default_factory=list)
 
-    def maze_q(self, maze: Maze) -> np.ndarray:
-        """Robustly scaled maze features, clipped to +-:data:`Q_CLIP`.  # [Q]"""
-        return np.clip((maze_features(maze) - self.q_mean) / self.q_scale, -Q_CLIP, Q_CLIP)
+    def maze_q(self, maze: Maze, from_start: np.ndarray | None = None) -> np.ndarray:
+        """Robustly scaled maze features (``from_start``: as :func:`~mazeplan.tune.ordinal.features.maze_features`
+        takes it), clipped to +-:data:`Q_CLIP`.  # [Q]"""
+        return np.clip((maze_features(maze, from_start) - self.q_mean) / self.q_scale, -Q_CLIP, Q_CLIP)
 
     @property
     def pairs(self) -> int | None:
@@ -96,7 +97,7 @@ class TunerModel:
     def encode_values(self, space: DesignSpace, values: np.ndarray, scenario: Scenario | None = None) -> np.ndarray:
         """Design encodings t of knob-value rows of ``space`` (:meth:`DesignSpace.values`) on this model's
         knob scales, followed (``kind="relative"``) by their
-        :func:`~mazeplan.tune.features.context_features` in ``scenario``.  # [N, K (+ R)]"""
+        :func:`~mazeplan.tune.ordinal.features.context_features` in ``scenario``.  # [N, K (+ R)]"""
         missing = set(self.space.names) - set(space.names)
         if missing:
             raise MazeplanError(f"the model was trained on knobs {list(self.space.names)}; "
@@ -123,12 +124,14 @@ class TunerModel:
         """Number of design terms of a ``relative`` model (the length of :meth:`design_weights`)."""
         return int(design_terms(np.zeros((1, len(self.space.knobs) + len(CONTEXT_NAMES))), self.pairs).shape[1])
 
-    def design_weights(self, maze: Maze) -> np.ndarray:
+    def design_weights(self, maze: Maze, from_start: np.ndarray | None = None) -> np.ndarray:
         """Weights over ``design_terms(t)`` that score ``maze``'s candidates in one product
-        (:func:`~mazeplan.tune.features.fold_weights`; a ``relative`` model only).  # [D]"""
+        (:func:`~mazeplan.tune.ordinal.features.fold_weights`; a ``relative`` model only; ``from_start`` as
+        :meth:`maze_q` takes it).  # [D]"""
         if self.kind != "relative":
             raise MazeplanError(f"only a 'relative' model scores by design terms alone, this one is {self.kind!r}")
-        return fold_weights(self.coef, self.maze_q(maze), self.n_design, len(self.space.knobs) + len(CONTEXT_NAMES))
+        return fold_weights(self.coef, self.maze_q(maze, from_start), self.n_design,
+                            len(self.space.knobs) + len(CONTEXT_NAMES))
 
     def scores(self, maze: Maze, points: Sequence[Mapping[str, float]], scenario: Scenario | None = None
                ) -> np.ndarray:
@@ -204,12 +207,13 @@ class TrainingMaze:
     scenario: Scenario | None = None  # None: the default true world on ``maze``
 
 
-def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, q_mean: np.ndarray, q_scale: np.ndarray,
-                    kind: str = "joint") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(X [N, F], levels y [N], groups [N]) of the training data."""
+def training_matrix(data: Sequence[TrainingMaze], space: DesignSpace, features: np.ndarray, q_mean: np.ndarray,
+                    q_scale: np.ndarray, kind: str = "joint") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(X [N, F], levels y [N], groups [N]) of the training data, whose mazes' :func:`maze_features` are the
+    rows of ``features`` [M, Q]."""
     xs, ys, gs = [], [], []
     for g, d in enumerate(data):
-        q = np.clip((maze_features(d.maze) - q_mean) / q_scale, -Q_CLIP, Q_CLIP)
+        q = np.clip((features[g] - q_mean) / q_scale, -Q_CLIP, Q_CLIP)
         sc = d.scenario if d.scenario is not None else Scenario.default(d.maze)
         values = space.values(d.points)
         t = space.encode_values(values)
@@ -248,23 +252,24 @@ def train_model(data: Sequence[TrainingMaze], space: DesignSpace, cs: Sequence[f
     by search speed (``benchmarks/tuner/dev.py``: 9.5x over random against 5.9-6.9x with C picked
     from 0.1-10 by Kendall tau, which prefers C = 10 although its top picks are worse).
 
-    ``levels="regret"`` trains on :func:`~mazeplan.tune.ranking.regret_levels` (how close each
+    ``levels="regret"`` trains on :func:`~mazeplan.tune.ordinal.ranking.regret_levels` (how close each
     point comes to the maze's best), ``"ranking"`` on the full partial ranking
-    (:func:`~mazeplan.tune.ranking.ranking_levels`); ``regret_bounds`` are the regret levels'
-    bounds, ``kind`` the feature map (:func:`~mazeplan.tune.features.joint_features`), ``loss``
+    (:func:`~mazeplan.tune.ordinal.ranking.ranking_levels`); ``regret_bounds`` are the regret levels'
+    bounds, ``kind`` the feature map (:func:`~mazeplan.tune.ordinal.features.joint_features`), ``loss``
     the RankSVM loss; ``members`` whether to fit one ranker per training maze, ``portfolio`` how
-    many zero-shot points to choose (:mod:`mazeplan.tune.transfer`; both need ``kind="relative"``).
+    many zero-shot points to choose (:mod:`mazeplan.tune.ordinal._transfer`; both need ``kind="relative"``).
     """
     if levels not in ("regret", "ranking"):
         raise MazeplanError(f"levels must be 'regret' or 'ranking', got {levels!r}")
     if len(data) < 2:
         raise MazeplanError(f"training needs at least 2 mazes, got {len(data)}")
     t0 = time.perf_counter()
-    q_mean, q_scale = robust_scale(np.array([maze_features(d.maze) for d in data]))
-    X, y, groups = training_matrix(data, space, q_mean, q_scale, kind)  # noqa: N806
+    features = np.array([maze_features(d.maze) for d in data])
+    q_mean, q_scale = robust_scale(features)
+    X, y, groups = training_matrix(data, space, features, q_mean, q_scale, kind)  # noqa: N806
     if levels == "regret":
         y = np.concatenate([regret_levels(d.outcomes, regret_bounds) for d in data])
-    from mazeplan.tune.ranksvm import RankSVM, select_c  # scikit-learn: training only
+    from mazeplan.tune.ordinal.ranksvm import RankSVM, select_c  # scikit-learn: training only
 
     params = {"max_pairs_per_group": max_pairs_per_group, "random_state": seed, "loss": loss}
     best_c, table = select_c(X, y, groups, cs, **params)  # type: ignore[arg-type]
