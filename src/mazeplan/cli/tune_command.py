@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
@@ -93,6 +92,7 @@ def tune(args: argparse.Namespace) -> int:
     from mazeplan.tune.space import default_space
     from mazeplan.tune.strategies import make_strategy
     from mazeplan.tune.study import create_study
+    from mazeplan.tune.study_summary import StudySummary
 
     _check_positive("--budget", args.budget)
     _check_positive("--workers", args.workers)
@@ -136,26 +136,12 @@ def tune(args: argparse.Namespace) -> int:
             t0 = time.perf_counter()
             try:
                 result = study.run(budget, progress=not (args.no_progress or args.json) and sys.stderr.isatty())
-                held = len(study.all_trials())
-                best = study.best()  # of all the study's trials, also those of the runs before
+                summary = StudySummary.of(study, result, time.perf_counter() - t0, maze=path, strategy=args.strategy,
+                                          seed=args.seed, batch=args.batch, planner=args.planner, engine=args.engine,
+                                          store=args.store)
             finally:
                 study.close()
-            seconds = time.perf_counter() - t0
-            report = {"maze": path, "strategy": args.strategy, "seed": args.seed, "batch": args.batch,
-                      "planner": args.planner, "engine": args.engine,
-                      "evaluations": result.evaluations, "cache_hits": result.cache_hits,
-                      "resumed_trials": result.resumed, "seconds": round(seconds, 4), "store": args.store,
-                      "study_trials": held,
-                      "best": {"design": best.point, "outcome": best.outcome.to_dict()}}
-            if args.json:
-                print(json.dumps(report))
-            else:
-                o = best.outcome
-                print(f"{path}: {result.evaluations} evaluations, {result.cache_hits} cache hits, {seconds:.2f} s"
-                      + (f" (resumed {result.resumed} stored trials)" if result.resumed else ""))
-                print(f"  best of the study's {held} trials: " + ", ".join(f"{k}={v:g}" for k, v in best.point.items()))
-                print(f"  success {o.success_probability:.4f}, expected true cost {o.expected_true_cost:.4g}, "
-                      f"path {o.path_steps} steps, planning {o.iterations} iterations / {o.sweeps} sweeps")
+            print(summary.to_json() if args.json else "\n".join(summary.lines()))
     finally:
         engine.close()
     return 0
