@@ -115,11 +115,27 @@ def test_a_walled_in_cell_opened_at_gamma_below_one() -> None:
     _replan_against_fresh(mdp, [{(2, 2): "free"}, {(2, 2): "speed_bump"}, {(1, 2): "free"}])
 
 
-def test_one_wall_on_the_path_against_scipy_dijkstra() -> None:
-    """Deterministic, gamma = 1, step -1: the values are minus the shortest distances, which scipy finds."""
+def _shortest(mdp: GridMDP) -> np.ndarray:
+    """Shortest number of moves to the goal of every state, by scipy's Dijkstra (inf where none).  # [S]"""
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import dijkstra
 
+    moves = mdp.moves
+    rows = np.repeat(np.arange(mdp.n_states), mdp.n_actions)[~moves.blocked.ravel()]
+    graph = csr_matrix((np.ones(rows.size), (moves.target.ravel()[~moves.blocked.ravel()], rows)),
+                       shape=(mdp.n_states, mdp.n_states))
+    return np.asarray(dijkstra(graph, indices=mdp.goal_state))
+
+
+def _check_against_dijkstra(replanner: Replanner) -> None:
+    distance = _shortest(replanner.mdp)
+    finite = np.isfinite(distance)
+    np.testing.assert_allclose(replanner.solution.values[finite], -distance[finite], atol=1e-9)
+    assert np.all(replanner.solution.unreachable == ~finite)
+
+
+def test_one_wall_on_the_path_against_scipy_dijkstra() -> None:
+    """Deterministic, gamma = 1, step -1: the values are minus the shortest distances, which scipy finds."""
     rng = np.random.default_rng(5)
     terrain = np.where(rng.random((30, 30)) < 0.2, 1, 0).astype(np.int8)
     terrain[0, 0] = terrain[-1, -1] = 0
@@ -129,15 +145,39 @@ def test_one_wall_on_the_path_against_scipy_dijkstra() -> None:
     path = [mdp.cell_of(s) for s in _policy_path(mdp, replanner.solution.policy)]
     for cell in path[3:-3:5]:
         replanner.replan({cell: "wall"})
-        new = replanner.mdp
-        moves = new.moves
-        rows = np.repeat(np.arange(new.n_states), new.n_actions)[~moves.blocked.ravel()]
-        graph = csr_matrix((np.ones(rows.size), (moves.target.ravel()[~moves.blocked.ravel()], rows)),
-                           shape=(new.n_states, new.n_states))
-        distance = dijkstra(graph, indices=new.goal_state)
-        finite = np.isfinite(distance)
-        np.testing.assert_allclose(replanner.solution.values[finite], -distance[finite], atol=1e-9)
-        assert np.all(replanner.solution.unreachable == ~finite)
+        _check_against_dijkstra(replanner)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_scattered_flips_against_scipy_dijkstra(seed: int) -> None:
+    """Batches of cells flipped (wall <-> free) all over a maze, walls beside the paths and cells opened: the
+    states whose stored move is unchanged are only checked for a better one, and the values are still minus
+    scipy's shortest distances."""
+    rng = np.random.default_rng(seed)
+    terrain = np.where(rng.random((40, 40)) < 0.25, 1, 0).astype(np.int8)
+    terrain[0, 0] = terrain[-1, -1] = 0
+    rewards = RewardPolicy(step=-1.0, goal=0.0, wall_bump=-1.0)
+    mdp = GridMDP(Maze(terrain, (0, 0), (39, 39)), rewards, Dynamics.deterministic(4), 1.0)
+    replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+    for _ in range(6):
+        cells = {(int(r), int(c)) for r, c in rng.integers(40, size=(15, 2))} - {(0, 0), (39, 39)}
+        grid = replanner.store.terrain
+        replanner.replan({cell: "free" if grid[cell] == 1 else "wall" for cell in cells})
+        _check_against_dijkstra(replanner)
+
+
+def test_a_cell_opened_beside_the_paths_re_solves_only_itself() -> None:
+    """Opening a cell that is no shortcut: its neighbours' stored moves do not change, so only the opened
+    cell is solved and only its 8 neighbours are checked for a better move (not the states upstream of them);
+    the values are the distances' closed form."""
+    rows = ["S.......", "......#.", *["........"] * 5, ".......G"]
+    mdp = GridMDP(parse_text("\n".join(rows)), RewardPolicy(step=-1.0, goal=0.0, wall_bump=-1.0),
+                  Dynamics.deterministic(4), 1.0)
+    replanner = Replanner(mdp, PolicyIteration.fast().solve(mdp))
+    report = replanner.replan({(1, 6): "free"})
+    assert (report.solved, report.regions, report.touched) == (1, 1, 9)
+    assert replanner.value_at((1, 6)) == -7.0 and replanner.value_at((0, 0)) == -14.0
+    _check_against_dijkstra(replanner)
 
 
 def _policy_path(mdp: GridMDP, policy: np.ndarray) -> list[int]:

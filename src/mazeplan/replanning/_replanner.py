@@ -1,8 +1,11 @@
 """The replanner: the optimal policy of a solved maze after some cells' terrain changed, without solving again.
 
-Only states whose values can change are touched. After the changed rows are rebuilt, the region of
-states upstream of them in the policy graph (those whose policy leads into a changed row), and the
-cells without a proper policy that may now reach it (a pocket opened), may change. First the states
+Only states whose values can change are touched. After the changed rows are rebuilt, the seeds are the
+cells whose stored action's row changed (and the cells that changed, and those without a proper policy);
+the rest of the rebuilt cells keep their value while the values downstream do, and are only checked for a
+better action (as LPA* expands only a state whose one-step look-ahead changed). The region of states
+upstream of the seeds in the policy graph (those whose policy leads into them), and the cells without a
+proper policy that may now reach it (a pocket opened), may change. First the states
 of the region whose value provably holds are taken out of it, from its edge inwards: those with an
 action, into states outside the region or taken out before, that keeps their value (an equally good
 detour: on a grid most of them, as LPA* expands only the states whose distance changes), never a state
@@ -10,8 +13,7 @@ without a proper policy or one just changed (a kept value would keep its stale f
 whose far cell still does best resting against a wall at gamma < 1 can reach the goal now). The rest is
 re-solved, with every other value held fixed, by exact policy iteration (:meth:`PolicyIteration.fast`)
 on that region alone, starting from the previous policy. The states next to the region (and the
-changed ones kept) whose greedy action changes then widen
-it: the states upstream of them are re-solved the same way, until no action changes. The result is
+rebuilt ones kept) whose greedy action changes then widen it: the states upstream of them are re-solved the same way, until no action changes. The result is
 a fresh solve's (the same policy up to ties, the values within the solver's tolerance): the region
 is solved exactly, and every state outside it kept an action that its unchanged Q-values still make
 greedy. At gamma < 1 only :attr:`Solution.unreachable <mazeplan.solve.Solution.unreachable>` needs the
@@ -177,12 +179,13 @@ class Replanner:
         self._before = (self._current, self._seconds, self._regions, self.version)
         st.journal()
         before = st.terrain.reshape(-1)[list(codes)].copy() if codes else np.zeros(0, dtype=st.terrain.dtype)
-        seeds = st.apply(codes)
+        seeds, held = st.apply(codes)
         solved = regions = 0
         region = _region.upstream(st, seeds)
-        touched = [region]
+        touched = [region, held]
         # First round only: a widened region is re-solved whole (taking states out again could loop).
         region, near = _region.certify(st, self.solver, region, seeds)
+        near = np.union1d(near, held[~np.isin(held, region)])  # the rows rebuilt around the region: improved
         if region.size > FRESH_SHARE * max(int(np.count_nonzero(st.passable)), 1):
             _region.solve_afresh(st, self.solver)  # most of the maze: a fresh solve is cheaper than regions
             self._current, self._seconds, self._regions = None, time.perf_counter() - t0, 1

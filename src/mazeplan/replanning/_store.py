@@ -166,14 +166,22 @@ class GridStore:
                 out[r * w + c] = code
         return out
 
-    def apply(self, codes: Mapping[int, int]) -> np.ndarray:
+    def apply(self, codes: Mapping[int, int]) -> tuple[np.ndarray, np.ndarray]:
         """Set the terrain of the cells of ``codes`` (index -> code) and rebuild the rows they change.
-        Returns the passable non-goal cells whose rows were rebuilt, ascending.  # [n] int64"""
+
+        Returns the passable non-goal cells whose rows were rebuilt, ascending, in two parts: the seeds, whose
+        value may change (the row of their stored action changed, or they changed, or they have no proper
+        policy), and the rest, whose stored action's row is the same as before, so that their value holds
+        while the values downstream do; only another action, whose row changed, may now do better there
+        (LPA*'s rule: a state whose one-step look-ahead is unchanged is not expanded).  # [n], [m] int64"""
+        empty = np.zeros(0, dtype=np.int64)
         if not codes:
-            return np.zeros(0, dtype=np.int64)
+            return empty, empty
         h, w = self.shape
         index = np.fromiter(codes.keys(), dtype=np.int64)
-        self.save(np.unique(_around(index, h, w)), rows=True)  # the rows rebuilt are those of cells within 1
+        around = np.unique(_around(index, h, w))  # the rows rebuilt are those of the cells within 1
+        self.save(around, rows=True)
+        before = self._policy_rows(around)
         self.terrain.reshape(-1)[index] = np.fromiter(codes.values(), dtype=self.terrain.dtype)
         self.passable[index] = self._passable_code[self.terrain.reshape(-1)[index]]
         walled = index[~self.passable[index]]
@@ -183,17 +191,28 @@ class GridStore:
             self.values[walled] = 0.0
             self.policy[walled] = 0
             self.improper[walled] = False
-        cells = np.unique(self._rebuild(_clusters(np.column_stack([index // w, index % w]))))
+        self._rebuild(_clusters(np.column_stack([index // w, index % w])))
         opened = index[self.passable[index]]
         self.values[opened] = -np.inf if self.gamma == 1.0 else 0.0  # unknown until solved
         self.improper[opened] = True  # (at any gamma) so that the first region re-solves them, never certifies them
         self.update_inside(index)
-        return cells[self.passable[cells] & ~self.terminal[cells]]
+        live = self.passable[around] & ~self.terminal[around]
+        same = live & ~self.improper[around]
+        after = self._policy_rows(around)
+        same &= np.all(before[0] == after[0], axis=1) & np.all(before[1] == after[1], axis=1) & (before[2] == after[2])
+        return around[live & ~same], around[same]
 
-    def _rebuild(self, groups: list[np.ndarray]) -> np.ndarray:
+    def _policy_rows(self, cells: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The outcome slots (successors, probabilities) and reward of the row of each cell's stored action.
+        # [n, width], [n, width], [n]"""
+        rows = cells * self.n_actions + self.policy[cells, 0]
+        slots = rows[:, None] * self.width + np.arange(self.width)
+        return self.succ[slots], self.prob[slots], self.reward.reshape(-1)[rows]
+
+    def _rebuild(self, groups: list[np.ndarray]) -> None:
         """Rewrite the rows of the passable cells within 1 of each group's cells ([k, 2] each) from one GridMDP
         of all their windows, stacked with a wall between them (a move never crosses it, and a blocked move is
-        the same at a wall as at the border); returns their store indices. The goal is the maze's where a
+        the same at a wall as at the border). The goal is the maze's where a
         window holds it (the groups whose windows hold it are merged into one first: otherwise the goal of all
         but one would be a plain cell, its reward lost), else a stand-in cell walled off in the last row, which no
         move enters."""
@@ -202,7 +221,7 @@ class GridStore:
             everything = np.flatnonzero(self.passable)
             whole = GridMDP(self.maze(), self.rewards, self.dynamics, self.gamma).compact()
             self._write_rows(whole, everything, np.arange(everything.size))
-            return everything
+            return
         boxes = [self._box(cells) for cells in groups]
         holding = [k for k, box in enumerate(boxes) if self._holds_goal(box)]
         if len(holding) > 1:  # one window holds the goal (the windows' GridMDP has one): the groups merge
@@ -231,7 +250,6 @@ class GridStore:
         cells_of = origin[sub.cells[:, 0], sub.cells[:, 1]]
         wanted = np.flatnonzero(near[sub.cells[:, 0], sub.cells[:, 1]])
         self._write_rows(sub.compact(), cells_of, wanted)
-        return cells_of[wanted]
 
     def _box(self, cells: np.ndarray) -> tuple[int, int, int, int]:
         """The window (r0, r1, c0, c1, half open) of a group of cells [k, 2]: their box widened by the margin."""
