@@ -27,6 +27,9 @@ from mazeplan.values import is_number
 #: within 2 of it.
 MARGIN = 2
 
+#: Rows of the grid whose model is built at a time when a slippery maze's store is set up.
+BAND = 64
+
 
 class GridStore:
     """The model, values and policy of a solved :class:`GridMDP`, per cell (mutable).
@@ -56,7 +59,7 @@ class GridStore:
         table = self.dynamics.outcome_table()
         self.width = 1 + int((table > 0).sum(axis=1).max()) if np.any(slips > 0) else 1
         dtype = np.int32 if n * a * self.width < 2**31 - 1 else np.int64
-        self.indptr = np.arange(0, n * a * self.width + 1, self.width, dtype=np.int64)
+        self.indptr = np.arange(0, n * a * self.width + 1, self.width, dtype=dtype)
         self.succ = np.empty(n * a * self.width, dtype=dtype)
         self.prob = np.empty(n * a * self.width)
         self.reward = np.zeros((n, a, 1))
@@ -66,7 +69,7 @@ class GridStore:
         self.passable = self._passable_code[self.terrain].ravel()
         cells = np.flatnonzero(self.passable)
         self._clear_rows(np.flatnonzero(~self.passable))
-        self._write_rows(mdp.compact(), cells, np.arange(cells.size))
+        self._fill(mdp, cells)
         self.values = np.zeros((n, 1))
         self.values[cells, 0] = solution.values
         self.policy = np.zeros((n, 1), dtype=np.int64)
@@ -77,7 +80,7 @@ class GridStore:
         self.inside = np.zeros(n, dtype=bool)
         self.update_inside()
         self.mark = np.zeros(n, dtype=bool)  # scratch of the searches
-        self.local = np.full(n, -1, dtype=np.int64)  # scratch of the region cut-out (_region.region_mdp)
+        self.local = np.full(n, -1, dtype=dtype)  # scratch of the region cut-out (_region.region_mdp)
         self._journal: list[list[np.ndarray]] | None = None  # see journal()
 
     def journal(self) -> None:
@@ -228,6 +231,21 @@ class GridStore:
             merged = np.concatenate([groups[k] for k in holding])
             groups = [g for k, g in enumerate(groups) if k not in holding] + [merged]
             boxes = [b for k, b in enumerate(boxes) if k not in holding] + [self._box(merged)]
+        masks = []
+        for cells, (r0, r1, c0, c1) in zip(groups, boxes):
+            mask = np.zeros((r1 - r0, c1 - c0), dtype=bool)
+            for dr in (-1, 0, 1):
+                for dc in (-1, 0, 1):
+                    rr, cc = cells[:, 0] + dr, cells[:, 1] + dc
+                    ok = (rr >= r0) & (rr < r1) & (cc >= c0) & (cc < c1)
+                    mask[rr[ok] - r0, cc[ok] - c0] = True
+            masks.append(mask)
+        self._write_windows(boxes, masks)
+
+    def _write_windows(self, boxes: list[tuple[int, int, int, int]], masks: list[np.ndarray]) -> None:
+        """Rewrite the rows of the passable cells where ``masks`` (one per window, its shape) are set, from one
+        GridMDP of the windows stacked (see :meth:`_rebuild`; at most one window holds the goal)."""
+        w = self.shape[1]
         offsets = np.cumsum([0] + [r1 - r0 + 1 for r0, r1, _, _ in boxes])
         wall = int(np.flatnonzero(~self._passable_code)[0])
         width = max(c1 - c0 for _, _, c0, c1 in boxes) + 2
@@ -236,20 +254,32 @@ class GridStore:
         origin = np.full(grid.shape, -1, dtype=np.int64)  # store index of each stacked cell
         goal = (grid.shape[0] - 1, 0)
         grid[goal] = int(np.flatnonzero(self._passable_code)[0])
-        for cells, (r0, r1, c0, c1), top in zip(groups, boxes, offsets):
+        for mask, (r0, r1, c0, c1), top in zip(masks, boxes, offsets):
             grid[top:top + r1 - r0, :c1 - c0] = self.terrain[r0:r1, c0:c1]
             origin[top:top + r1 - r0, :c1 - c0] = np.arange(r0, r1)[:, None] * w + np.arange(c0, c1)
-            for dr in (-1, 0, 1):
-                for dc in (-1, 0, 1):
-                    rr, cc = cells[:, 0] + dr, cells[:, 1] + dc
-                    ok = (rr >= r0) & (rr < r1) & (cc >= c0) & (cc < c1)
-                    near[rr[ok] - r0 + top, cc[ok] - c0] = True
+            near[top:top + r1 - r0, :c1 - c0] = mask
             if self._holds_goal((r0, r1, c0, c1)):
                 goal = (int(top + self.goal[0] - r0), int(self.goal[1] - c0))
         sub = GridMDP(Maze(grid, goal, goal, self.legend, "windows"), self.rewards, self.dynamics, self.gamma)
         cells_of = origin[sub.cells[:, 0], sub.cells[:, 1]]
         wanted = np.flatnonzero(near[sub.cells[:, 0], sub.cells[:, 1]])
         self._write_rows(sub.compact(), cells_of, wanted)
+
+    def _fill(self, mdp: GridMDP, cells: np.ndarray) -> None:
+        """Write the rows of every passable cell (``cells``, those of ``mdp``'s states): a deterministic maze's
+        from ``mdp``'s own model in one go (its moves are the plan's, kept from tracing its path), a slippery
+        one's :data:`BAND` rows of the grid at a time (each band's window widened by the margin), as the
+        temporaries of its outcome lists would be as large as the store itself."""
+        h, w = self.shape
+        if self.width == 1 or self._passable_code.all():
+            self._write_rows(mdp.compact(), cells, np.arange(cells.size))
+            return
+        for r0 in range(0, h, BAND):
+            r1 = min(h, r0 + BAND)
+            box = (max(r0 - MARGIN, 0), min(r1 + MARGIN, h), 0, w)
+            mask = np.zeros((box[1] - box[0], w), dtype=bool)
+            mask[r0 - box[0]:r1 - box[0]] = True
+            self._write_windows([box], [mask])
 
     def _box(self, cells: np.ndarray) -> tuple[int, int, int, int]:
         """The window (r0, r1, c0, c1, half open) of a group of cells [k, 2]: their box widened by the margin."""
