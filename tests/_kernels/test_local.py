@@ -1,4 +1,4 @@
-"""The replanning searches (upstream, touching, certify of :mod:`mazeplan._kernels.local`): compiled and
+"""The replanning searches (upstream, upstream_kept, touching, certify of :mod:`mazeplan._kernels.local`): compiled and
 numpy twin, on a solved maze's grid store with a few cells' values perturbed as a change would, against plain
 edge relaxation over every row and a sweep to the fixed point (independent of both) and each other."""
 
@@ -168,3 +168,45 @@ def test_written_rows_are_the_models_rows(mdp: GridMDP) -> None:
         for g in walls:
             rows = slice(g * a * width, (g + 1) * a * width)
             assert (succ[rows] == g).all() and not prob[rows].any()
+
+
+@SETTINGS
+@given(mdp=grid_mdps(gammas=(0.9, 1.0)), seed=st.integers(0, 99))
+def test_upstream_kept_expands_only_the_states_that_cannot_keep_their_value(mdp: GridMDP, seed: int) -> None:
+    """On a deterministic store, compiled and twin alike: only states upstream of the seeds (plain relaxation) are
+    found or kept; each kept state's action keeps its value; and from every other state upstream, the policy with
+    the kept actions meets no state found (so its value holds), checked by walking it."""
+    made = _store(mdp, seed)
+    if made is None or made[0].width != 1:
+        return
+    s, seeds, values = made
+    plain = set(_upstream(s.succ, s.prob, s.width, s.n_actions, s.policy[:, 0], s.inside, s.improper,
+                          seeds).tolist())
+    out = []
+    for impl in (local, local_np):
+        choice = np.full(s.inside.size, -1, dtype=np.int64)
+        found, kept = impl.upstream_kept(s.succ, s.reward[:, :, 0], s.gamma, s.n_actions, s.shape[1], values,
+                                         s.policy, s.inside, s.improper, s.terminal, seeds, choice, 1e-9, 5e-7)
+        out.append((found.tolist(), kept.tolist(), choice.tolist()))
+    assert out[0] == out[1]
+    found_list, kept_list, choice_list = out[0]
+    choice = np.array(choice_list)
+    assert set(found_list) | set(kept_list) <= plain and not set(found_list) & set(kept_list)
+    assert set(seeds.tolist()) <= set(found_list) | set(kept_list)
+    assert sorted(np.flatnonzero(choice >= 0).tolist()) == sorted(kept_list)
+    policy = s.policy[:, 0].copy()
+    policy[kept_list] = choice[kept_list]
+    for c in kept_list:
+        a, u = int(choice[c]), int(s.succ[c * s.n_actions + choice[c]])
+        v = s.reward[c, a, 0] / (1 - s.gamma) if u == c else s.reward[c, a, 0] + s.gamma * values[u, 0]
+        assert abs(v - values[c, 0]) <= min(1e-9 * max(1.0, abs(values[c, 0])), 5e-7)
+    is_found = np.zeros(s.inside.size, dtype=bool)
+    is_found[found_list] = True
+    for x0 in plain - set(found_list):
+        if s.improper[x0]:
+            continue
+        x, seen = x0, set()
+        while not s.terminal[x] and x not in seen:
+            assert not is_found[x] and not s.improper[x]
+            seen.add(x)
+            x = int(s.succ[x * s.n_actions + policy[x]])

@@ -4,13 +4,15 @@ The model is stored per cell of an H x W grid (state ``g = r * W + c``, walls in
 ``g * A + a`` with exactly ``width`` outcome slots (unused slots have probability 0). A move only
 ever lands in the 3 x 3 neighbourhood of its cell, so the rows that may lead to a cell are those of
 its neighbours: no reverse adjacency is kept, and editing a cell's rows needs no index rebuilt.
-The numpy twins are in :mod:`mazeplan._kernels.local_np`.
+The numpy twins are in :mod:`mazeplan._kernels.local_np`; :func:`upstream_kept` (walks along a policy, one
+state at a time: no frontier to vectorise) is that module's plain function compiled, one source for both.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from mazeplan._kernels import local_np
 from mazeplan.jitcache import njit
 
 
@@ -197,3 +199,7 @@ def clear_rows(cells, n_actions, width, out_succ, out_prob):  # type: ignore[no-
         for j in range(g * n_actions * width, (g + 1) * n_actions * width):
             out_succ[j] = g
             out_prob[j] = 0.0
+
+
+#: :func:`mazeplan._kernels.local_np.upstream_kept` compiled (its one source, a plain loop).
+upstream_kept = njit(cache=True, nogil=True)(local_np.upstream_kept)

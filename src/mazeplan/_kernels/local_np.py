@@ -3,7 +3,8 @@
 The grid store as there: each row ``g * A + a`` of an H x W grid has ``width`` outcome slots, and a
 move lands only in its cell's 3 x 3 neighbourhood. :func:`upstream` and :func:`touching` look at the
 neighbourhoods of a whole frontier per numpy call (O(the cells found), not O(the grid));
-:func:`certify` is the compiled kernel's queue over Python lists, in its order.
+:func:`certify` is the compiled kernel's queue over Python lists, in its order; :func:`upstream_kept` is plain
+Python over the arrays, and :mod:`mazeplan._kernels.local` compiles this same function.
 """
 
 from __future__ import annotations
@@ -131,3 +132,112 @@ def write_rows(indptr, succ, prob, cells_of, states, n_actions, width, out_succ,
     dest = np.repeat((cells[:, None] * n_actions + np.arange(n_actions)).ravel() * width, counts) + step
     out_succ[dest] = cells_of[succ[src]]
     out_prob[dest] = prob[src]
+
+
+def upstream_kept(succ, reward, gamma, n_actions, n_cols, values, policy, inside, loose, terminal, seeds,  # type: ignore[no-untyped-def]
+                  choice, tie_tol, tie_cap):
+    """The states upstream of ``seeds`` whose values may change, on a deterministic grid store (one outcome slot a
+    row), found as LPA* does: a state found upstream (a seed first, or one whose policy row leads into a state
+    found) is expanded only if it cannot keep its value. It keeps it (not ``loose``) with an action, the stored
+    one tried first, whose value (the other values fixed; a self-loop solved) is within the tie margin of the
+    stored one (as :func:`certify`) and whose successor's value holds: following the policy from there reaches
+    the goal, a state whose value holds, or a cycle, and neither a state found nor a ``loose`` one. That action
+    goes to ``choice`` ([S] int scratch, -1 elsewhere; the policy is left as it is) and its upstream is not
+    searched. ``loose`` states (without a proper policy) with any row into a state found are found too, never
+    kept. Returns the states found and not kept, ascending, and those kept, in the order found.  # [n], [m] int64
+
+    Plain Python here, and the compiled kernel :func:`mazeplan._kernels.local.upstream_kept` is this same function
+    compiled: one source for both."""
+    n = inside.shape[0]
+    n_rows = n // n_cols
+    found = np.zeros(n, dtype=np.bool_)
+    holds = np.zeros(n, dtype=np.bool_)  # values known to hold (a walk ended well, or kept)
+    doomed = np.zeros(n, dtype=np.bool_)  # walks from here met a state found: not known to hold
+    walking = np.zeros(n, dtype=np.bool_)
+    walk = np.empty(n, dtype=np.int64)
+    queue = np.empty(n, dtype=np.int64)
+    kept = np.empty(n, dtype=np.int64)
+    nq = 0
+    nk = 0
+    for i in range(seeds.shape[0]):
+        s = seeds[i]
+        if not found[s]:
+            found[s] = True
+            queue[nq] = s
+            nq += 1
+    head = 0
+    while head < nq:
+        c = queue[head]
+        head += 1
+        if not loose[c]:
+            v_old = values[c, 0]
+            margin = min(tie_tol * max(1.0, abs(v_old)), tie_cap)
+            cur = policy[c, 0]
+            for i in range(n_actions):
+                a = cur if i == 0 else (i - 1 if i - 1 < cur else i)
+                u = succ[c * n_actions + a]
+                if u == c:
+                    if 1.0 - gamma <= 1e-12 or abs(reward[c, a] / (1.0 - gamma) - v_old) > margin:
+                        continue
+                elif found[u] or abs(reward[c, a] + gamma * values[u, 0] - v_old) > margin:
+                    continue
+                else:
+                    x = u
+                    nw = 0
+                    ok = False
+                    while True:
+                        if terminal[x] or holds[x]:
+                            ok = True
+                            break
+                        if found[x] or loose[x] or doomed[x]:
+                            break
+                        if walking[x]:  # a cycle that meets no state found
+                            ok = True
+                            break
+                        walking[x] = True
+                        walk[nw] = x
+                        nw += 1
+                        b = choice[x] if choice[x] >= 0 else policy[x, 0]
+                        x = succ[x * n_actions + b]
+                    for j in range(nw):
+                        walking[walk[j]] = False
+                        if ok:
+                            holds[walk[j]] = True
+                        else:
+                            doomed[walk[j]] = True
+                    if not ok:
+                        continue
+                found[c] = False
+                holds[c] = True
+                choice[c] = a
+                kept[nk] = c
+                nk += 1
+                break
+        if not found[c]:
+            continue
+        r, cc0 = c // n_cols, c % n_cols
+        for dr in range(-1, 2):
+            for dc in range(-1, 2):
+                rr, cc = r + dr, cc0 + dc
+                if rr < 0 or rr >= n_rows or cc < 0 or cc >= n_cols:
+                    continue
+                s = rr * n_cols + cc
+                if found[s] or holds[s]:
+                    continue
+                hit = inside[s] and succ[s * n_actions + policy[s, 0]] == c
+                if not hit and loose[s]:
+                    for a in range(n_actions):
+                        if succ[s * n_actions + a] == c:
+                            hit = True
+                            break
+                if hit:
+                    found[s] = True
+                    queue[nq] = s
+                    nq += 1
+    rest = np.empty(nq, dtype=np.int64)
+    m = 0
+    for i in range(nq):
+        if found[queue[i]]:
+            rest[m] = queue[i]
+            m += 1
+    return np.sort(rest[:m]), kept[:nk].copy()

@@ -29,6 +29,22 @@ def upstream(st: GridStore, seeds: np.ndarray) -> np.ndarray:
                                                   st.policy[:, 0], st.inside, st.improper, seeds, st.mark)
 
 
+def upstream_kept(st: GridStore, solver: PolicyIteration, seeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """On a deterministic store (one outcome a row): the states upstream of ``seeds`` whose value may change,
+    searched as LPA* does (``local.upstream_kept``: a state that keeps its value with an action whose successor's
+    value holds takes that action and is not expanded). Returns them, and the seeds that kept their value (their
+    changed rows may offer a better action).  # [n], [m] int64"""
+    if seeds.size == 0:
+        return seeds, seeds
+    region, kept = pick("local", st.inside.size).upstream_kept(
+        st.succ, st.reward[:, :, 0], st.gamma, st.n_actions, st.shape[1], st.values, st.policy, st.inside,
+        st.improper, st.terminal, seeds, st.local, solver.tie_tol, 0.5 * solver.theta)
+    st.save(kept)
+    st.policy[kept, 0] = st.local[kept]
+    st.local[kept] = -1
+    return region, np.intersect1d(kept, seeds)
+
+
 def certify(st: GridStore, solver: PolicyIteration, region: np.ndarray,
             seeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Take the states whose values provably stay out of ``region`` (see ``local.certify``), each given an action

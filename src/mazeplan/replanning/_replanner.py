@@ -5,7 +5,9 @@ cells whose stored action's row changed (and the cells that changed, and those w
 the rest of the rebuilt cells keep their value while the values downstream do, and are only checked for a
 better action (as LPA* expands only a state whose one-step look-ahead changed). The region of states
 upstream of the seeds in the policy graph (those whose policy leads into them), and the cells without a
-proper policy that may now reach it (a pocket opened), may change. First the states
+proper policy that may now reach it (a pocket opened), may change; on a deterministic maze that search
+expands a state only if it cannot keep its value with an action into a state whose value holds (LPA*'s
+expansion, :func:`mazeplan.replanning._region.upstream_kept`). First the states
 of the region whose value provably holds are taken out of it, from its edge inwards: those with an
 action, into states outside the region or taken out before, that keeps their value (an equally good
 detour: on a grid most of them, as LPA* expands only the states whose distance changes), never a state
@@ -181,11 +183,14 @@ class Replanner:
         before = st.terrain.reshape(-1)[list(codes)].copy() if codes else np.zeros(0, dtype=st.terrain.dtype)
         seeds, held = st.apply(codes)
         solved = regions = 0
-        region = _region.upstream(st, seeds)
-        touched = [region, held]
+        if st.width == 1:  # deterministic rows: expand only the states that cannot keep their values
+            region, kept = _region.upstream_kept(st, self.solver, seeds)
+        else:
+            region, kept = _region.upstream(st, seeds), seeds[:0]
+        touched = [region, kept, held]
         # First round only: a widened region is re-solved whole (taking states out again could loop).
         region, near = _region.certify(st, self.solver, region, seeds)
-        near = np.union1d(near, held[~np.isin(held, region)])  # the rows rebuilt around the region: improved
+        near = np.union1d(np.union1d(near, kept), held[~np.isin(held, region)])  # rows rebuilt, kept: improved
         if region.size > FRESH_SHARE * max(int(np.count_nonzero(st.passable)), 1):
             _region.solve_afresh(st, self.solver)  # most of the maze: a fresh solve is cheaper than regions
             self._current, self._seconds, self._regions = None, time.perf_counter() - t0, 1
