@@ -20,8 +20,9 @@ def _outcomes(succ: np.ndarray, prob: np.ndarray) -> dict[int, float]:
 @pytest.mark.parametrize(("connectivity", "slip_model", "goal_row"),
                          [(4, "sideways", BAND + 3), (8, "uniform", BAND), (8, "sideways", BAND - 1)])
 def test_rows_built_band_by_band_are_the_whole_models(connectivity: int, slip_model: str, goal_row: int) -> None:
-    """A slippery maze taller than a band, the goal in a middle band or at a band's edge: every passable cell's rows (outcomes,
-    probabilities, expected reward) are those of the GridMDP of the whole maze, and walls' rows earn nothing."""
+    """A slippery maze taller than a band, the goal in a middle band or at a band's edge: every passable cell's
+    rows (outcomes, probabilities, expected reward) are those of the GridMDP of the whole maze, and walls' rows
+    earn nothing."""
     rng = np.random.default_rng(connectivity)
     h, w = 2 * BAND + 30, 17
     terrain = rng.choice(4, size=(h, w), p=[0.6, 0.2, 0.1, 0.1]).astype(np.int8)

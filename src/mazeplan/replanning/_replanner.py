@@ -1,27 +1,26 @@
 """The replanner: the optimal policy of a solved maze after some cells' terrain changed, without solving again.
 
-Only states whose values can change are touched. After the changed rows are rebuilt, the seeds are the
-cells whose stored action's row changed (and the cells that changed, and those without a proper policy);
-the rest of the rebuilt cells keep their value while the values downstream do, and are only checked for a
-better action (as LPA* expands only a state whose one-step look-ahead changed). The region of states
-upstream of the seeds in the policy graph (those whose policy leads into them), and the cells without a
-proper policy that may now reach it (a pocket opened), may change; on a deterministic maze that search
-expands a state only if it cannot keep its value with an action into a state whose value holds (LPA*'s
-expansion, :func:`mazeplan.replanning._region.upstream_kept`). First the states
-of the region whose value provably holds are taken out of it, from its edge inwards: those with an
-action, into states outside the region or taken out before, that keeps their value (an equally good
-detour: on a grid most of them, as LPA* expands only the states whose distance changes), never a state
-without a proper policy or one just changed (a kept value would keep its stale flag: an opened pocket
-whose far cell still does best resting against a wall at gamma < 1 can reach the goal now). The rest is
-re-solved, with every other value held fixed, by exact policy iteration (:meth:`PolicyIteration.fast`)
-on that region alone, starting from the previous policy. The states next to the region (and the
-rebuilt ones kept) whose greedy action changes then widen it: the states upstream of them are re-solved the same way, until no action changes. The result is
-a fresh solve's (the same policy up to ties, the values within the solver's tolerance): the region
-is solved exactly, and every state outside it kept an action that its unchanged Q-values still make
-greedy. At gamma < 1 only :attr:`Solution.unreachable <mazeplan.solve.Solution.unreachable>` needs the
-whole maze; it is kept for the regions re-solved, and recomputed over the grid when a change may cut
-a route (see :meth:`Replanner.replan`). The steps are :mod:`mazeplan.replanning._region`'s, on the solved grid
-kept per cell (:mod:`mazeplan.replanning._store`).
+Only states whose values can change are touched. After the changed rows are rebuilt, the seeds are the cells whose
+stored action's row changed (and the cells that changed, and those without a proper policy); the rest of the
+rebuilt cells keep their value while the values downstream do, and are only checked for a better action (as LPA*
+expands only a state whose one-step look-ahead changed). The region of states upstream of the seeds in the policy
+graph (those whose policy leads into them), and the cells without a proper policy that may now reach it (a pocket
+opened), may change; on a deterministic maze that search expands a state only if it cannot keep its value with an
+action into a state whose value holds (LPA*'s expansion, :func:`mazeplan.replanning._region.upstream_kept`). First
+the states of the region whose value provably holds are taken out of it, from its edge inwards: those with an
+action, into states outside the region or taken out before, that keeps their value (an equally good detour: on a
+grid most of them, as LPA* expands only the states whose distance changes), never a state without a proper policy
+or one just changed (a kept value would keep its stale flag: an opened pocket whose far cell still does best
+resting against a wall at gamma < 1 can reach the goal now). The rest is re-solved, with every other value held
+fixed, by exact policy iteration (:meth:`PolicyIteration.fast`) on that region alone, starting from the previous
+policy. The states next to the region (and the rebuilt ones kept) whose greedy action changes then widen it: the
+states upstream of them are re-solved the same way, until no action changes. The result is a fresh solve's (the
+same policy up to ties, the values within the solver's tolerance): the region is solved exactly, and every state
+outside it kept an action that its unchanged Q-values still make greedy. At gamma < 1 only
+:attr:`Solution.unreachable <mazeplan.solve.Solution.unreachable>` needs the whole maze; it is kept for the
+regions re-solved, and recomputed over the grid when a change may cut a route (see :meth:`Replanner.replan`). The
+steps are :mod:`mazeplan.replanning._region`'s, on the solved grid kept per cell
+(:mod:`mazeplan.replanning._store`).
 """
 
 from __future__ import annotations
