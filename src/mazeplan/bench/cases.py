@@ -85,7 +85,8 @@ class Case:
         return GridMDP(self.maze(), self.rewards(), Dynamics(slip=slip, deterministic_all=True), self.gamma)
 
     def warm_up(self) -> Case:
-        """The same kind of case on a 16 x 16 maze (imports, compiled-code cache)."""
+        """The same kind of case on a 16 x 16 maze (imports, compiled-code cache; the benchmark worker runs it on
+        the kernels the case itself runs on)."""
         return replace(self, size=16)
 
 

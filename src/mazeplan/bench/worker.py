@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from mazeplan._kernels import compiled, expecting
 from mazeplan.bench.cases import Case
 
 
@@ -39,7 +40,10 @@ def main(argv: list[str]) -> int:
     spec = json.loads(argv[0])
     case = Case(**spec["case"])
     name = spec["name"]
-    run(name, case.warm_up())  # warm-up: imports, compiled-code cache
+    # warm-up: imports, and the kernels the case runs on (compiled ones loaded from numba's cache: a 16 x 16 maze
+    # alone would run on the numpy twins and leave that to the first timed run)
+    with expecting(10**9 if compiled(case.size ** 2) else 1):
+        run(name, case.warm_up())
     base = rss_now()
     runs = [run(name, case) for _ in range(int(spec.get("repeat", 1)))]
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
