@@ -22,9 +22,10 @@ commands run in fresh processes, in turns with their peer. Every row reports med
 
 Usage (alone on an idle machine, under the benchmarks' lock)::
 
-    flock /tmp/mazeplan-bench.lock .venv/bin/python benchmarks/speed_goals.py [--repeat 3] [--only ROW ...]
+    flock /tmp/mazeplan-bench.lock .venv/bin/python benchmarks/speed_goals.py [--repeat 3] [--only GROUP ...]
 
-Writes ``benchmarks/results/speed_goals.{json,md}`` with the commit measured and the load before and after.
+Writes ``benchmarks/results/speed_goals.{json,md}``: each row names its run (the command, the commit measured, the
+load before and after); with ``--only``, the rows of the other groups are kept from the file as they were.
 """
 
 from __future__ import annotations
@@ -237,8 +238,8 @@ GROUPS: dict[str, Callable[..., list[dict[str, Any]]]] = {
 
 def markdown(rows: list[dict[str, Any]]) -> str:
     """The goals table."""
-    lines = ["| row | ours, median s [runs] | peer, median s | peer / ours (worst run) | goal | met |",
-             "|---|---:|---:|---:|---|---|"]
+    lines = ["| row | ours, median s [runs] | peer, median s | peer / ours (worst run) | goal | met | run |",
+             "|---|---:|---:|---:|---|---|---:|"]
     for r in rows:
         runs = ", ".join(f"{s:.3f}" for s in r["ours_s"])
         peer = f"{r['peer_median_s']:.3f}" if "peer_s" in r else ""
@@ -246,7 +247,7 @@ def markdown(rows: list[dict[str, Any]]) -> str:
         ratio = f"{r['ratio']:.2f}x ({r['worst_ratio']:.2f}x)" if "ratio" in r else ""
         ratio += " of the peer" if r.get("floor") else ""
         lines.append(f"| {r['row']} | {r['ours_median_s']:.3f} [{runs}] | {peer} | {ratio} | {r['goal']} "
-                     f"| {'yes' if r['met'] else 'NO'} |")
+                     f"| {'yes' if r['met'] else 'NO'} | {r.get('run', '')} |")
     return "\n".join(lines)
 
 
@@ -261,29 +262,50 @@ def main() -> None:
     from mazeplan.provenance import source_commit
 
     load_before = os.getloadavg()
+    run = {"command": " ".join([Path(sys.executable).name, *sys.argv]), "commit": source_commit(),
+           "cores": len(os.sched_getaffinity(0)), "load_average_before": load_before,
+           "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+    groups = args.only or list(GROUPS)
     rows: list[dict[str, Any]] = []
     with tempfile.TemporaryDirectory() as tmp:
-        for group in args.only or list(GROUPS):
+        for group in groups:
             print(f"{group}:", file=sys.stderr)
             repeat = args.command_repeat if group == "commands" else args.repeat
             fn = GROUPS[group]
-            rows += fn(repeat, Path(tmp)) if group in ("end-to-end", "commands") else fn(repeat)
-    record = {"command": " ".join([Path(sys.executable).name, *sys.argv]), "commit": source_commit(),
-              "cores": len(os.sched_getaffinity(0)), "load_average_before": load_before,
-              "load_average_after": os.getloadavg(), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-              "rows": rows}
+            new = fn(repeat, Path(tmp)) if group in ("end-to-end", "commands") else fn(repeat)
+            rows += [{**r, "group": group} for r in new]
+    run["load_average_after"] = os.getloadavg()
+    out = Path(args.out)
+    runs, rows = kept(out.with_suffix(".json"), groups, rows, run)
+    record = {"runs": runs, "rows": rows}
     table = markdown(rows)
     for r in rows:
         if "phases_s" in r:
             table += (f"\n\n{r['row']}, phase by phase in one process (median s): "
                       + ", ".join(f"{k} {v:.3f}" for k, v in r["phases_s"].items()))
     print(table)
-    out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps(record, indent=1) + "\n")
-    out.with_suffix(".md").write_text(
-        f"`{record['command']}` at code {record['commit']} on {record['date']}, {record['cores']} cores, load average "
-        f"{load_before[0]:.2f} before and {record['load_average_after'][0]:.2f} after:\n\n{table}\n")
+    lines = [f"- run {i}: `{r['command']}` at code {r['commit']} on {r['date']}, {r['cores']} cores, load average "
+             f"{r['load_average_before'][0]:.2f} before and {r['load_average_after'][0]:.2f} after"
+             for i, r in enumerate(runs, start=1)]
+    out.with_suffix(".md").write_text("Each row comes from the run named in its last column:\n\n" + "\n".join(lines)
+                                      + f"\n\n{table}\n")
+
+
+def kept(path: Path, groups: list[str], rows: list[dict[str, Any]],
+         run: dict[str, Any]) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """The runs and rows to write: this run's rows, and an earlier file's rows of the groups this run did not redo
+    (each row names its run); the runs no row comes from any more are dropped."""
+    old = json.loads(path.read_text()) if path.exists() else {"runs": [], "rows": []}
+    runs = [r for r in old.get("runs", [])]
+    earlier = [r for r in old.get("rows", []) if r.get("group") not in groups]
+    used = sorted({r["run"] for r in earlier})
+    renumber = {n: i for i, n in enumerate(used, start=1)}
+    runs = [runs[n - 1] for n in used] + [run]
+    rows = [{**r, "run": renumber[r["run"]]} for r in earlier] + [{**r, "run": len(runs)} for r in rows]
+    order = list(GROUPS)
+    return runs, sorted(rows, key=lambda r: order.index(r["group"]))
 
 
 if __name__ == "__main__":
