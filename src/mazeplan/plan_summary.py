@@ -112,6 +112,8 @@ def replay(result: Plan, batches: Sequence[Mapping[Cell, str]]) -> tuple[Plan, t
         >>> last.path.reached, done[0].changed, done[0].reached
         (False, 2, False)
     """
+    if not batches:  # no replanner: its store is a copy of the whole model (at 512 x 512 most of a solve's time)
+        return result, ()
     from mazeplan.replanning import followed, replanner_of
 
     replanner, start, replans = replanner_of(result), result.mdp.maze.start, []
@@ -123,7 +125,7 @@ def replay(result: Plan, batches: Sequence[Mapping[Cell, str]]) -> tuple[Plan, t
             result = followed(result, replanner)
             row = replace(row, value_at_start=result.value_at_start, path_steps=result.path.steps)
         replans.append(row)
-    return (followed(result, replanner) if batches and not replans[-1].reached else result), tuple(replans)
+    return (followed(result, replanner) if not replans[-1].reached else result), tuple(replans)
 
 
 @dataclass(frozen=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 from mazeplan.dynamics import Dynamics
 from mazeplan.errors import MazeplanError
@@ -32,9 +33,10 @@ class Plan(NotebookPNG):
         """Value of the start state."""
         return float(self.solution.values[self.mdp.start_state])
 
-    @property
+    @cached_property
     def arrival(self) -> Arrival:
-        """Success probability and expected moves of the policy from the start, exactly (the planner's own model)."""
+        """Success probability and expected moves of the policy from the start, exactly (the planner's own model;
+        worked out once: an exact evaluation over the maze)."""
         return arrival(self.mdp, self.solution.policy)
 
     def accumulated_reward(self, rewards: RewardPolicy | None = None, discounted: bool = False) -> float:
