@@ -43,10 +43,13 @@ def source_commit(src: str) -> str:
 
 
 def run(src: str, argv: list[str]) -> tuple[float, str]:
-    """Wall seconds and standard output of ``python argv`` with ``src`` first on the path."""
+    """Wall seconds and standard output of ``python argv`` with ``src`` first on the path; the solver calls on the
+    compiled kernels (``MAZEPLAN_KERNELS=compiled``: the worker's 16 x 16 warm-up then loads them in either checkout,
+    as the 512 x 512 and 256 x 256 solves use them anyway)."""
     t0 = time.perf_counter()
+    kernels = {"MAZEPLAN_KERNELS": "compiled"} if "mazeplan.bench.worker" in argv else {}
     done = subprocess.run([sys.executable, *argv], capture_output=True, text=True,
-                          env={**os.environ, "PYTHONPATH": src})
+                          env={**os.environ, "PYTHONPATH": src, **kernels})
     return time.perf_counter() - t0, done.stdout
 
 
