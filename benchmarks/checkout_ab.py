@@ -106,12 +106,14 @@ def main() -> None:
                     wall, out = run(src, argv)
                     times[side].setdefault(label, []).append(seconds(label, wall, out))
                     seen[side][label] = figures(label, out)
-    lines = ["| call | before, median s | after, median s | after / before | same figures |",
-             "|---|---:|---:|---:|---|"]
+    lines = ["| call | before, median s | after, median s | after / before | turn by turn: median [min, max] "
+             "| same figures |", "|---|---:|---:|---:|---:|---|"]
     for label in todo:
         b, a = statistics.median(times["before"][label]), statistics.median(times["after"][label])
+        turns = [y / x for x, y in zip(times["before"][label], times["after"][label])]
         same = seen["before"][label] == seen["after"][label]
-        lines.append(f"| {label} | {b:.3f} | {a:.3f} | {a / b:.2f} | {'yes' if same else 'NO'} |")
+        lines.append(f"| {label} | {b:.3f} | {a:.3f} | {a / b:.2f} | {statistics.median(turns):.2f} "
+                     f"[{min(turns):.2f}, {max(turns):.2f}] | {'yes' if same else 'NO'} |")
     table = "\n".join(lines)
     print(table)
     record = {"before": source_commit(args.before), "after": source_commit(args.after), "repeat": args.repeat,
