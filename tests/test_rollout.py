@@ -205,5 +205,5 @@ def test_tune_reports_the_path_the_dynamics_make():
 
     maze = parse_text(SLIPS_ON)
     scenario = Scenario(maze, true_dynamics=Dynamics(slip={"oil": 1.0}))
-    outcome = scenario.evaluate(Design(RewardPolicy(), 1.0, Dynamics(slip={"oil": 1.0})))
+    outcome = scenario.evaluate(Design(RewardPolicy(), 1.0, dynamics=Dynamics(slip={"oil": 1.0})))
     assert outcome.reached and outcome.path_steps == 5
