@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-from typing import Any
 
 from mazeplan.errors import MazeplanError
 
@@ -38,55 +37,18 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     mig.set_defaults(handler=study_migrate)
 
 
-def _read(store: str) -> list[tuple[Any, list[Any]]]:
-    """(info, trials) of every study of a storage, opened read-only."""
-    from mazeplan.tune.store.storage import StudyStorage
-    from mazeplan.tune.study import frozen_trials
-
-    with StudyStorage(store, read_only=True) as storage:
-        studies = storage.studies()
-        if not studies:
-            raise MazeplanError(f"{store}: the storage holds no studies")
-        return [(info, frozen_trials(storage, sid)) for sid, info in studies]
-
-
-def _options(info: Any) -> str:
-    """Batch, planner and model of a study, as the header shows them."""
-    batch = "not known" if info.batch is None else str(info.batch)
-    model = f", model {info.model[:12]}" if info.model else ""
-    return f"batch {batch}, planner {info.planner or 'not known'}{model}"
-
-
 def study_show(args: argparse.Namespace) -> int:
     """Print each study's top design points as a table."""
     from mazeplan.limits import check_count
-    from mazeplan.tune.store import describe_scenario
-    from mazeplan.tune.study import top_trials
+    from mazeplan.tune.study_summary import stored_studies
 
     check_count("--top", args.top)
-    reports = [(info, trials, top_trials(trials, args.top)) for info, trials in _read(args.store)]
+    studies = stored_studies(args.store, args.top)
     if args.json:
-        print(json.dumps([{"study": i.name, "maze": i.maze, "maze_hash": i.maze_hash, "scenario": i.scenario,
-                           "strategy": i.strategy, "seed": i.seed, "batch": i.batch, "planner": i.planner or None,
-                           "model": i.model or None, "trials": len(tr),
-                           "top": [{"rank": f"R{k}", "design": t.point, "outcome": t.outcome.to_dict()}
-                                   for k, t in enumerate(top)]} for i, tr, top in reports]))
+        print(json.dumps([s.to_dict() for s in studies]))
         return 0
-    for info, trials, top in reports:
-        real = sum(not t.cache_hit for t in trials)
-        print(f"{info.maze} (maze {info.maze_hash or 'hash not stored'})  strategy {info.strategy}, seed {info.seed}, "
-              f"{_options(info)}: {len(trials)} trials ({real} evaluations, {len(trials) - real} cache hits)")
-        print(f"  scenario: {describe_scenario(info.scenario)}")
-        if not top:
-            continue
-        knobs = list(top[0].point)
-        short = [k.replace("penalty.", "pen.") for k in knobs]
-        header = ["rank", *short, "success", "true cost", "sweeps"]
-        rows = [[f"R{k}", *(f"{t.point[n]:g}" for n in knobs), f"{t.outcome.success_probability:.4f}",
-                 f"{t.outcome.expected_true_cost:.4g}", str(t.outcome.sweeps)] for k, t in enumerate(top)]
-        widths = [max(len(r[c]) for r in [header, *rows]) for c in range(len(header))]
-        for r in [header, *rows]:
-            print("  " + "  ".join(x.rjust(w) for x, w in zip(r, widths)))
+    for s in studies:
+        print("\n".join(s.lines()))
     return 0
 
 

@@ -1,6 +1,7 @@
-"""What one tuning run amounts to, as one frozen object: how it ran (strategy, seed, engine, the evaluations and
-cache hits, the time) and the best of the study's trials; :meth:`StudySummary.to_dict` is its plain (JSON) form and
-:meth:`StudySummary.lines` the same for people (what ``mazeplan tune`` prints per maze, with ``--json`` or without)."""
+"""What tuning amounts to, as frozen objects with a plain (JSON) form, ``to_dict``, and the same for people,
+``lines``: :class:`StudySummary`, one run (how it ran, the evaluations and cache hits, the time, the best of the
+study's trials: what ``mazeplan tune`` prints per maze), and :class:`StoredStudy`, a study a storage holds (its
+maze, scenario, strategy and options, its trials, the best of them: what ``mazeplan study show`` prints)."""
 
 from __future__ import annotations
 
@@ -8,9 +9,11 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
+from mazeplan.errors import MazeplanError
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.space import Point
-from mazeplan.tune.study import Study, StudyResult
+from mazeplan.tune.store import StudyInfo, StudyStorage, describe_scenario
+from mazeplan.tune.study import FrozenTrial, Study, StudyResult, frozen_trials, top_trials
 
 
 @dataclass(frozen=True)
@@ -85,3 +88,68 @@ class StudySummary:
                 + ", ".join(f"{k}={v:g}" for k, v in self.best_design.items()),
                 f"  success {o.success_probability:.4f}, expected true cost {o.expected_true_cost:.4g}, "
                 f"path {o.path_steps} steps, planning {o.iterations} iterations / {o.sweeps} sweeps"]
+
+
+@dataclass(frozen=True)
+class StoredStudy:
+    """A study a storage holds, with its best distinct design points (``top``, best first).
+
+    Attributes:
+        info: What the storage records of the study (maze, scenario, strategy, seed, batch, planner, model).
+        trials: Every trial of the study.
+        top: The best distinct design points among them, best first.
+    """
+
+    info: StudyInfo
+    trials: list[FrozenTrial]
+    top: list[FrozenTrial]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The plain form (an item of ``mazeplan study show --json``'s list)."""
+        i = self.info
+        return {"study": i.name, "maze": i.maze, "maze_hash": i.maze_hash, "scenario": i.scenario,
+                "strategy": i.strategy, "seed": i.seed, "batch": i.batch, "planner": i.planner or None,
+                "model": i.model or None, "trials": len(self.trials),
+                "top": [{"rank": f"R{k}", "design": t.point, "outcome": t.outcome.to_dict()}
+                        for k, t in enumerate(self.top)]}
+
+    def lines(self) -> list[str]:
+        """The study for people: its header, its scenario, and a table of its top design points."""
+        i, trials = self.info, self.trials
+        real = sum(not t.cache_hit for t in trials)
+        batch = "not known" if i.batch is None else str(i.batch)
+        model = f", model {i.model[:12]}" if i.model else ""
+        out = [f"{i.maze} (maze {i.maze_hash or 'hash not stored'})  strategy {i.strategy}, seed {i.seed}, "
+               f"batch {batch}, planner {i.planner or 'not known'}{model}: {len(trials)} trials ({real} evaluations, "
+               f"{len(trials) - real} cache hits)", f"  scenario: {describe_scenario(i.scenario)}"]
+        if not self.top:
+            return out
+        knobs = list(self.top[0].point)
+        header = ["rank", *(k.replace("penalty.", "pen.") for k in knobs), "success", "true cost", "sweeps"]
+        rows = [[f"R{k}", *(f"{t.point[n]:g}" for n in knobs), f"{t.outcome.success_probability:.4f}",
+                 f"{t.outcome.expected_true_cost:.4g}", str(t.outcome.sweeps)] for k, t in enumerate(self.top)]
+        widths = [max(len(r[c]) for r in [header, *rows]) for c in range(len(header))]
+        return out + ["  " + "  ".join(x.rjust(w) for x, w in zip(r, widths)) for r in [header, *rows]]
+
+
+def stored_studies(store: str, top: int = 12) -> list[StoredStudy]:
+    """Every study of the storage ``store`` (a path or ``sqlite:///`` URL, opened read-only) with its ``top`` best
+    distinct design points; a clear error if it holds none.
+
+    Example:
+        >>> import tempfile, pathlib
+        >>> from mazeplan import parse_text
+        >>> from mazeplan.tune import Scenario, create_study, default_space, make_strategy
+        >>> path = str(pathlib.Path(tempfile.mkdtemp()) / "s.db")
+        >>> study = create_study(Scenario.default(parse_text("S..\\n..G")), default_space(), make_strategy("random"),
+        ...                      seed=0, store=path)
+        >>> _ = study.run(3, progress=False); study.close()
+        >>> [(len(s.trials), len(s.top)) for s in stored_studies(path, top=2)]
+        [(3, 2)]
+    """
+    with StudyStorage(store, read_only=True) as storage:
+        studies = storage.studies()
+        if not studies:
+            raise MazeplanError(f"{store}: the storage holds no studies")
+        found = [(info, frozen_trials(storage, sid)) for sid, info in studies]
+    return [StoredStudy(info, trials, top_trials(trials, top)) for info, trials in found]
