@@ -17,7 +17,7 @@ def small_space():
 @pytest.fixture(scope="session")
 def relative_model():
     """A relative ranking model trained on every point of the small space on two tiny mazes."""
-    from mazeplan.tune.evaluation import PointEvaluator
+    from mazeplan.tune.evaluators import PointEvaluator
     from mazeplan.tune.ordinal.model import TrainingMaze, train_model
     from mazeplan.tune.scenario import Scenario
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from mazeplan.tune.evaluation import PointEvaluator
+from mazeplan.tune.evaluators import PointEvaluator
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.strategies.base import Strategy

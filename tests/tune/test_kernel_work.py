@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 
 from mazeplan._kernels import expected_solves
 from mazeplan.tune.engines import LocalEngine
-from mazeplan.tune.evaluation import PointEvaluator, evaluate_points
+from mazeplan.tune.evaluators import PointEvaluator, evaluate_points
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import Point

@@ -11,7 +11,7 @@ import pytest
 from mazeplan import MazeplanError
 from mazeplan.rollout import policy_outcome
 from mazeplan.tune.engines import InlineEngine, LocalEngine, RayEngine
-from mazeplan.tune.evaluation import PointEvaluator
+from mazeplan.tune.evaluators import PointEvaluator
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.strategies import make_strategy
 from mazeplan.tune.study import create_study

@@ -6,7 +6,7 @@
 the store, in its own transaction, and to the strategy) and returns its :class:`FrozenTrial`, in
 whatever order trials are told. :meth:`Study.run` is built on them: ask a batch; serve points already evaluated from
 the cache (``cache_hits``, no solve); evaluate the rest on the engine in one batched solve per
-worker (``evaluations``, real planner solves, by the evaluators of :mod:`mazeplan.tune.evaluation`);
+worker (``evaluations``, real planner solves, by the evaluators of :mod:`mazeplan.tune.evaluators`);
 tell every result in proposal order. Proposals therefore depend only on the seed, the batch size and
 the results, never on the engine or the number of workers.
 
@@ -27,7 +27,7 @@ from mazeplan.errors import MazeplanError
 from mazeplan.jupyter import NotebookHTML
 from mazeplan.limits import check_count
 from mazeplan.tune.engines import Engine, InlineEngine
-from mazeplan.tune.evaluation import Evaluator, PointEvaluator, as_evaluator, evaluate_points
+from mazeplan.tune.evaluators import Evaluator, PointEvaluator, as_evaluator, evaluate_points
 from mazeplan.tune.outcome import Outcome, best_outcome, sort_key
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point

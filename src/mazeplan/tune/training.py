@@ -8,7 +8,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from mazeplan.tune.engines import Engine
-from mazeplan.tune.evaluation import PointEvaluator, evaluate_points
+from mazeplan.tune.evaluators import PointEvaluator, evaluate_points
 from mazeplan.tune.ordinal.model import TrainingMaze
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Point

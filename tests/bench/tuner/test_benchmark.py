@@ -18,7 +18,7 @@ from mazeplan.bench.tuner.truth import CHUNK, LookupEvaluator, OutcomeTable, dif
 from mazeplan.distances import bfs_distances, shortest_steps
 from mazeplan.generate.tradeoff import braided
 from mazeplan.terrain import Legend
-from mazeplan.tune.evaluation import PointEvaluator
+from mazeplan.tune.evaluators import PointEvaluator
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.space import DesignSpace, Knob, default_space
 

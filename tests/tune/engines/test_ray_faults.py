@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from mazeplan import parse_text
-from mazeplan.tune.evaluation import PointEvaluator
+from mazeplan.tune.evaluators import PointEvaluator
 from mazeplan.tune.outcome import Outcome
 from mazeplan.tune.scenario import Scenario
 from mazeplan.tune.space import DesignSpace, Knob, Point
