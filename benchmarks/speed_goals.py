@@ -22,7 +22,10 @@ commands run in fresh processes, in turns with their peer. Every row reports med
 
 Usage (alone on an idle machine, under the benchmarks' lock)::
 
-    flock /tmp/mazeplan-bench.lock .venv/bin/python benchmarks/speed_goals.py [--repeat 3] [--only GROUP ...]
+    flock /tmp/mazeplan-bench.lock .venv/bin/python benchmarks/speed_goals.py [--repeat 3] [--only GROUP ...] [--seed K]
+
+``--seed K`` draws every maze of the rows by the same rule with another seed (held-out cases: a claim must hold on
+them too); write those runs to their own ``--out``.
 
 Writes ``benchmarks/results/speed_goals.{json,md}``: each row names its run (the command, the commit measured, the
 load before and after); with ``--only``, the rows of the other groups are kept from the file as they were.
@@ -46,13 +49,20 @@ from typing import Any
 from mazeplan.bench.cases import Case
 
 PI, VI, SUPERLU = "pi-exact-goal", "vi", "pi-exact-scipy"
-COST = {g: Case(512, "oil", g, 1e-8, slip=0.1, cost=True) for g in (0.99, 1.0)}
-END_TO_END = Case(512, "oil", 0.99, 1e-6, slip=0.1)  # the CLI's defaults: goal +200, theta 1e-6
-LOITERING = Case(512, "slip", 0.99, 1e-8, slip=0.1)
-LARGE = Case(4096, "oil", 0.99, 1e-6, slip=0.2)
-TWO_CORES = Case(1024, "oil", 0.99, 1e-6, slip=0.2)
 BATCH_SIZE, BATCH_POINTS = 256, 64
-TUNE_SEEDS = (0, 1, 2, 3, 4)
+TUNE_MAZES = 5
+
+
+def cases(seed: int) -> dict[str, Any]:
+    """The rows' solver cases, their random mazes drawn with ``seed`` (0: the suite's; others held out)."""
+    def case(*args: Any, **kw: Any) -> Case:
+        return Case(*args, **kw, seed=seed)
+
+    return {"cost": [case(512, "oil", g, 1e-8, slip=0.1, cost=True) for g in (0.99, 1.0)],
+            "end_to_end": case(512, "oil", 0.99, 1e-6, slip=0.1),  # the CLI's defaults: goal +200, theta 1e-6
+            "loitering": case(512, "slip", 0.99, 1e-8, slip=0.1), "large": case(4096, "oil", 0.99, 1e-6, slip=0.2),
+            "two_cores": case(1024, "oil", 0.99, 1e-6, slip=0.2),
+            "batch": case(BATCH_SIZE, "oil", 0.99, 1e-8, slip=0.2)}
 
 
 def worker(name: str, case: Case, repeat: int, env: dict[str, str] | None = None) -> dict[str, Any]:
@@ -66,10 +76,10 @@ def worker(name: str, case: Case, repeat: int, env: dict[str, str] | None = None
     return out
 
 
-def timed(argv: list[str], env: dict[str, str] | None = None) -> float:
-    """Wall seconds of ``argv`` in a fresh process."""
+def timed(argv: list[str], check: bool = True) -> float:
+    """Wall seconds of ``argv`` in a fresh process (``check``: its exit code must be 0)."""
     t0 = time.perf_counter()
-    subprocess.run(argv, check=True, capture_output=True, env={**os.environ, **(env or {})})
+    subprocess.run(argv, check=check, capture_output=True)
     return time.perf_counter() - t0
 
 
@@ -109,10 +119,10 @@ def format_row(r: dict[str, Any]) -> str:
     return text + f"; goal {r['goal']}: {'met' if r['met'] else 'NOT met'}"
 
 
-def solver_rows(repeat: int) -> list[dict[str, Any]]:
+def solver_rows(repeat: int, folder: Path, seed: int) -> list[dict[str, Any]]:
     """Exact PI and VI against scipy VI on the 512 x 512 expected-cost cases."""
     rows = []
-    for case in COST.values():
+    for case in cases(seed)["cost"]:
         peer = worker("scipy-vi", case, repeat)["runs_s"]
         for name, target in ((PI, 20.0), (VI, 10.0)):
             label = f"{'pi' if name == PI else 'vi'}-{case.label}"
@@ -121,21 +131,18 @@ def solver_rows(repeat: int) -> list[dict[str, Any]]:
     return rows
 
 
-def end_to_end_rows(repeat: int, folder: Path) -> list[dict[str, Any]]:
+def end_to_end_rows(repeat: int, folder: Path, seed: int) -> list[dict[str, Any]]:
     """``mazeplan solve`` on the 512 x 512 oil maze, a fresh process each run, against scipy VI's build + solve."""
     from mazeplan.formats.text import format_text
 
+    case = cases(seed)["end_to_end"]
     maze = folder / "m512.txt"
-    maze.write_text(format_text(END_TO_END.maze()))
+    maze.write_text(format_text(case.maze()))
     argv = [sys.executable, "-m", "mazeplan.cli", "solve", str(maze), "--slip", "oil=0.1", "--gamma", "0.99",
             "--json"]
-    subprocess.run(argv, capture_output=True)  # warm-up (exit code 1: the start loiters, which is the answer)
-    ours = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        subprocess.run(argv, capture_output=True)
-        ours.append(time.perf_counter() - t0)
-    peer = worker("scipy-vi", END_TO_END, repeat)["runs_s"]
+    # exit code 1 where the start loiters, which is the answer: not checked; the first run warms the caches
+    ours = [timed(argv, check=False) for _ in range(repeat + 1)][1:]
+    peer = worker("scipy-vi", case, repeat)["runs_s"]
     parts = [json.loads(subprocess.run([sys.executable, "-c", PHASES.format(maze=str(maze))], check=True,
                                        capture_output=True, text=True).stdout) for _ in range(repeat)]
     phases = {name: statistics.median(p[name] for p in parts) for name in parts[0]}
@@ -170,17 +177,18 @@ print(json.dumps({{"imports": t1 - t0, "read": t2 - t1, "first_plan": t3 - t2, "
 """
 
 
-def command_rows(repeat: int, folder: Path) -> list[dict[str, Any]]:
-    """Start-up of ``mazeplan solve`` on 64 x 64 beside ``import numpy``; ``tune --budget 16`` on 48 x 48."""
+def command_rows(repeat: int, folder: Path, seed: int) -> list[dict[str, Any]]:
+    """Start-up of ``mazeplan solve`` on 64 x 64 beside ``import numpy``; ``tune --budget 16`` on 48 x 48 (the
+    layouts' seeds: ``seed`` for the 64 x 64, the next :data:`TUNE_MAZES` from ``seed * TUNE_MAZES`` for tuning)."""
     cli = [sys.executable, "-m", "mazeplan.cli"]
-    subprocess.run([*cli, "generate", "multi-modal", "--rows", "64", "--cols", "64", "-o", f"{folder}/m64.txt"],
-                   check=True, capture_output=True)
+    subprocess.run([*cli, "generate", "multi-modal", "--rows", "64", "--cols", "64", "--seed", str(seed), "-o",
+                    f"{folder}/m64.txt"], check=True, capture_output=True)
     tunes = {}
-    for seed in TUNE_SEEDS:
-        subprocess.run([*cli, "generate", "multi-modal", "--rows", "48", "--cols", "48", "--seed", str(seed),
-                        "-o", f"{folder}/t{seed}.txt"], check=True, capture_output=True)
-        tunes[f"tune-budget-16-48-seed{seed}"] = [*cli, "tune", f"{folder}/t{seed}.txt", "--budget", "16",
-                                                  "--no-progress"]
+    for layout in range(seed * TUNE_MAZES, (seed + 1) * TUNE_MAZES):
+        subprocess.run([*cli, "generate", "multi-modal", "--rows", "48", "--cols", "48", "--seed", str(layout),
+                        "-o", f"{folder}/t{layout}.txt"], check=True, capture_output=True)
+        tunes[f"tune-budget-16-48-seed{layout}"] = [*cli, "tune", f"{folder}/t{layout}.txt", "--budget", "16",
+                                                    "--no-progress"]
     times = in_turns({"numpy": [sys.executable, "-c", "import numpy"], "solve": [*cli, "solve", f"{folder}/m64.txt"],
                       **tunes}, repeat)
     rows = [row("startup-solve-64", "<= 3x every run", times["solve"], times["numpy"],
@@ -190,48 +198,56 @@ def command_rows(repeat: int, folder: Path) -> list[dict[str, Any]]:
     return rows
 
 
-def large_rows(repeat: int) -> list[dict[str, Any]]:
+def large_rows(repeat: int, folder: Path, seed: int) -> list[dict[str, Any]]:
     """4096 x 4096 oil at gamma 0.99, one run per process (each run is minutes of the machine)."""
-    runs = [worker(PI, LARGE, 1)["runs_s"][0] for _ in range(repeat)]
-    return [row(f"pi-{LARGE.label}", "<= 60 s", runs, None, lambda r: r["ours_median_s"] <= 60.0)]
+    large = cases(seed)["large"]
+    runs = [worker(PI, large, 1)["runs_s"][0] for _ in range(repeat)]
+    return [row(f"pi-{large.label}", "<= 60 s", runs, None, lambda r: r["ours_median_s"] <= 60.0)]
 
 
-def loitering_rows(repeat: int) -> list[dict[str, Any]]:
+def loitering_rows(repeat: int, folder: Path, seed: int) -> list[dict[str, Any]]:
     """The loitering case, our exact PI on SuperLU alone against the faster scipy peer."""
-    peers = {name: worker(name, LOITERING, repeat)["runs_s"] for name in ("scipy-vi", "scipy-pi-exact")}
+    loitering = cases(seed)["loitering"]
+    peers = {name: worker(name, loitering, repeat)["runs_s"] for name in ("scipy-vi", "scipy-pi-exact")}
     fastest = min(peers, key=lambda n: statistics.median(peers[n]))
-    return [row(f"loitering-{LOITERING.label}", ">= 8x", worker(SUPERLU, LOITERING, repeat)["runs_s"],
+    return [row(f"loitering-{loitering.label}", ">= 8x", worker(SUPERLU, loitering, repeat)["runs_s"],
                 peers[fastest], lambda r: r["worst_ratio"] >= 8.0, peer_name=fastest)]
 
 
-BATCH = ("from mazeplan.bench.batching import design_points, time_both; from mazeplan.bench.cases import Case; "
-         "from mazeplan.bench.ours import solver_for; import json; "
-         "case = Case({size}, 'oil', 0.99, 1e-8, slip=0.2); p, g = design_points({k}); s = solver_for({name!r}, case); "
-         "time_both(Case(16, 'oil', 0.99, 1e-8, slip=0.2).mdp(), s, p[:2], g[:2], 1); "
+#: The batch rows' process: the 64 points one by one and in one batch, in turns (``time_both``), after a 16 x 16
+#: warm-up on the compiled kernels the 256 x 256 solves run on.
+BATCH = ("from mazeplan._kernels import expecting; from mazeplan.bench.batching import design_points, time_both; "
+         "from mazeplan.bench.cases import Case; from mazeplan.bench.ours import solver_for; import dataclasses, json; "
+         "case = Case(**{case!r}); p, g = design_points({k}); s = solver_for({name!r}, case); "
+         "warm = dataclasses.replace(case, size=16)\n"
+         "with expecting(10**9): time_both(warm.mdp(), s, p[:2], g[:2], 1)\n"
          "print(json.dumps(time_both(case.mdp(), s, p, g, {repeat})))")
 
 
-def batch_rows(repeat: int) -> list[dict[str, Any]]:
+def batch_rows(repeat: int, folder: Path, seed: int) -> list[dict[str, Any]]:
     """64 design points of one 256 x 256 oil maze: one batch against one by one; then on one core and on two."""
     rows = []
     by_threads = {}
+    drawn = cases(seed)
     for threads in ("2", "1"):
-        code = BATCH.format(size=BATCH_SIZE, k=BATCH_POINTS, name=PI, repeat=repeat)
+        code = BATCH.format(case=asdict(drawn["batch"]), k=BATCH_POINTS, name=PI, repeat=repeat)
         done = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True,
                               env={**os.environ, "NUMBA_NUM_THREADS": threads})
         by_threads[threads] = json.loads(done.stdout.strip().splitlines()[-1])
     both = by_threads["2"]
     assert both["agree"], "the batch's values differ from the one-by-one solves"
-    rows.append(row(f"batch-{BATCH_POINTS}-{BATCH_SIZE}-oil", ">= 3x", both["batch_runs_s"], both["separate_runs_s"],
+    label = drawn["batch"].label.replace("-g0.99", "")
+    rows.append(row(f"batch-{BATCH_POINTS}-{label}", ">= 3x", both["batch_runs_s"], both["separate_runs_s"],
                     lambda r: r["worst_ratio"] >= 3.0))
-    rows.append(row(f"two-cores-batch-{BATCH_POINTS}-{BATCH_SIZE}-oil", ">= 1.7x", both["batch_runs_s"],
+    rows.append(row(f"two-cores-batch-{BATCH_POINTS}-{label}", ">= 1.7x", both["batch_runs_s"],
                     by_threads["1"]["batch_runs_s"], lambda r: r["ratio"] >= 1.7))
-    solve = {t: worker(PI, TWO_CORES, repeat, {"NUMBA_NUM_THREADS": t})["runs_s"] for t in ("2", "1")}
-    rows.append(row(f"two-cores-{TWO_CORES.label}", ">= 1.7x", solve["2"], solve["1"], lambda r: r["ratio"] >= 1.7))
+    one = drawn["two_cores"]
+    solve = {t: worker(PI, one, repeat, {"NUMBA_NUM_THREADS": t})["runs_s"] for t in ("2", "1")}
+    rows.append(row(f"two-cores-{one.label}", ">= 1.7x", solve["2"], solve["1"], lambda r: r["ratio"] >= 1.7))
     return rows
 
 
-GROUPS: dict[str, Callable[..., list[dict[str, Any]]]] = {
+GROUPS: dict[str, Callable[[int, Path, int], list[dict[str, Any]]]] = {
     "solvers": solver_rows, "end-to-end": end_to_end_rows, "commands": command_rows, "loitering": loitering_rows,
     "batch": batch_rows, "large": large_rows}
 
@@ -257,6 +273,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3, help="timed runs of each entrant (default 3)")
     ap.add_argument("--command-repeat", type=int, default=9, help="timed runs of each command (default 9)")
     ap.add_argument("--only", nargs="+", choices=list(GROUPS), help="groups of rows to run (default all)")
+    ap.add_argument("--seed", type=int, default=0, help="draw the mazes with this seed (default 0, the suite's; "
+                    "others are held-out mazes drawn by the same rule)")
     ap.add_argument("--out", default="benchmarks/results/speed_goals")
     args = ap.parse_args()
     from mazeplan.provenance import source_commit
@@ -271,8 +289,7 @@ def main() -> None:
         for group in groups:
             print(f"{group}:", file=sys.stderr)
             repeat = args.command_repeat if group == "commands" else args.repeat
-            fn = GROUPS[group]
-            new = fn(repeat, Path(tmp)) if group in ("end-to-end", "commands") else fn(repeat)
+            new = GROUPS[group](repeat, Path(tmp), args.seed)
             rows += [{**r, "group": group} for r in new]
     run["load_average_after"] = os.getloadavg()
     out = Path(args.out)

@@ -55,6 +55,7 @@ class Case:
         slip: Slip probability where there is slip.
         cost: The plain expected-cost formulation (step -1, no goal bonus, no wall or oil
             cost) instead of the paper-style rewards (goal +200, wall bump -1, oil -5).
+        seed: The random maze's seed (0 for every suite's case; others draw held-out mazes by the same rule).
     """
 
     size: int
@@ -63,15 +64,17 @@ class Case:
     tol: float
     slip: float = 0.1
     cost: bool = False
+    seed: int = 0
 
     @property
     def label(self) -> str:
-        """Short name, e.g. ``512-slip-g0.99`` or ``512-cost-oil-g1``."""
-        return f"{self.size}-{'cost-' if self.cost else ''}{self.kind}-g{self.gamma:g}"
+        """Short name, e.g. ``512-slip-g0.99``, ``512-cost-oil-g1`` or (another seed) ``512-det-g1-seed3``."""
+        seed = f"-seed{self.seed}" if self.seed else ""
+        return f"{self.size}-{'cost-' if self.cost else ''}{self.kind}-g{self.gamma:g}{seed}"
 
     def maze(self) -> Maze:
         """The maze."""
-        return random_maze(self.size, oil_fraction=0.1 if self.kind == "oil" else 0.0)
+        return random_maze(self.size, oil_fraction=0.1 if self.kind == "oil" else 0.0, seed=self.seed)
 
     def rewards(self) -> RewardPolicy:
         """Step -1 per move; paper-style: goal +200, wall bump -1, oil -5; expected cost: nothing else."""

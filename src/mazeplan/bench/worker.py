@@ -42,7 +42,7 @@ def main(argv: list[str]) -> int:
     name = spec["name"]
     # warm-up: imports, and the kernels the case runs on (compiled ones loaded from numba's cache: a 16 x 16 maze
     # alone would run on the numpy twins and leave that to the first timed run)
-    with expecting(10**9 if compiled(case.size ** 2) else 1):
+    with expecting(10**9 if compiled(int(case.maze().passable.sum())) else 1):
         run(name, case.warm_up())
     base = rss_now()
     runs = [run(name, case) for _ in range(int(spec.get("repeat", 1)))]
